@@ -1,0 +1,19 @@
+// Structured logs: one logfmt line per event on stderr,
+//   ts=2026-12-13T10:00:00.123Z level=info service=pbi-robot msg="..." key=value
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include <spdlog/spdlog.h>
+
+namespace pbi::app {
+
+// Installs the default logger for a service. `level` is trace, debug, info, warn, error;
+// throws std::invalid_argument naming the value otherwise.
+void init_logging(const std::string& service, std::string_view level = "info");
+
+// Quotes a value for a logfmt field when it needs it.
+std::string quoted(std::string_view value);
+
+}  // namespace pbi::app

@@ -1,0 +1,47 @@
+// QoS by intent: call sites say what a topic is for, this file alone says what
+// that means in DDS terms, for every vendor.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+namespace pbi::bus {
+
+enum class Intent {
+    kSensorStream,  // high rate, newest wins: best effort, keep the last few per key
+    kEvent,         // something happened: reliable, deep history, not kept for late joiners
+    kCommand,       // must arrive: reliable, keep all, never dropped
+    kState,         // the current value: reliable, the last one per key kept for late joiners
+};
+
+struct Qos {
+    bool reliable = true;
+    bool transient_local = false;  // late-joining readers get what was written before them
+    bool keep_all = false;         // else keep the last `depth` samples per key
+    int32_t depth = 1;             // history per key when !keep_all
+};
+
+// The QoS of an intent; readers and writers of a topic use the same, so they always match.
+constexpr Qos qos_for(Intent intent)
+{
+    switch (intent) {
+    case Intent::kSensorStream: return {.reliable = false, .transient_local = false, .keep_all = false, .depth = 8};
+    case Intent::kEvent: return {.reliable = true, .transient_local = false, .keep_all = false, .depth = 256};
+    case Intent::kCommand: return {.reliable = true, .transient_local = false, .keep_all = true, .depth = 0};
+    case Intent::kState: return {.reliable = true, .transient_local = true, .keep_all = false, .depth = 1};
+    }
+    return {};
+}
+
+constexpr std::string_view to_string(Intent intent)
+{
+    switch (intent) {
+    case Intent::kSensorStream: return "sensor";
+    case Intent::kEvent: return "event";
+    case Intent::kCommand: return "command";
+    case Intent::kState: return "state";
+    }
+    return "?";
+}
+
+}  // namespace pbi::bus

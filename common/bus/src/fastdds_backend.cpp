@@ -1,0 +1,504 @@
+// The bus on eProsima Fast DDS 2.9 (Debian's libfastrtps).
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastrtps/utils/md5.h>
+
+#include "backend.hpp"
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace pbi::bus::detail {
+
+namespace {
+
+std::string to_string(const rtps::GUID_t& guid)
+{
+    std::ostringstream s;
+    s << guid;
+    return s.str();
+}
+
+// One TopicDataType for every PBI type: the CDR bytes come from the fastddsgen types
+// through TypeOps, so this and the Cyclone backend put identical bytes on the wire.
+class CdrType final : public fdds::TopicDataType {
+public:
+    explicit CdrType(const TypeOps& ops) : ops_(ops)
+    {
+        setName(ops.type_name);
+        m_typeSize = static_cast<uint32_t>(ops.max_cdr_size + 8);  // + encapsulation and alignment
+        m_isGetKeyDefined = ops.has_key;
+        // Cyclone drops discovery data that carries Fast DDS type information.
+        auto_fill_type_information(false);
+        auto_fill_type_object(false);
+    }
+
+    bool serialize(void* data, rtps::SerializedPayload_t* payload) override
+    {
+        const std::size_t n = encode(ops_, data, reinterpret_cast<char*>(payload->data), payload->max_size);
+        if (n == 0) {
+            return false;
+        }
+        payload->encapsulation = payload->data[1] == 0 ? CDR_BE : CDR_LE;
+        payload->length = static_cast<uint32_t>(n);
+        return true;
+    }
+
+    bool deserialize(rtps::SerializedPayload_t* payload, void* data) override
+    {
+        return decode(ops_, data, reinterpret_cast<const char*>(payload->data), payload->length);
+    }
+
+    std::function<uint32_t()> getSerializedSizeProvider(void* data) override
+    {
+        return [this, data] { return static_cast<uint32_t>(encoded_size(ops_, data)); };
+    }
+
+    void* createData() override { return ops_.create(); }
+    void deleteData(void* data) override { ops_.destroy(data); }
+
+    bool getKey(void* data, rtps::InstanceHandle_t* handle, bool force_md5) override
+    {
+        if (!ops_.has_key) {
+            return false;
+        }
+        const std::vector<char> key = encode_key(ops_, data);
+        // As fastddsgen's generated type support does: the key itself when it always fits
+        // in 16 bytes, else its MD5.
+        if (force_md5 || ops_.key_max_cdr_size > 16) {
+            ::MD5 md5;  // Fast DDS's own, in the global namespace
+            md5.init();
+            md5.update(reinterpret_cast<const unsigned char*>(key.data()), static_cast<unsigned>(key.size()));
+            md5.finalize();
+            for (int i = 0; i < 16; ++i) {
+                handle->value[i] = md5.digest[i];
+            }
+        } else {
+            for (std::size_t i = 0; i < 16; ++i) {
+                handle->value[i] = i < key.size() ? static_cast<rtps::octet>(key[i]) : 0;
+            }
+        }
+        return true;
+    }
+
+private:
+    const TypeOps& ops_;
+};
+
+// Counts matched remote endpoints and lets callers wait for a count.
+class MatchCounter {
+public:
+    void set(int32_t count)
+    {
+        {
+            std::lock_guard lock(mutex_);
+            count_ = count < 0 ? 0 : static_cast<std::size_t>(count);
+        }
+        changed_.notify_all();
+    }
+    std::size_t get() const
+    {
+        std::lock_guard lock(mutex_);
+        return count_;
+    }
+    bool wait_for(std::size_t wanted, Timeout timeout) const
+    {
+        std::unique_lock lock(mutex_);
+        return changed_.wait_for(lock, timeout, [&] { return count_ >= wanted; });
+    }
+
+private:
+    mutable std::mutex mutex_;
+    mutable std::condition_variable changed_;
+    std::size_t count_ = 0;  // guarded by mutex_
+};
+
+}  // namespace
+
+class Core final : public fdds::DomainParticipantListener {
+public:
+    explicit Core(const BusConfig& config)
+    {
+        auto* factory = fdds::DomainParticipantFactory::get_instance();
+        // Entities are enabled as created; a vendor XML profile (FASTRTPS_DEFAULT_PROFILES_FILE)
+        // still applies to everything PBI does not set.
+        fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+        qos.name(config.participant_name);
+        const fdds::StatusMask mask = fdds::StatusMask::none();  // discovery callbacks need no mask
+        participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(config.domain_id), qos, this, mask);
+        if (participant_ == nullptr) {
+            throw ConfigError("Fast DDS refused to create a participant in domain " +
+                              std::to_string(config.domain_id));
+        }
+        fdds::PublisherQos pub_qos = participant_->get_default_publisher_qos();
+        fdds::SubscriberQos sub_qos = participant_->get_default_subscriber_qos();
+        if (!config.partition.empty()) {
+            pub_qos.partition().push_back(config.partition.c_str());
+            sub_qos.partition().push_back(config.partition.c_str());
+        }
+        publisher_ = participant_->create_publisher(pub_qos);
+        subscriber_ = participant_->create_subscriber(sub_qos);
+        if (publisher_ == nullptr || subscriber_ == nullptr) {
+            shutdown();
+            throw ConfigError("Fast DDS refused to create a publisher or subscriber for partition '" +
+                              config.partition + "'");
+        }
+    }
+
+    ~Core() override { shutdown(); }
+
+    // Readers and writers of a topic share one Topic entity; its type is registered once.
+    fdds::Topic* topic(const char* name, const TypeOps& ops)
+    {
+        std::lock_guard lock(mutex_);
+        if (auto it = topics_.find(name); it != topics_.end()) {
+            if (it->second->get_type_name() != ops.type_name) {
+                throw ConfigError(std::string("topic '") + name + "' is already used with type " +
+                                  it->second->get_type_name() + ", not " + ops.type_name);
+            }
+            return it->second;
+        }
+        if (participant_->find_type(ops.type_name).empty()) {
+            fdds::TypeSupport type(new CdrType(ops));
+            if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+                throw ConfigError(std::string("Fast DDS refused to register type ") + ops.type_name);
+            }
+        }
+        fdds::Topic* t = participant_->create_topic(name, ops.type_name, participant_->get_default_topic_qos());
+        if (t == nullptr) {
+            throw ConfigError(std::string("Fast DDS refused to create topic '") + name + "'");
+        }
+        topics_.emplace(name, t);
+        return t;
+    }
+
+    fdds::Publisher* publisher() const { return publisher_; }
+    fdds::Subscriber* subscriber() const { return subscriber_; }
+
+    std::vector<EndpointInfo> endpoints() const
+    {
+        std::lock_guard lock(mutex_);
+        std::vector<EndpointInfo> all;
+        for (const auto& [guid, e] : endpoints_) {
+            EndpointInfo info = e;
+            if (auto it = participant_names_.find(guid.substr(0, guid.find('|'))); it != participant_names_.end()) {
+                info.participant = it->second;
+            }
+            all.push_back(std::move(info));
+        }
+        return all;
+    }
+
+    bool wait_for_endpoints(const std::function<bool(const std::vector<EndpointInfo>&)>& pred, Timeout timeout) const
+    {
+        const auto deadline = Clock::now() + timeout;
+        for (;;) {
+            uint64_t seen = 0;
+            {
+                std::lock_guard lock(mutex_);
+                seen = discovery_generation_;
+            }
+            if (pred(endpoints())) {
+                return true;
+            }
+            std::unique_lock lock(mutex_);
+            if (!discovery_changed_.wait_until(lock, deadline, [&] { return discovery_generation_ != seen; })) {
+                lock.unlock();
+                return pred(endpoints());
+            }
+        }
+    }
+
+    // DomainParticipantListener: the discovery graph for `pbi topic list`.
+    void on_participant_discovery(fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override
+    {
+        const std::string prefix = guid_prefix(to_string(info.info.m_guid));
+        {
+            std::lock_guard lock(mutex_);
+            if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+                info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
+                participant_names_[prefix] = info.info.m_participantName.to_string();
+            } else {
+                participant_names_.erase(prefix);
+                std::erase_if(endpoints_, [&](const auto& e) { return guid_prefix(e.first) == prefix; });
+            }
+            ++discovery_generation_;
+        }
+        discovery_changed_.notify_all();
+    }
+
+    void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override
+    {
+        const bool present = info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
+                             info.status == rtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER;
+        note_endpoint(EndpointInfo::Kind::kPublisher, present, info.info.guid(), info.info.topicName().to_string(),
+                      info.info.typeName().to_string(), info.info.m_qos.m_partition.names());
+    }
+
+    void on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override
+    {
+        const bool present = info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER ||
+                             info.status == rtps::ReaderDiscoveryInfo::CHANGED_QOS_READER;
+        note_endpoint(EndpointInfo::Kind::kSubscriber, present, info.info.guid(), info.info.topicName().to_string(),
+                      info.info.typeName().to_string(), info.info.m_qos.m_partition.names());
+    }
+
+private:
+    static std::string guid_prefix(const std::string& guid) { return guid.substr(0, guid.find('|')); }
+
+    void note_endpoint(EndpointInfo::Kind kind, bool present, const rtps::GUID_t& guid, std::string topic,
+                       std::string type, const std::vector<std::string>& partitions)
+    {
+        const std::string id = to_string(guid);
+        {
+            std::lock_guard lock(mutex_);
+            if (present) {
+                std::string partition;
+                for (const auto& p : partitions) {
+                    partition += (partition.empty() ? "" : ",") + p;
+                }
+                endpoints_[id] = EndpointInfo{kind, std::move(topic), std::move(type), "", id, partition};
+            } else {
+                endpoints_.erase(id);
+            }
+            ++discovery_generation_;
+        }
+        discovery_changed_.notify_all();
+    }
+
+    void shutdown()
+    {
+        if (participant_ == nullptr) {
+            return;
+        }
+        // Deleting the participant before exit also removes its shared-memory segments.
+        participant_->set_listener(nullptr);
+        participant_->delete_contained_entities();
+        fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+        participant_ = nullptr;
+    }
+
+    fdds::DomainParticipant* participant_ = nullptr;
+    fdds::Publisher* publisher_ = nullptr;
+    fdds::Subscriber* subscriber_ = nullptr;
+    mutable std::mutex mutex_;
+    mutable std::condition_variable discovery_changed_;
+    std::map<std::string, fdds::Topic*> topics_;                  // guarded by mutex_
+    std::map<std::string, EndpointInfo> endpoints_;              // by GUID, guarded by mutex_
+    std::map<std::string, std::string> participant_names_;       // by GUID prefix, guarded by mutex_
+    uint64_t discovery_generation_ = 0;                          // +1 per change, guarded by mutex_
+};
+
+namespace {
+
+void apply(const Qos& q, fdds::ReliabilityQosPolicy& reliability, fdds::DurabilityQosPolicy& durability,
+           fdds::HistoryQosPolicy& history, fdds::ResourceLimitsQosPolicy& limits)
+{
+    reliability.kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    durability.kind = q.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+    history.kind = q.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+    history.depth = q.keep_all ? 1 : q.depth;
+    // Fast DDS defaults to 10 instances and 5000 samples; PBI has as many instances as
+    // robots or programs, and a command queue must never refuse a sample.
+    limits.max_instances = 0;             // <= 0: unlimited
+    limits.max_samples = 0;
+    limits.max_samples_per_instance = 0;
+}
+
+class FastWriter final : public Writer, public fdds::DataWriterListener {
+public:
+    FastWriter(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops)
+        : core_(std::move(core)), ops_(ops)
+    {
+        fdds::Topic* t = core_->topic(topic, ops);
+        fdds::DataWriterQos qos = core_->publisher()->get_default_datawriter_qos();
+        apply(qos_for(intent), qos.reliability(), qos.durability(), qos.history(), qos.resource_limits());
+        // A full reliable history makes write() wait for acknowledgements this long.
+        qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
+        writer_ = core_->publisher()->create_datawriter(t, qos, this, fdds::StatusMask::publication_matched());
+        if (writer_ == nullptr) {
+            throw ConfigError(std::string("Fast DDS refused to create a writer on '") + topic + "'");
+        }
+    }
+    ~FastWriter() override
+    {
+        writer_->set_listener(nullptr);
+        core_->publisher()->delete_datawriter(writer_);
+    }
+
+    Status write(const void* sample) override
+    {
+        if (writer_->write(const_cast<void*>(sample))) {
+            return {};
+        }
+        return {false, std::string("write of ") + ops_.type_name + " on '" + writer_->get_topic()->get_name() +
+                           "' failed: Fast DDS refused it (sample larger than the transport allows, or no "
+                           "acknowledgement within 5 s)"};
+    }
+
+    Status dispose(const void* sample) override
+    {
+        const auto rc = writer_->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL);
+        if (rc == ReturnCode_t::RETCODE_OK) {
+            return {};
+        }
+        return {false, std::string("dispose on '") + writer_->get_topic()->get_name() +
+                           "' failed: Fast DDS return code " + std::to_string(rc())};
+    }
+
+    std::size_t matched() const override { return matched_.get(); }
+    bool wait_for_matched(std::size_t count, Timeout timeout) const override { return matched_.wait_for(count, timeout); }
+
+    void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override
+    {
+        matched_.set(status.current_count);
+    }
+
+private:
+    const std::shared_ptr<Core> core_;
+    const TypeOps& ops_;
+    fdds::DataWriter* writer_ = nullptr;
+    MatchCounter matched_;
+};
+
+class FastReader final : public Reader, public fdds::DataReaderListener {
+public:
+    FastReader(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops, SampleHandler handler)
+        : core_(std::move(core)), ops_(ops), handler_(std::move(handler)), scratch_(ops.create())
+    {
+        fdds::Topic* t = core_->topic(topic, ops);
+        fdds::DataReaderQos qos = core_->subscriber()->get_default_datareader_qos();
+        apply(qos_for(intent), qos.reliability(), qos.durability(), qos.history(), qos.resource_limits());
+        reader_ = core_->subscriber()->create_datareader(
+            t, qos, this, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+        if (reader_ == nullptr) {
+            ops_.destroy(scratch_);
+            throw ConfigError(std::string("Fast DDS refused to create a reader on '") + topic + "'");
+        }
+    }
+    ~FastReader() override
+    {
+        reader_->set_listener(nullptr);
+        {
+            // Wait for a callback in flight before the handler goes away.
+            std::lock_guard lock(dispatch_mutex_);
+        }
+        core_->subscriber()->delete_datareader(reader_);
+        ops_.destroy(scratch_);
+    }
+
+    bool take(void* sample, SampleInfo& info) override
+    {
+        fdds::SampleInfo si;
+        while (reader_->take_next_sample(sample, &si) == ReturnCode_t::RETCODE_OK) {
+            if (si.valid_data || si.instance_state != fdds::ALIVE_INSTANCE_STATE) {
+                fill(si, info);
+                return true;
+            }
+        }
+        return false;
+    }
+
+    bool wait_for_data(Timeout timeout) override
+    {
+        std::unique_lock lock(data_mutex_);
+        const uint64_t seen = arrivals_;
+        return data_arrived_.wait_for(lock, timeout, [&] { return arrivals_ != seen; });
+    }
+
+    std::size_t matched() const override { return matched_.get(); }
+    bool wait_for_matched(std::size_t count, Timeout timeout) const override { return matched_.wait_for(count, timeout); }
+
+    void on_data_available(fdds::DataReader*) override
+    {
+        if (handler_) {
+            std::lock_guard lock(dispatch_mutex_);
+            SampleInfo info;
+            while (take(scratch_, info)) {
+                try {
+                    handler_(scratch_, info);
+                } catch (const std::exception& e) {
+                    // A faulty handler must not take the middleware's thread down with it.
+                    std::fprintf(stderr, "pbi-bus: handler for '%s' threw: %s\n",
+                                 reader_->get_topicdescription()->get_name().c_str(), e.what());
+                }
+            }
+            return;
+        }
+        {
+            std::lock_guard lock(data_mutex_);
+            ++arrivals_;
+        }
+        data_arrived_.notify_all();
+    }
+
+    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override
+    {
+        matched_.set(status.current_count);
+    }
+
+private:
+    static void fill(const fdds::SampleInfo& si, SampleInfo& info)
+    {
+        info.source_timestamp_ns = si.source_timestamp.to_ns();
+        info.valid_data = si.valid_data;
+        std::ostringstream guid;
+        guid << rtps::iHandle2GUID(si.publication_handle);
+        info.writer = guid.str();
+    }
+
+    const std::shared_ptr<Core> core_;
+    const TypeOps& ops_;
+    const SampleHandler handler_;
+    void* const scratch_;  // the sample push mode hands to the handler
+    fdds::DataReader* reader_ = nullptr;
+    MatchCounter matched_;
+    std::mutex dispatch_mutex_;  // held while the handler runs
+    std::mutex data_mutex_;
+    std::condition_variable data_arrived_;
+    uint64_t arrivals_ = 0;  // guarded by data_mutex_
+};
+
+}  // namespace
+
+std::shared_ptr<Core> make_core(const BusConfig& config) { return std::make_shared<Core>(config); }
+
+std::unique_ptr<Writer> make_writer(const std::shared_ptr<Core>& core, const char* topic, Intent intent,
+                                    const TypeOps& ops)
+{
+    return std::make_unique<FastWriter>(core, topic, intent, ops);
+}
+
+std::unique_ptr<Reader> make_reader(const std::shared_ptr<Core>& core, const char* topic, Intent intent,
+                                    const TypeOps& ops, SampleHandler handler)
+{
+    return std::make_unique<FastReader>(core, topic, intent, ops, std::move(handler));
+}
+
+std::vector<EndpointInfo> endpoints(const Core& core) { return core.endpoints(); }
+
+bool wait_for_endpoints(const Core& core, const std::function<bool(const std::vector<EndpointInfo>&)>& pred,
+                        Timeout timeout)
+{
+    return core.wait_for_endpoints(pred, timeout);
+}
+
+const char* vendor_name() { return "fastdds"; }
+
+}  // namespace pbi::bus::detail

@@ -1,0 +1,56 @@
+#include "bus/type_support.hpp"
+
+#include <algorithm>
+
+namespace pbi::bus {
+
+using eprosima::fastcdr::Cdr;
+using eprosima::fastcdr::FastBuffer;
+
+std::size_t encode(const TypeOps& ops, const void* sample, char* buf, std::size_t cap)
+{
+    FastBuffer fb(buf, cap);
+    Cdr cdr(fb, Cdr::DEFAULT_ENDIAN, Cdr::DDS_CDR);
+    try {
+        cdr.serialize_encapsulation();
+        ops.serialize(sample, cdr);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+        return 0;  // the buffer is too small
+    }
+    return cdr.getSerializedDataLength();
+}
+
+bool decode(const TypeOps& ops, void* sample, const char* buf, std::size_t len) noexcept
+{
+    if (len < kEncapsulationSize) {
+        return false;
+    }
+    // Fast CDR reads from a non-const buffer but does not write to it.
+    FastBuffer fb(const_cast<char*>(buf), len);
+    Cdr cdr(fb, Cdr::DEFAULT_ENDIAN, Cdr::DDS_CDR);
+    try {
+        cdr.read_encapsulation();
+        ops.deserialize(sample, cdr);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+        return false;  // truncated, or a length field larger than the data
+    } catch (const std::bad_alloc&) {
+        return false;  // a corrupt sequence length asked for more memory than exists
+    } catch (const std::length_error&) {
+        return false;
+    }
+    return true;
+}
+
+std::vector<char> encode_key(const TypeOps& ops, const void* sample)
+{
+    // The key is part of the sample, so the sample's size bounds it (a key string may be
+    // longer than fastddsgen's 255-character bound).
+    std::vector<char> buf(std::max<std::size_t>(16, ops.cdr_size(sample)) + 8, 0);
+    FastBuffer fb(buf.data(), buf.size());
+    Cdr cdr(fb, Cdr::BIG_ENDIANNESS);
+    ops.serialize_key(sample, cdr);
+    buf.resize(cdr.getSerializedDataLength());
+    return buf;
+}
+
+}  // namespace pbi::bus

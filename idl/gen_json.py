@@ -1,0 +1,261 @@
+#!/usr/bin/env python3
+"""Generates JSON conversion for every type of an IDL file, next to fastddsgen's C++.
+
+The `pbi` tool prints samples as JSON and reads samples from JSON; rather than a
+hand-written copy of each type, this reads the same IDL that fastddsgen compiles and
+emits, for every struct and enum:
+
+    nlohmann::json to_json(const T&);
+    void from_json(const nlohmann::json&, T&, const std::string& path);  // strict
+
+plus `TypeName<T>::value`, the IDL scoped name both DDS vendors register, and
+`for_each_type(F)` that calls F.template operator()<T>(name) per struct.
+It understands the subset of IDL that idl/*.idl uses: modules, typedefs, enums,
+@final structs, @key, primitive types, string, sequence<T> and one-dimensional arrays.
+
+usage: gen_json.py IDL HEADER_INCLUDE OUT_HPP OUT_CPP
+"""
+import re
+import sys
+
+PRIMITIVES = {
+    "double": "number", "float": "number",
+    "long long": "integer", "unsigned long long": "integer",
+    "long": "integer", "unsigned long": "integer",
+    "short": "integer", "unsigned short": "integer",
+    "octet": "integer", "char": "integer", "boolean": "boolean", "string": "string",
+}
+CPP_TYPES = {
+    "long long": "int64_t", "unsigned long long": "uint64_t", "long": "int32_t",
+    "unsigned long": "uint32_t", "short": "int16_t", "unsigned short": "uint16_t",
+    "octet": "uint8_t", "char": "char", "double": "double", "float": "float",
+    "boolean": "bool", "string": "std::string",
+}
+
+
+def strip_comments(text):
+    text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)
+    return re.sub(r"//[^\n]*", " ", text)
+
+
+def parse(text):
+    """Returns (namespace, typedefs, enums, structs) in declaration order."""
+    text = strip_comments(text)
+    tokens = re.findall(r"[A-Za-z_][A-Za-z_0-9]*|@[A-Za-z_]+|<|>|\{|\}|;|\[|\]|[0-9]+|,|=|\"[^\"]*\"", text)
+    pos = 0
+    ns, typedefs, enums, structs = [], {}, {}, []
+
+    def peek(k=0):
+        return tokens[pos + k] if pos + k < len(tokens) else None
+
+    def take(expected=None):
+        nonlocal pos
+        tok = tokens[pos]
+        if expected is not None and tok != expected:
+            raise SyntaxError(f"expected '{expected}', found '{tok}' (token {pos})")
+        pos += 1
+        return tok
+
+    def parse_type():
+        if peek() == "sequence":
+            take("sequence"); take("<")
+            inner = parse_type()
+            if peek() == ",":
+                take(","); take()
+            take(">")
+            return ("sequence", inner)
+        words = [take()]
+        while words[-1] in ("unsigned", "long") and peek() in ("long", "short"):
+            words.append(take())
+        name = " ".join(words)
+        return ("name", name)
+
+    depth_ns = []
+    while pos < len(tokens):
+        tok = take()
+        if tok == "module":
+            depth_ns.append(take()); take("{")
+            ns = list(depth_ns)
+        elif tok == "}":
+            depth_ns.pop()
+            if peek() == ";":
+                take(";")
+        elif tok == "typedef":
+            t = parse_type(); name = take(); take(";")
+            typedefs[name] = t
+        elif tok == "enum":
+            name = take(); take("{")
+            values = []
+            while peek() != "}":
+                values.append(take())
+                if peek() == ",":
+                    take(",")
+            take("}"); take(";")
+            enums[name] = values
+        elif tok == "const":
+            while take() != ";":
+                pass
+        elif tok.startswith("@"):
+            continue
+        elif tok == "struct":
+            name = take(); take("{")
+            fields = []
+            while peek() != "}":
+                key = False
+                while peek().startswith("@"):
+                    key = key or take() == "@key"
+                t = parse_type()
+                fname = take()
+                array = None
+                if peek() == "[":
+                    take("["); array = int(take()); take("]")
+                take(";")
+                fields.append({"name": fname, "type": t, "array": array, "key": key})
+            take("}"); take(";")
+            structs.append((name, fields))
+        else:
+            raise SyntaxError(f"unexpected '{tok}' at token {pos}")
+    return ns, typedefs, enums, structs
+
+
+def resolve(t, typedefs):
+    while t[0] == "name" and t[1] in typedefs:
+        t = typedefs[t[1]]
+    return t
+
+
+def emit(idl_path, header_include, out_hpp, out_cpp):
+    ns, typedefs, enums, structs = parse(open(idl_path).read())
+    nsq = "::".join(ns)
+    struct_names = [s for s, _ in structs]
+
+    def to_expr(t, expr):
+        t = resolve(t, typedefs)
+        if t[0] == "sequence":
+            return f"seq_to_json({expr}, [](const auto& e) {{ return {to_expr(t[1], 'e')}; }})"
+        name = t[1]
+        if name in PRIMITIVES:
+            if name in ("double", "float"):
+                return f"number_to_json({expr})"
+            return f"nlohmann::json({expr})"
+        return f"to_json({expr})"
+
+    def from_stmt(t, src, dst, path):
+        t = resolve(t, typedefs)
+        if t[0] == "sequence":
+            inner = from_stmt(t[1], "v", "e", "p")
+            return (f"seq_from_json({src}, {dst}, {path}, [](const nlohmann::json& v, auto& e, "
+                    f"const std::string& p) {{ {inner} }});")
+        name = t[1]
+        if name in PRIMITIVES:
+            return f"scalar_from_json<{CPP_TYPES[name]}>({src}, {dst}, {path});"
+        return f"from_json({src}, {dst}, {path});"
+
+    h = []
+    h.append("// Generated by idl/gen_json.py from " + idl_path.split("/")[-1] + "; do not edit.")
+    h.append("#pragma once\n#include <string>\n#include <string_view>\n#include <nlohmann/json.hpp>")
+    h.append(f'#include "{header_include}"\n')
+    h.append(f"namespace {nsq} {{\n")
+    h.append("// The IDL scoped name of a struct, the type name both DDS vendors register.")
+    h.append("template <class T>\nstruct TypeName;")
+    for s in struct_names:
+        h.append(f'template <>\nstruct TypeName<{s}> {{\n    static constexpr const char* value = "{nsq}::{s}";\n}};')
+    h.append("")
+    for e in enums:
+        h.append(f"nlohmann::json to_json(const {e}& v);")
+        h.append(f"void from_json(const nlohmann::json& j, {e}& v, const std::string& path);")
+    for s in struct_names:
+        h.append(f"nlohmann::json to_json(const {s}& v);")
+        h.append(f"void from_json(const nlohmann::json& j, {s}& v, const std::string& path);")
+        h.append(f"void fill_example({s}& v, uint32_t seed);")
+    h.append("")
+    h.append("// A sample with every field set to a value other than its default (numbers from")
+    h.append("// `seed`, two elements per sequence), for round-trip and interop tests.")
+    h.append("template <class T>\nT make_example(uint32_t seed)\n{\n    T v;\n    fill_example(v, seed);\n    return v;\n}")
+    h.append("\n// Calls f.template operator()<T>(\"" + nsq + "::T\") for every struct of the IDL.")
+    h.append("template <class F>\nvoid for_each_type(F&& f)\n{")
+    for s in struct_names:
+        h.append(f'    f.template operator()<{s}>("{nsq}::{s}");')
+    h.append("}\n")
+    h.append(f"}}  // namespace {nsq}")
+    open(out_hpp, "w").write("\n".join(h) + "\n")
+
+    c = []
+    c.append("// Generated by idl/gen_json.py; do not edit.")
+    c.append(f'#include "{out_hpp.split("/")[-1]}"\n#include <pbi_idl/json_support.hpp>\n')
+    c.append(f"namespace {nsq} {{\nusing namespace ::pbi::json_support;\n")
+    for e, values in enums.items():
+        c.append(f"nlohmann::json to_json(const {e}& v)\n{{\n    switch (v) {{")
+        for v in values:
+            c.append(f'    case {v}: return "{v}";')
+        c.append("    }\n    return static_cast<int64_t>(v);\n}\n")
+        c.append(f"void from_json(const nlohmann::json& j, {e}& v, const std::string& path)\n{{")
+        c.append("    static const std::pair<const char*, " + e + "> names[] = {" +
+                 ", ".join(f'{{"{v}", {v}}}' for v in values) + "};")
+        c.append("    v = enum_from_json(j, path, names);\n}\n")
+    for s, fields in structs:
+        c.append(f"nlohmann::json to_json(const {s}& v)\n{{\n    nlohmann::json j = nlohmann::json::object();")
+        for f in fields:
+            if f["array"]:
+                c.append(f'    j["{f["name"]}"] = seq_to_json(v.{f["name"]}(), [](const auto& e) '
+                         f'{{ return {to_expr(f["type"], "e")}; }});')
+            else:
+                c.append(f'    j["{f["name"]}"] = {to_expr(f["type"], "v." + f["name"] + "()")};')
+        c.append("    return j;\n}\n")
+        c.append(f"void from_json(const nlohmann::json& j, {s}& v, const std::string& path)\n{{")
+        names = ", ".join(f'"{f["name"]}"' for f in fields)
+        c.append(f"    static const char* const fields[] = {{{names}}};")
+        c.append(f'    require_object(j, path, "{s}", fields);')
+        for f in fields:
+            fp = f'join(path, "{f["name"]}")'
+            c.append(f'    if (auto it = j.find("{f["name"]}"); it != j.end()) {{')
+            if f["array"]:
+                inner = from_stmt(f["type"], "x", "e", "p")
+                c.append(f'        array_from_json(*it, v.{f["name"]}(), {fp}, [](const nlohmann::json& x, '
+                         f'auto& e, const std::string& p) {{ {inner} }});')
+            else:
+                c.append("        " + from_stmt(f["type"], "*it", f'v.{f["name"]}()', fp))
+            c.append("    }")
+        c.append("}\n")
+    def fill_stmt(t, dst, k):
+        t = resolve(t, typedefs)
+        if t[0] == "sequence":
+            inner = fill_stmt(t[1], "e", k)
+            return (f"{dst}.resize(2); for (std::size_t i = 0; i < {dst}.size(); ++i) "
+                    f"{{ auto& e = {dst}[i]; const uint32_t s = seed + static_cast<uint32_t>(i) + 1; "
+                    f"{inner.replace('seed', 's')} }}")
+        name = t[1]
+        if name in enums:
+            n = len(enums[name])
+            return f"{dst} = static_cast<{name}>((seed + {k}) % {n} == 0 ? 1 % {n} : (seed + {k}) % {n});"
+        if name == "string":
+            return f'{dst} = "v" + std::to_string(seed) + "-{k}";'
+        if name == "boolean":
+            return f"{dst} = true;"
+        if name in ("double", "float"):
+            return f"{dst} = static_cast<{CPP_TYPES[name]}>(seed) + {k}.25;"
+        if name in CPP_TYPES:
+            return f"{dst} = static_cast<{CPP_TYPES[name]}>(seed + {k} + 1);"
+        return f"fill_example({dst}, seed + {k});"
+
+    for s_name, fields in structs:
+        c.append(f"void fill_example({s_name}& v, uint32_t seed)\n{{")
+        for k, f in enumerate(fields):
+            if f["array"]:
+                inner = fill_stmt(f["type"], "e", k)
+                c.append(f"    for (std::size_t i = 0; i < v.{f['name']}().size(); ++i) {{ auto& e = v.{f['name']}()[i]; "
+                         f"const uint32_t s = seed + static_cast<uint32_t>(i); {inner.replace('seed', 's')} }}")
+            else:
+                c.append("    " + fill_stmt(f["type"], f"v.{f['name']}()", k))
+        c.append("}\n")
+    c.append(f"}}  // namespace {nsq}")
+    open(out_cpp, "w").write("\n".join(c) + "\n")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 5:
+        sys.exit(__doc__)
+    try:
+        emit(*sys.argv[1:])
+    except (SyntaxError, KeyError, IndexError) as err:
+        sys.exit(f"gen_json.py: {sys.argv[1]}: {err}")
