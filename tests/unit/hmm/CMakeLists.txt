@@ -1,0 +1,14 @@
+# Unit tests of common/hmm. GHMM (libghmm-dev) is the independent cross-check.
+find_library(GHMM_LIBRARY ghmm REQUIRED)
+find_path(GHMM_INCLUDE_DIR ghmm/smodel.h REQUIRED)
+add_library(pbi_hmm_ghmm_bridge STATIC ghmm_bridge.cpp)
+target_include_directories(pbi_hmm_ghmm_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GHMM_INCLUDE_DIR})
+target_link_libraries(pbi_hmm_ghmm_bridge PUBLIC pbi::hmm ${GHMM_LIBRARY})
+
+pbi_test(hmm_test
+  SOURCES
+    model_test.cpp
+    chain_test.cpp
+    train_test.cpp
+    ghmm_test.cpp
+  DEPS pbi::hmm pbi_hmm_ghmm_bridge)
