@@ -5,8 +5,8 @@ The `pbi` tool prints samples as JSON and reads samples from JSON; rather than a
 hand-written copy of each type, this reads the same IDL that fastddsgen compiles and
 emits, for every struct and enum:
 
-    nlohmann::json to_json(const T&);
-    void from_json(const nlohmann::json&, T&, const std::string& path);  // strict
+    nlohmann::ordered_json to_json(const T&);
+    void from_json(const nlohmann::ordered_json&, T&, const std::string& path);  // strict
 
 plus `TypeName<T>::value`, the IDL scoped name both DDS vendors register, and
 `for_each_type(F)` that calls F.template operator()<T>(name) per struct.
@@ -137,14 +137,14 @@ def emit(idl_path, header_include, out_hpp, out_cpp):
         if name in PRIMITIVES:
             if name in ("double", "float"):
                 return f"number_to_json({expr})"
-            return f"nlohmann::json({expr})"
+            return f"nlohmann::ordered_json({expr})"
         return f"to_json({expr})"
 
     def from_stmt(t, src, dst, path):
         t = resolve(t, typedefs)
         if t[0] == "sequence":
             inner = from_stmt(t[1], "v", "e", "p")
-            return (f"seq_from_json({src}, {dst}, {path}, [](const nlohmann::json& v, auto& e, "
+            return (f"seq_from_json({src}, {dst}, {path}, [](const nlohmann::ordered_json& v, auto& e, "
                     f"const std::string& p) {{ {inner} }});")
         name = t[1]
         if name in PRIMITIVES:
@@ -162,11 +162,11 @@ def emit(idl_path, header_include, out_hpp, out_cpp):
         h.append(f'template <>\nstruct TypeName<{s}> {{\n    static constexpr const char* value = "{nsq}::{s}";\n}};')
     h.append("")
     for e in enums:
-        h.append(f"nlohmann::json to_json(const {e}& v);")
-        h.append(f"void from_json(const nlohmann::json& j, {e}& v, const std::string& path);")
+        h.append(f"nlohmann::ordered_json to_json(const {e}& v);")
+        h.append(f"void from_json(const nlohmann::ordered_json& j, {e}& v, const std::string& path);")
     for s in struct_names:
-        h.append(f"nlohmann::json to_json(const {s}& v);")
-        h.append(f"void from_json(const nlohmann::json& j, {s}& v, const std::string& path);")
+        h.append(f"nlohmann::ordered_json to_json(const {s}& v);")
+        h.append(f"void from_json(const nlohmann::ordered_json& j, {s}& v, const std::string& path);")
         h.append(f"void fill_example({s}& v, uint32_t seed);")
     h.append("")
     h.append("// A sample with every field set to a value other than its default (numbers from")
@@ -185,16 +185,16 @@ def emit(idl_path, header_include, out_hpp, out_cpp):
     c.append(f'#include "{out_hpp.split("/")[-1]}"\n#include <pbi_idl/json_support.hpp>\n')
     c.append(f"namespace {nsq} {{\nusing namespace ::pbi::json_support;\n")
     for e, values in enums.items():
-        c.append(f"nlohmann::json to_json(const {e}& v)\n{{\n    switch (v) {{")
+        c.append(f"nlohmann::ordered_json to_json(const {e}& v)\n{{\n    switch (v) {{")
         for v in values:
             c.append(f'    case {v}: return "{v}";')
         c.append("    }\n    return static_cast<int64_t>(v);\n}\n")
-        c.append(f"void from_json(const nlohmann::json& j, {e}& v, const std::string& path)\n{{")
+        c.append(f"void from_json(const nlohmann::ordered_json& j, {e}& v, const std::string& path)\n{{")
         c.append("    static const std::pair<const char*, " + e + "> names[] = {" +
                  ", ".join(f'{{"{v}", {v}}}' for v in values) + "};")
         c.append("    v = enum_from_json(j, path, names);\n}\n")
     for s, fields in structs:
-        c.append(f"nlohmann::json to_json(const {s}& v)\n{{\n    nlohmann::json j = nlohmann::json::object();")
+        c.append(f"nlohmann::ordered_json to_json(const {s}& v)\n{{\n    nlohmann::ordered_json j = nlohmann::ordered_json::object();")
         for f in fields:
             if f["array"]:
                 c.append(f'    j["{f["name"]}"] = seq_to_json(v.{f["name"]}(), [](const auto& e) '
@@ -202,7 +202,7 @@ def emit(idl_path, header_include, out_hpp, out_cpp):
             else:
                 c.append(f'    j["{f["name"]}"] = {to_expr(f["type"], "v." + f["name"] + "()")};')
         c.append("    return j;\n}\n")
-        c.append(f"void from_json(const nlohmann::json& j, {s}& v, const std::string& path)\n{{")
+        c.append(f"void from_json(const nlohmann::ordered_json& j, {s}& v, const std::string& path)\n{{")
         names = ", ".join(f'"{f["name"]}"' for f in fields)
         c.append(f"    static const char* const fields[] = {{{names}}};")
         c.append(f'    require_object(j, path, "{s}", fields);')
@@ -211,7 +211,7 @@ def emit(idl_path, header_include, out_hpp, out_cpp):
             c.append(f'    if (auto it = j.find("{f["name"]}"); it != j.end()) {{')
             if f["array"]:
                 inner = from_stmt(f["type"], "x", "e", "p")
-                c.append(f'        array_from_json(*it, v.{f["name"]}(), {fp}, [](const nlohmann::json& x, '
+                c.append(f'        array_from_json(*it, v.{f["name"]}(), {fp}, [](const nlohmann::ordered_json& x, '
                          f'auto& e, const std::string& p) {{ {inner} }});')
             else:
                 c.append("        " + from_stmt(f["type"], "*it", f'v.{f["name"]}()', fp))

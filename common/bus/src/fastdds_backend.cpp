@@ -365,6 +365,14 @@ public:
     std::size_t matched() const override { return matched_.get(); }
     bool wait_for_matched(std::size_t count, Timeout timeout) const override { return matched_.wait_for(count, timeout); }
 
+    bool wait_for_acknowledgments(Timeout timeout) override
+    {
+        const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+        const eprosima::fastrtps::Duration_t d(static_cast<int32_t>(ns / 1000000000),
+                                               static_cast<uint32_t>(ns % 1000000000));
+        return writer_->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
+    }
+
     void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override
     {
         matched_.set(status.current_count);

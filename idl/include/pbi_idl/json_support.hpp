@@ -27,7 +27,7 @@ inline std::string join(const std::string& path, const char* field)
     return path.empty() ? std::string(field) : path + "." + field;
 }
 
-inline std::string shown(const nlohmann::json& j)
+inline std::string shown(const nlohmann::ordered_json& j)
 {
     std::string s = j.dump();
     return s.size() > 60 ? s.substr(0, 57) + "..." : s;
@@ -39,7 +39,7 @@ inline std::string shown(const nlohmann::json& j)
 }
 
 template <std::size_t N>
-void require_object(const nlohmann::json& j, const std::string& path, const char* type,
+void require_object(const nlohmann::ordered_json& j, const std::string& path, const char* type,
                     const char* const (&fields)[N])
 {
     if (!j.is_object()) {
@@ -62,7 +62,7 @@ void require_object(const nlohmann::json& j, const std::string& path, const char
 }
 
 template <class T>
-void scalar_from_json(const nlohmann::json& j, T& out, const std::string& path)
+void scalar_from_json(const nlohmann::ordered_json& j, T& out, const std::string& path)
 {
     if constexpr (std::is_same_v<T, std::string>) {
         if (!j.is_string()) {
@@ -108,7 +108,7 @@ void scalar_from_json(const nlohmann::json& j, T& out, const std::string& path)
 }
 
 template <class E, std::size_t N>
-E enum_from_json(const nlohmann::json& j, const std::string& path,
+E enum_from_json(const nlohmann::ordered_json& j, const std::string& path,
                  const std::pair<const char*, E> (&names)[N])
 {
     if (j.is_string()) {
@@ -131,9 +131,9 @@ E enum_from_json(const nlohmann::json& j, const std::string& path,
 }
 
 template <class Seq, class F>
-nlohmann::json seq_to_json(const Seq& seq, F&& element)
+nlohmann::ordered_json seq_to_json(const Seq& seq, F&& element)
 {
-    nlohmann::json a = nlohmann::json::array();
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (const auto& e : seq) {
         a.push_back(element(e));
     }
@@ -142,7 +142,7 @@ nlohmann::json seq_to_json(const Seq& seq, F&& element)
 
 // JSON has no NaN or infinity; they print as strings so that nothing is lost silently.
 template <class T>
-nlohmann::json number_to_json(T v)
+nlohmann::ordered_json number_to_json(T v)
 {
     if (std::isfinite(v)) {
         return v;
@@ -151,7 +151,7 @@ nlohmann::json number_to_json(T v)
 }
 
 template <class T, class F>
-void seq_from_json(const nlohmann::json& j, std::vector<T>& out, const std::string& path, F&& element)
+void seq_from_json(const nlohmann::ordered_json& j, std::vector<T>& out, const std::string& path, F&& element)
 {
     if (!j.is_array()) {
         fail(path, "expected an array, got " + shown(j));
@@ -163,7 +163,7 @@ void seq_from_json(const nlohmann::json& j, std::vector<T>& out, const std::stri
 }
 
 template <class T, std::size_t N, class F>
-void array_from_json(const nlohmann::json& j, std::array<T, N>& out, const std::string& path, F&& element)
+void array_from_json(const nlohmann::ordered_json& j, std::array<T, N>& out, const std::string& path, F&& element)
 {
     if (!j.is_array() || j.size() != N) {
         fail(path, "expected an array of " + std::to_string(N) + " values, got " + shown(j));

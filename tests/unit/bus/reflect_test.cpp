@@ -61,7 +61,7 @@ std::string error_of(const char* json)
 {
     PrimitiveCommand c;
     try {
-        from_json(nlohmann::json::parse(json), c, "");
+        from_json(nlohmann::ordered_json::parse(json), c, "");
     } catch (const json_support::FieldError& e) {
         return e.what();
     }
@@ -85,12 +85,12 @@ TEST(Reflect, BadFieldsAreNamedWithTheirValue)
 TEST(Reflect, IntegersOutOfRangeAndWrongArraySizesAreRefused)
 {
     GloveSample g;
-    EXPECT_THROW(from_json(nlohmann::json::parse(R"({"seq":-1})"), g, ""), json_support::FieldError);
-    EXPECT_THROW(from_json(nlohmann::json::parse(R"({"seq":4294967296})"), g, ""), json_support::FieldError);
-    EXPECT_NO_THROW(from_json(nlohmann::json::parse(R"({"seq":4294967295})"), g, ""));
+    EXPECT_THROW(from_json(nlohmann::ordered_json::parse(R"({"seq":-1})"), g, ""), json_support::FieldError);
+    EXPECT_THROW(from_json(nlohmann::ordered_json::parse(R"({"seq":4294967296})"), g, ""), json_support::FieldError);
+    EXPECT_NO_THROW(from_json(nlohmann::ordered_json::parse(R"({"seq":4294967295})"), g, ""));
     EXPECT_EQ(g.seq(), 4294967295u);
     try {
-        from_json(nlohmann::json::parse(R"({"joint_angles":[1,2]})"), g, "");
+        from_json(nlohmann::ordered_json::parse(R"({"joint_angles":[1,2]})"), g, "");
         FAIL();
     } catch (const json_support::FieldError& e) {
         EXPECT_STREQ(e.what(), "field 'joint_angles': expected an array of 22 values, got [1,2]");
@@ -100,7 +100,7 @@ TEST(Reflect, IntegersOutOfRangeAndWrongArraySizesAreRefused)
 TEST(Reflect, MissingFieldsKeepTheirDefaults)
 {
     TaskRequest t;
-    from_json(nlohmann::json::parse(R"({"robot_id":"cye","priority":5})"), t, "");
+    from_json(nlohmann::ordered_json::parse(R"({"robot_id":"cye","priority":5})"), t, "");
     EXPECT_EQ(t.robot_id(), "cye");
     EXPECT_EQ(t.priority(), 5);
     EXPECT_EQ(t.action(), TASK_EXECUTE);

@@ -62,6 +62,7 @@ public:
     virtual Status dispose(const void* sample) = 0;
     virtual std::size_t matched() const = 0;
     virtual bool wait_for_matched(std::size_t count, Timeout timeout) const = 0;
+    virtual bool wait_for_acknowledgments(Timeout timeout) = 0;
 };
 // Called with a sample of the reader's type (owned by the reader, valid during the call).
 using SampleHandler = std::function<void(const void* sample, const SampleInfo& info)>;
@@ -90,6 +91,8 @@ public:
     std::size_t matched() const { return writer_->matched(); }
     // True once at least `count` readers are matched; false at the timeout.
     bool wait_for_matched(std::size_t count, Timeout timeout) const { return writer_->wait_for_matched(count, timeout); }
+    // Reliable topics: true once every matched reader has acknowledged every sample.
+    bool wait_for_acknowledgments(Timeout timeout) { return writer_->wait_for_acknowledgments(timeout); }
 
 private:
     std::unique_ptr<detail::Writer> writer_;

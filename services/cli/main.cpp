@@ -1,0 +1,49 @@
+// pbi: the command line of PBI (topics, benchmarks, models).
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "bench_verbs.hpp"
+#include "bus/config.hpp"
+#include "topic_verbs.hpp"
+#ifdef PBI_HAVE_MODEL_VERBS
+#include "model_verbs.hpp"
+#endif
+
+int main(int argc, char** argv)
+{
+    CLI::App app("pbi: Programming by Interaction, the command line", "pbi");
+    app.require_subcommand(1);
+    int domain = -1;
+    std::string partition;
+    app.add_option("--domain", domain, "DDS domain id (default: PBI_DOMAIN, else 0)");
+    app.add_option("--partition", partition, "DDS partition (default: PBI_PARTITION, else pbi)");
+    int exit_code = 0;
+    pbi::bus::BusConfig config;
+    pbi::cli::add_topic_verbs(app, config, exit_code);
+    pbi::cli::add_bench_verbs(app, exit_code);
+#ifdef PBI_HAVE_MODEL_VERBS
+    add_model_verbs(app);
+#endif
+    // The bus settings are read before any verb's callback runs.
+    app.parse_complete_callback([&] {
+        config = pbi::bus::BusConfig::from_env("pbi");
+        if (domain >= 0) {
+            config.domain_id = domain;
+        }
+        if (!partition.empty()) {
+            config.partition = partition;
+        }
+        config.validate();
+    });
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    } catch (const pbi::bus::ConfigError& e) {
+        std::cerr << "pbi: " << e.what() << '\n';
+        return 2;
+    }
+    return exit_code;
+}
