@@ -11,6 +11,7 @@ pbi_library(hmm
     src/emission.cpp
     src/chain.cpp
     src/train.cpp
+    src/recogniser.cpp
     src/synth.cpp
   DEPS Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS pbi_hmm_proto)

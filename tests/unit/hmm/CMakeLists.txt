@@ -11,4 +11,5 @@ pbi_test(hmm_test
     chain_test.cpp
     train_test.cpp
     ghmm_test.cpp
+    recogniser_test.cpp
   DEPS pbi::hmm pbi_hmm_ghmm_bridge)
