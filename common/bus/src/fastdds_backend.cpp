@@ -316,9 +316,9 @@ void apply(const Qos& q, fdds::ReliabilityQosPolicy& reliability, fdds::Durabili
     history.depth = q.keep_all ? 1 : q.depth;
     // Fast DDS defaults to 10 instances and 5000 samples; PBI has as many instances as
     // robots or programs, and a command queue must never refuse a sample.
-    limits.max_instances = 0;             // <= 0: unlimited
+    limits.max_instances = 0;  // <= 0: unlimited
     limits.max_samples = 0;
-    limits.max_samples_per_instance = 0;
+    limits.max_samples_per_instance = q.keep_all ? 0 : q.depth;
 }
 
 class FastWriter final : public Writer, public fdds::DataWriterListener {

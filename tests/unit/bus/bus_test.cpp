@@ -178,8 +178,13 @@ TEST_F(BusTest, DisposeIsSeenAsInvalidData)
     ASSERT_TRUE(pub.wait_for_matched(1, 10s));
     auto program = msg::make_example<msg::Program>(4);
     ASSERT_TRUE(pub.write(program));
-    ASSERT_TRUE(pub.dispose(program));
     std::unique_lock lock(m);
+    // State keeps one sample per key: a dispose written at once could replace the sample
+    // before it is taken, so see the sample first.
+    ASSERT_TRUE(cv.wait_for(lock, 10s, [&] { return valid == 1; }));
+    lock.unlock();
+    ASSERT_TRUE(pub.dispose(program));
+    lock.lock();
     ASSERT_TRUE(cv.wait_for(lock, 10s, [&] { return valid == 1 && disposed == 1; }));
 }
 

@@ -1,0 +1,10 @@
+# Integration tests: real processes talking over the bus.
+pbi_executable(pbi-test-bus-peer SOURCES bus_peer.cpp DEPS pbi::bus pbi::app)
+pbi_test(bus_processes_test SOURCES bus_processes_test.cpp DEPS pbi_test_support LABELS integration)
+add_dependencies(bus_processes_test pbi-test-bus-peer pbi)
+add_executable(shm_test shm_test.cpp)
+target_link_libraries(shm_test PRIVATE pbi_test_support GTest::gtest GTest::gtest_main)
+pbi_warnings(shm_test)
+add_dependencies(shm_test pbi-test-bus-peer)
+add_test(NAME Shutdown.CleanExitLeavesNoSharedMemoryBehind COMMAND shm_test)
+set_tests_properties(Shutdown.CleanExitLeavesNoSharedMemoryBehind PROPERTIES RUN_SERIAL ON TIMEOUT 120 LABELS integration)

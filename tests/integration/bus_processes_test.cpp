@@ -1,0 +1,143 @@
+// The bus between separate processes, one test per QoS intent, and the `pbi topic` verbs.
+#include <signal.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "process.hpp"
+
+namespace pbi::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+class BusProcesses : public ::testing::Test {
+protected:
+    std::vector<std::string> peer(std::vector<std::string> args)
+    {
+        args.insert(args.begin(), bin_dir() + "/pbi-test-bus-peer");
+        return args;
+    }
+    std::vector<std::string> pbi(std::vector<std::string> args)
+    {
+        args.insert(args.begin(), bin_dir() + "/pbi");
+        return args;
+    }
+    const std::vector<std::string> env_{unique_partition()};
+};
+
+TEST_F(BusProcesses, LateJoinerGetsTheNewestStatePerRobot)
+{
+    Process writer(peer({"state-writer"}), env_);
+    ASSERT_TRUE(writer.wait_for_line("written", 20s));
+    Process reader(peer({"state-reader"}), env_);
+    int newest = 0;
+    for (int i = 0; i < 2; ++i) {
+        auto line = reader.wait_for_line("state", 20s);
+        ASSERT_TRUE(line);
+        newest += line->find("newest") != std::string::npos;
+    }
+    EXPECT_EQ(newest, 2);
+    EXPECT_EQ(reader.wait(20s), 0);
+    writer.signal(SIGTERM);
+    EXPECT_EQ(writer.wait(20s), 0);
+}
+
+TEST_F(BusProcesses, CommandBurstOfTenThousandArrivesCompleteAndInOrder)
+{
+    Process reader(peer({"command-reader", "10000"}), env_);
+    ASSERT_TRUE(reader.wait_for_line("ready", 20s));
+    Process writer(peer({"command-writer", "10000"}), env_);
+    EXPECT_EQ(reader.wait_for_line("received", 60s).value_or("timeout"), "received 10000 in order");
+    EXPECT_EQ(writer.wait(60s), 0);
+    EXPECT_EQ(reader.wait(20s), 0);
+}
+
+TEST_F(BusProcesses, SensorStreamKeepsTheNewestForASlowReader)
+{
+    Process reader(peer({"sensor-reader"}), env_);
+    Process writer(peer({"sensor-writer", "2000"}), env_);
+    ASSERT_TRUE(reader.wait_for_line("ready", 20s));
+    ASSERT_TRUE(writer.wait_for_line("done", 20s));
+    reader.write("go\n");
+    auto line = reader.wait_for_line("kept", 20s);
+    ASSERT_TRUE(line);
+    unsigned kept = 0;
+    unsigned last = 0;
+    ASSERT_EQ(std::sscanf(line->c_str(), "kept %u last %u", &kept, &last), 2) << *line;
+    EXPECT_LE(kept, 8u) << "the reader must keep only the sensor history depth";
+    // Best effort may lose a sample on the way; what is kept is from the very end.
+    EXPECT_GE(last, 1990u);
+    writer.signal(SIGTERM);
+    EXPECT_EQ(writer.wait(20s), 0);
+}
+
+TEST_F(BusProcesses, TopicPubInOneProcessIsSeenByTopicEchoInAnother)
+{
+    Process echo(pbi({"topic", "echo", "pbi/task/request", "-n", "1", "--timeout", "30"}), env_);
+    Process pub(pbi({"topic", "pub", "pbi/task/request",
+                     R"({"robot_id":"cye","task":"Goto","priority":5,"primitives":[{"primitive":"Goto",)"
+                     R"("parameters":[{"name":"position","kind":"PARAMETER_POINT","points":[{"x":1.5,"y":-2,"z":0}]}]}]})",
+                     "--wait", "20"}),
+                env_);
+    EXPECT_EQ(pub.wait(30s), 0);
+    auto line = echo.read_line(30s);
+    ASSERT_TRUE(line);
+    EXPECT_NE(line->find(R"("robot_id":"cye")"), std::string::npos) << *line;
+    EXPECT_NE(line->find(R"("points":[{"x":1.5,"y":-2.0,"z":0.0}])"), std::string::npos) << *line;
+    EXPECT_NE(line->find(R"("stamp":17)"), std::string::npos) << "a missing stamp is stamped now: " << *line;
+    EXPECT_EQ(echo.wait(10s), 0);
+}
+
+TEST_F(BusProcesses, TopicListShowsWhoPublishesWhat)
+{
+    Process idle(peer({"idle"}), env_);
+    ASSERT_TRUE(idle.wait_for_line("ready", 20s));
+    Process list(pbi({"topic", "list", "--wait", "2"}), env_);
+    std::string out;
+    while (auto line = list.read_line(20s)) {
+        out += *line + "\n";
+    }
+    EXPECT_EQ(list.wait(10s), 0);
+    EXPECT_NE(out.find("pbi/robot/state"), std::string::npos) << out;
+    EXPECT_NE(out.find("pbi::msg::RobotState"), std::string::npos) << out;
+    EXPECT_NE(out.find("pbi-test-bus-peer@"), std::string::npos) << out;
+    idle.signal(SIGINT);
+    EXPECT_EQ(idle.wait(20s), 0);
+}
+
+// Bad input: one line naming what is wrong, exit 2.
+TEST_F(BusProcesses, TopicPubRefusesBadInputWithExitTwo)
+{
+    struct Case {
+        std::vector<std::string> args;
+        std::string message;
+    };
+    const std::vector<Case> cases = {
+        {{"topic", "pub", "pbi/nope", "{}"}, "pbi topic: unknown topic 'pbi/nope' (known: pbi/glove, "},
+        {{"topic", "pub", "pbi/robot/state", R"({"pose":{"x":"far"}})"},
+         "pbi topic pub: pbi/robot/state (pbi::msg::RobotState): field 'pose.x': expected a number, got \"far\""},
+        {{"topic", "pub", "pbi/robot/state", R"({"speed":1})"},
+         "pbi topic pub: pbi/robot/state (pbi::msg::RobotState): unknown field 'speed' (RobotState has: robot_id,"},
+        {{"topic", "pub", "pbi/robot/state", R"({"pose":)"}, "pbi topic pub: pbi/robot/state: fields are not JSON"},
+        {{"topic", "echo", "pbi/nope"}, "pbi topic: unknown topic 'pbi/nope'"},
+    };
+    for (const auto& c : cases) {
+        const std::string log = ::testing::TempDir() + "/pbi_stderr.txt";
+        std::vector<std::string> argv = {"/bin/sh", "-c", "\"$0\" \"$@\" 2>" + log, bin_dir() + "/pbi"};
+        argv.insert(argv.end(), c.args.begin(), c.args.end());
+        Process p(argv, env_);
+        EXPECT_EQ(p.wait(20s), 2) << c.message;
+        std::ifstream f(log);
+        std::string first;
+        std::getline(f, first);
+        EXPECT_EQ(first.rfind(c.message, 0), 0u) << "got: " << first;
+        std::string second;
+        EXPECT_FALSE(std::getline(f, second)) << "one line only, got also: " << second;
+    }
+}
+
+}  // namespace
+}  // namespace pbi::testing
