@@ -12,6 +12,9 @@ pbi_library(hmm
     src/chain.cpp
     src/train.cpp
     src/recogniser.cpp
+    src/mllr.cpp
+    src/score.cpp
+    src/io.cpp
     src/synth.cpp
   DEPS Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS pbi_hmm_proto)

@@ -12,4 +12,7 @@ pbi_test(hmm_test
     train_test.cpp
     ghmm_test.cpp
     recogniser_test.cpp
+    score_test.cpp
+    io_test.cpp
+    mllr_test.cpp
   DEPS pbi::hmm pbi_hmm_ghmm_bridge)
