@@ -16,3 +16,9 @@ pbi_test(hmm_test
     io_test.cpp
     mllr_test.cpp
   DEPS pbi::hmm pbi_hmm_ghmm_bridge)
+
+# The `pbi model` verbs (services/cli/model_verbs.cpp), end to end on a generated dataset.
+pbi_test(hmm_model_verbs_test
+  SOURCES model_verbs_test.cpp ${PROJECT_SOURCE_DIR}/services/cli/model_verbs.cpp
+  DEPS pbi::hmm CLI11::CLI11)
+target_include_directories(hmm_model_verbs_test PRIVATE ${PROJECT_SOURCE_DIR}/services/cli)

@@ -122,7 +122,7 @@ double GhmmModel::baum_welch(const std::vector<Eigen::MatrixXd>& seqs, int itera
     const size_t len = static_cast<size_t>(seqs[i].size());
     sq->seq[i] = static_cast<double*>(std::malloc(len * sizeof(double)));
     std::memcpy(sq->seq[i], seqs[i].data(), len * sizeof(double));
-    sq->seq_len[i] = static_cast<int>(seqs[i].cols());
+    sq->seq_len[i] = static_cast<int>(seqs[i].size());  // GHMM counts doubles (frames x dim)
     sq->seq_w[i] = 1.0;
   }
   sq->total_w = static_cast<double>(seqs.size());
