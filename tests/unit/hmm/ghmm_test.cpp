@@ -9,6 +9,7 @@
 #include "hmm/chain.hpp"
 #include "hmm/emission.hpp"
 #include "hmm/synth.hpp"
+#include "hmm/train.hpp"
 #include "test_util.hpp"
 
 namespace pbi::hmm {
@@ -73,6 +74,33 @@ TEST(Ghmm, SameLogLikelihoodAndViterbiPath) {
     ++compared;
   }
   EXPECT_GE(compared, 15);
+}
+
+TEST(Ghmm, BaumWelchStartsFromTheSameLikelihood) {
+  // GHMM's Baum-Welch reports the total log likelihood of the sequences under the model it
+  // starts from; ours reports the same (before its update), up to the exit-state offset.
+  std::mt19937_64 rng(103);
+  const double c = 0.05;
+  const ModelSet ms = ghmm_compatible(c, rng);
+  std::vector<Sentence> data;
+  std::vector<Eigen::MatrixXd> seqs;
+  double offset = 0;
+  while (data.size() < 12) {
+    Sample s = sample(ms, {"g"}, rng);
+    if (s.sentence.frames.cols() < 3) continue;
+    offset += (s.sentence.frames.cols() - 1) * std::log(1 - c) + std::log(c);
+    seqs.push_back(s.sentence.frames);
+    s.sentence.name = numbered("g", static_cast<long>(data.size()));
+    data.push_back(std::move(s.sentence));
+  }
+  testing::GhmmModel gh(ms, 0);
+  const double theirs = gh.baum_welch(seqs, 1);
+  ModelSet ours = ms;
+  TrainOptions o;
+  o.threads = 1;
+  auto rep = embedded_iteration(ours, data, o);
+  ASSERT_TRUE(rep.ok());
+  EXPECT_NEAR(rep->log_likelihood, theirs + offset, 1e-6 * std::abs(theirs));
 }
 
 }  // namespace
