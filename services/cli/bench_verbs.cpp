@@ -87,12 +87,14 @@ void add_bench_verbs(CLI::App& pbi, int& exit_code)
         std::string name;
         std::vector<std::string> args;
         bool list = false;
+        bool quick = false;
     };
     auto o = std::make_shared<Options>();
     auto* bench = pbi.add_subcommand("bench", "Run the benchmarks of this build and print their BENCH lines");
     bench->add_option("NAME", o->name, "One benchmark, e.g. latency (pbi-bench-latency); all when left out");
     bench->add_flag("--list", o->list, "List the benchmarks instead of running them");
-    bench->add_option("ARGS", o->args, "Arguments passed to each benchmark (after --), e.g. -- --quick");
+    bench->add_flag("--quick", o->quick, "Short runs: every benchmark takes --quick");
+    bench->add_option("ARGS", o->args, "More arguments for the benchmark, after NAME and --, e.g. latency -- --seconds 10");
     bench->callback([o, &exit_code] {
         std::vector<fs::path> chosen;
         for (const auto& b : benchmarks()) {
@@ -111,6 +113,9 @@ void add_bench_verbs(CLI::App& pbi, int& exit_code)
             std::cerr << "pbi bench: no benchmark named '" << o->name << "' next to this pbi (see pbi bench --list)\n";
             exit_code = 2;
             return;
+        }
+        if (o->quick) {
+            o->args.insert(o->args.begin(), "--quick");
         }
         std::vector<std::string> figures;
         int failed = 0;

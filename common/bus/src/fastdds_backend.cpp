@@ -1,6 +1,8 @@
 // The bus on eProsima Fast DDS 2.9 (Debian's libfastrtps).
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -17,11 +19,14 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/md5.h>
 
 #include "backend.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastdds::rtps;
 namespace rtps = eprosima::fastrtps::rtps;
 
 namespace pbi::bus::detail {
@@ -162,6 +167,13 @@ public:
     }
 
     ~Core() override { shutdown(); }
+
+    // A Fast DDS XML profile decides the transports when the user gave one.
+    static bool vendor_profile_given()
+    {
+        const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+        return (file != nullptr && *file != '\0') || std::filesystem::exists("DEFAULT_FASTRTPS_PROFILES.xml");
+    }
 
     // Readers and writers of a topic share one Topic entity; its type is registered once.
     fdds::Topic* topic(const char* name, const TypeOps& ops)
@@ -411,10 +423,14 @@ public:
         ops_.destroy(scratch_);
     }
 
-    bool take(void* sample, SampleInfo& info) override
+    bool take(void* sample, SampleInfo& info) override { return take_from(reader_, sample, info); }
+
+    // The listener may fire while create_datareader is still returning, before reader_
+    // is set, so callbacks use the reader they are given.
+    static bool take_from(fdds::DataReader* reader, void* sample, SampleInfo& info)
     {
         fdds::SampleInfo si;
-        while (reader_->take_next_sample(sample, &si) == ReturnCode_t::RETCODE_OK) {
+        while (reader->take_next_sample(sample, &si) == ReturnCode_t::RETCODE_OK) {
             if (si.valid_data || si.instance_state != fdds::ALIVE_INSTANCE_STATE) {
                 fill(si, info);
                 return true;
@@ -433,18 +449,18 @@ public:
     std::size_t matched() const override { return matched_.get(); }
     bool wait_for_matched(std::size_t count, Timeout timeout) const override { return matched_.wait_for(count, timeout); }
 
-    void on_data_available(fdds::DataReader*) override
+    void on_data_available(fdds::DataReader* reader) override
     {
         if (handler_) {
             std::lock_guard lock(dispatch_mutex_);
             SampleInfo info;
-            while (take(scratch_, info)) {
+            while (take_from(reader, scratch_, info)) {
                 try {
                     handler_(scratch_, info);
                 } catch (const std::exception& e) {
                     // A faulty handler must not take the middleware's thread down with it.
                     std::fprintf(stderr, "pbi-bus: handler for '%s' threw: %s\n",
-                                 reader_->get_topicdescription()->get_name().c_str(), e.what());
+                                 reader->get_topicdescription()->get_name().c_str(), e.what());
                 }
             }
             return;

@@ -1,0 +1,249 @@
+// pbi-bench-latency: round-trip latency of the bus between two processes (ping-pong),
+// 64 B and 4 KiB samples, and in the same run Cyclone DDS's own `ddsperf ping/pong` as
+// the yardstick, with the ratio of the medians.
+//
+//   pbi-bench-latency [--quick] [--seconds S] [--no-ddsperf]
+//
+// Figures (last lines): BENCH latency_<vendor>_<size>_{p50,p99,max} us,
+// BENCH ddsperf_<size>_{p50,p99,max} us, BENCH latency_<size>_p50_ratio_vs_ddsperf x.
+#include <signal.h>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "app/shutdown.hpp"
+#include "bus/bus.hpp"
+#include "process.hpp"
+
+using namespace pbi;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr bus::Topic<msg::LatencyProbe> kPing{"pbi/bench/ping", bus::Intent::kEvent};  // reliable, as ddsperf ping/pong is
+constexpr bus::Topic<msg::LatencyProbe> kPong{"pbi/bench/pong", bus::Intent::kEvent};  // reliable, as ddsperf ping/pong is
+
+struct Figures {
+    double p50 = 0, p99 = 0, max = 0;
+    std::size_t count = 0;
+};
+
+Figures summarize(std::vector<double> us)
+{
+    Figures f;
+    if (us.empty()) {
+        return f;
+    }
+    std::sort(us.begin(), us.end());
+    auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * us.size()))]; };
+    f.p50 = at(0.50);
+    f.p99 = at(0.99);
+    f.max = us.back();
+    f.count = us.size();
+    return f;
+}
+
+int run_pong()
+{
+    app::ShutdownSignal stop;
+    bus::Participant p(bus::BusConfig::from_env("pbi-bench-latency-pong"));
+    auto out = p.publisher(kPong);
+    auto in = p.subscriber(kPing, [&](const msg::LatencyProbe& s, const bus::SampleInfo&) { out.write(s); });
+    std::cout << "ready" << std::endl;
+    stop.wait();
+    return 0;
+}
+
+// Serialized size of a probe: seq (4) + padding (4) + sent (8) + payload length (4) + payload.
+constexpr std::size_t kProbeOverhead = 20;
+
+Figures ping(bus::Participant& p, std::size_t size, std::chrono::duration<double> duration)
+{
+    std::mutex m;
+    std::condition_variable cv;
+    std::vector<double> samples;
+    bool measuring = false;
+    bool done = false;
+    bus::Publisher<msg::LatencyProbe> out = p.publisher(kPing);
+    msg::LatencyProbe probe;
+    probe.payload(std::vector<uint8_t>(size > kProbeOverhead ? size - kProbeOverhead : 0, 0xab));
+    auto t0 = bus::Clock::now();
+    const auto start = t0;
+    auto in = p.subscriber(kPong, [&](const msg::LatencyProbe& s, const bus::SampleInfo&) {
+        const auto now = bus::Clock::now();
+        std::lock_guard lock(m);
+        if (s.seq() != probe.seq()) {
+            return;  // a stale pong
+        }
+        const double us = std::chrono::duration<double, std::micro>(now - t0).count();
+        if (measuring) {
+            samples.push_back(us);
+        }
+        measuring = now - start > 300ms;  // warm-up first
+        if (now - start > duration + 300ms) {
+            done = true;
+            cv.notify_all();
+            return;
+        }
+        probe.seq(probe.seq() + 1);
+        t0 = bus::Clock::now();
+        out.write(probe);
+    });
+    if (!out.wait_for_matched(1, 20s) || !in.wait_for_matched(1, 20s)) {
+        std::cerr << "pbi-bench-latency: the pong process did not match\n";
+        return {};
+    }
+    {
+        std::lock_guard lock(m);
+        probe.seq(1);
+        t0 = bus::Clock::now();
+        out.write(probe);
+    }
+    std::unique_lock lock(m);
+    // A lost sample is re-sent by the reliable protocol; a silent pong ends the run.
+    if (!cv.wait_for(lock, duration + 30s, [&] { return done; })) {
+        std::cerr << "pbi-bench-latency: pong stopped answering\n";
+    }
+    done = true;
+    return summarize(samples);
+}
+
+// ddsperf prints, once a second, "... size N mean Xus min Xus 50% Xus 90% Xus 99% Xus max Xus cnt N".
+// Its percentiles are per second; they are combined weighted by count, skipping the
+// first second (warm-up).
+Figures ddsperf(std::size_t size, int domain, double seconds)
+{
+    const std::string d = std::to_string(domain);
+    // One report per second; the first is dropped, so run a second longer.
+    const int ping_s = static_cast<int>(std::ceil(seconds)) + 2;
+    testing::Process pong({"/usr/bin/ddsperf", "-i", d, "-D", std::to_string(ping_s + 2), "pong"});
+    testing::Process pinger({"/usr/bin/ddsperf", "-i", d, "-D", std::to_string(ping_s), "ping", "size",
+                             std::to_string(size)});
+    Figures f;
+    double w50 = 0, w99 = 0, weight = 0;
+    int lines = 0;
+    while (auto line = pinger.read_line(std::chrono::milliseconds(static_cast<int>(seconds * 1000) + 20000))) {
+        auto pos = line->find(" size ");
+        if (pos == std::string::npos || line->find("50%") == std::string::npos) {
+            continue;
+        }
+        if (lines++ == 0) {
+            continue;
+        }
+        std::istringstream in(line->substr(pos));
+        std::string word;
+        double p50 = 0, p99 = 0, mx = 0, cnt = 0;
+        while (in >> word) {
+            auto value = [&] {
+                std::string v;
+                in >> v;
+                return std::stod(v);  // "14.9us" -> 14.9
+            };
+            if (word == "50%") p50 = value();
+            else if (word == "99%") p99 = value();
+            else if (word == "max") mx = value();
+            else if (word == "cnt") cnt = value();
+        }
+        w50 += p50 * cnt;
+        w99 += p99 * cnt;
+        weight += cnt;
+        f.max = std::max(f.max, mx);
+    }
+    pinger.wait(5s);
+    pong.signal(SIGTERM);
+    pong.wait(5s);
+    if (weight > 0) {
+        f.p50 = w50 / weight;
+        f.p99 = w99 / weight;
+        f.count = static_cast<std::size_t>(weight);
+    }
+    return f;
+}
+
+void print(const std::string& prefix, const Figures& f)
+{
+    std::printf("BENCH %s_p50 %.1f us\nBENCH %s_p99 %.1f us\nBENCH %s_max %.1f us\n", prefix.c_str(), f.p50,
+                prefix.c_str(), f.p99, prefix.c_str(), f.max);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app("Round-trip latency of the PBI bus between two processes, against ddsperf", "pbi-bench-latency");
+    bool quick = false;
+    bool pong_role = false;
+    bool no_ddsperf = false;
+    double seconds = 5;
+    app.add_flag("--quick", quick, "One second per size");
+    app.add_option("--seconds", seconds, "Seconds of ping-pong per size")->capture_default_str();
+    app.add_flag("--no-ddsperf", no_ddsperf, "Skip the ddsperf yardstick");
+    app.add_flag("--pong", pong_role, "Internal: be the pong process");
+    CLI11_PARSE(app, argc, argv);
+    if (pong_role) {
+        return run_pong();
+    }
+    if (quick) {
+        seconds = 1;
+    }
+
+    const std::string partition = "bench-" + std::to_string(getpid());
+    setenv("PBI_PARTITION", partition.c_str(), 1);
+    const bus::BusConfig config = bus::BusConfig::from_env("pbi-bench-latency");
+    testing::Process pong({"/proc/self/exe", "--pong"});
+    if (!pong.wait_for_line("ready", 20s)) {
+        std::cerr << "pbi-bench-latency: the pong process did not start\n";
+        return 1;
+    }
+    const std::string vendor = bus::Participant::vendor();
+    const bool have_ddsperf = !no_ddsperf && access("/usr/bin/ddsperf", X_OK) == 0;
+    std::vector<std::string> lines;
+    struct Result {
+        std::string label;
+        Figures ours, yardstick;
+    };
+    std::vector<Result> results;
+    {
+        bus::Participant p(config);
+        for (std::size_t size : {std::size_t{64}, std::size_t{4096}}) {
+            const std::string label = size == 64 ? "64B" : "4KiB";
+            Result r{label, ping(p, size, std::chrono::duration<double>(seconds)), {}};
+            std::printf("# %s %s: %zu round trips, p50 %.1f us, p99 %.1f us, max %.1f us\n", vendor.c_str(),
+                        label.c_str(), r.ours.count, r.ours.p50, r.ours.p99, r.ours.max);
+            results.push_back(r);
+        }
+    }
+    pong.signal(SIGTERM);
+    pong.wait(10s);
+    if (have_ddsperf) {
+        // Its own domain, so that its discovery traffic never meets PBI's.
+        const int domain = (config.domain_id + 117) % 233;
+        for (auto& r : results) {
+            r.yardstick = ddsperf(r.label == "64B" ? 64 : 4096, domain, seconds);
+            std::printf("# ddsperf %s: %zu round trips, p50 %.1f us, p99 %.1f us, max %.1f us\n", r.label.c_str(),
+                        r.yardstick.count, r.yardstick.p50, r.yardstick.p99, r.yardstick.max);
+        }
+    } else {
+        std::printf("# ddsperf not run (%s)\n", no_ddsperf ? "--no-ddsperf" : "/usr/bin/ddsperf not installed");
+    }
+    bool ok = true;
+    for (const auto& r : results) {
+        print("latency_" + vendor + "_" + r.label, r.ours);
+        ok = ok && r.ours.count > 0;
+        if (have_ddsperf && r.yardstick.count > 0) {
+            print("ddsperf_" + r.label, r.yardstick);
+            std::printf("BENCH latency_%s_p50_ratio_vs_ddsperf %.2f x\n", r.label.c_str(), r.ours.p50 / r.yardstick.p50);
+        }
+    }
+    return ok ? 0 : 1;
+}
