@@ -1,5 +1,5 @@
 # pbi: the command line tool.
-set(cli_sources main.cpp topic_table.cpp topic_verbs.cpp bench_verbs.cpp)
+set(cli_sources main.cpp topic_table.cpp topic_verbs.cpp bench_verbs.cpp up_verb.cpp)
 set(cli_deps pbi::bus pbi::app CLI11::CLI11)
 # `pbi model` verbs come with the HMM toolkit (common/hmm).
 if(TARGET pbi_hmm AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model_verbs.cpp)

@@ -6,6 +6,7 @@
 #include "bench_verbs.hpp"
 #include "bus/config.hpp"
 #include "topic_verbs.hpp"
+#include "up_verb.hpp"
 #ifdef PBI_HAVE_MODEL_VERBS
 #include "model_verbs.hpp"
 #endif
@@ -22,8 +23,9 @@ int main(int argc, char** argv)
     pbi::bus::BusConfig config;
     pbi::cli::add_topic_verbs(app, config, exit_code);
     pbi::cli::add_bench_verbs(app, exit_code);
+    pbi::cli::add_up_verb(app, exit_code);
 #ifdef PBI_HAVE_MODEL_VERBS
-    add_model_verbs(app);
+    pbi::cli::add_model_verbs(app);
 #endif
     // The bus settings are read before any verb's callback runs.
     app.parse_complete_callback([&] {

@@ -1,0 +1,11 @@
+#!/bin/sh
+# Configures and builds PBI into build/ (or $PBI_BUILD_DIR).
+#   PBI_BUILD_TYPE=Release|Debug (default Release), PBI_DDS=fastdds|cyclonedds (default fastdds)
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${PBI_BUILD_DIR:-$root/build}
+type=${PBI_BUILD_TYPE:-Release}
+dds=${PBI_DDS:-fastdds}
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="$type" -DPBI_DDS="$dds" -DPBI_WERROR=ON >/dev/null
+# Two cores: one compile job each, and the linker is light.
+cmake --build "$build" -j "${PBI_JOBS:-$(nproc)}"

@@ -1,0 +1,10 @@
+#!/bin/sh
+# Installs what PBI needs, builds it and runs the main job: the embedded default
+# (simulated robot and simulated user) with every service this tree has, until Ctrl-C.
+# Run as root on Debian 12.
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+"$root/deploy/install-deps.sh"
+"$root/deploy/build.sh"
+build=${PBI_BUILD_DIR:-$root/build}
+exec "$build/bin/pbi" up "$root/deploy/embedded.launch"

@@ -1,0 +1,170 @@
+#include "up_verb.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/shutdown.hpp"
+
+extern char** environ;
+
+namespace pbi::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Service {
+    std::string line;  // as written in the launch file, for messages
+    std::vector<std::string> argv;
+    pid_t pid = -1;
+    int pidfd = -1;
+};
+
+// Reads "<executable> [args...]" lines; '#' starts a comment. Relative arguments stay
+// relative to the directory `pbi up` runs in.
+std::vector<Service> read_launch(const fs::path& file, const fs::path& bin, int& exit_code)
+{
+    std::ifstream in(file);
+    if (!in) {
+        std::cerr << "pbi up: " << file.string() << ": cannot read the launch file\n";
+        exit_code = 2;
+        return {};
+    }
+    std::vector<Service> services;
+    int number = 0;
+    for (std::string line; std::getline(in, line);) {
+        ++number;
+        line = line.substr(0, line.find('#'));
+        std::istringstream words(line);
+        Service s;
+        for (std::string w; words >> w;) {
+            s.argv.push_back(w);
+        }
+        if (s.argv.empty()) {
+            continue;
+        }
+        s.line = file.filename().string() + ":" + std::to_string(number);
+        const fs::path exe = bin / s.argv[0];
+        if (s.argv[0].find('/') != std::string::npos || !fs::exists(exe)) {
+            std::cerr << "pbi up: " << s.line << ": '" << s.argv[0] << "' is not built in " << bin.string()
+                      << "; skipped\n";
+            continue;
+        }
+        s.argv[0] = exe.string();
+        services.push_back(std::move(s));
+    }
+    return services;
+}
+
+bool start(Service& s)
+{
+    std::vector<char*> argv;
+    for (auto& a : s.argv) {
+        argv.push_back(a.data());
+    }
+    argv.push_back(nullptr);
+    // The children must not inherit the blocked SIGINT/SIGTERM of this process.
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t none;
+    sigemptyset(&none);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+    const int rc = posix_spawn(&s.pid, argv[0], nullptr, &attr, argv.data(), environ);
+    posix_spawnattr_destroy(&attr);
+    if (rc != 0) {
+        std::cerr << "pbi up: " << s.line << ": cannot start " << s.argv[0] << ": " << std::strerror(rc) << '\n';
+        return false;
+    }
+    s.pidfd = static_cast<int>(syscall(SYS_pidfd_open, s.pid, 0));
+    std::cerr << "pbi up: started " << fs::path(s.argv[0]).filename().string() << " (pid " << s.pid << ")\n";
+    return true;
+}
+
+void stop_all(std::vector<Service>& services)
+{
+    for (auto& s : services) {
+        if (s.pid > 0) {
+            kill(s.pid, SIGTERM);
+        }
+    }
+    for (auto& s : services) {
+        if (s.pid <= 0) {
+            continue;
+        }
+        pollfd p{s.pidfd, POLLIN, 0};
+        if (s.pidfd >= 0 && poll(&p, 1, 5000) == 0) {
+            std::cerr << "pbi up: " << s.argv[0] << " ignored SIGTERM for 5 s; killing it\n";
+            kill(s.pid, SIGKILL);
+        }
+        waitpid(s.pid, nullptr, 0);
+        if (s.pidfd >= 0) {
+            close(s.pidfd);
+        }
+        s.pid = -1;
+    }
+}
+
+int up(const fs::path& file)
+{
+    app::ShutdownSignal shutdown;
+    const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
+    int exit_code = 0;
+    std::vector<Service> services = read_launch(file, bin, exit_code);
+    if (exit_code != 0) {
+        return exit_code;
+    }
+    for (auto& s : services) {
+        if (!start(s)) {
+            stop_all(services);
+            return 1;
+        }
+    }
+    if (services.empty()) {
+        std::cerr << "pbi up: no service of " << file.string() << " is built yet; waiting for Ctrl-C\n";
+    }
+    std::vector<pollfd> fds{{shutdown.fd(), POLLIN, 0}};
+    for (const auto& s : services) {
+        fds.push_back({s.pidfd, POLLIN, 0});
+    }
+    while (poll(fds.data(), fds.size(), -1) < 0 && errno == EINTR) {
+    }
+    int rc = 0;
+    for (std::size_t i = 1; i < fds.size(); ++i) {
+        if (fds[i].revents != 0) {
+            Service& s = services[i - 1];
+            int status = 0;
+            waitpid(s.pid, &status, 0);
+            std::cerr << "pbi up: " << s.line << ": " << fs::path(s.argv[0]).filename().string() << " exited with "
+                      << (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) << "; stopping the rest\n";
+            s.pid = -1;
+            rc = 1;
+        }
+    }
+    stop_all(services);
+    return rc;
+}
+
+}  // namespace
+
+void add_up_verb(CLI::App& pbi, int& exit_code)
+{
+    auto file = std::make_shared<std::string>();
+    auto* cmd = pbi.add_subcommand("up", "Start the services of a launch file until Ctrl-C");
+    cmd->add_option("LAUNCHFILE", *file, "e.g. deploy/embedded.launch")->required();
+    cmd->callback([file, &exit_code] { exit_code = up(*file); });
+}
+
+}  // namespace pbi::cli
