@@ -1,5 +1,7 @@
-# pbi::app: what every executable shares: clean exit on signals, structured logs.
+# pbi::app: what every executable shares: clean exit on signals, structured logs, the
+# config file.
 find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
 pbi_library(app
-  SOURCES src/shutdown.cpp src/log.cpp
-  DEPS spdlog::spdlog Threads::Threads)
+  SOURCES src/shutdown.cpp src/log.cpp src/config.cpp
+  DEPS spdlog::spdlog yaml-cpp Threads::Threads)

@@ -1,0 +1,1 @@
+pbi_test(app_test SOURCES config_test.cpp DEPS pbi::app)

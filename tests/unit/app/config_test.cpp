@@ -1,0 +1,77 @@
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "app/config.hpp"
+
+namespace pbi::app {
+namespace {
+
+std::string write_file(const std::string& name, const std::string& text)
+{
+    const std::string path = ::testing::TempDir() + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string error_of(const std::function<void()>& f)
+{
+    try {
+        f();
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+TEST(ConfigFile, ReadsTypedValuesAndNestedKeysKeepingDefaults)
+{
+    ConfigFile f(write_file("a.yaml", "robot_id: yellow\nmax_speed: 0.5\nplanner:\n  resolution: 0.05\n"
+                                      "corners: [1, 2.5]\nvacuum: true\n"));
+    std::string id = "x";
+    double speed = 0, resolution = 0, absent = 7;
+    std::vector<double> corners;
+    bool vacuum = false;
+    f.read("robot_id", id);
+    f.read("max_speed", speed, {.min = 0, .max = 2});
+    f.read("planner.resolution", resolution);
+    f.read("corners", corners);
+    f.read("vacuum", vacuum);
+    f.read("absent", absent);
+    EXPECT_NO_THROW(f.reject_unknown());
+    EXPECT_EQ(id, "yellow");
+    EXPECT_EQ(speed, 0.5);
+    EXPECT_EQ(resolution, 0.05);
+    EXPECT_EQ(corners, (std::vector<double>{1, 2.5}));
+    EXPECT_TRUE(vacuum);
+    EXPECT_EQ(absent, 7);
+}
+
+TEST(ConfigFile, ErrorsNameFileLineKeyAndValue)
+{
+    const std::string path = write_file("b.yaml", "robot_id: yellow\nmax_speed: fast\nrate: 900\nspeeed: 1\n");
+    ConfigFile f(path);
+    double speed = 0;
+    int rate = 0;
+    EXPECT_EQ(error_of([&] { f.read("max_speed", speed); }),
+              path + ":2: key 'max_speed': expected a number, got \"fast\"");
+    EXPECT_EQ(error_of([&] { f.read("rate", rate, {.min = 1, .max = 100}); }),
+              path + ":3: key 'rate': value 900 is out of range [1, 100]");
+    std::string id;
+    f.read("robot_id", id);
+    EXPECT_EQ(error_of([&] { f.reject_unknown(); }),
+              path + ":4: unknown key 'speeed' (known: max_speed, rate, robot_id)");
+    EXPECT_EQ(error_of([&] { f.require("world", id); }), path + ": key 'world' is required");
+}
+
+TEST(ConfigFile, UnreadableOrMalformedFilesAreRefused)
+{
+    EXPECT_EQ(error_of([] { ConfigFile("/nonexistent/x.yaml"); }), "/nonexistent/x.yaml: cannot read the config file");
+    const std::string bad = write_file("c.yaml", "a: 1\nb: [1, 2\n");
+    EXPECT_EQ(error_of([&] { ConfigFile{bad}; }).rfind(bad + ":", 0), 0u);
+    const std::string list = write_file("d.yaml", "- 1\n- 2\n");
+    EXPECT_EQ(error_of([&] { ConfigFile{list}; }), list + ":1: expected a map of settings, got a list");
+}
+
+}  // namespace
+}  // namespace pbi::app
