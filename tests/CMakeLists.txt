@@ -1,11 +1,13 @@
-# tests/unit/<lib>, tests/integration, tests/e2e and tests/bench: each folder is added
+# tests/unit/<lib>, tests/integration[/<part>], tests/e2e[/<part>] and tests/bench/<name>:
+# each folder is added
 # when it has a CMakeLists.txt. Fixtures live in tests/fixtures and are found through
 # PBI_FIXTURES.
 set(PBI_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 add_subdirectory(support)
 file(GLOB pbi_test_dirs LIST_DIRECTORIES true
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/integration
-  ${CMAKE_CURRENT_SOURCE_DIR}/e2e ${CMAKE_CURRENT_SOURCE_DIR}/bench/*)
+  ${CMAKE_CURRENT_SOURCE_DIR}/integration/* ${CMAKE_CURRENT_SOURCE_DIR}/e2e
+  ${CMAKE_CURRENT_SOURCE_DIR}/e2e/* ${CMAKE_CURRENT_SOURCE_DIR}/bench/*)
 foreach(dir ${pbi_test_dirs})
   get_filename_component(name ${dir} NAME)
   if(EXISTS ${dir}/CMakeLists.txt AND NOT name IN_LIST PBI_SKIP)
