@@ -343,6 +343,8 @@ public:
         apply(qos_for(intent), qos.reliability(), qos.durability(), qos.history(), qos.resource_limits());
         // A full reliable history makes write() wait for acknowledgements this long.
         qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
+        // A writer that goes away (a service restarting) must not delete its instances.
+        qos.writer_data_lifecycle().autodispose_unregistered_instances = false;
         writer_ = core_->publisher()->create_datawriter(t, qos, this, fdds::StatusMask::publication_matched());
         if (writer_ == nullptr) {
             throw ConfigError(std::string("Fast DDS refused to create a writer on '") + topic + "'");
@@ -431,7 +433,8 @@ public:
     {
         fdds::SampleInfo si;
         while (reader->take_next_sample(sample, &si) == ReturnCode_t::RETCODE_OK) {
-            if (si.valid_data || si.instance_state != fdds::ALIVE_INSTANCE_STATE) {
+            // Invalid samples report disposals; a writer going away (no writers) is not one.
+            if (si.valid_data || si.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) {
                 fill(si, info);
                 return true;
             }

@@ -41,6 +41,34 @@ bool decode(const TypeOps& ops, void* sample, const char* buf, std::size_t len) 
     return true;
 }
 
+bool decode_prefix(const TypeOps& ops, void* sample, const char* buf, std::size_t len) noexcept
+{
+    if (len < kEncapsulationSize) {
+        return false;
+    }
+    FastBuffer fb(const_cast<char*>(buf), len);
+    Cdr cdr(fb, Cdr::DEFAULT_ENDIAN, Cdr::DDS_CDR);
+    try {
+        cdr.read_encapsulation();
+        ops.deserialize(sample, cdr);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+        // The payload ended: the fields before that point are read.
+    } catch (const std::exception&) {
+        return false;
+    }
+    return true;
+}
+
+std::vector<unsigned char> encode_key_payload(const TypeOps& ops, const void* sample)
+{
+    std::vector<char> buf(std::max<std::size_t>(16, ops.cdr_size(sample)) + 8 + kEncapsulationSize, 0);
+    FastBuffer fb(buf.data(), buf.size());
+    Cdr cdr(fb, Cdr::DEFAULT_ENDIAN, Cdr::DDS_CDR);
+    cdr.serialize_encapsulation();
+    ops.serialize_key(sample, cdr);
+    return std::vector<unsigned char>(buf.begin(), buf.begin() + static_cast<long>(cdr.getSerializedDataLength()));
+}
+
 std::vector<char> encode_key(const TypeOps& ops, const void* sample)
 {
     // The key is part of the sample, so the sample's size bounds it (a key string may be

@@ -209,10 +209,10 @@ TEST_F(BusTest, DiscoveryListsRemoteEndpointsWithTypeAndParticipant)
     const bool found = b_.wait_for_endpoints(
         [&](const std::vector<EndpointInfo>& all) {
             for (const auto& e : all) {
+                // The participant's own announcement may come after its endpoints'.
                 if (e.topic == "pbi/robot/state" && e.kind == EndpointInfo::Kind::kPublisher &&
-                    e.partition == config_.partition) {
-                    EXPECT_EQ(e.type_name, "pbi::msg::RobotState");
-                    EXPECT_EQ(e.participant, config_.participant_name);
+                    e.partition == config_.partition && e.type_name == "pbi::msg::RobotState" &&
+                    e.participant == config_.participant_name) {
                     return true;
                 }
             }

@@ -23,6 +23,7 @@ struct TypeOps {
     std::size_t key_max_cdr_size;
     void* (*create)();
     void (*destroy)(void*);
+    void (*assign)(void* dst, const void* src);
     std::size_t (*cdr_size)(const void*);
     void (*serialize)(const void*, eprosima::fastcdr::Cdr&);
     void (*deserialize)(void*, eprosima::fastcdr::Cdr&);
@@ -39,6 +40,7 @@ const TypeOps& type_ops()
         T::getKeyMaxCdrSerializedSize(),
         [] { return static_cast<void*>(new T()); },
         [](void* p) { delete static_cast<T*>(p); },
+        [](void* d, const void* s) { *static_cast<T*>(d) = *static_cast<const T*>(s); },
         [](const void* p) { return T::getCdrSerializedSize(*static_cast<const T*>(p)); },
         [](const void* p, eprosima::fastcdr::Cdr& cdr) { static_cast<const T*>(p)->serialize(cdr); },
         [](void* p, eprosima::fastcdr::Cdr& cdr) { static_cast<T*>(p)->deserialize(cdr); },
@@ -62,7 +64,14 @@ std::size_t encode(const TypeOps& ops, const void* sample, char* buf, std::size_
 // or truncated data; never throws.
 bool decode(const TypeOps& ops, void* sample, const char* buf, std::size_t len) noexcept;
 
+// Reads as much of a sample as `buf` holds, e.g. a key-only payload: PBI types put their
+// key fields first. False when not even the encapsulation header is there.
+bool decode_prefix(const TypeOps& ops, void* sample, const char* buf, std::size_t len) noexcept;
+
 // The key serialized big-endian, as DDS key hashes are computed from.
 std::vector<char> encode_key(const TypeOps& ops, const void* sample);
+
+// The key fields alone as a payload (encapsulation + CDR), as a dispose carries them.
+std::vector<unsigned char> encode_key_payload(const TypeOps& ops, const void* sample);
 
 }  // namespace pbi::bus
