@@ -1,0 +1,9 @@
+# pbi::robot: the mobile vacuum robot (thesis 3.3, Table 6): hidden world, simulated
+# differential drive with odometry drift and bump sensing, the robot's own probability
+# grid map, A* planning, the primitive policies, the generic Executor interface and
+# the service logic (RobotNode) that pbi-robot wraps. No DDS in here.
+find_package(spdlog REQUIRED)
+pbi_library(robot
+  SOURCES src/world.cpp src/sim.cpp src/grid_map.cpp src/planner.cpp src/executor.cpp
+          src/mobile_executor.cpp src/node.cpp
+  DEPS pbi::idl pbi::app spdlog::spdlog)

@@ -1,0 +1,159 @@
+#include "robot/node.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+namespace pbi::robot {
+
+RobotNode::RobotNode(NodeConfig config, std::unique_ptr<Executor> executor, Outputs& out, WallClock wall_now,
+                     int64_t epoch_ns)
+    : config_(std::move(config)), executor_(std::move(executor)), out_(out), wall_now_(std::move(wall_now)),
+      epoch_ns_(epoch_ns)
+{
+}
+
+RobotNode::~RobotNode()
+{
+    if (active_) {
+        deactivate("the robot node was destroyed");
+    } else {
+        executor_->halt(msg::PRIMITIVE_PREEMPTED, "the robot node was destroyed");
+    }
+}
+
+int64_t RobotNode::stamp() const
+{
+    return epoch_ns_ + static_cast<int64_t>(std::llround(sim_time() * 1e9));
+}
+
+int64_t RobotNode::tick_period_wall_ns() const
+{
+    return static_cast<int64_t>(std::llround(1e9 / (config_.control_rate_hz * config_.time_scale)));
+}
+
+void RobotNode::activate()
+{
+    msg::RobotCapabilities caps;
+    caps.robot_id(config_.robot_id);
+    caps.robot_kind(executor_->kind());
+    caps.stamp(stamp());
+    caps.primitives(executor_->primitives());
+    out_.capabilities(caps);
+    active_ = true;
+    last_contact_ = wall_now_();
+    publish_state();
+    publish_map(true);
+}
+
+bool RobotNode::on_command(const msg::PrimitiveCommand& c)
+{
+    if (c.robot_id() != config_.robot_id) {
+        return false;
+    }
+    last_contact_ = wall_now_();
+    tripped_ = false;
+    if (!active_) {
+        publish({{c.command_id(), c.call().primitive(), msg::PRIMITIVE_REJECTED, 0, "the robot is shutting down"}});
+        return true;
+    }
+    const Updates u = executor_->submit(c.command_id(), c.call());
+    for (const auto& s : u) {
+        if (s.state == msg::PRIMITIVE_REJECTED) {
+            spdlog::warn("refused command={} primitive={} reason=\"{}\"", s.command_id, s.primitive, s.message);
+        }
+    }
+    publish(u);
+    if (c.call().primitive() == "Stop") {
+        publish_state();  // the zero velocity shows at once, not at the next tick
+    }
+    return true;
+}
+
+bool RobotNode::on_heartbeat(const msg::ArbitrationStatus& s)
+{
+    if (s.robot_id() != config_.robot_id) {
+        return false;
+    }
+    last_contact_ = wall_now_();
+    return true;
+}
+
+void RobotNode::tick()
+{
+    if (!active_) {
+        return;
+    }
+    const int64_t now = wall_now_();
+    const double silent = static_cast<double>(now - last_contact_) * 1e-9;
+    if (executor_->active() && silent > config_.deadman_timeout && !tripped_) {
+        std::ostringstream why;
+        why.precision(3);
+        why << "deadman: no PrimitiveCommand or ArbitrationStatus heartbeat for " << silent << " s (limit "
+            << config_.deadman_timeout << " s); stopped";
+        spdlog::warn("deadman tripped silent_s={:.3f} limit_s={}", silent, config_.deadman_timeout);
+        publish(executor_->halt(msg::PRIMITIVE_FAILED, why.str()));
+        tripped_ = true;
+    }
+    publish(executor_->step(1.0 / config_.control_rate_hz));
+    ++ticks_;
+    publish_state();
+    publish_map(false);
+}
+
+void RobotNode::deactivate(const std::string& reason)
+{
+    // Zero velocity first, whatever else happens.
+    const Updates u = executor_->halt(msg::PRIMITIVE_PREEMPTED, reason);
+    if (!active_) {
+        return;
+    }
+    publish(u);
+    publish_state();
+    active_ = false;
+}
+
+void RobotNode::publish(const Updates& updates)
+{
+    for (const auto& u : updates) {
+        msg::PrimitiveStatus s;
+        s.robot_id(config_.robot_id);
+        s.command_id(u.command_id);
+        s.primitive(u.primitive);
+        s.stamp(stamp());
+        s.state(u.state);
+        s.progress(u.progress);
+        s.message(u.message);
+        out_.status(s);
+    }
+}
+
+void RobotNode::publish_state()
+{
+    msg::RobotState s;
+    executor_->fill_state(s);
+    s.robot_id(config_.robot_id);
+    s.stamp(stamp());
+    out_.state(s);
+}
+
+void RobotNode::publish_map(bool force)
+{
+    const int64_t now = wall_now_();
+    const uint64_t rev = executor_->map_revision();
+    if (!force && (rev == map_revision_ || static_cast<double>(now - last_map_) * 1e-9 < config_.map_period)) {
+        return;
+    }
+    msg::GridMap m;
+    if (!executor_->fill_map(m)) {
+        return;
+    }
+    m.robot_id(config_.robot_id);
+    m.stamp(stamp());
+    out_.map(m);
+    last_map_ = now;
+    map_revision_ = rev;
+}
+
+}  // namespace pbi::robot

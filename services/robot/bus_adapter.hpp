@@ -1,0 +1,55 @@
+// pbi-robot's transport: the DDS side of RobotNode. Samples arriving on middleware
+// threads are queued here and wake the service loop through an eventfd; the loop
+// alone calls the node. Outputs go straight to the publishers (thread-safe writes).
+#pragma once
+
+#include <deque>
+#include <mutex>
+#include <variant>
+
+#include "bus/bus.hpp"
+#include "robot/node.hpp"
+
+namespace pbi::robot_service {
+
+using Inbound = std::variant<msg::PrimitiveCommand, msg::ArbitrationStatus>;
+
+// Filled from middleware threads, drained by the service loop.
+class Inbox {
+public:
+    Inbox();  // throws std::system_error if the eventfd cannot be made
+    ~Inbox();
+    Inbox(const Inbox&) = delete;
+    Inbox& operator=(const Inbox&) = delete;
+
+    void push(Inbound item);
+    // Everything queued so far, oldest first; clears the wake-up.
+    std::deque<Inbound> drain();
+    // Readable while something is queued.
+    int fd() const { return fd_; }
+
+private:
+    int fd_ = -1;
+    std::mutex mutex_;
+    std::deque<Inbound> items_;  // guarded by mutex_
+};
+
+// RobotNode's outputs on the bus.
+class BusOutputs : public robot::Outputs {
+public:
+    explicit BusOutputs(bus::Participant& p);
+    void capabilities(const msg::RobotCapabilities& caps) override;
+    void state(const msg::RobotState& state) override;
+    void map(const msg::GridMap& map) override;
+    void status(const msg::PrimitiveStatus& status) override;
+    // Waits (bounded) until the reliable statuses written so far are acknowledged.
+    void flush(std::chrono::milliseconds timeout);
+
+private:
+    bus::Publisher<msg::RobotCapabilities> caps_;
+    bus::Publisher<msg::RobotState> state_;
+    bus::Publisher<msg::GridMap> map_;
+    bus::Publisher<msg::PrimitiveStatus> status_;
+};
+
+}  // namespace pbi::robot_service

@@ -1,0 +1,87 @@
+// Helpers for the robot tests: calls built in one line, an executor run to the end
+// of a command in simulated time.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robot/mobile_executor.hpp"
+
+namespace pbi::robot::test {
+
+inline msg::Parameter point(const std::string& name, double x, double y)
+{
+    msg::Parameter p;
+    p.name(name);
+    p.kind(msg::PARAMETER_POINT);
+    msg::Point3 q;
+    q.x(x);
+    q.y(y);
+    p.points({q});
+    return p;
+}
+
+inline msg::Parameter scalar(const std::string& name, double v)
+{
+    msg::Parameter p;
+    p.name(name);
+    p.kind(msg::PARAMETER_SCALAR);
+    p.values({v});
+    return p;
+}
+
+inline msg::Parameter word(const std::string& name, const std::string& w)
+{
+    msg::Parameter p;
+    p.name(name);
+    p.kind(msg::PARAMETER_WORD);
+    p.word(w);
+    return p;
+}
+
+inline msg::PrimitiveCall call(const std::string& primitive, std::vector<msg::Parameter> params = {})
+{
+    msg::PrimitiveCall c;
+    c.primitive(primitive);
+    c.parameters(std::move(params));
+    return c;
+}
+
+// The last update of `id` among `updates`, if any.
+inline std::optional<StatusUpdate> last_of(const Updates& updates, const std::string& id)
+{
+    std::optional<StatusUpdate> found;
+    for (const auto& u : updates) {
+        if (u.command_id == id) {
+            found = u;
+        }
+    }
+    return found;
+}
+
+inline bool terminal(msg::PrimitiveState s)
+{
+    return s == msg::PRIMITIVE_SUCCEEDED || s == msg::PRIMITIVE_FAILED || s == msg::PRIMITIVE_PREEMPTED ||
+           s == msg::PRIMITIVE_REJECTED;
+}
+
+// Submits `c` and steps at 50 Hz until it ends or `limit` simulated seconds pass.
+inline StatusUpdate run(Executor& ex, const std::string& id, const msg::PrimitiveCall& c, double limit = 300,
+                        double* elapsed = nullptr)
+{
+    auto u = last_of(ex.submit(id, c), id);
+    double t = 0;
+    while (u && !terminal(u->state) && t < limit) {
+        if (auto n = last_of(ex.step(0.02), id)) {
+            u = n;
+        }
+        t += 0.02;
+    }
+    if (elapsed) {
+        *elapsed = t;
+    }
+    return u ? *u : StatusUpdate{id, c.primitive(), msg::PRIMITIVE_RUNNING, 0, "timed out in the test"};
+}
+
+}  // namespace pbi::robot::test
