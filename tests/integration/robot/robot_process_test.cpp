@@ -1,0 +1,384 @@
+// Issue 7, done when: pbi-robot in its own process takes primitive commands over DDS
+// and is driven through every primitive, including refused ones and a deadman stop.
+// The robot runs 4x faster than real time; heartbeats (ArbitrationStatus on
+// pbi/task/status) come from a thread of this test, as the arbiter's would.
+#include <signal.h>
+#include <stdlib.h>
+
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "bus/bus.hpp"
+#include "process.hpp"
+
+namespace pbi::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+constexpr const char* kRobot = "yellow";
+
+msg::Parameter point(const std::string& name, double x, double y)
+{
+    msg::Parameter p;
+    p.name(name);
+    p.kind(msg::PARAMETER_POINT);
+    msg::Point3 q;
+    q.x(x);
+    q.y(y);
+    p.points({q});
+    return p;
+}
+msg::Parameter scalar(const std::string& name, double v)
+{
+    msg::Parameter p;
+    p.name(name);
+    p.kind(msg::PARAMETER_SCALAR);
+    p.values({v});
+    return p;
+}
+msg::Parameter word(const std::string& name, const std::string& w)
+{
+    msg::Parameter p;
+    p.name(name);
+    p.kind(msg::PARAMETER_WORD);
+    p.word(w);
+    return p;
+}
+
+bool terminal(msg::PrimitiveState s)
+{
+    return s == msg::PRIMITIVE_SUCCEEDED || s == msg::PRIMITIVE_FAILED || s == msg::PRIMITIVE_PREEMPTED ||
+           s == msg::PRIMITIVE_REJECTED;
+}
+
+class RobotProcess : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() / ("pbi-robot-test-" + std::to_string(::getpid()) + "-" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir_);
+        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\nbox 2.2 -0.3 2.6 0.3\n";
+        std::ofstream(dir_ / "robot.yaml") << "robot_id: cye\nworld: test.world\ntime_scale: 4\n"
+                                              "deadman_timeout: 0.6\nmap_period: 0.2\nlog_level: warn\n"
+                                              "map:\n  extent: [-1, -3, 7, 3]\n";
+        const std::string part = unique_partition();
+        env_ = {part};
+        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+    }
+    void TearDown() override
+    {
+        stop_heartbeats();
+        robot_.reset();
+        participant_.reset();
+        std::error_code ec;
+        fs::remove_all(dir_, ec);
+    }
+
+    // Starts pbi-robot and waits until its capabilities arrive and it hears commands.
+    void start_robot()
+    {
+        robot_ = std::make_unique<Process>(
+            std::vector<std::string>{bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string(), "--robot-id", kRobot},
+            env_);
+        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("robot-process-test"));
+        commands_.emplace(participant_->publisher(bus::topics::kPrimitiveCommand));
+        heartbeat_.emplace(participant_->publisher(bus::topics::kTaskStatus));
+        statuses_.emplace(participant_->subscriber(bus::topics::kPrimitiveStatus,
+                                                   [this](const msg::PrimitiveStatus& s, const bus::SampleInfo&) {
+                                                       std::lock_guard lock(m_);
+                                                       status_log_.push_back(s);
+                                                       cv_.notify_all();
+                                                   }));
+        states_.emplace(participant_->subscriber(bus::topics::kRobotState,
+                                                 [this](const msg::RobotState& s, const bus::SampleInfo&) {
+                                                     std::lock_guard lock(m_);
+                                                     if (s.robot_id() == kRobot) {
+                                                         state_ = s;
+                                                         ++state_count_;
+                                                     }
+                                                     cv_.notify_all();
+                                                 }));
+        auto caps = participant_->subscriber(bus::topics::kRobotCapabilities);
+        auto c = caps.wait_for_sample(20s);
+        ASSERT_TRUE(c) << "no RobotCapabilities from pbi-robot";
+        caps_ = *c;
+        ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(statuses_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(wait_states(3, 20s));
+    }
+
+    void send(const std::string& id, const std::string& primitive, std::vector<msg::Parameter> params = {})
+    {
+        msg::PrimitiveCommand c;
+        c.robot_id(kRobot);
+        c.command_id(id);
+        c.request_id("test");
+        msg::PrimitiveCall call;
+        call.primitive(primitive);
+        call.parameters(std::move(params));
+        c.call(call);
+        ASSERT_TRUE(commands_->write(c));
+    }
+
+    // The first status of `id` satisfying `pred`, waiting up to `timeout`.
+    std::optional<msg::PrimitiveStatus> wait_status(const std::string& id, std::function<bool(const msg::PrimitiveStatus&)> pred,
+                                                    std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        std::optional<msg::PrimitiveStatus> found;
+        cv_.wait_for(lock, timeout, [&] {
+            for (const auto& s : status_log_) {
+                if (s.command_id() == id && pred(s)) {
+                    found = s;
+                    return true;
+                }
+            }
+            return false;
+        });
+        return found;
+    }
+    msg::PrimitiveStatus wait_end(const std::string& id, std::chrono::milliseconds timeout = 60s)
+    {
+        auto s = wait_status(id, [](const msg::PrimitiveStatus& x) { return terminal(x.state()); }, timeout);
+        if (!s) {
+            msg::PrimitiveStatus none;
+            none.message("no terminal status within the timeout");
+            none.state(msg::PRIMITIVE_RUNNING);
+            return none;
+        }
+        return *s;
+    }
+    // Waits for `n` more RobotState samples; the newest is then in state().
+    bool wait_states(int n, std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        const long target = state_count_ + n;
+        return cv_.wait_for(lock, timeout, [&] { return state_count_ >= target; });
+    }
+    msg::RobotState state()
+    {
+        std::lock_guard lock(m_);
+        return state_;
+    }
+
+    // ArbitrationStatus for `robot` every 100 ms, as the arbiter's heartbeat.
+    void start_heartbeats(const std::string& robot = kRobot)
+    {
+        beating_ = true;
+        beat_thread_ = std::thread([this, robot] {
+            std::unique_lock lock(beat_m_);
+            while (beating_) {
+                msg::ArbitrationStatus s;
+                s.robot_id(robot);
+                heartbeat_->write(s);
+                beat_cv_.wait_for(lock, 100ms, [&] { return !beating_; });
+            }
+        });
+    }
+    void stop_heartbeats()
+    {
+        {
+            std::lock_guard lock(beat_m_);
+            beating_ = false;
+        }
+        beat_cv_.notify_all();
+        if (beat_thread_.joinable()) {
+            beat_thread_.join();
+        }
+    }
+
+    fs::path dir_;
+    std::vector<std::string> env_;
+    std::unique_ptr<Process> robot_;
+    std::unique_ptr<bus::Participant> participant_;
+    std::optional<bus::Publisher<msg::PrimitiveCommand>> commands_;
+    std::optional<bus::Publisher<msg::ArbitrationStatus>> heartbeat_;
+    std::optional<bus::Subscriber<msg::PrimitiveStatus>> statuses_;
+    std::optional<bus::Subscriber<msg::RobotState>> states_;
+    msg::RobotCapabilities caps_;
+
+    std::mutex m_;
+    std::condition_variable cv_;
+    std::vector<msg::PrimitiveStatus> status_log_;  // guarded by m_
+    msg::RobotState state_;                         // guarded by m_
+    long state_count_ = 0;                          // guarded by m_
+
+    std::mutex beat_m_;
+    std::condition_variable beat_cv_;
+    bool beating_ = false;  // guarded by beat_m_
+    std::thread beat_thread_;
+};
+
+TEST_F(RobotProcess, AdvertisesTableSixWithTypedParameters)
+{
+    start_robot();
+    EXPECT_EQ(caps_.robot_id(), kRobot);
+    EXPECT_EQ(caps_.robot_kind(), "mobile-vacuum");
+    std::vector<std::string> names;
+    for (const auto& p : caps_.primitives()) {
+        names.push_back(p.name());
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{"Goto", "AreaCoverage", "GoHome", "Move", "Turn", "Stop", "Vacuum"}));
+    const auto& vacuum = caps_.primitives().back();
+    ASSERT_EQ(vacuum.parameters().size(), 1u);
+    EXPECT_EQ(vacuum.parameters()[0].kind(), msg::PARAMETER_WORD);
+    EXPECT_EQ(vacuum.parameters()[0].words(), (std::vector<std::string>{"on", "off"}));
+    EXPECT_EQ(caps_.primitives()[3].parameters()[0].unit(), "m/s");
+}
+
+TEST_F(RobotProcess, RunsEveryPrimitive)
+{
+    start_robot();
+    start_heartbeats();
+
+    send("vac-on", "Vacuum", {word("state", "on")});
+    EXPECT_EQ(wait_end("vac-on").state(), msg::PRIMITIVE_SUCCEEDED);
+    ASSERT_TRUE(wait_states(2, 10s));
+    EXPECT_TRUE(state().vacuum_on());
+
+    // Across the box: a bump, the map learns it, the path is replanned; ~9 s simulated,
+    // longer than the deadman's 0.6 s wall, so the heartbeats keep it going.
+    send("goto", "Goto", {point("position", 3.5, 0.2)});
+    EXPECT_TRUE(wait_status("goto", [](const auto& s) { return s.state() == msg::PRIMITIVE_RUNNING; }, 10s));
+    const auto g = wait_end("goto");
+    EXPECT_EQ(g.state(), msg::PRIMITIVE_SUCCEEDED) << g.message();
+    ASSERT_TRUE(wait_states(2, 10s));
+    EXPECT_NEAR(state().pose().x(), 3.5, 0.06);
+    EXPECT_NEAR(state().pose().y(), 0.2, 0.06);
+
+    const double theta0 = state().pose().theta();
+    send("turn", "Turn", {scalar("angular_velocity", 1.0), scalar("duration", 1.0)});
+    EXPECT_EQ(wait_end("turn").state(), msg::PRIMITIVE_SUCCEEDED);
+    ASSERT_TRUE(wait_states(25, 10s));  // settled
+    EXPECT_NEAR(std::remainder(state().pose().theta() - theta0, 2 * M_PI), 1.0, 0.15);
+
+    const auto p0 = state().pose();
+    send("move", "Move", {scalar("velocity", 0.3), scalar("duration", 1.0)});
+    EXPECT_EQ(wait_end("move").state(), msg::PRIMITIVE_SUCCEEDED);
+    ASSERT_TRUE(wait_states(25, 10s));
+    EXPECT_NEAR(std::hypot(state().pose().x() - p0.x(), state().pose().y() - p0.y()), 0.3, 0.06);
+
+    send("cover", "AreaCoverage", {point("p0", 3.2, 0.8), point("p1", 4.2, 1.6)});
+    const auto c = wait_end("cover");
+    EXPECT_EQ(c.state(), msg::PRIMITIVE_SUCCEEDED) << c.message();
+    EXPECT_DOUBLE_EQ(c.progress(), 1.0);
+
+    send("vac-off", "Vacuum", {word("state", "off")});
+    EXPECT_EQ(wait_end("vac-off").state(), msg::PRIMITIVE_SUCCEEDED);
+
+    send("home", "GoHome");
+    const auto h = wait_end("home");
+    EXPECT_EQ(h.state(), msg::PRIMITIVE_SUCCEEDED) << h.message();
+    EXPECT_NE(h.message().find("docked"), std::string::npos) << h.message();
+    ASSERT_TRUE(wait_states(2, 10s));
+    EXPECT_EQ(state().pose().x(), 0.0);  // recalibrated at the station
+    EXPECT_EQ(state().pose().y(), 0.0);
+    EXPECT_FALSE(state().vacuum_on());
+
+    // Stop while a Goto runs: the Goto is preempted and the velocity is zero at once.
+    send("far", "Goto", {point("position", 1.5, -2.0)});
+    EXPECT_TRUE(wait_status("far", [](const auto& s) { return s.state() == msg::PRIMITIVE_RUNNING && s.progress() > 0.1; }, 20s));
+    send("stop", "Stop");
+    const auto far = wait_end("far");
+    EXPECT_EQ(far.state(), msg::PRIMITIVE_PREEMPTED);
+    EXPECT_NE(far.message().find("Stop"), std::string::npos) << far.message();
+    EXPECT_EQ(wait_end("stop").state(), msg::PRIMITIVE_SUCCEEDED);
+    ASSERT_TRUE(wait_states(2, 10s));
+    EXPECT_EQ(state().velocity().vx(), 0.0);
+    EXPECT_EQ(state().velocity().omega(), 0.0);
+    EXPECT_EQ(state().active_primitive(), "");
+}
+
+TEST_F(RobotProcess, RefusesBadCommandsAndDoesNotMove)
+{
+    start_robot();
+    start_heartbeats();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    struct Case {
+        const char* id;
+        std::string primitive;
+        std::vector<msg::Parameter> params;
+        const char* reason;
+    };
+    const std::vector<Case> cases = {
+        {"fly", "Fly", {}, "unknown primitive 'Fly'"},
+        {"nan", "Goto", {point("position", nan, 1.0)}, "parameter 'position' x = nan is not a finite number"},
+        {"fast", "Move", {scalar("velocity", 5.0)}, "parameter 'velocity' = 5 m/s is outside [-0.5, 0.5]"},
+        {"away", "Goto", {point("position", -2.0, 0.0)}, "(-2, 0) is outside the robot's map, x [-1, 7] y [-3, 3]"},
+        {"none", "Goto", {}, "parameter 'position' (a point) is missing"},
+        {"maybe", "Vacuum", {word("state", "maybe")}, "'maybe' is not one of 'on', 'off'"},
+        {"kind", "Turn", {word("angular_velocity", "left")}, "must be a scalar, got a word"},
+    };
+    for (const auto& c : cases) {
+        send(c.id, c.primitive, c.params);
+    }
+    for (const auto& c : cases) {
+        const auto s = wait_end(c.id, 20s);
+        EXPECT_EQ(s.state(), msg::PRIMITIVE_REJECTED) << c.id;
+        EXPECT_NE(s.message().find(c.reason), std::string::npos) << c.id << ": " << s.message();
+    }
+    ASSERT_TRUE(wait_states(25, 10s));
+    EXPECT_EQ(state().pose().x(), 0.0);
+    EXPECT_EQ(state().pose().y(), 0.0);
+    EXPECT_EQ(state().pose().theta(), 0.0);
+    EXPECT_EQ(state().velocity().vx(), 0.0);
+    EXPECT_EQ(state().active_primitive(), "");
+}
+
+TEST_F(RobotProcess, DeadmanStopsTheRobotWhenHeartbeatsStop)
+{
+    start_robot();
+    start_heartbeats("someone-else");  // another robot's heartbeat does not count
+    send("long", "Goto", {point("position", 5.5, -1.5)});
+    EXPECT_TRUE(wait_status("long", [](const auto& s) { return s.state() == msg::PRIMITIVE_RUNNING; }, 10s));
+    const auto s = wait_end("long", 20s);
+    EXPECT_EQ(s.state(), msg::PRIMITIVE_FAILED);
+    EXPECT_NE(s.message().find("deadman"), std::string::npos) << s.message();
+    ASSERT_TRUE(wait_states(2, 10s));
+    EXPECT_EQ(state().velocity().vx(), 0.0);
+    EXPECT_EQ(state().velocity().omega(), 0.0);
+    const auto stopped = state().pose();
+    EXPECT_GT(std::hypot(stopped.x(), stopped.y()), 0.05);  // it had started
+    EXPECT_LT(std::hypot(stopped.x() - 5.5, stopped.y() + 1.5), 5.0);
+    ASSERT_TRUE(wait_states(25, 10s));
+    EXPECT_EQ(state().pose().x(), stopped.x());  // and stays put
+    EXPECT_EQ(state().pose().y(), stopped.y());
+}
+
+TEST_F(RobotProcess, SignalStopsTheRunningPrimitiveAndExitsCleanly)
+{
+    start_robot();
+    start_heartbeats();
+    send("long", "Goto", {point("position", 5.5, -1.5)});
+    EXPECT_TRUE(wait_status("long", [](const auto& s) { return s.state() == msg::PRIMITIVE_RUNNING; }, 10s));
+    robot_->signal(SIGTERM);
+    const auto s = wait_end("long", 20s);
+    EXPECT_EQ(s.state(), msg::PRIMITIVE_PREEMPTED);
+    EXPECT_NE(s.message().find("shutdown"), std::string::npos) << s.message();
+    EXPECT_EQ(robot_->wait(20s), 0);
+}
+
+TEST_F(RobotProcess, BadWorldFileIsRefusedWithItsLine)
+{
+    std::ofstream(dir_ / "bad.world") << "room -1 -1 5 5\nbox 1 1 2\n";
+    std::ofstream(dir_ / "bad.yaml") << "world: bad.world\n";
+    Process p({"/bin/sh", "-c", bin_dir() + "/pbi-robot --config " + (dir_ / "bad.yaml").string() + " 2>&1"}, env_);
+    const auto line = p.read_line(20s);
+    ASSERT_TRUE(line);
+    EXPECT_NE(line->find("bad.world:2: 'box' takes 4 numbers (XMIN YMIN XMAX YMAX), got 3"), std::string::npos) << *line;
+    EXPECT_EQ(p.wait(20s), 2);
+}
+
+}  // namespace
+}  // namespace pbi::testing
