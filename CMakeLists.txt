@@ -31,12 +31,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Protobuf REQUIRED)
+# The chosen vendor is required; the other one, when installed, is built too for the
+# cross-vendor interop tests and benchmark (services always use the chosen one).
+find_package(fastcdr REQUIRED)   # both backends carry the CDR bytes of the fastddsgen types
 if(PBI_DDS STREQUAL "fastdds")
-  find_package(fastcdr REQUIRED)
   find_package(fastrtps REQUIRED)
+  find_package(CycloneDDS QUIET)
 else()
-  find_package(fastcdr REQUIRED)   # the Cyclone backend carries the same CDR bytes
   find_package(CycloneDDS REQUIRED)
+  find_package(fastrtps QUIET)
 endif()
 
 # Warnings for PBI's own targets (generated code is compiled without them).

@@ -1,13 +1,13 @@
-# pbi::bus: typed publish/subscribe with QoS by intent. The vendor is chosen by PBI_DDS;
-# only src/<vendor>_backend.cpp differs between the two builds.
-if(PBI_DDS STREQUAL "fastdds")
-  set(backend src/fastdds_backend.cpp)
-  set(vendor_libs fastrtps)
-else()
-  set(backend src/cyclonedds_backend.cpp)
-  set(vendor_libs CycloneDDS::ddsc)
+# pbi::bus: typed publish/subscribe with QoS by intent. Only src/<vendor>_backend.cpp
+# differs between vendors; pbi::bus is the one PBI_DDS chose. The other vendor's library
+# (pbi_bus_fastdds / pbi_bus_cyclonedds) is built when installed, for interop tests.
+set(bus_common src/config.cpp src/participant.cpp src/type_support.cpp)
+if(TARGET fastrtps)
+  pbi_library(bus_fastdds SOURCES ${bus_common} src/fastdds_backend.cpp
+    DEPS pbi::idl Threads::Threads PRIVATE_DEPS fastrtps)
 endif()
-pbi_library(bus
-  SOURCES src/config.cpp src/participant.cpp src/type_support.cpp ${backend}
-  DEPS pbi::idl Threads::Threads
-  PRIVATE_DEPS ${vendor_libs})
+if(TARGET CycloneDDS::ddsc)
+  pbi_library(bus_cyclonedds SOURCES ${bus_common} src/cyclonedds_backend.cpp
+    DEPS pbi::idl Threads::Threads PRIVATE_DEPS CycloneDDS::ddsc)
+endif()
+add_library(pbi::bus ALIAS pbi_bus_${PBI_DDS})

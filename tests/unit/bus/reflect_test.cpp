@@ -32,6 +32,41 @@ TEST(Reflect, EveryTypeRoundTripsThroughJsonWithEveryFieldSet)
     EXPECT_EQ(types, declared);
 }
 
+// Fast DDS 2.9 and Cyclone DDS 0.10 agree on the wire only for @final types (RECIPES.md),
+// and the Cyclone backend finds keys in key-only payloads because key fields come first.
+TEST(Reflect, EveryIdlStructIsFinalWithItsKeyFieldsFirst)
+{
+    std::ifstream idl(PBI_IDL_FILE);
+    std::string previous;
+    std::string line;
+    int structs = 0;
+    while (std::getline(idl, line)) {
+        if (line.rfind("struct ", 0) == 0) {
+            ++structs;
+            EXPECT_EQ(previous, "@final") << line;
+            const std::string name = line.substr(7, line.find(' ', 7) - 7);
+            bool seen_plain_field = false;
+            while (std::getline(idl, line) && line.rfind("};", 0) != 0) {
+                const auto text = line.substr(0, line.find("//"));
+                if (text.find(';') == std::string::npos) {
+                    continue;
+                }
+                if (text.find("@key") != std::string::npos) {
+                    EXPECT_FALSE(seen_plain_field) << name << ": key field after another field: " << line;
+                } else {
+                    seen_plain_field = true;
+                }
+            }
+        }
+        EXPECT_EQ(line.find("@appendable"), std::string::npos) << line;
+        EXPECT_EQ(line.find("@mutable"), std::string::npos) << line;
+        if (line.find_first_not_of(" ") != std::string::npos) {
+            previous = line;
+        }
+    }
+    EXPECT_GT(structs, 20);
+}
+
 TEST(Reflect, JsonUsesFieldNamesAndEnumNames)
 {
     RobotState s;
