@@ -82,7 +82,11 @@ void SimulatedRobot::advance(double dt)
     const double half = d.wheel_base / 2;
     double vl = v_ - w_ * half, vr = v_ + w_ * half;
     const Pose next = integrate(pose_, v_ * dt, w_ * dt);
-    blocked_ = std::abs(v_) > 1e-9 && world_.collides(next.position(), d.radius);
+    // Probe at the commanded speed too: a robot held against a wall by its motors stays
+    // stalled there instead of creeping on at the ramp's first small step.
+    const double probe = std::copysign(std::max(std::abs(v_), std::abs(v_cmd_)), v_) * dt;
+    blocked_ = std::abs(v_) > 1e-9 && (world_.collides(next.position(), d.radius) ||
+                                       world_.collides(integrate(pose_, probe, w_ * dt).position(), d.radius));
     if (blocked_) {
         // The disc can still spin in place; the translation is blocked and the
         // wheels stall in the common mode.

@@ -1,3 +1,4 @@
 pbi_test(robot_test
-  SOURCES mobile_executor_test.cpp
+  SOURCES world_test.cpp sim_test.cpp planner_test.cpp executor_test.cpp mobile_executor_test.cpp node_test.cpp
   DEPS pbi::robot)
+target_compile_definitions(robot_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

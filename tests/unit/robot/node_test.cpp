@@ -1,0 +1,199 @@
+// RobotNode without a bus: a recording Outputs and a hand-driven wall clock.
+#include <gtest/gtest.h>
+
+#include "robot/node.hpp"
+#include "test_util.hpp"
+
+namespace pbi::robot {
+namespace {
+
+using test::call;
+using test::point;
+using test::scalar;
+
+struct Recorder : Outputs {
+    std::vector<msg::RobotCapabilities> caps;
+    std::vector<msg::RobotState> states;
+    std::vector<msg::GridMap> maps;
+    std::vector<msg::PrimitiveStatus> statuses;
+    void capabilities(const msg::RobotCapabilities& c) override { caps.push_back(c); }
+    void state(const msg::RobotState& s) override { states.push_back(s); }
+    void map(const msg::GridMap& m) override { maps.push_back(m); }
+    void status(const msg::PrimitiveStatus& s) override { statuses.push_back(s); }
+    std::optional<msg::PrimitiveStatus> last(const std::string& id) const
+    {
+        std::optional<msg::PrimitiveStatus> f;
+        for (const auto& s : statuses) {
+            if (s.command_id() == id) {
+                f = s;
+            }
+        }
+        return f;
+    }
+};
+
+class Node : public ::testing::Test {
+protected:
+    Node()
+    {
+        auto w = parse_world("room -1 -3 7 3\n", "n.world");
+        MobileParams p;
+        p.map = {.resolution = 0.05, .origin = {-1, -3}, .width = 160, .height = 120};
+        config_.robot_id = "cye";
+        config_.deadman_timeout = 1.0;
+        config_.time_scale = 2.0;  // 50 Hz simulated = 100 ticks per wall second
+        node_ = std::make_unique<RobotNode>(config_, make_simulated_executor(*w, {}, p), out_, [this] { return now_; },
+                                            1'000'000'000'000);
+        node_->activate();
+    }
+    // Ticks for `seconds` of wall time at the node's period.
+    void run_wall(double seconds, const std::function<void()>& each = {})
+    {
+        const int64_t end = now_ + static_cast<int64_t>(seconds * 1e9);
+        while (now_ < end) {
+            now_ += node_->tick_period_wall_ns();
+            if (each) {
+                each();
+            }
+            node_->tick();
+        }
+    }
+    msg::PrimitiveCommand command(const std::string& id, msg::PrimitiveCall c, const std::string& robot = "cye")
+    {
+        msg::PrimitiveCommand m;
+        m.robot_id(robot);
+        m.command_id(id);
+        m.call(std::move(c));
+        return m;
+    }
+    msg::ArbitrationStatus heartbeat(const std::string& robot = "cye")
+    {
+        msg::ArbitrationStatus s;
+        s.robot_id(robot);
+        return s;
+    }
+
+    NodeConfig config_;
+    Recorder out_;
+    int64_t now_ = 5'000'000'000;
+    std::unique_ptr<RobotNode> node_;
+};
+
+TEST_F(Node, ActivationAdvertisesAndPublishes)
+{
+    ASSERT_EQ(out_.caps.size(), 1u);
+    EXPECT_EQ(out_.caps[0].robot_id(), "cye");
+    EXPECT_EQ(out_.caps[0].robot_kind(), "mobile-vacuum");
+    ASSERT_EQ(out_.maps.size(), 1u);
+    EXPECT_EQ(out_.maps[0].width(), 160u);
+    EXPECT_EQ(out_.maps[0].occupancy().size(), 160u * 120u);
+    ASSERT_EQ(out_.states.size(), 1u);
+    EXPECT_EQ(out_.states[0].stamp(), 1'000'000'000'000);
+    EXPECT_EQ(node_->tick_period_wall_ns(), 10'000'000);  // 1 / (50 Hz * 2)
+}
+
+TEST_F(Node, StatesEveryTickStampedInSimulatedTime)
+{
+    run_wall(1.0);
+    EXPECT_EQ(out_.states.size(), 101u);  // 100 ticks + the first
+    // 100 ticks of 20 ms simulated: 2 s after the epoch.
+    EXPECT_EQ(out_.states.back().stamp(), 1'000'000'000'000 + 2'000'000'000);
+}
+
+TEST_F(Node, DeadmanStopsAMovingRobotWithoutHeartbeats)
+{
+    node_->on_command(command("m", call("Move", {scalar("velocity", 0.3), scalar("duration", 30)})));
+    run_wall(0.9);
+    EXPECT_FALSE(node_->deadman_tripped());
+    EXPECT_GT(out_.states.back().velocity().vx(), 0.2);
+    run_wall(0.2);
+    ASSERT_TRUE(node_->deadman_tripped());
+    const auto s = out_.last("m");
+    ASSERT_TRUE(s);
+    EXPECT_EQ(s->state(), msg::PRIMITIVE_FAILED);
+    EXPECT_NE(s->message().find("deadman: no PrimitiveCommand or ArbitrationStatus heartbeat for 1.0"), std::string::npos)
+        << s->message();
+    EXPECT_EQ(out_.states.back().velocity().vx(), 0.0);
+}
+
+TEST_F(Node, HeartbeatsKeepItGoingAndOtherRobotsDoNotCount)
+{
+    node_->on_command(command("m", call("Move", {scalar("velocity", 0.3), scalar("duration", 30)})));
+    int n = 0;
+    run_wall(3.0, [&] {
+        if (++n % 50 == 0) {  // every 0.5 s of wall time
+            EXPECT_TRUE(node_->on_heartbeat(heartbeat()));
+        }
+    });
+    EXPECT_FALSE(node_->deadman_tripped());
+    EXPECT_EQ(out_.last("m")->state(), msg::PRIMITIVE_RUNNING);
+    run_wall(3.0, [&] { EXPECT_FALSE(node_->on_heartbeat(heartbeat("yellow"))); });
+    EXPECT_TRUE(node_->deadman_tripped());
+    EXPECT_EQ(out_.last("m")->state(), msg::PRIMITIVE_FAILED);
+}
+
+TEST_F(Node, AnIdleRobotNeedsNoHeartbeat)
+{
+    run_wall(5.0);
+    EXPECT_FALSE(node_->deadman_tripped());
+    EXPECT_TRUE(out_.statuses.empty());
+}
+
+TEST_F(Node, ANewCommandAfterTheDeadmanRunsAgain)
+{
+    node_->on_command(command("m", call("Move", {scalar("velocity", 0.3), scalar("duration", 30)})));
+    run_wall(1.5);
+    ASSERT_TRUE(node_->deadman_tripped());
+    node_->on_command(command("g", call("Goto", {point("position", 0.5, 0.0)})));
+    EXPECT_FALSE(node_->deadman_tripped());
+    run_wall(0.5);
+    EXPECT_EQ(out_.last("g")->state(), msg::PRIMITIVE_RUNNING);
+}
+
+TEST_F(Node, CommandsForAnotherRobotAreIgnored)
+{
+    EXPECT_FALSE(node_->on_command(command("x", call("Move", {scalar("velocity", 0.3)}), "yellow")));
+    run_wall(0.5);
+    EXPECT_TRUE(out_.statuses.empty());
+    EXPECT_EQ(out_.states.back().pose().x(), 0.0);
+}
+
+TEST_F(Node, StopShowsZeroVelocityAtOnce)
+{
+    node_->on_command(command("m", call("Move", {scalar("velocity", 0.3), scalar("duration", 30)})));
+    run_wall(0.5, [&] { node_->on_heartbeat(heartbeat()); });
+    ASSERT_GT(out_.states.back().velocity().vx(), 0.2);
+    const auto before = out_.states.size();
+    node_->on_command(command("s", call("Stop")));
+    ASSERT_EQ(out_.states.size(), before + 1);  // published with the Stop, not at the next tick
+    EXPECT_EQ(out_.states.back().velocity().vx(), 0.0);
+    EXPECT_EQ(out_.last("m")->state(), msg::PRIMITIVE_PREEMPTED);
+    EXPECT_EQ(out_.last("s")->state(), msg::PRIMITIVE_SUCCEEDED);
+}
+
+TEST_F(Node, DeactivationBrakesFirstAndRefusesLaterCommands)
+{
+    node_->on_command(command("m", call("Move", {scalar("velocity", 0.3), scalar("duration", 30)})));
+    run_wall(0.5, [&] { node_->on_heartbeat(heartbeat()); });
+    node_->deactivate("shutdown: test");
+    EXPECT_EQ(out_.last("m")->state(), msg::PRIMITIVE_PREEMPTED);
+    EXPECT_EQ(out_.last("m")->message(), "shutdown: test");
+    EXPECT_EQ(out_.states.back().velocity().vx(), 0.0);
+    node_->on_command(command("late", call("Move", {scalar("velocity", 0.3)})));
+    EXPECT_EQ(out_.last("late")->state(), msg::PRIMITIVE_REJECTED);
+    const auto n = out_.states.size();
+    run_wall(0.2);
+    EXPECT_EQ(out_.states.size(), n);  // inactive: no more ticks
+}
+
+TEST_F(Node, MapIsPublishedWhenItChangesAtMostEveryPeriod)
+{
+    node_->on_command(command("m", call("Move", {scalar("velocity", 0.3), scalar("duration", 30)})));
+    run_wall(3.0, [&] { node_->on_heartbeat(heartbeat()); });
+    // 1 at activation, then one per second of wall time while the map changes.
+    EXPECT_GE(out_.maps.size(), 3u);
+    EXPECT_LE(out_.maps.size(), 4u);
+}
+
+}  // namespace
+}  // namespace pbi::robot
