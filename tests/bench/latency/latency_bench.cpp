@@ -1,11 +1,15 @@
 // pbi-bench-latency: round-trip latency of the bus between two processes (ping-pong),
-// 64 B and 4 KiB samples, and in the same run Cyclone DDS's own `ddsperf ping/pong` as
+// 64 B and 4 KiB samples, on each DDS vendor and across them (a Fast DDS ping answered
+// by a Cyclone DDS pong), and in the same run Cyclone DDS's own `ddsperf ping/pong` as
 // the yardstick, with the ratio of the medians.
 //
 //   pbi-bench-latency [--quick] [--seconds S] [--no-ddsperf]
 //
-// Figures (last lines): BENCH latency_<vendor>_<size>_{p50,p99,max} us,
-// BENCH ddsperf_<size>_{p50,p99,max} us, BENCH latency_<size>_p50_ratio_vs_ddsperf x.
+// The ping and pong processes are pbi-latency-peer-<vendor> (this source built on each
+// vendor's bus) in build/bin. Figures (last lines):
+//   BENCH latency_<pair>_<size>_{p50,p99,max} us   pair: fastdds, cyclonedds, fastdds_to_cyclonedds
+//   BENCH ddsperf_<size>_{p50,p99,max} us
+//   BENCH latency_<vendor>_<size>_p50_ratio_vs_ddsperf x
 #include <signal.h>
 
 #include <algorithm>
@@ -13,6 +17,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -170,10 +175,34 @@ Figures ddsperf(std::size_t size, int domain, double seconds)
     return f;
 }
 
-void print(const std::string& prefix, const Figures& f)
+// --ping: measure against a running pong and print "RESULT <count> <p50> <p99> <max>".
+int run_ping(std::size_t size, double seconds)
 {
-    std::printf("BENCH %s_p50 %.1f us\nBENCH %s_p99 %.1f us\nBENCH %s_max %.1f us\n", prefix.c_str(), f.p50,
-                prefix.c_str(), f.p99, prefix.c_str(), f.max);
+    bus::Participant p(bus::BusConfig::from_env("pbi-latency-ping"));
+    const Figures f = ping(p, size, std::chrono::duration<double>(seconds));
+    std::printf("RESULT %zu %.3f %.3f %.3f\n", f.count, f.p50, f.p99, f.max);
+    return f.count > 0 ? 0 : 1;
+}
+
+// Runs one ping process against one pong process, each built on the given vendor.
+Figures measure(const std::string& bin, const std::string& ping_vendor, const std::string& pong_vendor,
+                std::size_t size, double seconds)
+{
+    testing::Process pong({bin + "/pbi-latency-peer-" + pong_vendor, "--pong"});
+    if (!pong.wait_for_line("ready", 20s)) {
+        std::cerr << "pbi-bench-latency: the " << pong_vendor << " pong did not start\n";
+        return {};
+    }
+    testing::Process pinger({bin + "/pbi-latency-peer-" + ping_vendor, "--ping", std::to_string(size), "--seconds",
+                             std::to_string(seconds)});
+    Figures f;
+    if (auto line = pinger.wait_for_line("RESULT", std::chrono::milliseconds(static_cast<int>(seconds * 1000) + 60000))) {
+        std::sscanf(line->c_str(), "RESULT %zu %lf %lf %lf", &f.count, &f.p50, &f.p99, &f.max);
+    }
+    pinger.wait(20s);
+    pong.signal(SIGTERM);
+    pong.wait(20s);
+    return f;
 }
 
 }  // namespace
@@ -184,14 +213,19 @@ int main(int argc, char** argv)
     bool quick = false;
     bool pong_role = false;
     bool no_ddsperf = false;
+    std::size_t ping_size = 0;
     double seconds = 5;
-    app.add_flag("--quick", quick, "One second per size");
-    app.add_option("--seconds", seconds, "Seconds of ping-pong per size")->capture_default_str();
+    app.add_flag("--quick", quick, "One second per measurement");
+    app.add_option("--seconds", seconds, "Seconds of ping-pong per measurement")->capture_default_str();
     app.add_flag("--no-ddsperf", no_ddsperf, "Skip the ddsperf yardstick");
     app.add_flag("--pong", pong_role, "Internal: be the pong process");
+    app.add_option("--ping", ping_size, "Internal: be the ping process with samples of this size");
     CLI11_PARSE(app, argc, argv);
     if (pong_role) {
         return run_pong();
+    }
+    if (ping_size > 0) {
+        return run_ping(ping_size, seconds);
     }
     if (quick) {
         seconds = 1;
@@ -200,50 +234,66 @@ int main(int argc, char** argv)
     const std::string partition = "bench-" + std::to_string(getpid());
     setenv("PBI_PARTITION", partition.c_str(), 1);
     const bus::BusConfig config = bus::BusConfig::from_env("pbi-bench-latency");
-    testing::Process pong({"/proc/self/exe", "--pong"});
-    if (!pong.wait_for_line("ready", 20s)) {
-        std::cerr << "pbi-bench-latency: the pong process did not start\n";
-        return 1;
-    }
-    const std::string vendor = bus::Participant::vendor();
-    const bool have_ddsperf = !no_ddsperf && access("/usr/bin/ddsperf", X_OK) == 0;
-    std::vector<std::string> lines;
-    struct Result {
-        std::string label;
-        Figures ours, yardstick;
+    const std::string bin = testing::bin_dir();
+    struct Pair {
+        std::string name, ping, pong;
     };
-    std::vector<Result> results;
-    {
-        bus::Participant p(config);
-        for (std::size_t size : {std::size_t{64}, std::size_t{4096}}) {
-            const std::string label = size == 64 ? "64B" : "4KiB";
-            Result r{label, ping(p, size, std::chrono::duration<double>(seconds)), {}};
-            std::printf("# %s %s: %zu round trips, p50 %.1f us, p99 %.1f us, max %.1f us\n", vendor.c_str(),
-                        label.c_str(), r.ours.count, r.ours.p50, r.ours.p99, r.ours.max);
-            results.push_back(r);
+    std::vector<Pair> pairs;
+    for (const char* v : {"fastdds", "cyclonedds"}) {
+        if (access((bin + "/pbi-latency-peer-" + v).c_str(), X_OK) == 0) {
+            pairs.push_back({v, v, v});
         }
     }
-    pong.signal(SIGTERM);
-    pong.wait(10s);
+    if (pairs.size() == 2) {
+        pairs.push_back({"fastdds_to_cyclonedds", "fastdds", "cyclonedds"});
+    }
+    if (pairs.empty()) {
+        std::cerr << "pbi-bench-latency: no pbi-latency-peer-<vendor> in " << bin << '\n';
+        return 1;
+    }
+    const bool have_ddsperf = !no_ddsperf && access("/usr/bin/ddsperf", X_OK) == 0;
+    const std::vector<std::pair<std::string, std::size_t>> sizes{{"64B", 64}, {"4KiB", 4096}};
+    std::vector<std::string> figures;
+    std::map<std::string, double> p50;  // "<pair>_<size>" -> p50
+    bool ok = true;
+    auto record = [&](const std::string& prefix, const Figures& f) {
+        char line[256];
+        for (auto [what, value] : {std::pair{"p50", f.p50}, std::pair{"p99", f.p99}, std::pair{"max", f.max}}) {
+            std::snprintf(line, sizeof line, "BENCH %s_%s %.1f us", prefix.c_str(), what, value);
+            figures.push_back(line);
+        }
+        std::printf("# %s: %zu round trips, p50 %.1f us, p99 %.1f us, max %.1f us\n", prefix.c_str(), f.count, f.p50,
+                    f.p99, f.max);
+        std::fflush(stdout);
+    };
+    for (const auto& pair : pairs) {
+        for (const auto& [label, size] : sizes) {
+            const Figures f = measure(bin, pair.ping, pair.pong, size, seconds);
+            ok = ok && f.count > 0;
+            record("latency_" + pair.name + "_" + label, f);
+            p50[pair.name + "_" + label] = f.p50;
+        }
+    }
     if (have_ddsperf) {
         // Its own domain, so that its discovery traffic never meets PBI's.
         const int domain = (config.domain_id + 117) % 233;
-        for (auto& r : results) {
-            r.yardstick = ddsperf(r.label == "64B" ? 64 : 4096, domain, seconds);
-            std::printf("# ddsperf %s: %zu round trips, p50 %.1f us, p99 %.1f us, max %.1f us\n", r.label.c_str(),
-                        r.yardstick.count, r.yardstick.p50, r.yardstick.p99, r.yardstick.max);
+        for (const auto& [label, size] : sizes) {
+            const Figures f = ddsperf(size, domain, seconds);
+            record("ddsperf_" + label, f);
+            for (const char* v : {"fastdds", "cyclonedds"}) {
+                if (p50.contains(std::string(v) + "_" + label) && f.p50 > 0) {
+                    char line[256];
+                    std::snprintf(line, sizeof line, "BENCH latency_%s_%s_p50_ratio_vs_ddsperf %.2f x", v,
+                                  label.c_str(), p50[std::string(v) + "_" + label] / f.p50);
+                    figures.push_back(line);
+                }
+            }
         }
     } else {
         std::printf("# ddsperf not run (%s)\n", no_ddsperf ? "--no-ddsperf" : "/usr/bin/ddsperf not installed");
     }
-    bool ok = true;
-    for (const auto& r : results) {
-        print("latency_" + vendor + "_" + r.label, r.ours);
-        ok = ok && r.ours.count > 0;
-        if (have_ddsperf && r.yardstick.count > 0) {
-            print("ddsperf_" + r.label, r.yardstick);
-            std::printf("BENCH latency_%s_p50_ratio_vs_ddsperf %.2f x\n", r.label.c_str(), r.ours.p50 / r.yardstick.p50);
-        }
+    for (const auto& f : figures) {
+        std::puts(f.c_str());
     }
     return ok ? 0 : 1;
 }
