@@ -1,10 +1,14 @@
 #!/bin/sh
-# Installs what PBI needs, builds it and runs every test. The README's test command;
-# .ci/run calls it and nothing else. Run as root on Debian 12.
+# Installs what PBI needs, builds it and runs every test, on each DDS vendor: Fast DDS in
+# build/, Cyclone DDS in build-cyclonedds/ (PBI_VENDORS="fastdds" for one). The README's
+# test command; .ci/run calls it and nothing else. Run as root on Debian 12.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/deploy/install-deps.sh"
-"$root/deploy/build.sh"
-build=${PBI_BUILD_DIR:-$root/build}
-cd "$build"
-ctest --output-on-failure -j "$(nproc)" --timeout 600
+for vendor in ${PBI_VENDORS:-fastdds cyclonedds}; do
+  if [ "$vendor" = fastdds ]; then build=$root/build; else build=$root/build-$vendor; fi
+  echo "== $vendor: building in $build" >&2
+  PBI_DDS=$vendor PBI_BUILD_DIR=$build "$root/deploy/build.sh"
+  echo "== $vendor: testing" >&2
+  (cd "$build" && ctest --output-on-failure -j "$(nproc)" --timeout 600)
+done
