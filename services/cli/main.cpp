@@ -10,6 +10,9 @@
 #ifdef PBI_HAVE_MODEL_VERBS
 #include "model_verbs.hpp"
 #endif
+#ifdef PBI_HAVE_RECORD_VERBS
+#include "record_verbs.hpp"
+#endif
 
 int main(int argc, char** argv)
 {
@@ -26,6 +29,9 @@ int main(int argc, char** argv)
     pbi::cli::add_up_verb(app, exit_code);
 #ifdef PBI_HAVE_MODEL_VERBS
     pbi::cli::add_model_verbs(app);
+#endif
+#ifdef PBI_HAVE_RECORD_VERBS
+    pbi::cli::add_record_verbs(app, config, exit_code);
 #endif
     // The bus settings are read before any verb's callback runs.
     app.parse_complete_callback([&] {
