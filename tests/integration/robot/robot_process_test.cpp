@@ -235,6 +235,14 @@ TEST_F(RobotProcess, AdvertisesTableSixWithTypedParameters)
     EXPECT_EQ(vacuum.parameters()[0].kind(), msg::PARAMETER_WORD);
     EXPECT_EQ(vacuum.parameters()[0].words(), (std::vector<std::string>{"on", "off"}));
     EXPECT_EQ(caps_.primitives()[3].parameters()[0].unit(), "m/s");
+
+    auto maps = participant_->subscriber(bus::topics::kRobotMap);
+    const auto m = maps.wait_for_sample(20s);
+    ASSERT_TRUE(m) << "no GridMap";
+    EXPECT_EQ(m->robot_id(), kRobot);
+    EXPECT_EQ(m->width(), 160u);  // extent [-1, -3, 7, 3] at 0.05 m
+    EXPECT_EQ(m->height(), 120u);
+    EXPECT_EQ(m->occupancy().size(), 160u * 120u);
 }
 
 TEST_F(RobotProcess, RunsEveryPrimitive)
@@ -256,6 +264,23 @@ TEST_F(RobotProcess, RunsEveryPrimitive)
     ASSERT_TRUE(wait_states(2, 10s));
     EXPECT_NEAR(state().pose().x(), 3.5, 0.06);
     EXPECT_NEAR(state().pose().y(), 0.2, 0.06);
+    {
+        // The bump on the box (x 2.2..2.6, y -0.3..0.3) shows in the robot's map.
+        auto maps = participant_->subscriber(bus::topics::kRobotMap);
+        int occupied_near_box = 0;
+        for (auto m = maps.wait_for_sample(10s); m && occupied_near_box == 0; m = maps.wait_for_sample(3s)) {
+            for (uint32_t j = 0; j < m->height(); ++j) {
+                for (uint32_t i = 0; i < m->width(); ++i) {
+                    const double x = m->origin().x() + (i + 0.5) * m->resolution();
+                    const double y = m->origin().y() + (j + 0.5) * m->resolution();
+                    if (m->occupancy()[j * m->width() + i] > 0.65f && std::abs(x - 2.4) < 0.4 && std::abs(y) < 0.5) {
+                        ++occupied_near_box;
+                    }
+                }
+            }
+        }
+        EXPECT_GT(occupied_near_box, 0);
+    }
 
     const double theta0 = state().pose().theta();
     send("turn", "Turn", {scalar("angular_velocity", 1.0), scalar("duration", 1.0)});
