@@ -1,0 +1,67 @@
+// The bus side of recording and replay: readers that hand every sample's CDR bytes to a
+// Recorder, and a ReplaySink that writes recorded bytes back onto the bus. The bytes on
+// the wire and in the file are the same (encapsulation header + XCDR1 of the @final
+// types), so a replay is byte-exact; samples keep their own `stamp` fields, the time the
+// original writer put in them.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bus/bus.hpp"
+#include "record/recorder.hpp"
+#include "record/replayer.hpp"
+
+namespace pbi::record {
+
+struct BusTopic {
+    std::string name;
+    bus::Intent intent;
+    const bus::TypeOps* ops;
+};
+
+// Every PBI topic (bus::for_each_topic).
+const std::vector<BusTopic>& bus_topics();
+const BusTopic* find_bus_topic(const std::string& name);
+
+// Subscribes to `topics` and pushes every sample into `recorder` from the middleware
+// callback (encode + enqueue, nothing else). Borrows both; destroy it before
+// recorder.stop() so that no callback runs during the stop.
+class BusRecorder {
+public:
+    BusRecorder(bus::Participant& participant, Recorder& recorder, const std::vector<const BusTopic*>& topics);
+    ~BusRecorder();
+    BusRecorder(const BusRecorder&) = delete;
+    BusRecorder& operator=(const BusRecorder&) = delete;
+    // How many topics are subscribed.
+    std::size_t readers() const { return readers_.size(); }
+
+private:
+    std::vector<std::unique_ptr<bus::detail::Reader>> readers_;
+};
+
+// Writes replayed messages onto the bus. prepare() refuses channels whose topic is not a
+// PBI topic, whose schema name is not that topic's type, or whose encoding is not cdr.
+class BusReplaySink final : public ReplaySink {
+public:
+    // Borrows the participant. Before the first message of a channel, waits up to
+    // `match_wait` for a reader to match its writer.
+    BusReplaySink(bus::Participant& participant, bus::Timeout match_wait);
+    ~BusReplaySink() override;
+    Status prepare(const Channel& channel, const Schema& schema) override;
+    Status publish(const Channel& channel, const Message& message) override;
+    std::string state_key(const Channel& channel, const Message& message) override;
+    // Waits for reliable writers' acknowledgements (before exiting); false at the timeout.
+    bool wait_for_acknowledgments(bus::Timeout timeout);
+
+private:
+    struct Out;
+    bus::Participant& participant_;
+    const bus::Timeout match_wait_;
+    std::map<uint16_t, std::unique_ptr<Out>> out_;
+    bool waited_ = false;
+};
+
+}  // namespace pbi::record

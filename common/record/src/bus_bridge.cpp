@@ -1,0 +1,167 @@
+#include "record/bus_bridge.hpp"
+
+#include <chrono>
+
+namespace pbi::record {
+
+namespace {
+
+uint64_t wall_ns()
+{
+    return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count());
+}
+
+// A sample owned through its TypeOps.
+struct Sample {
+    explicit Sample(const bus::TypeOps& o) : ops(o), data(o.create()) {}
+    ~Sample() { ops.destroy(data); }
+    Sample(const Sample&) = delete;
+    Sample& operator=(const Sample&) = delete;
+    const bus::TypeOps& ops;
+    void* data;
+};
+
+}  // namespace
+
+const std::vector<BusTopic>& bus_topics()
+{
+    static const std::vector<BusTopic> all = [] {
+        std::vector<BusTopic> t;
+        bus::for_each_topic([&]<class T>(const bus::Topic<T>& topic) {
+            t.push_back(BusTopic{topic.name, topic.intent, &bus::type_ops<T>()});
+        });
+        return t;
+    }();
+    return all;
+}
+
+const BusTopic* find_bus_topic(const std::string& name)
+{
+    for (const auto& t : bus_topics()) {
+        if (t.name == name) {
+            return &t;
+        }
+    }
+    return nullptr;
+}
+
+BusRecorder::BusRecorder(bus::Participant& participant, Recorder& recorder, const std::vector<const BusTopic*>& topics)
+{
+    for (const BusTopic* t : topics) {
+        const std::size_t index =
+            recorder.add_topic(RecordedTopic{t->name, t->ops->type_name, std::string(bus::to_string(t->intent))});
+        const bus::TypeOps* ops = t->ops;
+        readers_.push_back(participant.reader(
+            t->name.c_str(), t->intent, *ops, [&recorder, index, ops](const void* sample, const bus::SampleInfo& info) {
+                if (!info.valid_data) {
+                    return;  // a disposal carries no sample to record
+                }
+                std::vector<std::byte> bytes(bus::encoded_size(*ops, sample));
+                const std::size_t n = bus::encode(*ops, sample, reinterpret_cast<char*>(bytes.data()), bytes.size());
+                bytes.resize(n);
+                const uint64_t publish = info.source_timestamp_ns > 0 ? static_cast<uint64_t>(info.source_timestamp_ns)
+                                                                      : wall_ns();
+                recorder.push(index, wall_ns(), publish, std::move(bytes));
+            }));
+    }
+}
+
+BusRecorder::~BusRecorder() = default;
+
+struct BusReplaySink::Out {
+    const BusTopic* topic;
+    std::unique_ptr<bus::detail::Writer> writer;
+    std::unique_ptr<Sample> sample;
+};
+
+BusReplaySink::BusReplaySink(bus::Participant& participant, bus::Timeout match_wait)
+    : participant_(participant), match_wait_(match_wait)
+{
+}
+
+BusReplaySink::~BusReplaySink() = default;
+
+Status BusReplaySink::prepare(const Channel& channel, const Schema& schema)
+{
+    const BusTopic* t = find_bus_topic(channel.topic);
+    if (t == nullptr) {
+        return Status::error("channel " + std::to_string(channel.id) + " '" + channel.topic +
+                             "' is not a PBI topic; not replayed");
+    }
+    if (schema.name != t->ops->type_name) {
+        return Status::error("channel '" + channel.topic + "' has schema '" + schema.name + "', expected '" +
+                             t->ops->type_name + "'; not replayed");
+    }
+    if (channel.message_encoding != "cdr") {
+        return Status::error("channel '" + channel.topic + "' has message encoding '" + channel.message_encoding +
+                             "', expected 'cdr'; not replayed");
+    }
+    auto out = std::make_unique<Out>();
+    out->topic = t;
+    out->writer = participant_.writer(t->name.c_str(), t->intent, *t->ops);
+    out->sample = std::make_unique<Sample>(*t->ops);
+    out_[channel.id] = std::move(out);
+    return {};
+}
+
+Status BusReplaySink::publish(const Channel& channel, const Message& message)
+{
+    const auto it = out_.find(channel.id);
+    if (it == out_.end()) {
+        return Status::error("channel " + std::to_string(channel.id) + " was not prepared");
+    }
+    Out& o = *it->second;
+    if (!waited_) {
+        // Before the first message, give every writer's readers the same deadline to
+        // match; publish anyway after it (a recorder may join later).
+        waited_ = true;
+        const auto deadline = bus::Clock::now() + match_wait_;
+        for (auto& [id, w] : out_) {
+            const auto left = std::max(bus::Timeout::zero(),
+                                       std::chrono::duration_cast<bus::Timeout>(deadline - bus::Clock::now()));
+            (void)w->writer->wait_for_matched(1, left);
+        }
+    }
+    if (!bus::decode(*o.topic->ops, o.sample->data, reinterpret_cast<const char*>(message.data.data()),
+                     message.data.size())) {
+        return Status::error("channel '" + channel.topic + "' message " + std::to_string(message.sequence) +
+                             " at log time " + std::to_string(message.log_time) + ": not a valid " +
+                             o.topic->ops->type_name + " (" + std::to_string(message.data.size()) + " bytes)");
+    }
+    bus::Status st = o.writer->write(o.sample->data);
+    if (!st) {
+        return Status::error(channel.topic + ": " + st.message);
+    }
+    return {};
+}
+
+std::string BusReplaySink::state_key(const Channel& channel, const Message& message)
+{
+    const BusTopic* t = find_bus_topic(channel.topic);
+    if (t == nullptr || !t->ops->has_key) {
+        return {};
+    }
+    Sample s(*t->ops);
+    if (!bus::decode(*t->ops, s.data, reinterpret_cast<const char*>(message.data.data()), message.data.size())) {
+        return {};
+    }
+    const std::vector<char> k = bus::encode_key(*t->ops, s.data);
+    return std::string(k.begin(), k.end());
+}
+
+bool BusReplaySink::wait_for_acknowledgments(bus::Timeout timeout)
+{
+    const auto deadline = bus::Clock::now() + timeout;
+    bool all = true;
+    for (auto& [id, o] : out_) {
+        if (bus::qos_for(o->topic->intent).reliable) {
+            const auto left = std::max(bus::Timeout::zero(), std::chrono::duration_cast<bus::Timeout>(deadline - bus::Clock::now()));
+            all = o->writer->wait_for_acknowledgments(left) && all;
+        }
+    }
+    return all;
+}
+
+}  // namespace pbi::record
