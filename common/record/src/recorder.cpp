@@ -131,6 +131,7 @@ Status Recorder::write_one(detail::Queued& q)
         std::lock_guard lock(mutex_);
         if (st) {
             ++counters_.written;
+            written_cv_.notify_all();
         }
         if (chunked || split) {
             ++counters_.chunks;
@@ -175,6 +176,7 @@ Status Recorder::stop()
         stopping_ = true;
     }
     cv_.notify_all();
+    written_cv_.notify_all();
     if (thread_.joinable()) {
         thread_.join();
     }
@@ -190,6 +192,13 @@ Status Recorder::stop()
     }
     std::lock_guard lock(mutex_);
     return error_;
+}
+
+bool Recorder::wait_for_written(uint64_t n)
+{
+    std::unique_lock lock(mutex_);
+    written_cv_.wait(lock, [&] { return counters_.written >= n || stopping_; });
+    return counters_.written >= n;
 }
 
 RecorderCounters Recorder::counters() const

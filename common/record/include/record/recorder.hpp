@@ -74,6 +74,8 @@ public:
     // Idempotent; returns the first write error met, if any.
     Status stop();
     RecorderCounters counters() const;
+    // Blocks until `n` messages are written or stop() is called; true if they were.
+    bool wait_for_written(uint64_t n);
 
 private:
     Recorder() = default;
@@ -85,6 +87,7 @@ private:
     std::string schema_text_;
     mutable std::mutex mutex_;
     std::condition_variable cv_;
+    std::condition_variable written_cv_;  // counters_.written grew, or stopping_
     std::deque<detail::Queued> queue_;         // guarded by mutex_
     std::size_t queued_bytes_ = 0;              // guarded by mutex_
     bool stopping_ = false;                     // guarded by mutex_
