@@ -1,0 +1,2 @@
+pbi_test(arbitration_test SOURCES policy_test.cpp arbiter_test.cpp DEPS pbi::arbitration)
+target_compile_definitions(arbitration_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
