@@ -18,6 +18,7 @@
 #include <dds/ddsrt/md5.h>
 
 #include "backend.hpp"
+#include "discovery_graph.hpp"
 
 namespace pbi::bus::detail {
 
@@ -350,33 +351,6 @@ std::string partition_of(const dds_qos_t* qos)
 
 dds_duration_t to_dds(Timeout t) { return static_cast<dds_duration_t>(t.count()); }
 
-class MatchCounter {
-public:
-    void set(uint32_t count)
-    {
-        {
-            std::lock_guard lock(mutex_);
-            count_ = count;
-        }
-        changed_.notify_all();
-    }
-    std::size_t get() const
-    {
-        std::lock_guard lock(mutex_);
-        return count_;
-    }
-    bool wait_for(std::size_t wanted, Timeout timeout) const
-    {
-        std::unique_lock lock(mutex_);
-        return changed_.wait_for(lock, timeout, [&] { return count_ >= wanted; });
-    }
-
-private:
-    mutable std::mutex mutex_;
-    mutable std::condition_variable changed_;
-    std::size_t count_ = 0;  // guarded by mutex_
-};
-
 }  // namespace
 
 // ---------------------------------------------------------------- participant
@@ -453,40 +427,7 @@ public:
     dds_entity_t publisher() const { return publisher_; }
     dds_entity_t subscriber() const { return subscriber_; }
 
-    std::vector<EndpointInfo> endpoints() const
-    {
-        std::lock_guard lock(mutex_);
-        std::vector<EndpointInfo> all;
-        for (const auto& [guid, e] : endpoints_) {
-            (void)guid;
-            EndpointInfo info = e.info;
-            if (auto it = participant_names_.find(e.participant_guid); it != participant_names_.end()) {
-                info.participant = it->second;
-            }
-            all.push_back(std::move(info));
-        }
-        return all;
-    }
-
-    bool wait_for_endpoints(const std::function<bool(const std::vector<EndpointInfo>&)>& pred, Timeout timeout) const
-    {
-        const auto deadline = Clock::now() + timeout;
-        for (;;) {
-            uint64_t seen = 0;
-            {
-                std::lock_guard lock(mutex_);
-                seen = generation_;
-            }
-            if (pred(endpoints())) {
-                return true;
-            }
-            std::unique_lock lock(mutex_);
-            if (!changed_.wait_until(lock, deadline, [&] { return generation_ != seen; })) {
-                lock.unlock();
-                return pred(endpoints());
-            }
-        }
-    }
+    const DiscoveryGraph& graph() const { return graph_; }
 
 private:
     void on_discovery(dds_entity_t reader)
@@ -494,55 +435,42 @@ private:
         void* samples[16] = {};
         dds_sample_info_t infos[16];
         const bool is_participant = reader == participants_reader_;
-        for (;;) {
-            const int n = dds_take(reader, samples, infos, 16, 16);
-            if (n <= 0) {
-                break;
-            }
-            std::lock_guard lock(mutex_);
+        int n = 0;
+        while ((n = dds_take(reader, samples, infos, 16, 16)) > 0) {
             for (int i = 0; i < n; ++i) {
+                // An invalid sample (an entity gone) still carries its key.
                 const bool alive = infos[i].instance_state == DDS_IST_ALIVE && infos[i].valid_data;
                 if (is_participant) {
                     const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
-                    const std::string guid = guid_string(p->key);
-                    if (alive) {
-                        char* name = nullptr;
-                        if (dds_qget_entity_name(p->qos, &name) && name != nullptr) {
-                            participant_names_[guid] = name;
-                            dds_free(name);
-                        }
-                    } else if (infos[i].valid_data) {
-                        participant_names_.erase(guid);
+                    char* name = nullptr;
+                    if (!alive) {
+                        graph_.remove_participant(guid_string(p->key));
+                    } else if (dds_qget_entity_name(p->qos, &name) && name != nullptr) {
+                        graph_.set_participant(guid_string(p->key), name);
+                        dds_free(name);
                     }
                     continue;
                 }
                 const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
                 const std::string guid = guid_string(e->key);
-                if (alive) {
-                    Endpoint& ep = endpoints_[guid];
-                    ep.participant_guid = guid_string(e->participant_key);
-                    ep.info = EndpointInfo{reader == publications_reader_ ? EndpointInfo::Kind::kPublisher
-                                                                          : EndpointInfo::Kind::kSubscriber,
-                                           e->topic_name ? e->topic_name : "", e->type_name ? e->type_name : "",
-                                           "", guid, partition_of(e->qos)};
-                } else if (infos[i].valid_data) {
-                    endpoints_.erase(guid);
+                if (!alive) {
+                    graph_.remove_endpoint(guid);
+                    continue;
                 }
+                const auto kind = reader == publications_reader_ ? EndpointInfo::Kind::kPublisher
+                                                                 : EndpointInfo::Kind::kSubscriber;
+                graph_.set_endpoint(guid, guid_string(e->participant_key),
+                                    EndpointInfo{kind, e->topic_name ? e->topic_name : "",
+                                                 e->type_name ? e->type_name : "", "", guid, partition_of(e->qos)});
             }
-            ++generation_;
             dds_return_loan(reader, samples, n);
         }
-        changed_.notify_all();
     }
 
     struct TopicEntry {
         dds_entity_t entity;
         const TypeOps* ops;
         const ddsi_sertype* sertype;  // owned by Cyclone, alive as long as the topic
-    };
-    struct Endpoint {
-        std::string participant_guid;
-        EndpointInfo info;
     };
 
     dds_entity_t participant_ = 0;
@@ -551,12 +479,9 @@ private:
     dds_entity_t participants_reader_ = 0;
     dds_entity_t publications_reader_ = 0;
     dds_entity_t subscriptions_reader_ = 0;
-    mutable std::mutex mutex_;
-    mutable std::condition_variable changed_;
-    std::map<std::string, TopicEntry> topics_;              // guarded by mutex_
-    std::map<std::string, Endpoint> endpoints_;             // by GUID, guarded by mutex_
-    std::map<std::string, std::string> participant_names_;  // by GUID, guarded by mutex_
-    uint64_t generation_ = 0;                               // guarded by mutex_
+    std::mutex mutex_;
+    std::map<std::string, TopicEntry> topics_;  // guarded by mutex_
+    DiscoveryGraph graph_;                      // participants by GUID
 };
 
 namespace {
@@ -752,12 +677,12 @@ std::unique_ptr<Reader> make_reader(const std::shared_ptr<Core>& core, const cha
     return std::make_unique<CycloneReader>(core, topic, intent, ops, std::move(handler));
 }
 
-std::vector<EndpointInfo> endpoints(const Core& core) { return core.endpoints(); }
+std::vector<EndpointInfo> endpoints(const Core& core) { return core.graph().endpoints(); }
 
 bool wait_for_endpoints(const Core& core, const std::function<bool(const std::vector<EndpointInfo>&)>& pred,
                         Timeout timeout)
 {
-    return core.wait_for_endpoints(pred, timeout);
+    return core.graph().wait_for(pred, timeout);
 }
 
 const char* vendor_name() { return "cyclonedds"; }

@@ -24,6 +24,7 @@
 #include <fastrtps/utils/md5.h>
 
 #include "backend.hpp"
+#include "discovery_graph.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace frtps = eprosima::fastdds::rtps;
@@ -106,34 +107,6 @@ private:
     const TypeOps& ops_;
 };
 
-// Counts matched remote endpoints and lets callers wait for a count.
-class MatchCounter {
-public:
-    void set(int32_t count)
-    {
-        {
-            std::lock_guard lock(mutex_);
-            count_ = count < 0 ? 0 : static_cast<std::size_t>(count);
-        }
-        changed_.notify_all();
-    }
-    std::size_t get() const
-    {
-        std::lock_guard lock(mutex_);
-        return count_;
-    }
-    bool wait_for(std::size_t wanted, Timeout timeout) const
-    {
-        std::unique_lock lock(mutex_);
-        return changed_.wait_for(lock, timeout, [&] { return count_ >= wanted; });
-    }
-
-private:
-    mutable std::mutex mutex_;
-    mutable std::condition_variable changed_;
-    std::size_t count_ = 0;  // guarded by mutex_
-};
-
 }  // namespace
 
 class Core final : public fdds::DomainParticipantListener {
@@ -203,56 +176,18 @@ public:
     fdds::Publisher* publisher() const { return publisher_; }
     fdds::Subscriber* subscriber() const { return subscriber_; }
 
-    std::vector<EndpointInfo> endpoints() const
-    {
-        std::lock_guard lock(mutex_);
-        std::vector<EndpointInfo> all;
-        for (const auto& [guid, e] : endpoints_) {
-            EndpointInfo info = e;
-            if (auto it = participant_names_.find(guid.substr(0, guid.find('|'))); it != participant_names_.end()) {
-                info.participant = it->second;
-            }
-            all.push_back(std::move(info));
-        }
-        return all;
-    }
-
-    bool wait_for_endpoints(const std::function<bool(const std::vector<EndpointInfo>&)>& pred, Timeout timeout) const
-    {
-        const auto deadline = Clock::now() + timeout;
-        for (;;) {
-            uint64_t seen = 0;
-            {
-                std::lock_guard lock(mutex_);
-                seen = discovery_generation_;
-            }
-            if (pred(endpoints())) {
-                return true;
-            }
-            std::unique_lock lock(mutex_);
-            if (!discovery_changed_.wait_until(lock, deadline, [&] { return discovery_generation_ != seen; })) {
-                lock.unlock();
-                return pred(endpoints());
-            }
-        }
-    }
+    const DiscoveryGraph& graph() const { return graph_; }
 
     // DomainParticipantListener: the discovery graph for `pbi topic list`.
     void on_participant_discovery(fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override
     {
         const std::string prefix = guid_prefix(to_string(info.info.m_guid));
-        {
-            std::lock_guard lock(mutex_);
-            if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
-                info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
-                participant_names_[prefix] = info.info.m_participantName.to_string();
-            } else {
-                participant_names_.erase(prefix);
-                std::erase_if(endpoints_, [&](const auto& e) { return guid_prefix(e.first) == prefix; });
-            }
-            ++discovery_generation_;
+        if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+            info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
+            graph_.set_participant(prefix, info.info.m_participantName.to_string());
+        } else {
+            graph_.remove_participant(prefix);
         }
-        discovery_changed_.notify_all();
     }
 
     void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override
@@ -278,20 +213,15 @@ private:
                        std::string type, const std::vector<std::string>& partitions)
     {
         const std::string id = to_string(guid);
-        {
-            std::lock_guard lock(mutex_);
-            if (present) {
-                std::string partition;
-                for (const auto& p : partitions) {
-                    partition += (partition.empty() ? "" : ",") + p;
-                }
-                endpoints_[id] = EndpointInfo{kind, std::move(topic), std::move(type), "", id, partition};
-            } else {
-                endpoints_.erase(id);
-            }
-            ++discovery_generation_;
+        if (!present) {
+            graph_.remove_endpoint(id);
+            return;
         }
-        discovery_changed_.notify_all();
+        std::string partition;
+        for (const auto& p : partitions) {
+            partition += (partition.empty() ? "" : ",") + p;
+        }
+        graph_.set_endpoint(id, guid_prefix(id), EndpointInfo{kind, std::move(topic), std::move(type), "", id, partition});
     }
 
     void shutdown()
@@ -309,12 +239,9 @@ private:
     fdds::DomainParticipant* participant_ = nullptr;
     fdds::Publisher* publisher_ = nullptr;
     fdds::Subscriber* subscriber_ = nullptr;
-    mutable std::mutex mutex_;
-    mutable std::condition_variable discovery_changed_;
-    std::map<std::string, fdds::Topic*> topics_;                  // guarded by mutex_
-    std::map<std::string, EndpointInfo> endpoints_;              // by GUID, guarded by mutex_
-    std::map<std::string, std::string> participant_names_;       // by GUID prefix, guarded by mutex_
-    uint64_t discovery_generation_ = 0;                          // +1 per change, guarded by mutex_
+    std::mutex mutex_;
+    std::map<std::string, fdds::Topic*> topics_;  // guarded by mutex_
+    DiscoveryGraph graph_;                        // participants by GUID prefix
 };
 
 namespace {
@@ -518,12 +445,12 @@ std::unique_ptr<Reader> make_reader(const std::shared_ptr<Core>& core, const cha
     return std::make_unique<FastReader>(core, topic, intent, ops, std::move(handler));
 }
 
-std::vector<EndpointInfo> endpoints(const Core& core) { return core.endpoints(); }
+std::vector<EndpointInfo> endpoints(const Core& core) { return core.graph().endpoints(); }
 
 bool wait_for_endpoints(const Core& core, const std::function<bool(const std::vector<EndpointInfo>&)>& pred,
                         Timeout timeout)
 {
-    return core.wait_for_endpoints(pred, timeout);
+    return core.graph().wait_for(pred, timeout);
 }
 
 const char* vendor_name() { return "fastdds"; }

@@ -20,7 +20,9 @@ std::size_t encode(const TypeOps& ops, const void* sample, char* buf, std::size_
     return cdr.getSerializedDataLength();
 }
 
-bool decode(const TypeOps& ops, void* sample, const char* buf, std::size_t len) noexcept
+namespace {
+// `prefix`: a payload that ends early is fine, the fields before its end are read.
+bool decode_impl(const TypeOps& ops, void* sample, const char* buf, std::size_t len, bool prefix) noexcept
 {
     if (len < kEncapsulationSize) {
         return false;
@@ -32,31 +34,22 @@ bool decode(const TypeOps& ops, void* sample, const char* buf, std::size_t len) 
         cdr.read_encapsulation();
         ops.deserialize(sample, cdr);
     } catch (const eprosima::fastcdr::exception::Exception&) {
-        return false;  // truncated, or a length field larger than the data
-    } catch (const std::bad_alloc&) {
+        return prefix;  // truncated, or a length field larger than the data
+    } catch (const std::exception&) {
         return false;  // a corrupt sequence length asked for more memory than exists
-    } catch (const std::length_error&) {
-        return false;
     }
     return true;
+}
+}  // namespace
+
+bool decode(const TypeOps& ops, void* sample, const char* buf, std::size_t len) noexcept
+{
+    return decode_impl(ops, sample, buf, len, false);
 }
 
 bool decode_prefix(const TypeOps& ops, void* sample, const char* buf, std::size_t len) noexcept
 {
-    if (len < kEncapsulationSize) {
-        return false;
-    }
-    FastBuffer fb(const_cast<char*>(buf), len);
-    Cdr cdr(fb, Cdr::DEFAULT_ENDIAN, Cdr::DDS_CDR);
-    try {
-        cdr.read_encapsulation();
-        ops.deserialize(sample, cdr);
-    } catch (const eprosima::fastcdr::exception::Exception&) {
-        // The payload ended: the fields before that point are read.
-    } catch (const std::exception&) {
-        return false;
-    }
-    return true;
+    return decode_impl(ops, sample, buf, len, true);
 }
 
 std::vector<unsigned char> encode_key_payload(const TypeOps& ops, const void* sample)
