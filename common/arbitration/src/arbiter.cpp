@@ -511,6 +511,21 @@ std::optional<msg::ArbitrationStatus> Arbiter::status(const std::string& robot_i
     return s;
 }
 
+void Arbiter::shutdown(const std::string& reason, int64_t now)
+{
+    for (auto& [id, r] : robots_) {
+        halt(r, "shutdown", now);
+        if (r.running) {
+            decide(r, r.running->request.request_id(), msg::ARBITRATION_OVERRIDE, reason);
+        }
+        r.running.reset();
+        r.suspended.clear();
+        r.queued.clear();
+        r.dirty = true;
+    }
+    tick(now);
+}
+
 void Arbiter::tick(int64_t now)
 {
     const auto period = static_cast<int64_t>(config_.heartbeat_period * 1e9);

@@ -76,6 +76,9 @@ public:
     void on_primitive_status(const msg::PrimitiveStatus& status, int64_t now_ns);
     // Publishes the statuses due (see above).
     void tick(int64_t now_ns);
+    // On the way out: a Stop to every robot with a primitive on it, every task dropped
+    // with `reason`, and a last status per robot.
+    void shutdown(const std::string& reason, int64_t now_ns);
 
     // The status of one robot as it would be published now (nullopt: unknown robot).
     std::optional<msg::ArbitrationStatus> status(const std::string& robot_id, int64_t now_ns) const;

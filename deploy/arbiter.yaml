@@ -1,0 +1,8 @@
+# pbi-arbiter: prioritized, preemptive task execution (thesis 5.3). Every key is
+# optional; units SI. `pbi-arbiter --config deploy/arbiter.yaml`.
+log_level: info
+policy: arbitration-policy.yaml   # the arbitration policy tree, relative to this file
+heartbeat_period: 0.2             # s between ArbitrationStatus samples per robot; must be
+                                  # well under the robots' deadman_timeout (1 s)
+status_list_limit: 1000           # at most this many suspended / queued tasks per status
+batch_limit: 256                  # requests handled before the statuses are published

@@ -1,0 +1,111 @@
+#include "bus_adapter.hpp"
+
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <system_error>
+
+#include <spdlog/spdlog.h>
+
+namespace pbi::arbiter_service {
+
+Inbox::Inbox() : fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC))
+{
+    if (fd_ < 0) {
+        throw std::system_error(errno, std::generic_category(), "eventfd");
+    }
+}
+
+Inbox::~Inbox() { ::close(fd_); }
+
+void Inbox::push(Inbound item)
+{
+    {
+        std::lock_guard lock(mutex_);
+        items_.push_back(std::move(item));
+    }
+    const uint64_t one = 1;
+    [[maybe_unused]] const auto n = ::write(fd_, &one, sizeof one);
+}
+
+std::deque<Inbound> Inbox::drain(std::size_t limit)
+{
+    uint64_t count = 0;
+    [[maybe_unused]] const auto n = ::read(fd_, &count, sizeof count);
+    std::lock_guard lock(mutex_);
+    std::deque<Inbound> out;
+    while (!items_.empty() && out.size() < limit) {
+        out.push_back(std::move(items_.front()));
+        items_.pop_front();
+    }
+    if (!items_.empty()) {
+        const uint64_t one = 1;
+        [[maybe_unused]] const auto w = ::write(fd_, &one, sizeof one);
+    }
+    return out;
+}
+
+BusOutputs::BusOutputs(bus::Participant& p)
+    : command_(p.publisher(bus::topics::kPrimitiveCommand)), status_(p.publisher(bus::topics::kTaskStatus)),
+      program_(p.publisher(bus::topics::kProgramLibrary))
+{
+}
+
+namespace {
+void check(const bus::Status& s, const char* topic)
+{
+    if (!s) {
+        spdlog::warn("write failed topic={} reason=\"{}\"", topic, s.message);
+    }
+}
+
+const char* outcome_name(msg::ArbitrationOutcome o)
+{
+    switch (o) {
+    case msg::ARBITRATION_NONE: return "none";
+    case msg::ARBITRATION_START: return "start";
+    case msg::ARBITRATION_FIFO: return "fifo";
+    case msg::ARBITRATION_PREEMPTION: return "preemption";
+    case msg::ARBITRATION_OVERRIDE: return "override";
+    case msg::ARBITRATION_REJECT: return "reject";
+    case msg::ARBITRATION_RESUME: return "resume";
+    case msg::ARBITRATION_COMPLETE: return "complete";
+    }
+    return "?";
+}
+}  // namespace
+
+void BusOutputs::command(const msg::PrimitiveCommand& c)
+{
+    check(command_.write(c), bus::topics::kPrimitiveCommand.name);
+}
+void BusOutputs::status(const msg::ArbitrationStatus& s) { check(status_.write(s), bus::topics::kTaskStatus.name); }
+void BusOutputs::program(const msg::Program& p)
+{
+    spdlog::info("program stored name={} primitives={}", p.name(), p.primitives().size());
+    check(program_.write(p), bus::topics::kProgramLibrary.name);
+}
+void BusOutputs::decision(const std::string& robot_id, msg::ArbitrationOutcome outcome, const std::string& request_id,
+                          const std::string& reason)
+{
+    if (outcome == msg::ARBITRATION_REJECT) {
+        spdlog::warn("decision robot_id={} request_id={} outcome={} reason=\"{}\"", robot_id, request_id,
+                     outcome_name(outcome), reason);
+    } else {
+        spdlog::debug("decision robot_id={} request_id={} outcome={} reason=\"{}\"", robot_id, request_id,
+                      outcome_name(outcome), reason);
+    }
+}
+
+void BusOutputs::flush(std::chrono::milliseconds timeout)
+{
+    if (command_.matched() > 0) {
+        command_.wait_for_acknowledgments(timeout);
+    }
+    if (status_.matched() > 0) {
+        status_.wait_for_acknowledgments(timeout);
+    }
+}
+
+}  // namespace pbi::arbiter_service

@@ -1,0 +1,54 @@
+// pbi-arbiter's transport: the DDS side of arbitration::Arbiter. Samples arriving on
+// middleware threads are queued here, in arrival order, and wake the service loop
+// through an eventfd; the loop alone calls the arbiter. Outputs go straight to the
+// publishers (thread-safe writes).
+#pragma once
+
+#include <deque>
+#include <mutex>
+#include <variant>
+
+#include "arbitration/arbiter.hpp"
+#include "bus/bus.hpp"
+
+namespace pbi::arbiter_service {
+
+using Inbound = std::variant<msg::TaskRequest, msg::PrimitiveStatus, msg::RobotCapabilities, msg::Program>;
+
+class Inbox {
+public:
+    Inbox();  // throws std::system_error if the eventfd cannot be made
+    ~Inbox();
+    Inbox(const Inbox&) = delete;
+    Inbox& operator=(const Inbox&) = delete;
+
+    void push(Inbound item);
+    // Up to `limit` of the oldest items; the fd stays readable while more remain.
+    std::deque<Inbound> drain(std::size_t limit);
+    int fd() const { return fd_; }
+
+private:
+    int fd_ = -1;
+    std::mutex mutex_;
+    std::deque<Inbound> items_;  // guarded by mutex_
+};
+
+// The Arbiter's outputs on the bus; each decision is logged (debug).
+class BusOutputs : public arbitration::Outputs {
+public:
+    explicit BusOutputs(bus::Participant& p);
+    void command(const msg::PrimitiveCommand& c) override;
+    void status(const msg::ArbitrationStatus& s) override;
+    void program(const msg::Program& p) override;
+    void decision(const std::string& robot_id, msg::ArbitrationOutcome outcome, const std::string& request_id,
+                  const std::string& reason) override;
+    // Waits (bounded) until the reliable samples written so far are acknowledged.
+    void flush(std::chrono::milliseconds timeout);
+
+private:
+    bus::Publisher<msg::PrimitiveCommand> command_;
+    bus::Publisher<msg::ArbitrationStatus> status_;
+    bus::Publisher<msg::Program> program_;
+};
+
+}  // namespace pbi::arbiter_service
