@@ -1,0 +1,4 @@
+# pbi-arbiter and pbi-robot in their own processes, driven by TaskRequests over DDS.
+pbi_test(arbiter_process_test SOURCES arbiter_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 180)
+add_dependencies(arbiter_process_test pbi-arbiter pbi-robot)
+target_compile_definitions(arbiter_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

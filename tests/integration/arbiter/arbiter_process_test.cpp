@@ -1,0 +1,366 @@
+// Issue 9: Figure 11 and Figure 13's three outcomes, Stop, a refusal and scenario 1's
+// execution phase (a program of two Goto, an obstacle, a waive, resume, arrival), with
+// pbi-arbiter and a real pbi-robot (simulated Cye, 4x real time) in their own
+// processes, driven by TaskRequests alone. The test watches pbi/task/status,
+// pbi/primitive/command and pbi/robot/state.
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+
+#include <gtest/gtest.h>
+
+#include "bus/bus.hpp"
+#include "process.hpp"
+
+namespace pbi::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+constexpr const char* kRobot = "yellow";
+
+msg::Parameter point(double x, double y)
+{
+    msg::Parameter p;
+    p.name("position");
+    p.kind(msg::PARAMETER_POINT);
+    msg::Point3 q;
+    q.x(x);
+    q.y(y);
+    p.points({q});
+    return p;
+}
+msg::Parameter scalar(const std::string& name, double v)
+{
+    msg::Parameter p;
+    p.name(name);
+    p.kind(msg::PARAMETER_SCALAR);
+    p.values({v});
+    return p;
+}
+msg::Parameter word(const std::string& name, const std::string& w)
+{
+    msg::Parameter p;
+    p.name(name);
+    p.kind(msg::PARAMETER_WORD);
+    p.word(w);
+    return p;
+}
+msg::PrimitiveCall call(const std::string& name, std::vector<msg::Parameter> params = {})
+{
+    msg::PrimitiveCall c;
+    c.primitive(name);
+    c.parameters(std::move(params));
+    return c;
+}
+msg::PrimitiveCall go(double x, double y) { return call("Goto", {point(x, y)}); }
+msg::PrimitiveCall move(double v, double duration) { return call("Move", {scalar("velocity", v), scalar("duration", duration)}); }
+
+class ArbiterProcess : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() / ("pbi-arbiter-test-" + std::to_string(::getpid()) + "-" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir_);
+        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\nbox 2.2 -0.3 2.6 0.3\n";
+        std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\ndeadman_timeout: 0.6\n"
+                                              "map_period: 0.5\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
+        std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
+                                             << "heartbeat_period: 0.1\nlog_level: warn\n";
+        const std::string part = unique_partition();
+        env_ = {part};
+        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+
+        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("arbiter-process-test"));
+        requests_.emplace(participant_->publisher(bus::topics::kTaskRequest));
+        programs_.emplace(participant_->publisher(bus::topics::kProgramLibrary));
+        statuses_.emplace(participant_->subscriber(bus::topics::kTaskStatus,
+                                                   [this](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
+                                                       std::lock_guard lock(m_);
+                                                       if (i.valid_data && s.robot_id() == kRobot) {
+                                                           status_log_.push_back(s);
+                                                       }
+                                                       cv_.notify_all();
+                                                   }));
+        commands_.emplace(participant_->subscriber(bus::topics::kPrimitiveCommand,
+                                                   [this](const msg::PrimitiveCommand& c, const bus::SampleInfo& i) {
+                                                       std::lock_guard lock(m_);
+                                                       if (i.valid_data && c.robot_id() == kRobot) {
+                                                           command_log_.push_back(c);
+                                                       }
+                                                       cv_.notify_all();
+                                                   }));
+        states_.emplace(participant_->subscriber(bus::topics::kRobotState,
+                                                 [this](const msg::RobotState& s, const bus::SampleInfo&) {
+                                                     std::lock_guard lock(m_);
+                                                     if (s.robot_id() == kRobot) {
+                                                         state_ = s;
+                                                         ++state_count_;
+                                                     }
+                                                     cv_.notify_all();
+                                                 }));
+        arbiter_ = std::make_unique<Process>(
+            std::vector<std::string>{bin_dir() + "/pbi-arbiter", "--config", (dir_ / "arbiter.yaml").string()}, env_);
+        robot_ = std::make_unique<Process>(std::vector<std::string>{bin_dir() + "/pbi-robot", "--config",
+                                                                    (dir_ / "robot.yaml").string(), "--robot-id", kRobot},
+                                           env_);
+        // Ready when the arbiter knows the robot (its capabilities arrived: a status for
+        // it) and our requests reach the arbiter.
+        ASSERT_TRUE(wait_status([](const msg::ArbitrationStatus&) { return true; }, 30s)) << "no ArbitrationStatus";
+        ASSERT_TRUE(requests_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(wait_states(3, 20s));
+    }
+    void TearDown() override
+    {
+        if (arbiter_) {
+            arbiter_->signal(SIGTERM);
+            EXPECT_EQ(arbiter_->wait(10s), std::optional<int>(0));
+        }
+        robot_.reset();
+        arbiter_.reset();
+        commands_.reset();
+        statuses_.reset();
+        states_.reset();
+        requests_.reset();
+        programs_.reset();
+        participant_.reset();
+        std::error_code ec;
+        fs::remove_all(dir_, ec);
+    }
+
+    void submit(const std::string& id, const std::string& task, long priority, std::vector<msg::PrimitiveCall> prims,
+                msg::TaskAction action = msg::TASK_EXECUTE, const std::string& program = "")
+    {
+        msg::TaskRequest q;
+        q.robot_id(kRobot);
+        q.request_id(id);
+        q.action(action);
+        q.task(task);
+        q.priority(priority);
+        q.primitives(std::move(prims));
+        q.program_name(program);
+        q.source("test");
+        ASSERT_TRUE(requests_->write(q));
+    }
+
+    // The first status (from now on, or in the log) satisfying `pred`.
+    std::optional<msg::ArbitrationStatus> wait_status(std::function<bool(const msg::ArbitrationStatus&)> pred,
+                                                      std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        std::optional<msg::ArbitrationStatus> found;
+        cv_.wait_for(lock, timeout, [&] {
+            for (; seen_ < status_log_.size(); ++seen_) {
+                if (pred(status_log_[seen_])) {
+                    found = status_log_[seen_++];
+                    return true;
+                }
+            }
+            return false;
+        });
+        return found;
+    }
+    std::optional<msg::ArbitrationStatus> wait_decision(const std::string& id, msg::ArbitrationOutcome o,
+                                                        std::chrono::milliseconds timeout = 60s)
+    {
+        return wait_status([&](const msg::ArbitrationStatus& s) { return s.last_request_id() == id && s.last_outcome() == o; },
+                           timeout);
+    }
+    bool wait_states(int n, std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        const long target = state_count_ + n;
+        return cv_.wait_for(lock, timeout, [&] { return state_count_ >= target; });
+    }
+    bool wait_state(std::function<bool(const msg::RobotState&)> pred, std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        return cv_.wait_for(lock, timeout, [&] { return state_count_ > 0 && pred(state_); });
+    }
+    msg::RobotState state()
+    {
+        std::lock_guard lock(m_);
+        return state_;
+    }
+    std::vector<std::string> commanded()
+    {
+        std::lock_guard lock(m_);
+        std::vector<std::string> v;
+        for (const auto& c : command_log_) {
+            v.push_back(c.call().primitive());
+        }
+        return v;
+    }
+    // Waits until the robot moves at more than `speed` m/s.
+    bool wait_moving(double speed = 0.1) { return wait_state([&](const msg::RobotState& s) { return s.velocity().vx() > speed; }, 30s); }
+
+    fs::path dir_;
+    std::vector<std::string> env_;
+    std::unique_ptr<bus::Participant> participant_;
+    std::optional<bus::Publisher<msg::TaskRequest>> requests_;
+    std::optional<bus::Publisher<msg::Program>> programs_;
+    std::optional<bus::Subscriber<msg::ArbitrationStatus>> statuses_;
+    std::optional<bus::Subscriber<msg::PrimitiveCommand>> commands_;
+    std::optional<bus::Subscriber<msg::RobotState>> states_;
+    std::unique_ptr<Process> arbiter_, robot_;
+
+    std::mutex m_;
+    std::condition_variable cv_;
+    std::vector<msg::ArbitrationStatus> status_log_;  // guarded by m_
+    std::size_t seen_ = 0;                            // guarded by m_
+    std::vector<msg::PrimitiveCommand> command_log_;  // guarded by m_
+    msg::RobotState state_;                           // guarded by m_
+    long state_count_ = 0;                            // guarded by m_
+};
+
+double distance(const msg::RobotState& s, double x, double y) { return std::hypot(s.pose().x() - x, s.pose().y() - y); }
+
+// Figure 11: T2 (priority 3; P1 P3 P7 = Vacuum on, Goto, Vacuum off) preempted during
+// P3 by T1 (priority 5, a Turn), then resumed at P3 and completed.
+TEST_F(ArbiterProcess, Figure11PreemptedDuringP3ThenResumed)
+{
+    submit("T2", "program", 3, {call("Vacuum", {word("state", "on")}), go(1.2, 1.0), call("Vacuum", {word("state", "off")})});
+    ASSERT_TRUE(wait_status([](const msg::ArbitrationStatus& s) { return !s.running().empty() && s.running()[0].next_primitive() == 1; }, 30s));
+    ASSERT_TRUE(wait_moving());
+    submit("T1", "Turn", 5, {call("Turn", {scalar("angular_velocity", 1.0), scalar("duration", 1.0)})});
+    const auto p = wait_decision("T1", msg::ARBITRATION_PREEMPTION);
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->last_reason().rfind("rule higher-priority:", 0), 0u) << p->last_reason();
+    ASSERT_EQ(p->suspended().size(), 1u);
+    EXPECT_EQ(p->suspended()[0].request_id(), "T2");
+    EXPECT_EQ(p->suspended()[0].next_primitive(), 1u);
+    const auto r = wait_decision("T2", msg::ARBITRATION_RESUME);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->running()[0].next_primitive(), 1u);
+    const auto done = wait_decision("T2", msg::ARBITRATION_COMPLETE);
+    ASSERT_TRUE(done);
+    EXPECT_EQ(done->last_reason(), "task 'program' completed (3 primitives)");
+    EXPECT_EQ(commanded(), (std::vector<std::string>{"Vacuum", "Goto", "Stop", "Turn", "Goto", "Vacuum"}));
+    ASSERT_TRUE(wait_states(3, 10s));
+    EXPECT_LT(distance(state(), 1.2, 1.0), 0.15);
+    EXPECT_FALSE(state().vacuum_on());
+}
+
+// Figure 13: two Goto in a row, same priority and postcondition: Override.
+TEST_F(ArbiterProcess, Figure13TwoGotoOverride)
+{
+    submit("g1", "Goto", 5, {go(1.5, 1.2)});
+    ASSERT_TRUE(wait_moving());
+    submit("g2", "Goto", 5, {go(1.0, -1.0)});
+    const auto o = wait_decision("g2", msg::ARBITRATION_OVERRIDE);
+    ASSERT_TRUE(o);
+    EXPECT_EQ(o->last_reason().rfind("rule same-postcondition:", 0), 0u) << o->last_reason();
+    EXPECT_TRUE(o->suspended().empty());
+    ASSERT_TRUE(wait_decision("g2", msg::ARBITRATION_COMPLETE));
+    ASSERT_TRUE(wait_states(3, 10s));
+    EXPECT_LT(distance(state(), 1.0, -1.0), 0.15);
+    EXPECT_EQ(commanded(), (std::vector<std::string>{"Goto", "Stop", "Goto"}));
+}
+
+// Figure 13: Goto then "go this way" (Move, postcondition direction): Preemption.
+TEST_F(ArbiterProcess, Figure13GotoThenGoThisWayPreempts)
+{
+    submit("g1", "Goto", 5, {go(1.5, 1.2)});
+    ASSERT_TRUE(wait_moving());
+    submit("m1", "Move", 5, {move(0.3, 1.0)});
+    const auto p = wait_decision("m1", msg::ARBITRATION_PREEMPTION);
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->last_reason().rfind("rule different-postcondition:", 0), 0u) << p->last_reason();
+    ASSERT_TRUE(wait_decision("g1", msg::ARBITRATION_RESUME));
+    ASSERT_TRUE(wait_decision("g1", msg::ARBITRATION_COMPLETE));
+    ASSERT_TRUE(wait_states(3, 10s));
+    EXPECT_LT(distance(state(), 1.5, 1.2), 0.15);
+    EXPECT_EQ(commanded(), (std::vector<std::string>{"Goto", "Stop", "Move", "Goto"}));
+}
+
+// Stop overrides at once, drops the queue, and the robot comes to rest.
+TEST_F(ArbiterProcess, StopOverridesEverything)
+{
+    submit("g1", "Goto", 5, {go(3.5, 1.5)});
+    ASSERT_TRUE(wait_moving());
+    submit("later", "Goto", 1, {go(0, 1)});
+    ASSERT_TRUE(wait_decision("later", msg::ARBITRATION_FIFO));
+    submit("stop", "Stop", 10, {});
+    const auto o = wait_decision("stop", msg::ARBITRATION_OVERRIDE);
+    ASSERT_TRUE(o);
+    EXPECT_EQ(o->last_reason(), "rule stop: Stop overrides everything at once");
+    EXPECT_TRUE(o->queued().empty());
+    ASSERT_TRUE(wait_decision("stop", msg::ARBITRATION_COMPLETE));
+    EXPECT_TRUE(wait_state([](const msg::RobotState& s) { return s.velocity().vx() == 0 && s.velocity().omega() == 0; }, 10s));
+    EXPECT_EQ(commanded(), (std::vector<std::string>{"Goto", "Stop"}));
+}
+
+TEST_F(ArbiterProcess, RefusesWhatTheRobotCannotDo)
+{
+    submit("fly", "Fly", 5, {call("Fly")});
+    const auto r = wait_decision("fly", msg::ARBITRATION_REJECT, 20s);
+    ASSERT_TRUE(r);
+    EXPECT_NE(r->last_reason().find("robot 'yellow' (mobile-vacuum) cannot do primitive 0 'Fly'; it can: "), std::string::npos)
+        << r->last_reason();
+    EXPECT_TRUE(commanded().empty());
+}
+
+// Scenario 1, execution phase: "execute program one" (two Goto); on the way to the
+// second position the robot meets the box it did not know; the user waives (Move, a
+// higher priority) around it; when the waving ends the program resumes its interrupted
+// Goto and arrives.
+TEST_F(ArbiterProcess, Scenario1ProgramObstacleWaiveResumeArrival)
+{
+    msg::Program one;
+    one.name("one");
+    one.robot_kind("mobile-vacuum");
+    one.revision(1);
+    one.primitives({go(1.0, 0.0), go(4.0, 0.0)});
+    ASSERT_TRUE(programs_->write(one));
+    // The arbiter hears the library before the request: retry until the program is known.
+    std::optional<msg::ArbitrationStatus> started;
+    for (int attempt = 0; attempt < 50 && !started; ++attempt) {
+        const std::string id = "exec" + std::to_string(attempt);
+        submit(id, "", 3, {}, msg::TASK_EXECUTE_PROGRAM, "one");
+        const auto s = wait_status([&](const msg::ArbitrationStatus& x) { return x.last_request_id() == id; }, 10s);
+        ASSERT_TRUE(s);
+        if (s->last_outcome() == msg::ARBITRATION_START) {
+            started = s;
+        } else {
+            ASSERT_EQ(s->last_reason().rfind("no program 'one'", 0), 0u) << s->last_reason();
+            programs_->wait_for_matched(1, 100ms);
+        }
+    }
+    ASSERT_TRUE(started);
+    const std::string exec = started->last_request_id();
+    EXPECT_EQ(started->running()[0].program_name(), "one");
+    // On the second Goto, near the box (x 2.2..2.6), the user starts waiving.
+    ASSERT_TRUE(wait_status([](const msg::ArbitrationStatus& s) { return !s.running().empty() && s.running()[0].next_primitive() == 1; }, 60s));
+    ASSERT_TRUE(wait_state([](const msg::RobotState& s) { return s.pose().x() > 1.6 || s.bumper(); }, 60s));
+    submit("waive1", "Move", 5, {move(-0.2, 0.5)});
+    ASSERT_TRUE(wait_decision("waive1", msg::ARBITRATION_PREEMPTION));
+    submit("waive2", "Move", 5, {move(-0.2, 0.5)});
+    const auto o = wait_decision("waive2", msg::ARBITRATION_OVERRIDE);
+    ASSERT_TRUE(o);
+    ASSERT_EQ(o->suspended().size(), 1u);
+    EXPECT_EQ(o->suspended()[0].request_id(), exec);
+    EXPECT_EQ(o->suspended()[0].next_primitive(), 1u);
+    const auto r = wait_decision(exec, msg::ARBITRATION_RESUME);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->running()[0].next_primitive(), 1u);
+    const auto done = wait_decision(exec, msg::ARBITRATION_COMPLETE, 120s);
+    ASSERT_TRUE(done);
+    EXPECT_EQ(done->last_reason(), "task 'one' completed (2 primitives)");
+    ASSERT_TRUE(wait_states(3, 10s));
+    EXPECT_LT(distance(state(), 4.0, 0.0), 0.2);
+    const auto c = commanded();
+    ASSERT_GE(c.size(), 6u);
+    EXPECT_EQ(std::vector<std::string>(c.begin(), c.begin() + 5),
+              (std::vector<std::string>{"Goto", "Goto", "Stop", "Move", "Stop"}));
+}
+
+}  // namespace
+}  // namespace pbi::testing
