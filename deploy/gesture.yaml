@@ -1,0 +1,12 @@
+# pbi-gesture for the main job. The models are trained on three simulated training users
+# (pbi-gesture train --out deploy/models/gesture.hmm; committed, ~100 KB).
+models: deploy/models/gesture.hmm
+# transform: deploy/models/sim-user.xform   # a user's adaptation (pbi-gesture adapt)
+beam: 300
+penalty: -10
+max_delay: 120
+pair_window: 0.5
+max_gap: 0.25
+idle_timeout: 1.0
+max_age: 0.5
+log_level: info

@@ -1,0 +1,70 @@
+// pbi-gesture's logic, without DDS.
+//
+// Reads pbi/glove (GloveSample). Writes pbi/gesture (GestureEvent): one event per spotted
+// gesture, with the parameters of hand/spotter.hpp; two hands pointing together give one
+// PT2 event whose "corners" are the area's corners. Before the first sample it has loaded
+// and checked its models (and the user's transform, if configured) and publishes nothing.
+// Samples that fail hand::SampleValidator (NaN, angles out of range, stale or repeated
+// stamps) are dropped with a counted warning.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <pbi_idl/pbi.h>
+
+#include "app/config.hpp"
+#include "hand/sample.hpp"
+#include "hand/spotter.hpp"
+#include "hmm/model.hpp"
+
+namespace pbi::gesture {
+
+struct GestureConfig {
+    std::string models = "deploy/models/gesture.hmm";  // pbi-gesture train's output
+    std::string transform;        // optional: a user's adaptation (pbi-gesture adapt / pbi model adapt)
+    std::string user_id;          // only this user's samples ("" every user)
+    double beam = 300;            // hand::SpotterOptions, log units
+    double penalty = -10;         // word insertion penalty, log
+    int max_delay = 120;          // frames
+    double pair_window = 0.5;     // s: how long one hand's pointing or fist waits for the other's
+    double max_gap = 0.25;        // s: a longer gap between a hand's sample stamps restarts its recogniser
+    double idle_timeout = 1.0;    // s: a hand that sent nothing this long is finished (its last gesture reported)
+    double max_age = 0.5;         // s: samples older than this on arrival are dropped
+    std::string log_level = "info";
+
+    // Throws app::ConfigError (file:line:key) on a bad value or unknown key.
+    static GestureConfig load(app::ConfigFile& file);
+    hand::SpotterOptions spotter_options() const;
+};
+
+class GestureService {
+public:
+    // Loads and checks the models; throws app::ConfigError naming the file and the problem.
+    static std::unique_ptr<GestureService> create(const GestureConfig& config);
+
+    // One sample as received at `now_ns`; returns the events to publish.
+    std::vector<msg::GestureEvent> on_sample(const msg::GloveSample& sample, std::int64_t now_ns);
+    // Nothing arrived for a while.
+    std::vector<msg::GestureEvent> on_idle(std::int64_t now_ns);
+
+    struct Counters {
+        long samples = 0, dropped = 0, other_users = 0, events = 0;
+    };
+    const Counters& counters() const { return counters_; }
+    const hand::SampleValidator::Counters& validation() const { return validator_.counters(); }
+
+private:
+    GestureService(const GestureConfig& config, std::unique_ptr<hmm::ModelSet> models);
+    std::vector<msg::GestureEvent> publishable(std::vector<hand::SpottedGesture> gestures);
+
+    const GestureConfig config_;
+    std::unique_ptr<hmm::ModelSet> models_;  // the spotter borrows it
+    std::unique_ptr<hand::GestureSpotter> spotter_;
+    hand::SampleValidator validator_;
+    Counters counters_;
+};
+
+}  // namespace pbi::gesture

@@ -1,0 +1,115 @@
+#include "glove_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "hand/script.hpp"
+#include "hand/serial.hpp"
+
+namespace pbi::glove {
+
+GloveConfig GloveConfig::load(app::ConfigFile& f)
+{
+    GloveConfig c;
+    f.read("source", c.source);
+    if (c.source != "simulated" && c.source != "recording" && c.source != "serial") {
+        throw app::ConfigError(f.where("source") + "expected simulated, recording or serial, got \"" + c.source + "\"");
+    }
+    f.read("user_id", c.user_id);
+    f.read("user_seed", c.user_seed, {.min = 0, .max = 1e9});
+    f.read("repeat", c.repeat);
+    f.read("script", c.script);
+    f.read("transmitter", c.transmitter);
+    if (c.transmitter.size() != 4) {
+        throw app::ConfigError(f.where("transmitter") + "expected [x, y, z, yaw], got " +
+                               std::to_string(c.transmitter.size()) + " numbers");
+    }
+    f.read("transmitter_error", c.transmitter_error);
+    if (c.transmitter_error.size() != 3) {
+        throw app::ConfigError(f.where("transmitter_error") + "expected [dx, dy, dz], got " +
+                               std::to_string(c.transmitter_error.size()) + " numbers");
+    }
+    f.read("recording", c.recording);
+    f.read("device", c.device);
+    f.read("baud", c.baud, {.min = 1200, .max = 4000000});
+    f.read("max_age", c.max_age, {.min = 0.001, .max = 60});
+    f.read("log_level", c.log_level);
+    f.reject_unknown();
+    if (c.source == "simulated") {
+        auto steps = hand::parse_script(c.script);
+        if (!steps) throw app::ConfigError(f.where("script") + steps.error().message());
+    }
+    if (c.source == "recording" && c.recording.empty()) {
+        throw app::ConfigError(f.path() + ": source recording needs 'recording: FILE'");
+    }
+    if (c.source == "serial" && c.device.empty()) {
+        throw app::ConfigError(f.path() + ": source serial needs 'device: /dev/...'");
+    }
+    return c;
+}
+
+std::unique_ptr<hand::GloveSource> make_source(const GloveConfig& c, const app::ConfigFile& f)
+{
+    hand::TransmitterMount mount;
+    mount.position = Eigen::Vector3d(c.transmitter[0], c.transmitter[1], c.transmitter[2]);
+    mount.yaw = c.transmitter[3];
+    if (c.source == "recording") {
+        auto r = hand::RecordingSource::open(c.recording, c.repeat);
+        if (!r) throw app::ConfigError(f.where("recording") + r.error().message());
+        return std::move(*r);
+    }
+    if (c.source == "serial") {
+        auto s = hand::SerialGloveSource::open(c.device, c.baud, mount, c.user_id);
+        if (!s) throw app::ConfigError(f.where("device") + s.error().message());
+        return std::move(*s);
+    }
+    auto steps = hand::parse_script(c.script);
+    if (!steps) throw app::ConfigError(f.where("script") + steps.error().message());
+    hand::SimulatedWorld world;
+    world.configured = mount;
+    world.transmitter_error = Eigen::Vector3d(c.transmitter_error[0], c.transmitter_error[1], c.transmitter_error[2]);
+    hand::UserProfile user = hand::UserProfile::random(c.user_id, static_cast<std::uint64_t>(c.user_seed));
+    return std::make_unique<hand::ScriptSource>(std::move(user), std::move(*steps), world,
+                                                static_cast<std::uint64_t>(c.user_seed), c.repeat);
+}
+
+GloveStreamer::GloveStreamer(hand::GloveSource& source, Sink sink, Now now, Wait wait, double max_age)
+    : source_(source), sink_(std::move(sink)), now_(std::move(now)), wait_(std::move(wait)),
+      validator_(hand::SampleValidator::Options{.max_age_ns = static_cast<std::int64_t>(max_age * 1e9)})
+{
+}
+
+std::string GloveStreamer::run()
+{
+    const std::int64_t start = now_();
+    for (;;) {
+        auto next = source_.next();
+        if (!next) return next.error().message();
+        if (!next->has_value()) return "end";
+        hand::TimedSample t = std::move(**next);
+        if (t.offset_ns >= 0) {
+            const std::int64_t due = start + t.offset_ns;
+            const std::int64_t left = due - now_();
+            if (left > 0 && !wait_(std::chrono::nanoseconds(left))) return "stopped";
+            t.sample.stamp_ns = due;
+        } else {
+            t.sample.stamp_ns = now_();  // a device: stamped when read
+        }
+        const std::string why = validator_.check(t.sample, now_());
+        if (!why.empty()) {
+            const long n = ++counters_.dropped;
+            if (n <= 3 || n % 100 == 0) {
+                spdlog::warn("dropped a glove sample ({} so far: {} not finite, {} out of range, {} stale): {}", n,
+                             validator_.counters().non_finite, validator_.counters().out_of_range,
+                             validator_.counters().stale, why);
+            }
+            continue;
+        }
+        if (const std::string err = sink_(t.sample); !err.empty()) {
+            if (++counters_.failed_writes <= 3) spdlog::warn("could not publish a glove sample: {}", err);
+            continue;
+        }
+        ++counters_.published;
+    }
+}
+
+}  // namespace pbi::glove
