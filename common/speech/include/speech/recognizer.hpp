@@ -1,0 +1,112 @@
+// pbi::speech: command recognition with PocketSphinx 0.8 (thesis 4.3; Sphinx-II there).
+//
+// A Recognizer decodes one utterance (16 kHz mono 16-bit PCM) against the JSGF command
+// grammar and, in parallel, against a free phone loop (allphone search with the en-us
+// phonetic language model). The grammar alone always finds some command, and its
+// posterior is 1.0 by construction; the phone loop is the "anything at all" hypothesis.
+// The per-frame log score difference
+//     d = (score(grammar path) - score(phone loop)) / frames        [natural log units]
+// is near zero when the grammar explains the audio about as well as unconstrained
+// phones, and strongly negative for speech outside the grammar. The confidence is the
+// logistic   1 / (1 + exp(-(d - confidence_offset) / confidence_scale))   and an
+// utterance is accepted when confidence >= confidence_threshold (all three in config).
+//
+// Words carry frame-accurate start/end (10 ms frames) as sample offsets from the start
+// of the utterance; StreamRecognizer (stream.hpp) turns them into system-clock times.
+//
+// Construction throws SpeechError (configuration time: missing model, unreadable or
+// malformed grammar, words missing from the dictionary — all named); decoding returns
+// values and does not throw on any audio. Not thread-safe: one thread per Recognizer.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pbi::speech {
+
+class SpeechError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+inline constexpr int kSampleRate = 16000;       // Hz; the en-us model's rate
+inline constexpr int kSamplesPerFrame = 160;    // 10 ms frames
+
+struct RecognizerConfig {
+    // Acoustic model directory, dictionary and phonetic LM (Debian pocketsphinx-en-us).
+    std::string model = "/usr/share/pocketsphinx/model/en-us/en-us";
+    std::string dictionary = "/usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict";
+    std::string phone_lm = "/usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin";
+    // Extra pronunciations, "word PH ON ES" per line, ';' or '#' comments (may be empty).
+    std::string extra_dictionary;
+    // The JSGF grammar file and the public rule decoded (without <> or grammar prefix).
+    std::string grammar;
+    std::string top_rule = "command";
+    // Confidence: logistic of the per-frame grammar-vs-phone-loop log score difference.
+    double confidence_offset = 0.3;     // nat/frame at which confidence is 0.5
+    double confidence_scale = 0.15;     // nat/frame, slope of the logistic
+    double confidence_threshold = 0.5;  // accept at or above, 0..1
+    // PocketSphinx beams and weights (its defaults when 0).
+    double grammar_lw = 0;              // language weight of grammar transitions
+    double phone_insertion_penalty = 0;  // -pip of the phone loop
+    // Beam of the phone loop (relative likelihood kept). Its default 1e-48 costs ~10x
+    // real time on this machine; 1e-20 runs at a fraction of real time.
+    double phone_beam = 1e-20;
+};
+
+// One recognised word; sample offsets from the first sample of the utterance.
+struct WordSpan {
+    std::string text;
+    int64_t start_sample = 0;  // first sample of the word's first frame
+    int64_t end_sample = 0;    // one past the last sample of its last frame
+};
+
+struct Decoded {
+    std::vector<WordSpan> words;   // grammar words only (no silence or fillers)
+    std::string text;              // words joined by single spaces ("" if none)
+    std::string parse;             // first public rule (not top_rule) accepting the words
+    int frames = 0;                // frames decoded
+    double grammar_score = 0;      // nat, best grammar path
+    double phone_score = 0;        // nat, best phone-loop path
+    double score_per_frame = 0;    // d above
+    double confidence = 0;         // 0..1
+    bool accepted = false;         // confidence >= threshold and at least one word
+};
+
+class Recognizer {
+public:
+    explicit Recognizer(const RecognizerConfig& config);  // throws SpeechError
+    ~Recognizer();
+    Recognizer(const Recognizer&) = delete;
+    Recognizer& operator=(const Recognizer&) = delete;
+
+    // Streaming use: begin(), feed() any number of times, end() for the result.
+    // partial() gives the grammar's current best words while feeding.
+    void begin();
+    void feed(const int16_t* samples, size_t count);
+    std::string partial();
+    Decoded end();
+
+    // Whole-buffer convenience: begin, feed, end.
+    Decoded decode(const std::vector<int16_t>& samples);
+
+    // The public rule names of the grammar (file order) and its vocabulary.
+    const std::vector<std::string>& rules() const;
+    const std::vector<std::string>& vocabulary() const;
+    // The parse of a word sequence, "" if no public rule (other than top_rule) accepts it.
+    std::string parse(const std::vector<std::string>& words) const;
+    // Confidence of a per-frame score difference, per the config.
+    double confidence_of(double score_per_frame) const;
+
+    const RecognizerConfig& config() const { return config_; }
+
+private:
+    struct Impl;
+    const RecognizerConfig config_;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pbi::speech

@@ -1,0 +1,472 @@
+#include "speech/recognizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include <pocketsphinx.h>
+#include <sphinxbase/err.h>
+#include <sphinxbase/fsg_model.h>
+#include <sphinxbase/jsgf.h>
+#include <sphinxbase/logmath.h>
+
+namespace pbi::speech {
+namespace {
+
+// sphinxbase logs through one global FILE*. We keep it silent, and while configuring we
+// point it at a temporary file so that its ERROR lines can go into our one-line messages.
+std::mutex g_log_mutex;
+
+class LogCapture {
+public:
+    LogCapture() : lock_(g_log_mutex), file_(std::tmpfile()) { err_set_logfp(file_); }
+    ~LogCapture()
+    {
+        err_set_logfp(nullptr);
+        if (file_ != nullptr) {
+            std::fclose(file_);
+        }
+    }
+    LogCapture(const LogCapture&) = delete;
+    LogCapture& operator=(const LogCapture&) = delete;
+
+    // The ERROR/FATAL lines logged so far, joined with "; ".
+    std::string errors()
+    {
+        if (file_ == nullptr) {
+            return {};
+        }
+        std::fflush(file_);
+        std::rewind(file_);
+        std::string out;
+        char line[1024];
+        while (std::fgets(line, sizeof line, file_) != nullptr) {
+            std::string s(line);
+            while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) {
+                s.pop_back();
+            }
+            if (s.rfind("ERROR", 0) == 0 || s.rfind("FATAL", 0) == 0) {
+                out += (out.empty() ? "" : "; ") + s;
+            }
+        }
+        std::fseek(file_, 0, SEEK_END);
+        return out;
+    }
+
+private:
+    std::lock_guard<std::mutex> lock_;
+    FILE* file_;
+};
+
+std::string rule_short_name(const char* full)
+{
+    std::string s(full);
+    if (!s.empty() && s.front() == '<') {
+        s.erase(0, 1);
+    }
+    if (!s.empty() && s.back() == '>') {
+        s.pop_back();
+    }
+    if (auto dot = s.rfind('.'); dot != std::string::npos) {
+        s.erase(0, dot + 1);
+    }
+    return s;
+}
+
+void require_file(const std::string& what, const std::string& path)
+{
+    if (path.empty()) {
+        throw SpeechError(what + ": no path configured");
+    }
+    if (!std::filesystem::exists(path)) {
+        throw SpeechError(what + " '" + path + "' does not exist (Debian: apt-get install pocketsphinx-en-us)");
+    }
+}
+
+struct DecoderDeleter {
+    void operator()(ps_decoder_t* ps) const { ps_free(ps); }
+};
+using DecoderPtr = std::unique_ptr<ps_decoder_t, DecoderDeleter>;
+
+struct FsgDeleter {
+    void operator()(fsg_model_t* f) const { fsg_model_free(f); }
+};
+using FsgPtr = std::unique_ptr<fsg_model_t, FsgDeleter>;
+
+struct JsgfDeleter {
+    void operator()(jsgf_t* g) const { jsgf_grammar_free(g); }
+};
+
+// A word acceptor made from an FSG: arcs listed once so that parse() needs no sphinxbase.
+struct Acceptor {
+    std::string rule;
+    int start = 0;
+    int final = 0;
+    std::vector<std::string> vocab;                    // word id -> text
+    std::vector<std::vector<std::pair<int, int>>> arcs;  // state -> (word id or -1, to)
+
+    bool accepts(const std::vector<std::string>& words) const
+    {
+        std::set<int> states{start};
+        close(states);
+        for (const auto& w : words) {
+            auto it = std::find(vocab.begin(), vocab.end(), w);
+            if (it == vocab.end()) {
+                return false;
+            }
+            const int wid = static_cast<int>(it - vocab.begin());
+            std::set<int> next;
+            for (int s : states) {
+                for (auto [arc_wid, to] : arcs[static_cast<size_t>(s)]) {
+                    if (arc_wid == wid) {
+                        next.insert(to);
+                    }
+                }
+            }
+            close(next);
+            if (next.empty()) {
+                return false;
+            }
+            states = std::move(next);
+        }
+        return states.count(final) > 0;
+    }
+
+    void close(std::set<int>& states) const
+    {
+        std::vector<int> todo(states.begin(), states.end());
+        while (!todo.empty()) {
+            const int s = todo.back();
+            todo.pop_back();
+            for (auto [wid, to] : arcs[static_cast<size_t>(s)]) {
+                if (wid < 0 && states.insert(to).second) {
+                    todo.push_back(to);
+                }
+            }
+        }
+    }
+};
+
+Acceptor make_acceptor(const std::string& rule, fsg_model_t* fsg)
+{
+    Acceptor a;
+    a.rule = rule;
+    a.start = fsg_model_start_state(fsg);
+    a.final = fsg_model_final_state(fsg);
+    const int n = fsg_model_n_state(fsg);
+    for (int w = 0; w < fsg_model_n_word(fsg); ++w) {
+        a.vocab.emplace_back(fsg_model_word_str(fsg, w));
+    }
+    a.arcs.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            for (glist_t g = fsg_model_trans(fsg, i, j); g != nullptr; g = gnode_next(g)) {
+                auto* link = static_cast<fsg_link_t*>(gnode_ptr(g));
+                a.arcs[static_cast<size_t>(i)].emplace_back(fsg_link_wid(link), fsg_link_to_state(link));
+            }
+            if (fsg_link_t* link = fsg_model_null_trans(fsg, i, j); link != nullptr) {
+                a.arcs[static_cast<size_t>(i)].emplace_back(-1, fsg_link_to_state(link));
+            }
+        }
+    }
+    return a;
+}
+
+// Reads "word PH ON ES" lines; returns (word, phones) with file:line errors.
+std::vector<std::pair<std::string, std::string>> read_extra_dictionary(const std::string& path)
+{
+    std::ifstream in(path);
+    if (!in) {
+        throw SpeechError(path + ": cannot read the extra dictionary");
+    }
+    std::vector<std::pair<std::string, std::string>> out;
+    std::string line;
+    for (int lineno = 1; std::getline(in, line); ++lineno) {
+        if (auto c = line.find_first_of(";#"); c != std::string::npos) {
+            line.erase(c);
+        }
+        std::istringstream ss(line);
+        std::string word, phone, phones;
+        if (!(ss >> word)) {
+            continue;
+        }
+        while (ss >> phone) {
+            phones += (phones.empty() ? "" : " ") + phone;
+        }
+        if (phones.empty()) {
+            throw SpeechError(path + ":" + std::to_string(lineno) + ": word '" + word +
+                              "' has no phones (expected 'word PH ON ES')");
+        }
+        out.emplace_back(word, phones);
+    }
+    return out;
+}
+
+}  // namespace
+
+struct Recognizer::Impl {
+    DecoderPtr grammar;
+    DecoderPtr phones;
+    std::vector<std::string> rules;
+    std::vector<std::string> vocabulary;
+    std::vector<Acceptor> acceptors;  // public rules other than the top rule, file order
+    bool in_utterance = false;
+    int64_t samples = 0;
+};
+
+namespace {
+
+DecoderPtr make_decoder(const RecognizerConfig& c, bool phone_loop, LogCapture& log)
+{
+    std::vector<std::string> args = {"-hmm", c.model, "-dict", c.dictionary, "-remove_silence", "no"};
+    if (phone_loop) {
+        char beam[32];
+        std::snprintf(beam, sizeof beam, "%g", c.phone_beam);
+        args.insert(args.end(), {"-allphone", c.phone_lm, "-backtrace", "no", "-beam", beam, "-pbeam", beam});
+        if (c.phone_insertion_penalty != 0) {
+            char pip[32];
+            std::snprintf(pip, sizeof pip, "%g", c.phone_insertion_penalty);
+            args.insert(args.end(), {"-pip", pip});
+        }
+    } else if (c.grammar_lw != 0) {
+        char lw[32];
+        std::snprintf(lw, sizeof lw, "%g", c.grammar_lw);
+        args.insert(args.end(), {"-lw", lw});
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) {
+        argv.push_back(a.data());
+    }
+    cmd_ln_t* cfg = cmd_ln_parse_r(nullptr, ps_args(), static_cast<int32>(argv.size()), argv.data(), FALSE);
+    if (cfg == nullptr) {
+        throw SpeechError("pocketsphinx rejected its arguments: " + log.errors());
+    }
+    ps_decoder_t* ps = ps_init(cfg);
+    cmd_ln_free_r(cfg);
+    if (ps == nullptr) {
+        throw SpeechError("pocketsphinx could not load model '" + c.model + "' / dictionary '" + c.dictionary +
+                          "': " + log.errors());
+    }
+    return DecoderPtr(ps);
+}
+
+}  // namespace
+
+Recognizer::Recognizer(const RecognizerConfig& config) : config_(config), impl_(std::make_unique<Impl>())
+{
+    if (!(config_.confidence_scale > 0)) {
+        throw SpeechError("confidence_scale must be > 0, got " + std::to_string(config_.confidence_scale));
+    }
+    require_file("acoustic model", config_.model);
+    require_file("dictionary", config_.dictionary);
+    require_file("phone language model", config_.phone_lm);
+    if (config_.grammar.empty()) {
+        throw SpeechError("no grammar configured (e.g. deploy/speech/commands.gram)");
+    }
+    if (!std::filesystem::exists(config_.grammar)) {
+        throw SpeechError(config_.grammar + ": grammar file does not exist");
+    }
+    std::vector<std::pair<std::string, std::string>> extra;
+    if (!config_.extra_dictionary.empty()) {
+        extra = read_extra_dictionary(config_.extra_dictionary);
+    }
+
+    LogCapture log;
+    impl_->grammar = make_decoder(config_, false, log);
+    impl_->phones = make_decoder(config_, true, log);
+    for (const auto& [word, phones] : extra) {
+        if (ps_add_word(impl_->grammar.get(), word.c_str(), phones.c_str(), TRUE) < 0) {
+            throw SpeechError(config_.extra_dictionary + ": word '" + word + "' phones '" + phones +
+                              "' rejected: " + log.errors());
+        }
+    }
+
+    std::unique_ptr<jsgf_t, JsgfDeleter> jsgf(jsgf_parse_file(config_.grammar.c_str(), nullptr));
+    if (!jsgf) {
+        const std::string why = log.errors();
+        throw SpeechError(config_.grammar + ": not a valid JSGF grammar" + (why.empty() ? "" : ": " + why));
+    }
+    logmath_t* lmath = ps_get_logmath(impl_->grammar.get());
+    const float lw = config_.grammar_lw != 0 ? static_cast<float>(config_.grammar_lw) : 6.5f;
+    FsgPtr top;
+    for (jsgf_rule_iter_t* it = jsgf_rule_iter(jsgf.get()); it != nullptr; it = jsgf_rule_iter_next(it)) {
+        jsgf_rule_t* rule = jsgf_rule_iter_rule(it);
+        if (!jsgf_rule_public(rule)) {
+            continue;
+        }
+        const std::string name = rule_short_name(jsgf_rule_name(rule));
+        impl_->rules.push_back(name);
+        FsgPtr fsg(jsgf_build_fsg(jsgf.get(), rule, lmath, lw));
+        if (!fsg) {
+            throw SpeechError(config_.grammar + ": rule <" + name + "> cannot be compiled: " + log.errors());
+        }
+        if (name == config_.top_rule) {
+            top = std::move(fsg);
+        } else {
+            impl_->acceptors.push_back(make_acceptor(name, fsg.get()));
+        }
+    }
+    if (!top) {
+        throw SpeechError(config_.grammar + ": no public rule <" + config_.top_rule + "> (top_rule)");
+    }
+    // jsgf_rule_iter returns rules in hash order; put them back in file order.
+    {
+        std::ifstream in(config_.grammar);
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        auto pos = [&](const std::string& r) { return text.find("public <" + r + ">"); };
+        std::sort(impl_->rules.begin(), impl_->rules.end(),
+                  [&](const std::string& a, const std::string& b) { return pos(a) < pos(b); });
+        std::sort(impl_->acceptors.begin(), impl_->acceptors.end(),
+                  [&](const Acceptor& a, const Acceptor& b) { return pos(a.rule) < pos(b.rule); });
+    }
+
+    std::vector<std::string> missing;
+    for (int w = 0; w < fsg_model_n_word(top.get()); ++w) {
+        const std::string word = fsg_model_word_str(top.get(), w);
+        impl_->vocabulary.push_back(word);
+        char* pron = ps_lookup_word(impl_->grammar.get(), word.c_str());
+        if (pron == nullptr) {
+            missing.push_back(word);
+        }
+        ckd_free(pron);
+    }
+    if (!missing.empty()) {
+        std::string list;
+        for (const auto& m : missing) {
+            list += (list.empty() ? "'" : ", '") + m + "'";
+        }
+        throw SpeechError(config_.grammar + ": words missing from the dictionary: " + list +
+                          " (give each a pronunciation in extra_dictionary, e.g. 'cye S AY')");
+    }
+    std::sort(impl_->vocabulary.begin(), impl_->vocabulary.end());
+    if (ps_set_fsg(impl_->grammar.get(), "grammar", top.get()) < 0 ||
+        ps_set_search(impl_->grammar.get(), "grammar") < 0) {
+        throw SpeechError(config_.grammar + ": pocketsphinx refused the grammar: " + log.errors());
+    }
+}
+
+Recognizer::~Recognizer() = default;
+
+const std::vector<std::string>& Recognizer::rules() const { return impl_->rules; }
+const std::vector<std::string>& Recognizer::vocabulary() const { return impl_->vocabulary; }
+
+std::string Recognizer::parse(const std::vector<std::string>& words) const
+{
+    for (const auto& a : impl_->acceptors) {
+        if (a.accepts(words)) {
+            return a.rule;
+        }
+    }
+    return {};
+}
+
+double Recognizer::confidence_of(double d) const
+{
+    return 1.0 / (1.0 + std::exp(-(d - config_.confidence_offset) / config_.confidence_scale));
+}
+
+void Recognizer::begin()
+{
+    if (impl_->in_utterance) {
+        ps_end_utt(impl_->grammar.get());
+        ps_end_utt(impl_->phones.get());
+    }
+    ps_start_utt(impl_->grammar.get());
+    ps_start_utt(impl_->phones.get());
+    impl_->in_utterance = true;
+    impl_->samples = 0;
+}
+
+void Recognizer::feed(const int16_t* samples, size_t count)
+{
+    if (!impl_->in_utterance) {
+        begin();
+    }
+    ps_process_raw(impl_->grammar.get(), samples, count, FALSE, FALSE);
+    ps_process_raw(impl_->phones.get(), samples, count, FALSE, FALSE);
+    impl_->samples += static_cast<int64_t>(count);
+}
+
+std::string Recognizer::partial()
+{
+    if (!impl_->in_utterance) {
+        return {};
+    }
+    int32 score = 0;
+    const char* hyp = ps_get_hyp(impl_->grammar.get(), &score);
+    return hyp != nullptr ? hyp : "";
+}
+
+Decoded Recognizer::end()
+{
+    Decoded out;
+    if (!impl_->in_utterance) {
+        return out;
+    }
+    impl_->in_utterance = false;
+    ps_decoder_t* g = impl_->grammar.get();
+    ps_decoder_t* p = impl_->phones.get();
+    ps_end_utt(g);
+    ps_end_utt(p);
+    out.frames = ps_get_n_frames(g);
+    int32 gscore = 0, pscore = 0;
+    const char* hyp = ps_get_hyp(g, &gscore);
+    ps_get_hyp(p, &pscore);
+    // Path scores are in the log base of the decoder with acoustic scores shifted right by
+    // 10 bits (SENSCR_SHIFT); undo both to get natural-log likelihoods.
+    constexpr double kSenscrScale = 1024.0;
+    out.grammar_score = kSenscrScale * logmath_log_to_ln(ps_get_logmath(g), gscore);
+    out.phone_score = kSenscrScale * logmath_log_to_ln(ps_get_logmath(p), pscore);
+    std::vector<std::string> texts;
+    if (hyp != nullptr) {
+        // PocketSphinx numbers segment frames across utterances (with an offset that is
+        // not the sum of their frame counts); the best path covers the whole utterance,
+        // so its first segment starts at the utterance's frame 0.
+        int base = -1;
+        for (ps_seg_t* seg = ps_seg_iter(g); seg != nullptr; seg = ps_seg_next(seg)) {
+            if (base < 0) {
+                int ef = 0;
+                ps_seg_frames(seg, &base, &ef);
+            }
+            const std::string word = ps_seg_word(seg);
+            if (word.empty() || word.front() == '<' || word.front() == '[' || word == "(NULL)") {
+                continue;  // <s>, </s>, <sil>, [NOISE] ...
+            }
+            int sf = 0, ef = 0;
+            ps_seg_frames(seg, &sf, &ef);
+            sf -= base;
+            ef -= base;
+            std::string text = word;
+            if (auto paren = text.find('('); paren != std::string::npos) {
+                text.erase(paren);  // alternate pronunciation "word(2)"
+            }
+            out.words.push_back({text, static_cast<int64_t>(sf) * kSamplesPerFrame,
+                                 static_cast<int64_t>(ef + 1) * kSamplesPerFrame});
+            texts.push_back(text);
+        }
+    }
+    for (const auto& t : texts) {
+        out.text += (out.text.empty() ? "" : " ") + t;
+    }
+    out.parse = parse(texts);
+    if (out.frames > 0 && hyp != nullptr) {
+        out.score_per_frame = (out.grammar_score - out.phone_score) / out.frames;
+        out.confidence = confidence_of(out.score_per_frame);
+    }
+    out.accepted = !out.words.empty() && out.confidence >= config_.confidence_threshold;
+    return out;
+}
+
+Decoded Recognizer::decode(const std::vector<int16_t>& samples)
+{
+    begin();
+    feed(samples.data(), samples.size());
+    return end();
+}
+
+}  // namespace pbi::speech

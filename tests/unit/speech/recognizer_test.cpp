@@ -1,0 +1,233 @@
+// Recognizer: the grammar of deploy/speech, words with frame times, the phone-loop
+// confidence, rejection, parse, and the configuration errors (named words, files, lines).
+#include "speech/recognizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "speech/audio.hpp"
+#include "synth.hpp"
+
+namespace pbi::speech {
+namespace {
+
+const std::string kDeploy = std::string(PBI_SOURCE_DIR) + "/deploy/speech/";
+const std::string kGoForward = "/usr/share/pocketsphinx/test/data/goforward.raw";
+
+RecognizerConfig deploy_config()
+{
+    RecognizerConfig c;
+    c.grammar = kDeploy + "commands.gram";
+    c.extra_dictionary = kDeploy + "extra.dict";
+    return c;
+}
+
+class RecognizerTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { rec_ = new Recognizer(deploy_config()); }
+    static void TearDownTestSuite()
+    {
+        delete rec_;
+        rec_ = nullptr;
+    }
+    static Recognizer* rec_;
+};
+Recognizer* RecognizerTest::rec_ = nullptr;
+
+std::string write_temp(const std::string& name, const std::string& text)
+{
+    const auto path = (testing::scratch_dir() / name).string();
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string error_of(const RecognizerConfig& c)
+{
+    try {
+        Recognizer r(c);
+    } catch (const SpeechError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+TEST_F(RecognizerTest, GoForwardRecordingGivesGoForwardWithTimesInsideTheSpeech)
+{
+    const auto audio = read_audio_file(kGoForward, AudioFormat::kRaw);
+    const auto d = rec_->decode(audio);
+    // "go forward ten meters": the grammar has no "ten meters", so the best command
+    // path is "go forward" (then silence/filler over the rest).
+    EXPECT_EQ(d.text, "go forward");
+    EXPECT_EQ(d.parse, "move_direction");
+    EXPECT_TRUE(d.accepted) << "confidence " << d.confidence << " d " << d.score_per_frame;
+    ASSERT_EQ(d.words.size(), 2u);
+    // Independent check: the speech starts where the signal first gets loud.
+    const auto [loud_start, loud_end] = testing::loud_span(audio, 50.0);
+    EXPECT_GE(d.words[0].start_sample, static_cast<int64_t>(loud_start) - 1600);
+    EXPECT_LE(d.words[0].start_sample, static_cast<int64_t>(loud_start) + 1600);
+    EXPECT_EQ(d.words[0].end_sample, d.words[1].start_sample);
+    EXPECT_LT(d.words[0].start_sample, d.words[0].end_sample);
+    EXPECT_LT(d.words[1].end_sample, static_cast<int64_t>(loud_end));  // "ten meters" follows
+    // The front end makes a frame per 160 samples, less a few at the edges (25.6 ms window).
+    EXPECT_NEAR(d.frames, static_cast<int>(audio.size() / kSamplesPerFrame), 4);
+}
+
+TEST_F(RecognizerTest, SecondDecodeHasTimesFromItsOwnStart)
+{
+    // PocketSphinx numbers frames across utterances; the times must not drift.
+    const auto audio = read_audio_file(kGoForward, AudioFormat::kRaw);
+    const auto a = rec_->decode(audio);
+    const auto b = rec_->decode(audio);
+    ASSERT_EQ(a.words.size(), b.words.size());
+    for (size_t i = 0; i < a.words.size(); ++i) {
+        EXPECT_EQ(a.words[i].start_sample, b.words[i].start_sample);
+        EXPECT_EQ(a.words[i].end_sample, b.words[i].end_sample);
+    }
+}
+
+TEST_F(RecognizerTest, SynthesizedCommandsAreRecognizedAndAccepted)
+{
+    struct Case {
+        std::string text, voice, parse;
+    };
+    const std::vector<Case> cases = {
+        {"yellow robot go there", "slt", "goto_deictic"},
+        {"program one", "rms", "program"},
+        {"execute program two", "awb", "execute_program"},
+        {"vacuum off", "kal16", "vacuum"},
+    };
+    for (const auto& c : cases) {
+        const auto d = rec_->decode(testing::synthesize(c.text, c.voice));
+        EXPECT_EQ(d.text, c.text) << c.voice;
+        EXPECT_EQ(d.parse, c.parse) << c.text;
+        EXPECT_TRUE(d.accepted) << c.text << " confidence " << d.confidence << " d " << d.score_per_frame;
+        EXPECT_GT(d.confidence, 0.9) << c.text;
+    }
+}
+
+TEST_F(RecognizerTest, SpeechOutsideTheGrammarIsRejected)
+{
+    for (const std::string text : {"the weather is nice today", "i would like a cup of coffee"}) {
+        const auto d = rec_->decode(testing::synthesize(text, "slt"));
+        // The grammar search always returns some command...
+        EXPECT_FALSE(d.words.empty()) << text;
+        // ...but the phone loop explains the audio better, so it is not accepted.
+        EXPECT_FALSE(d.accepted) << text << " heard as '" << d.text << "' confidence " << d.confidence;
+        EXPECT_LT(d.score_per_frame, rec_->config().confidence_offset) << text;
+    }
+}
+
+TEST_F(RecognizerTest, SilenceGivesNoAcceptedWords)
+{
+    const auto d = rec_->decode(std::vector<int16_t>(16000, 0));
+    EXPECT_FALSE(d.accepted) << d.text;
+}
+
+TEST_F(RecognizerTest, ParseNamesTheFirstPublicRuleThatAcceptsTheWords)
+{
+    const std::vector<std::pair<std::string, std::vector<std::string>>> table = {
+        {"stop", {"stop"}},
+        {"stop", {"green", "robot", "stop"}},
+        {"goto_deictic", {"go", "there"}},
+        {"goto_deictic", {"yellow", "robot", "go", "there"}},
+        {"goto_deictic", {"cye", "move", "to", "that"}},
+        {"move_deictic", {"go", "this", "way"}},
+        {"move_direction", {"move", "backward"}},
+        {"move", {"go"}},
+        {"go_home", {"robot", "go", "home"}},
+        {"vacuum", {"vacuum", "on"}},
+        {"turn", {"turn"}},
+        {"turn", {"turn", "left"}},
+        {"cover_area", {"cover", "area"}},
+        {"cover_area", {"sweep", "this", "area"}},
+        {"program", {"program", "one"}},
+        {"complete", {"complete"}},
+        {"complete", {"complete", "program", "ten"}},
+        {"execute_program", {"execute", "program", "three"}},
+        {"accept", {"yes"}},
+        {"decline", {"decline"}},
+        {"", {"program"}},
+        {"", {"go", "there", "stop"}},
+        {"", {"turn", "forward"}},
+        {"", {"weather"}},
+        {"", {}},
+    };
+    for (const auto& [rule, words] : table) {
+        std::string joined;
+        for (const auto& w : words) {
+            joined += w + " ";
+        }
+        EXPECT_EQ(rec_->parse(words), rule) << joined;
+    }
+}
+
+TEST_F(RecognizerTest, RulesInFileOrderAndVocabularyCoverTable4)
+{
+    const std::vector<std::string> expected = {"command", "stop", "goto_deictic", "move_deictic", "move_direction",
+                                               "move", "go_home", "vacuum", "turn", "cover_area", "program",
+                                               "complete", "execute_program", "accept", "decline"};
+    EXPECT_EQ(rec_->rules(), expected);
+    const auto& v = rec_->vocabulary();
+    for (const std::string w : {"go", "move", "goto", "stop", "turn", "forward", "backward", "right", "left", "sweep",
+                                "vacuum", "on", "off", "this", "that", "there", "yellow", "green", "black", "one",
+                                "two", "three", "ten", "robot", "cye", "program", "execute", "complete", "yes",
+                                "no", "accept", "decline"}) {
+        EXPECT_TRUE(std::find(v.begin(), v.end(), w) != v.end()) << w;
+    }
+}
+
+TEST_F(RecognizerTest, ConfidenceIsTheConfiguredLogistic)
+{
+    const auto& c = rec_->config();
+    EXPECT_DOUBLE_EQ(rec_->confidence_of(c.confidence_offset), 0.5);
+    // 1 / (1 + e^-1) = 0.7310585786
+    EXPECT_NEAR(rec_->confidence_of(c.confidence_offset + c.confidence_scale), 0.7310585786, 1e-9);
+    EXPECT_NEAR(rec_->confidence_of(c.confidence_offset - c.confidence_scale), 1 - 0.7310585786, 1e-9);
+}
+
+TEST(RecognizerConfigTest, WordsMissingFromTheDictionaryAreNamed)
+{
+    RecognizerConfig c;
+    c.grammar = write_temp("missing.gram", "#JSGF V1.0;\ngrammar t;\npublic <command> = go zorblax | frobnicate there;\n");
+    const std::string e = error_of(c);
+    EXPECT_NE(e.find("missing.gram: words missing from the dictionary"), std::string::npos) << e;
+    EXPECT_NE(e.find("'zorblax'"), std::string::npos) << e;
+    EXPECT_NE(e.find("'frobnicate'"), std::string::npos) << e;
+    EXPECT_EQ(e.find("'go'"), std::string::npos) << e;
+}
+
+TEST(RecognizerConfigTest, CyeNeedsTheExtraDictionary)
+{
+    RecognizerConfig c = deploy_config();
+    c.extra_dictionary.clear();
+    const std::string e = error_of(c);
+    EXPECT_NE(e.find("words missing from the dictionary: 'cye'"), std::string::npos) << e;
+}
+
+TEST(RecognizerConfigTest, BadFilesAreNamed)
+{
+    RecognizerConfig c = deploy_config();
+    c.grammar = "/nonexistent/commands.gram";
+    EXPECT_EQ(error_of(c), "/nonexistent/commands.gram: grammar file does not exist");
+
+    c = deploy_config();
+    c.grammar = write_temp("broken.gram", "#JSGF V1.0;\ngrammar t;\npublic <command> = go ( there ;\n");
+    EXPECT_NE(error_of(c).find("broken.gram: not a valid JSGF grammar"), std::string::npos) << error_of(c);
+
+    c = deploy_config();
+    c.top_rule = "commands";
+    EXPECT_NE(error_of(c).find("no public rule <commands> (top_rule)"), std::string::npos) << error_of(c);
+
+    c = deploy_config();
+    c.extra_dictionary = write_temp("bad.dict", "; comment\ncye S AY\nrobbo\n");
+    EXPECT_NE(error_of(c).find("bad.dict:3: word 'robbo' has no phones"), std::string::npos) << error_of(c);
+
+    c = deploy_config();
+    c.model = "/nonexistent/en-us";
+    EXPECT_NE(error_of(c).find("acoustic model '/nonexistent/en-us' does not exist"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pbi::speech

@@ -1,0 +1,221 @@
+// EnergyVad against a hand-made signal, and StreamRecognizer over a synthesized
+// "program one ... go there ... complete" session: utterances, parses, word times on the
+// caller's clock inside the true word spans, partials, chunking independence.
+#include "speech/stream.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "synth.hpp"
+
+namespace pbi::speech {
+namespace {
+
+const std::string kDeploy = std::string(PBI_SOURCE_DIR) + "/deploy/speech/";
+
+std::vector<int16_t> tone(double seconds, double amplitude)
+{
+    std::vector<int16_t> s(static_cast<size_t>(seconds * kSampleRate));
+    for (size_t i = 0; i < s.size(); ++i) {
+        s[i] = static_cast<int16_t>(amplitude * std::sin(2 * M_PI * 440.0 * static_cast<double>(i) / kSampleRate));
+    }
+    return s;
+}
+
+TEST(EnergyVadTest, EnergyOfAKnownFrame)
+{
+    std::vector<int16_t> f(kSamplesPerFrame, 100);  // mean square 10000 -> 10 log10(10001)
+    EXPECT_NEAR(EnergyVad::energy_db(f.data(), kSamplesPerFrame), 40.0004342, 1e-6);
+}
+
+TEST(EnergyVadTest, EdgesFallWhereTheOnsetAndHangoverSayByHand)
+{
+    VadConfig c;
+    c.onset_s = 0.05;     // 5 frames
+    c.hangover_s = 0.25;  // 25 frames
+    EnergyVad vad(c);
+    EXPECT_EQ(vad.onset_frames(), 5);
+    EXPECT_EQ(vad.hangover_frames(), 25);
+    std::vector<int16_t> s(static_cast<size_t>(0.5 * kSampleRate), 0);  // frames 0..49 silent
+    auto t = tone(0.3, 3000);                                           // frames 50..79 loud
+    s.insert(s.end(), t.begin(), t.end());
+    s.insert(s.end(), kSampleRate, 0);  // frames 80..179 silent
+    std::vector<std::pair<int, EnergyVad::Edge>> edges;
+    for (size_t f = 0; f + kSamplesPerFrame <= s.size(); f += kSamplesPerFrame) {
+        if (auto e = vad.frame(s.data() + f); e != EnergyVad::Edge::kNone) {
+            edges.emplace_back(static_cast<int>(f / kSamplesPerFrame), e);
+        }
+    }
+    ASSERT_EQ(edges.size(), 2u);
+    EXPECT_EQ(edges[0], std::pair(54, EnergyVad::Edge::kStart));  // 50 + 5 - 1
+    EXPECT_EQ(edges[1], std::pair(104, EnergyVad::Edge::kEnd));   // 80 + 25 - 1
+}
+
+TEST(EnergyVadTest, NoiseFloorFollowsSteadyNoiseSoItIsNotSpeech)
+{
+    VadConfig c;
+    EnergyVad vad(c);
+    auto hum = tone(3.0, 2000);  // steady and loud, but only the floor
+    int starts = 0;
+    for (size_t f = 0; f + kSamplesPerFrame <= hum.size(); f += kSamplesPerFrame) {
+        starts += vad.frame(hum.data() + f) == EnergyVad::Edge::kStart;
+    }
+    EXPECT_EQ(starts, 0);
+    EXPECT_NEAR(vad.floor_db(), 10 * std::log10(2000.0 * 2000 / 2 + 1), 0.5);
+}
+
+struct Session {
+    std::vector<int16_t> audio;
+    std::vector<std::vector<testing::Span>> utterances;
+};
+
+Session make_session()
+{
+    Session s;
+    testing::append_silence(s.audio, 0.5);
+    for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"go", "there"}, {"complete"}}) {
+        s.utterances.push_back(testing::append_words(s.audio, words));
+        testing::append_silence(s.audio, 1.0);
+    }
+    return s;
+}
+
+class StreamTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite()
+    {
+        RecognizerConfig c;
+        c.grammar = kDeploy + "commands.gram";
+        c.extra_dictionary = kDeploy + "extra.dict";
+        rec_ = new Recognizer(c);
+        session_ = new Session(make_session());
+    }
+    static void TearDownTestSuite()
+    {
+        delete rec_;
+        delete session_;
+    }
+    std::vector<Utterance> run(size_t chunk, int64_t base_ns)
+    {
+        StreamRecognizer stream(*rec_, VadConfig{});
+        std::vector<Utterance> out;
+        const auto& a = session_->audio;
+        for (size_t i = 0; i < a.size(); i += chunk) {
+            const size_t n = std::min(chunk, a.size() - i);
+            const int64_t stamp = base_ns + static_cast<int64_t>(i) * 1'000'000'000 / kSampleRate;
+            for (auto& u : stream.push(a.data() + i, n, stamp)) {
+                out.push_back(std::move(u));
+            }
+        }
+        for (auto& u : stream.finish()) {
+            out.push_back(std::move(u));
+        }
+        return out;
+    }
+    static Recognizer* rec_;
+    static Session* session_;
+};
+Recognizer* StreamTest::rec_ = nullptr;
+Session* StreamTest::session_ = nullptr;
+
+std::vector<Utterance> finals(const std::vector<Utterance>& all)
+{
+    std::vector<Utterance> f;
+    for (const auto& u : all) {
+        if (u.final) {
+            f.push_back(u);
+        }
+    }
+    return f;
+}
+
+TEST_F(StreamTest, SessionGivesThreeCommandsWithWordTimesInsideTheTrueSpans)
+{
+    const int64_t base = 1'700'000'000'000'000'000;  // an arbitrary system-clock time
+    const auto all = run(320, base);
+    const auto f = finals(all);
+    ASSERT_EQ(f.size(), 3u);
+    const std::vector<std::string> texts = {"program one", "go there", "complete"};
+    const std::vector<std::string> parses = {"program", "goto_deictic", "complete"};
+    const auto ns = [&](size_t sample) { return base + static_cast<int64_t>(sample) * 1'000'000'000 / kSampleRate; };
+    // The true spans are where each word's audio is loud; a word that starts with a stop
+    // (g, k, p, t) begins with its silent closure, which the recogniser rightly counts as
+    // part of the word. So: the recognised word's middle lies inside its true span, most
+    // of it overlaps the span, and its edges are within a closure (120 ms) of the span's.
+    const int64_t tolerance = 120'000'000;
+    for (size_t u = 0; u < 3; ++u) {
+        EXPECT_EQ(f[u].text, texts[u]);
+        EXPECT_EQ(f[u].parse, parses[u]);
+        EXPECT_TRUE(f[u].accepted) << f[u].text << " " << f[u].confidence;
+        const auto& spans = session_->utterances[u];
+        ASSERT_EQ(f[u].words.size(), spans.size()) << f[u].text;
+        // The utterance covers its words' audio, starting within the onset of the first.
+        EXPECT_LE(f[u].start_ns, ns(spans.front().start) + 60'000'000);
+        EXPECT_GE(f[u].start_ns, ns(spans.front().start) - 30'000'000);
+        EXPECT_GE(f[u].end_ns, ns(spans.back().end) - 60'000'000);
+        for (size_t w = 0; w < spans.size(); ++w) {
+            const auto& got = f[u].words[w];
+            SCOPED_TRACE(got.text);
+            EXPECT_EQ(got.text, spans[w].word);
+            const int64_t mid = (got.start_ns + got.end_ns) / 2;
+            EXPECT_GT(mid, ns(spans[w].start));
+            EXPECT_LT(mid, ns(spans[w].end));
+            EXPECT_GE(got.start_ns, ns(spans[w].start) - tolerance);
+            EXPECT_LE(got.end_ns, ns(spans[w].end) + tolerance);
+            ASSERT_LT(got.start_ns, got.end_ns);
+            const int64_t overlap =
+                std::min(got.end_ns, ns(spans[w].end)) - std::max(got.start_ns, ns(spans[w].start));
+            EXPECT_GE(static_cast<double>(overlap), 0.6 * static_cast<double>(got.end_ns - got.start_ns));
+        }
+    }
+}
+
+TEST_F(StreamTest, ChunkSizeDoesNotChangeTheResult)
+{
+    const auto a = finals(run(320, 0));
+    const auto b = finals(run(77, 0));
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t u = 0; u < a.size(); ++u) {
+        EXPECT_EQ(a[u].text, b[u].text);
+        EXPECT_EQ(a[u].start_ns, b[u].start_ns);
+        EXPECT_EQ(a[u].end_ns, b[u].end_ns);
+        ASSERT_EQ(a[u].words.size(), b[u].words.size());
+        for (size_t w = 0; w < a[u].words.size(); ++w) {
+            EXPECT_EQ(a[u].words[w].start_ns, b[u].words[w].start_ns);
+        }
+    }
+}
+
+TEST_F(StreamTest, PartialsComeWhileSpeakingAndBeforeTheirFinal)
+{
+    const auto all = run(320, 0);
+    size_t partials_before_first_final = 0;
+    for (const auto& u : all) {
+        if (u.final) {
+            break;
+        }
+        ++partials_before_first_final;
+        EXPECT_FALSE(u.text.empty());
+        EXPECT_TRUE(u.words.empty());
+    }
+    // "program one" lasts about 0.9 s; partials come every 0.3 s when they change.
+    EXPECT_GE(partials_before_first_final, 1u);
+}
+
+TEST_F(StreamTest, FinishClosesAnUtteranceCutOffByTheEndOfTheStream)
+{
+    std::vector<int16_t> a;
+    testing::append_silence(a, 0.3);
+    testing::append_words(a, {"stop"});
+    StreamRecognizer stream(*rec_, VadConfig{});
+    auto out = finals(stream.push(a.data(), a.size(), 0));
+    EXPECT_TRUE(out.empty());
+    out = stream.finish();
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_EQ(out[0].text, "stop");
+    EXPECT_TRUE(stream.finish().empty());
+}
+
+}  // namespace
+}  // namespace pbi::speech
