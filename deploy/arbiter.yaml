@@ -4,5 +4,8 @@ log_level: info
 policy: arbitration-policy.yaml   # the arbitration policy tree, relative to this file
 heartbeat_period: 0.2             # s between ArbitrationStatus samples per robot; must be
                                   # well under the robots' deadman_timeout (1 s)
+status_min_period: 0.1           # s: a change is published at once, except that a robot
+status_coalesce_above: 64         # with more suspended + queued tasks than this gets at
+                                  # most one status per status_min_period (bursts coalesce)
 status_list_limit: 1000           # at most this many suspended / queued tasks per status
 batch_limit: 256                  # requests handled before the statuses are published

@@ -51,7 +51,6 @@ void handle(arbitration::Arbiter& a, arbiter_service::Inbound& item)
 
 int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_service::Inbox& inbox, std::size_t batch)
 {
-    const auto period = static_cast<int64_t>(arbiter.config().heartbeat_period * 1e9);
     pollfd fds[2] = {{stop.fd(), POLLIN, 0}, {inbox.fd(), POLLIN, 0}};
     int64_t next = now_ns();
     for (;;) {
@@ -70,9 +69,7 @@ int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_servic
         }
         const int64_t now = now_ns();
         arbiter.tick(now);
-        if (now >= next) {
-            next = now + period / 2;
-        }
+        next = arbiter.next_tick(now);
     }
 }
 
@@ -96,6 +93,10 @@ int main(int argc, char** argv)
         file.read("log_level", cfg.log_level);
         file.read("policy", cfg.policy);
         file.read("heartbeat_period", cfg.arbiter.heartbeat_period, {.min = 0.005, .max = 10});
+        file.read("status_min_period", cfg.arbiter.status_min_period, {.min = 0, .max = 1});
+        long coalesce = static_cast<long>(cfg.arbiter.status_coalesce_above);
+        file.read("status_coalesce_above", coalesce, {.min = 0, .max = 1000000});
+        cfg.arbiter.status_coalesce_above = static_cast<std::size_t>(coalesce);
         long limit = static_cast<long>(cfg.arbiter.status_list_limit);
         file.read("status_list_limit", limit, {.min = 1, .max = 100000});
         cfg.arbiter.status_list_limit = static_cast<std::size_t>(limit);

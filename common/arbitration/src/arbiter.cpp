@@ -526,11 +526,29 @@ void Arbiter::shutdown(const std::string& reason, int64_t now)
     tick(now);
 }
 
+int64_t Arbiter::next_tick(int64_t now) const
+{
+    const auto period = static_cast<int64_t>(config_.heartbeat_period * 1e9);
+    const auto min_period = static_cast<int64_t>(config_.status_min_period * 1e9);
+    int64_t next = now + period;
+    for (const auto& [id, r] : robots_) {
+        if (!r.published) {
+            return now;
+        }
+        const bool coalesce = r.suspended.size() + r.queued.size() > config_.status_coalesce_above;
+        next = std::min(next, r.last_published + (r.dirty ? (coalesce ? min_period : 0) : period));
+    }
+    return next;
+}
+
 void Arbiter::tick(int64_t now)
 {
     const auto period = static_cast<int64_t>(config_.heartbeat_period * 1e9);
+    const auto min_period = static_cast<int64_t>(config_.status_min_period * 1e9);
     for (auto& [id, r] : robots_) {
-        if (r.dirty || !r.published || now - r.last_published >= period) {
+        const int64_t age = now - r.last_published;
+        const bool coalesce = r.suspended.size() + r.queued.size() > config_.status_coalesce_above;
+        if (!r.published || age >= period || (r.dirty && (!coalesce || age >= min_period))) {
             out_.status(*status(id, now));
             r.dirty = false;
             r.published = true;

@@ -74,7 +74,7 @@ protected:
         std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\ndeadman_timeout: 0.6\n"
                                               "map_period: 0.5\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
         std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
-                                             << "heartbeat_period: 0.1\nlog_level: warn\n";
+                                             << "heartbeat_period: 0.1\nlog_level: warn\nstatus_list_limit: 20000\n";
         const std::string part = unique_partition();
         env_ = {part};
         ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
@@ -239,6 +239,7 @@ TEST_F(ArbiterProcess, Figure11PreemptedDuringP3ThenResumed)
     EXPECT_EQ(p->suspended()[0].next_primitive(), 1u);
     const auto r = wait_decision("T2", msg::ARBITRATION_RESUME);
     ASSERT_TRUE(r);
+    ASSERT_EQ(r->running().size(), 1u);
     EXPECT_EQ(r->running()[0].next_primitive(), 1u);
     const auto done = wait_decision("T2", msg::ARBITRATION_COMPLETE);
     ASSERT_TRUE(done);
@@ -298,6 +299,42 @@ TEST_F(ArbiterProcess, StopOverridesEverything)
     EXPECT_EQ(commanded(), (std::vector<std::string>{"Goto", "Stop"}));
 }
 
+// A burst of 10,000 low-priority requests behind a running task: every one is queued
+// in order (none lost), and the Stop after them still overrides everything.
+TEST_F(ArbiterProcess, BurstOfLowPriorityRequestsThenStop)
+{
+    submit("turn", "Turn", 5, {call("Turn", {scalar("angular_velocity", 1.0), scalar("duration", 60)})});
+    ASSERT_TRUE(wait_decision("turn", msg::ARBITRATION_START));
+    constexpr int kBurst = 10000;
+    for (int i = 0; i < kBurst; ++i) {
+        submit(std::string("low").append(std::to_string(i)), "Vacuum", 1, {call("Vacuum", {word("state", "on")})});
+    }
+    const auto q = wait_status([](const msg::ArbitrationStatus& s) { return s.queued().size() == kBurst; }, 60s);
+    if (!q) {
+        std::lock_guard lock(m_);
+        std::size_t most = 0;
+        for (const auto& x : status_log_) most = std::max(most, x.queued().size());
+        FAIL() << "the 10,000 requests were not all queued: at most " << most << " in " << status_log_.size()
+               << " statuses; last: " << status_log_.back().last_request_id() << " " << status_log_.back().last_reason();
+    }
+    for (int i = 0; i < kBurst; ++i) {
+        ASSERT_EQ(q->queued()[static_cast<std::size_t>(i)].request_id(), std::string("low").append(std::to_string(i)));
+    }
+    EXPECT_EQ(q->running()[0].request_id(), "turn");
+    submit("stop", "Stop", 10, {});
+    // Right after a burst the statuses coalesce (status_min_period): the Stop's OVERRIDE
+    // and its COMPLETE may show as one status.
+    const auto o = wait_status([](const msg::ArbitrationStatus& s) { return s.last_request_id() == "stop"; }, 30s);
+    ASSERT_TRUE(o);
+    EXPECT_TRUE(o->last_outcome() == msg::ARBITRATION_OVERRIDE || o->last_outcome() == msg::ARBITRATION_COMPLETE)
+        << o->last_reason();
+    EXPECT_TRUE(o->queued().empty());
+    EXPECT_TRUE(wait_state([](const msg::RobotState& s) { return s.velocity().vx() == 0 && s.velocity().omega() == 0; }, 10s));
+    EXPECT_TRUE(wait_status([](const msg::ArbitrationStatus& s) { return s.running().empty() && s.queued().empty(); }, 10s));
+    EXPECT_EQ(commanded(), (std::vector<std::string>{"Turn", "Stop"}));
+    EXPECT_FALSE(state().vacuum_on());
+}
+
 TEST_F(ArbiterProcess, RefusesWhatTheRobotCannotDo)
 {
     submit("fly", "Fly", 5, {call("Fly")});
@@ -336,6 +373,7 @@ TEST_F(ArbiterProcess, Scenario1ProgramObstacleWaiveResumeArrival)
     }
     ASSERT_TRUE(started);
     const std::string exec = started->last_request_id();
+    ASSERT_EQ(started->running().size(), 1u);
     EXPECT_EQ(started->running()[0].program_name(), "one");
     // On the second Goto, near the box (x 2.2..2.6), the user starts waiving.
     ASSERT_TRUE(wait_status([](const msg::ArbitrationStatus& s) { return !s.running().empty() && s.running()[0].next_primitive() == 1; }, 60s));
@@ -350,6 +388,7 @@ TEST_F(ArbiterProcess, Scenario1ProgramObstacleWaiveResumeArrival)
     EXPECT_EQ(o->suspended()[0].next_primitive(), 1u);
     const auto r = wait_decision(exec, msg::ARBITRATION_RESUME);
     ASSERT_TRUE(r);
+    ASSERT_EQ(r->running().size(), 1u);
     EXPECT_EQ(r->running()[0].next_primitive(), 1u);
     const auto done = wait_decision(exec, msg::ARBITRATION_COMPLETE, 120s);
     ASSERT_TRUE(done);

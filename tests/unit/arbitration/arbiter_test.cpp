@@ -382,6 +382,30 @@ TEST_F(ArbiterTest, HeartbeatEveryPeriodAndOnChange)
     EXPECT_EQ(out_.statuses.back().robot_id(), kRobot);
 }
 
+TEST_F(ArbiterTest, ChangesCoalesceOnlyWhileTheListsAreLong)
+{
+    Arbiter a(ArbiterConfig{.heartbeat_period = 0.2, .status_min_period = 0.1, .status_coalesce_above = 2},
+              PolicyTree::builtin(), out_);
+    a.on_capabilities(caps());
+    a.tick(0);
+    ASSERT_EQ(out_.statuses.size(), 1u);
+    a.on_request(request("a", "P3", 5, {call("P3")}), 1'000'000);
+    a.on_request(request("b", "P1", 1, {call("P1")}), 2'000'000);
+    a.on_request(request("c", "P1", 1, {call("P1")}), 3'000'000);
+    EXPECT_EQ(a.next_tick(3'000'000), 0);  // two queued: short lists, at once
+    a.tick(3'000'000);
+    ASSERT_EQ(out_.statuses.size(), 2u);
+    a.on_request(request("d", "P1", 1, {call("P1")}), 4'000'000);  // three queued: long
+    EXPECT_EQ(a.next_tick(4'000'000), 103'000'000);  // status_min_period after the last
+    a.tick(50'000'000);
+    EXPECT_EQ(out_.statuses.size(), 2u);
+    a.tick(103'000'000);
+    ASSERT_EQ(out_.statuses.size(), 3u);
+    EXPECT_EQ(out_.statuses.back().last_request_id(), "d");
+    EXPECT_EQ(out_.statuses.back().queued().size(), 3u);
+    EXPECT_EQ(a.next_tick(103'000'000), 303'000'000);  // then the heartbeat
+}
+
 TEST_F(ArbiterTest, CancelDropsAllAndStopsTheRobot)
 {
     submit(request("t", "program", 3, {call("P1"), call("P3")}));

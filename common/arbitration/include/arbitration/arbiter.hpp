@@ -8,9 +8,11 @@
 //           pbi/program/library      Program               -> on_program()
 //   writes  pbi/primitive/command    PrimitiveCommand      (Outputs::command, at once)
 //           pbi/task/status          ArbitrationStatus     (Outputs::status, from tick():
-//                                    every robot that changed since the last tick, and
-//                                    every known robot each heartbeat_period: the
-//                                    robot executor's deadman heartbeat)
+//                                    every robot that changed since its last status (at
+//                                    most one per status_min_period while its lists are
+//                                    long), and every known
+//                                    robot each heartbeat_period: the robot executor's
+//                                    deadman heartbeat)
 //           pbi/program/library      Program               (Outputs::program, when a
 //                                    recorded program is finished)
 // Before the first sample it knows no robot and publishes nothing.
@@ -51,6 +53,11 @@ namespace pbi::arbitration {
 
 struct ArbiterConfig {
     double heartbeat_period = 0.2;      // s between ArbitrationStatus samples per robot (< the robot's deadman)
+    double status_min_period = 0.1;     // s: a change is published at once, unless the robot has more
+                                        // than status_coalesce_above suspended + queued tasks and
+                                        // its last status is younger than this; then it waits that
+                                        // long (a burst of requests costs few big statuses, not one each)
+    std::size_t status_coalesce_above = 64;
     std::size_t status_list_limit = 1000;  // at most this many suspended / queued summaries per status
 };
 
@@ -76,6 +83,9 @@ public:
     void on_primitive_status(const msg::PrimitiveStatus& status, int64_t now_ns);
     // Publishes the statuses due (see above).
     void tick(int64_t now_ns);
+    // When tick() has something to publish next (<= now: at once); heartbeat_period
+    // ahead when no robot is known.
+    int64_t next_tick(int64_t now_ns) const;
     // On the way out: a Stop to every robot with a primitive on it, every task dropped
     // with `reason`, and a last status per robot.
     void shutdown(const std::string& reason, int64_t now_ns);
