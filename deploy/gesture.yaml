@@ -4,7 +4,8 @@ models: deploy/models/gesture.hmm
 # transform: deploy/models/sim-user.xform   # a user's adaptation (pbi-gesture adapt)
 beam: 300
 penalty: -10
-max_delay: 120
+decision_margin: 5     # decide once the hypotheses within 5 log units agree (hand/decoder.hpp)
+max_delay: 120         # only with decision_margin <= 0 (common/hmm's recogniser)
 pair_window: 0.5
 max_gap: 0.25
 idle_timeout: 1.0

@@ -16,4 +16,5 @@ pbi_library(hand
     src/source.cpp
     src/adapt.cpp
     src/serial.cpp
+    src/decoder.cpp
   DEPS pbi::hmm pbi::idl Eigen3::Eigen)

@@ -72,19 +72,32 @@ hmm::Expected<std::unique_ptr<HandSpotter>> HandSpotter::create(const hmm::Model
         return hmm::Error("gesture models have " + std::to_string(models.dim()) + " dimensions, the features " +
                           std::to_string(kFeatureDim) + ": train them on pbi-gesture's features");
     }
-    auto net = hmm::Network::word_loop(models);
-    if (!net) return net.error();
-    hmm::RecogniserOptions ro;
-    ro.beam = options.beam;
-    ro.word_insertion_penalty = options.word_insertion_penalty;
-    ro.max_delay = options.max_delay;
-    auto rec = hmm::Recogniser::create(models, *net, ro);
-    if (!rec) return rec.error();
-    return std::unique_ptr<HandSpotter>(new HandSpotter(models, side, options, std::move(rec.value())));
+    std::unique_ptr<HandSpotter> h(new HandSpotter(models, side, options));
+    if (options.decision_margin > 0) {
+        DecoderOptions d;
+        d.beam = options.beam;
+        d.margin = options.decision_margin;
+        d.word_insertion_penalty = options.word_insertion_penalty;
+        d.garbage = std::string(kGarbage);
+        auto dec = SpottingDecoder::create(models, d);
+        if (!dec) return dec.error();
+        h->dec_.emplace(std::move(*dec));
+    } else {
+        auto net = hmm::Network::word_loop(models);
+        if (!net) return net.error();
+        hmm::RecogniserOptions ro;
+        ro.beam = options.beam;
+        ro.word_insertion_penalty = options.word_insertion_penalty;
+        ro.max_delay = options.max_delay;
+        auto rec = hmm::Recogniser::create(models, *net, ro);
+        if (!rec) return rec.error();
+        h->rec_.emplace(std::move(*rec));
+    }
+    return h;
 }
 
-HandSpotter::HandSpotter(const hmm::ModelSet& models, Side side, const SpotterOptions& options, hmm::Recogniser rec)
-    : models_(&models), side_(side), options_(options), rec_(std::move(rec))
+HandSpotter::HandSpotter(const hmm::ModelSet& models, Side side, const SpotterOptions& options)
+    : models_(&models), side_(side), options_(options)
 {
 }
 
@@ -97,7 +110,7 @@ const HandSample* HandSpotter::at(long frame) const
 
 void HandSpotter::feed(const Eigen::VectorXd& f, std::vector<SpottedGesture>& out)
 {
-    auto words = rec_->push(f);
+    auto words = dec_ ? dec_->push(f) : rec_->push(f);
     ++fed_;
     if (!words) return;  // cannot happen: samples are validated, features finite
     convert(*words, out);
@@ -190,8 +203,12 @@ std::vector<SpottedGesture> HandSpotter::finish()
 {
     std::vector<SpottedGesture> out;
     for (const Eigen::VectorXd& f : stream_.flush()) feed(f, out);
-    convert(rec_->finish(), out);
-    rec_->reset();
+    convert(dec_ ? dec_->finish() : rec_->finish(), out);
+    if (dec_) {
+        dec_->reset();
+    } else {
+        rec_->reset();
+    }
     stream_.reset();
     rec_origin_ = frames_;
     fed_ = 0;
@@ -204,7 +221,8 @@ hmm::Status HandSpotter::set_models(const hmm::ModelSet& models, std::vector<Spo
     if (!created) return created.error();
     decided = finish();
     models_ = &models;
-    rec_.emplace(std::move(*created.value()->rec_));
+    rec_ = std::move(created.value()->rec_);
+    dec_ = std::move(created.value()->dec_);
     return {};
 }
 

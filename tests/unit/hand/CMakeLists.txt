@@ -11,6 +11,7 @@ pbi_test(hand_test
     msg_test.cpp
     serial_test.cpp
     adapt_test.cpp
+    decoder_test.cpp
     spotter_test.cpp
     services_test.cpp
   DEPS pbi::hand pbi_glove_service pbi_gesture_service)

@@ -32,6 +32,7 @@
 
 #include <Eigen/Core>
 
+#include "hand/decoder.hpp"
 #include "hand/features.hpp"
 #include "hand/kinematics.hpp"
 #include "hand/sample.hpp"
@@ -69,6 +70,10 @@ struct SpotterOptions {
     double beam = 300.0;                  // log units (narrower beams prune the right path during preparations)
     double word_insertion_penalty = -10;  // log, on entering any word
     int max_delay = 120;                  // frames: a word is decided at the latest this long after its end
+                                          // (hmm::Recogniser only)
+    // > 0: decide with SpottingDecoder (decoder.hpp) once the hypotheses within this many log
+    // units of the best agree; <= 0: with hmm::Recogniser's rule (every token agrees).
+    double decision_margin = 5.0;
     double pair_window = 0.5;             // s: how long a hand's pointing or fist waits for the other's
     double max_gap = 0.25;                // s: a longer gap between samples' stamps restarts the hand's recogniser
     double idle_timeout = 1.0;            // s: a hand silent this long (idle()) is finished
@@ -99,7 +104,7 @@ public:
     const std::vector<hmm::RecognisedWord>& last_words() const { return last_words_; }
 
 private:
-    HandSpotter(const hmm::ModelSet& models, Side side, const SpotterOptions& options, hmm::Recogniser rec);
+    HandSpotter(const hmm::ModelSet& models, Side side, const SpotterOptions& options);
     void feed(const Eigen::VectorXd& f, std::vector<SpottedGesture>& out);
     void convert(const std::vector<hmm::RecognisedWord>& words, std::vector<SpottedGesture>& out);
     const HandSample* at(long frame) const;
@@ -108,7 +113,8 @@ private:
     const hmm::ModelSet* models_;
     const Side side_;
     const SpotterOptions options_;
-    std::optional<hmm::Recogniser> rec_;
+    std::optional<hmm::Recogniser> rec_;   // one of the two
+    std::optional<SpottingDecoder> dec_;
     FeatureStream stream_;
     std::deque<HandSample> history_;  // samples frames_-history_.size() .. frames_-1
     long frames_ = 0;       // samples pushed
