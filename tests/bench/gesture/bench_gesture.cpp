@@ -103,16 +103,19 @@ void run_sentence(const hmm::ModelSet& models, const SpotterOptions& so, const S
     for (const SpottedGesture& g : got) hyp.push_back(g.symbol);
     fig.scorer.add(ref, hyp);
     for (const SpottedGesture& g : got) {
+        // The true word of the same symbol that overlaps it most.
+        const TruthWord* best = nullptr;
+        long best_overlap = 0;
         for (const TruthWord& w : s.truth) {
-            if (w.symbol != g.symbol || w.end < g.start_frame || w.start > g.end_frame) continue;
-            // decided_frame is the sample at which the decision came (features lag 2 frames).
-            fig.delays_ms.push_back(static_cast<double>(g.decided_frame - w.end) * 1000.0 / kRateHz);
-            if (w.target) {
-                if (const Param* t = g.param("target")) {
-                    fig.point_err_cm.push_back(100.0 * (t->points[0] - *w.target).norm());
-                }
-            }
-            break;
+            if (w.symbol != g.symbol) continue;
+            const long overlap = std::min<long>(w.end, g.end_frame) - std::max<long>(w.start, g.start_frame) + 1;
+            if (overlap > best_overlap) best = &w, best_overlap = overlap;
+        }
+        if (best == nullptr) continue;
+        // decided_frame is the sample at which the decision came (features lag 2 frames).
+        fig.delays_ms.push_back(static_cast<double>(g.decided_frame - best->end) * 1000.0 / kRateHz);
+        if (best->target) {
+            if (const Param* t = g.param("target")) fig.point_err_cm.push_back(100.0 * (t->points[0] - *best->target).norm());
         }
     }
 }
