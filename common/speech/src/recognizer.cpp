@@ -217,6 +217,11 @@ struct Recognizer::Impl {
     std::vector<Acceptor> acceptors;  // public rules other than the top rule, file order
     bool in_utterance = false;
     int64_t samples = 0;
+    // Live cepstral mean normalisation starts from the model's prior means, which fit
+    // neither a new microphone nor synthesized speech; the first utterance is therefore
+    // decoded twice, the second time with the means it taught.
+    bool cmn_adapted = false;
+    std::vector<int16_t> audio;  // the current utterance, while !cmn_adapted
 };
 
 namespace {
@@ -390,6 +395,9 @@ void Recognizer::feed(const int16_t* samples, size_t count)
     ps_process_raw(impl_->grammar.get(), samples, count, FALSE, FALSE);
     ps_process_raw(impl_->phones.get(), samples, count, FALSE, FALSE);
     impl_->samples += static_cast<int64_t>(count);
+    if (!impl_->cmn_adapted) {
+        impl_->audio.insert(impl_->audio.end(), samples, samples + count);
+    }
 }
 
 std::string Recognizer::partial()
@@ -413,6 +421,17 @@ Decoded Recognizer::end()
     ps_decoder_t* p = impl_->phones.get();
     ps_end_utt(g);
     ps_end_utt(p);
+    if (!impl_->cmn_adapted) {
+        impl_->cmn_adapted = true;
+        std::vector<int16_t> audio = std::move(impl_->audio);
+        impl_->audio.clear();
+        ps_start_utt(g);
+        ps_start_utt(p);
+        ps_process_raw(g, audio.data(), audio.size(), FALSE, TRUE);
+        ps_process_raw(p, audio.data(), audio.size(), FALSE, TRUE);
+        ps_end_utt(g);
+        ps_end_utt(p);
+    }
     out.frames = ps_get_n_frames(g);
     int32 gscore = 0, pscore = 0;
     const char* hyp = ps_get_hyp(g, &gscore);

@@ -74,16 +74,22 @@ TEST_F(RecognizerTest, GoForwardRecordingGivesGoForwardWithTimesInsideTheSpeech)
     EXPECT_NEAR(d.frames, static_cast<int>(audio.size() / kSamplesPerFrame), 4);
 }
 
-TEST_F(RecognizerTest, SecondDecodeHasTimesFromItsOwnStart)
+TEST_F(RecognizerTest, LaterDecodesHaveTimesFromTheirOwnStart)
 {
-    // PocketSphinx numbers frames across utterances; the times must not drift.
+    // PocketSphinx numbers frames across utterances with an offset that is not their
+    // frame count (3 frames a time for this file); the times must not drift. Live CMN
+    // still adapts between decodes, so they may differ by a frame or two, not by 3 per decode.
     const auto audio = read_audio_file(kGoForward, AudioFormat::kRaw);
-    const auto a = rec_->decode(audio);
+    rec_->decode(audio);
     const auto b = rec_->decode(audio);
-    ASSERT_EQ(a.words.size(), b.words.size());
-    for (size_t i = 0; i < a.words.size(); ++i) {
-        EXPECT_EQ(a.words[i].start_sample, b.words[i].start_sample);
-        EXPECT_EQ(a.words[i].end_sample, b.words[i].end_sample);
+    const auto c = rec_->decode(audio);
+    const auto d = rec_->decode(audio);
+    ASSERT_EQ(b.words.size(), d.words.size());
+    for (size_t i = 0; i < b.words.size(); ++i) {
+        // The drift would be 6 frames from b to d.
+        EXPECT_NEAR(b.words[i].start_sample, d.words[i].start_sample, 320);
+        EXPECT_NEAR(b.words[i].end_sample, d.words[i].end_sample, 320);
+        EXPECT_NEAR(c.words[i].end_sample, d.words[i].end_sample, 320);
     }
 }
 

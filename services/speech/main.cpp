@@ -1,0 +1,311 @@
+// pbi-speech: spoken commands (thesis 4.3) to SpeechEvents.
+//
+// Reads:  audio from one source (config `input`): a WAV/raw file path, "-" for standard
+//         input, or "topic" for pbi/audio (AudioChunk, 16 kHz; other rates are refused
+//         with a log line naming the rate). A live microphone is not implemented yet.
+// Writes: pbi/speech (SpeechEvent) once per utterance, accepted or rejected (accepted is
+//         false for speech outside the grammar); words with system-clock times.
+// Before the first sample nothing is published. A file or stdin source exits 0 at its
+// end, after the events are acknowledged; "topic" runs until SIGINT/SIGTERM.
+// Times: a file/stdin stream starts at the system clock when its first sample is read and
+// advances by the sample count (played at real time with `realtime: true`); pbi/audio
+// carries the capture time of each chunk.
+#include <fcntl.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/config.hpp"
+#include "app/log.hpp"
+#include "app/shutdown.hpp"
+#include "bus/bus.hpp"
+#include "sources.hpp"
+#include "speech/audio.hpp"
+#include "speech/recognizer.hpp"
+#include "speech/stream.hpp"
+
+using namespace pbi;
+
+namespace {
+
+struct ServiceConfig {
+    speech::RecognizerConfig rec;
+    speech::VadConfig vad;
+    std::string input = "topic";   // file path, "-" (stdin) or "topic" (pbi/audio)
+    std::string format = "auto";   // auto, wav, raw (file and stdin)
+    bool realtime = false;         // play a file at real time (stdin and topic are paced by their writer)
+    std::string source_id;         // SpeechEvent.source_id; default: the file name, "stdin" or the chunk's
+    int wait_subscribers = 0;      // wait for this many pbi/speech readers before reading a file
+    double wait_timeout = 10;      // s, for wait_subscribers
+    std::string log_level = "info";
+};
+
+int64_t system_ns()
+{
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+std::string resolve(const std::string& dir, const std::string& path)
+{
+    if (path.empty() || std::filesystem::path(path).is_absolute()) {
+        return path;
+    }
+    return (std::filesystem::path(dir) / path).lexically_normal().string();
+}
+
+class Publisher {
+public:
+    Publisher(bus::Participant& p, std::string source_id)
+        : pub_(p.publisher(bus::topics::kSpeech)), source_id_(std::move(source_id))
+    {
+    }
+    void publish(const std::vector<speech::Utterance>& us, const std::string& source_id, int64_t now_ns)
+    {
+        for (const auto& u : us) {
+            if (!u.final) {
+                spdlog::debug("partial source={} text={}", source_id, app::quoted(u.text));
+                continue;
+            }
+            const auto e = speech_service::to_event(u, source_id, seq_++);
+            const auto status = pub_.write(e);
+            spdlog::info("utterance source={} text={} parse={} confidence={:.3f} accepted={} delay_ms={:.0f}{}",
+                         source_id, app::quoted(u.text), u.parse.empty() ? "-" : u.parse, u.confidence, u.accepted,
+                         static_cast<double>(now_ns - u.end_ns) * 1e-6,
+                         status.ok ? "" : " write_error=" + app::quoted(status.message));
+            // One line per event on stdout for scripts and tests.
+            std::cout << "EVENT " << e.event_id() << ' ' << (u.accepted ? "accepted" : "rejected") << ' '
+                      << (u.parse.empty() ? "-" : u.parse) << ' ' << u.text << std::endl;
+        }
+    }
+    void flush() { pub_.wait_for_acknowledgments(std::chrono::seconds(2)); }
+    bus::Publisher<msg::SpeechEvent>& raw() { return pub_; }
+
+private:
+    bus::Publisher<msg::SpeechEvent> pub_;
+    std::string source_id_;
+    uint64_t seq_ = 0;
+};
+
+int run_stream(app::ShutdownSignal& stop, const ServiceConfig& cfg, speech::Recognizer& rec, Publisher& out)
+{
+    const bool from_stdin = cfg.input == "-";
+    const int fd = from_stdin ? STDIN_FILENO : ::open(cfg.input.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        throw speech::SpeechError(cfg.input + ": cannot open the audio input");
+    }
+    speech_service::FdStreambuf buf(fd, stop.fd());
+    std::istream in(&buf);
+    speech::PcmReader reader(in, from_stdin ? "stdin" : cfg.input, speech::parse_audio_format(cfg.format));
+    const std::string source =
+        !cfg.source_id.empty() ? cfg.source_id : from_stdin ? "stdin" : std::filesystem::path(cfg.input).filename().string();
+    if (cfg.wait_subscribers > 0 &&
+        !out.raw().wait_for_matched(static_cast<size_t>(cfg.wait_subscribers),
+                                    std::chrono::milliseconds(static_cast<int64_t>(cfg.wait_timeout * 1000)))) {
+        spdlog::warn("no {} pbi/speech reader(s) after {} s; reading anyway", cfg.wait_subscribers, cfg.wait_timeout);
+    }
+    speech::StreamRecognizer stream(rec, cfg.vad);
+    constexpr size_t kBlock = 320;  // 20 ms
+    int16_t block[kBlock];
+    int64_t t0 = 0;
+    const auto steady0 = std::chrono::steady_clock::now();
+    int64_t samples = 0;
+    int sig = 0;
+    while (const size_t n = reader.read(block, kBlock)) {
+        if (samples == 0) {
+            t0 = system_ns();
+            // The clock anchor of the stream, for scripts and tests that know the audio.
+            std::cout << "STREAM " << source << " start_ns=" << t0 << std::endl;
+        }
+        const int64_t stamp = t0 + samples * 1'000'000'000 / speech::kSampleRate;
+        samples += static_cast<int64_t>(n);
+        if (cfg.realtime) {
+            // Pace like a microphone: these samples exist only once they have been "captured".
+            const auto due = steady0 + std::chrono::nanoseconds(samples * 1'000'000'000 / speech::kSampleRate);
+            const auto wait = due - std::chrono::steady_clock::now();
+            if (wait > std::chrono::nanoseconds(0) && (sig = stop.wait_for(wait)) != 0) {
+                break;
+            }
+        } else if ((sig = stop.wait_for(std::chrono::nanoseconds(0))) != 0) {
+            break;
+        }
+        out.publish(stream.push(block, n, stamp), source, system_ns());
+    }
+    if (!from_stdin) {
+        ::close(fd);
+    }
+    if (sig == 0 && buf.stopped()) {
+        sig = stop.wait_for(std::chrono::nanoseconds(0));
+    }
+    out.publish(stream.finish(), source, system_ns());
+    out.flush();
+    spdlog::info("end of input source={} seconds={:.2f}{}", source, static_cast<double>(samples) / speech::kSampleRate,
+                 sig != 0 ? " signal=" + std::to_string(sig) : "");
+    return 0;
+}
+
+int run_topic(app::ShutdownSignal& stop, bus::Participant& participant, const ServiceConfig& cfg,
+              speech::Recognizer& rec, Publisher& out)
+{
+    speech_service::AudioInbox inbox;
+    auto sub = participant.subscriber(bus::topics::kAudio, [&](const msg::AudioChunk& c, const bus::SampleInfo& info) {
+        if (info.valid_data) {
+            inbox.push(c);
+        }
+    });
+    // One stream per microphone; a decoder is shared, so one microphone is decoded at a time
+    // (the first to speak); the others are still tracked for their VAD state.
+    std::map<std::string, speech::StreamRecognizer> streams;
+    std::map<std::string, std::string> refused;
+    std::vector<int16_t> samples;
+    pollfd fds[2] = {{stop.fd(), POLLIN, 0}, {inbox.fd(), POLLIN, 0}};
+    for (;;) {
+        if (::poll(fds, 2, -1) < 0 && errno != EINTR) {
+            throw std::system_error(errno, std::generic_category(), "poll");
+        }
+        if (fds[0].revents & POLLIN) {
+            const int sig = stop.wait_for(std::chrono::nanoseconds(0));
+            for (auto& [id, s] : streams) {
+                out.publish(s.finish(), cfg.source_id.empty() ? id : cfg.source_id, system_ns());
+            }
+            out.flush();
+            spdlog::info("stopped signal={}", sig);
+            return 0;
+        }
+        if (fds[1].revents & POLLIN) {
+            for (const auto& c : inbox.drain()) {
+                std::string error;
+                if (!speech_service::chunk_samples(c, samples, error)) {
+                    if (refused[c.source_id()] != error) {
+                        spdlog::error("refused reason={}", app::quoted(error));
+                        refused[c.source_id()] = error;
+                    }
+                    continue;
+                }
+                auto it = streams.find(c.source_id());
+                if (it == streams.end()) {
+                    if (!streams.empty()) {
+                        spdlog::warn("ignoring second microphone source={} (one decoder)", c.source_id());
+                        continue;
+                    }
+                    it = streams.emplace(c.source_id(), speech::StreamRecognizer(rec, cfg.vad)).first;
+                    spdlog::info("audio source={} first_seq={}", c.source_id(), c.seq());
+                }
+                out.publish(it->second.push(samples.data(), samples.size(), c.stamp()),
+                            cfg.source_id.empty() ? c.source_id() : cfg.source_id, system_ns());
+            }
+        }
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    app::ShutdownSignal stop;
+    CLI::App cli{"pbi-speech: spoken commands to SpeechEvents on pbi/speech (PocketSphinx, JSGF grammar)"};
+    std::string config_path, input, format, log_level;
+    bool realtime = false;
+    int wait_subscribers = -1;
+    cli.add_option("--config", config_path, "YAML config file (e.g. deploy/speech.yaml)");
+    cli.add_option("--input", input, "audio: a WAV/raw file, '-' for stdin, or 'topic' for pbi/audio (overrides config)");
+    cli.add_option("--format", format, "auto, wav or raw for a file or stdin (overrides config)");
+    cli.add_flag("--realtime", realtime, "play a file at real time, as a microphone would deliver it");
+    cli.add_option("--wait-subscribers", wait_subscribers, "wait for N pbi/speech readers before reading a file");
+    cli.add_option("--log-level", log_level, "trace, debug, info, warn or error (overrides the config)");
+    CLI11_PARSE(cli, argc, argv);
+
+    ServiceConfig cfg;
+    std::unique_ptr<speech::Recognizer> rec;
+    try {
+        app::ConfigFile file = config_path.empty() ? app::ConfigFile() : app::ConfigFile(config_path);
+        if (config_path.empty()) {
+            throw app::ConfigError("pbi-speech needs --config FILE (deploy/speech.yaml names the grammar)");
+        }
+        const std::string dir = std::filesystem::absolute(config_path).parent_path().string();
+        auto& r = cfg.rec;
+        file.require("grammar", r.grammar);
+        file.read("extra_dictionary", r.extra_dictionary);
+        file.read("top_rule", r.top_rule);
+        file.read("model", r.model);
+        file.read("dictionary", r.dictionary);
+        file.read("phone_lm", r.phone_lm);
+        file.read("phone_beam", r.phone_beam, {.min = 1e-80, .max = 1});
+        file.read("confidence.offset", r.confidence_offset, {.min = -100, .max = 100});
+        file.read("confidence.scale", r.confidence_scale, {.min = 1e-6, .max = 100});
+        file.read("confidence.threshold", r.confidence_threshold, {.min = 0, .max = 1});
+        auto& v = cfg.vad;
+        file.read("vad.threshold_db", v.threshold_db, {.min = 0, .max = 60});
+        file.read("vad.min_speech_db", v.min_speech_db, {.min = 0, .max = 90});
+        file.read("vad.floor_rise_db_per_s", v.floor_rise_db_per_s, {.min = 0, .max = 100});
+        file.read("vad.onset_s", v.onset_s, {.min = 0.01, .max = 1});
+        file.read("vad.hangover_s", v.hangover_s, {.min = 0.05, .max = 5});
+        file.read("vad.preroll_s", v.preroll_s, {.min = 0, .max = 2});
+        file.read("vad.max_utterance_s", v.max_utterance_s, {.min = 0.5, .max = 60});
+        file.read("vad.partial_interval_s", v.partial_interval_s, {.min = 0, .max = 10});
+        file.read("input", cfg.input);
+        file.read("format", cfg.format);
+        file.read("realtime", cfg.realtime);
+        file.read("source_id", cfg.source_id);
+        file.read("wait_subscribers", cfg.wait_subscribers, {.min = 0, .max = 1000});
+        file.read("wait_timeout", cfg.wait_timeout, {.min = 0, .max = 3600});
+        file.read("log_level", cfg.log_level);
+        file.reject_unknown();
+        r.grammar = resolve(dir, r.grammar);
+        r.extra_dictionary = resolve(dir, r.extra_dictionary);
+        if (!input.empty()) {
+            cfg.input = input;
+        }
+        if (!format.empty()) {
+            cfg.format = format;
+        }
+        if (realtime) {
+            cfg.realtime = true;
+        }
+        if (wait_subscribers >= 0) {
+            cfg.wait_subscribers = wait_subscribers;
+        }
+        if (!log_level.empty()) {
+            cfg.log_level = log_level;
+        }
+        if (cfg.input == "mic") {
+            throw app::ConfigError(file.where("input") +
+                                   "a live microphone is not supported yet; use a file, '-' (e.g. arecord -r 16000 "
+                                   "-f S16_LE -c 1 -t raw | pbi-speech --input - --format raw) or 'topic'");
+        }
+        speech::parse_audio_format(cfg.format);
+        app::init_logging("pbi-speech", cfg.log_level);
+        rec = std::make_unique<speech::Recognizer>(cfg.rec);
+        spdlog::info("grammar path={} rules={} words={} threshold={}", r.grammar, rec->rules().size(),
+                     rec->vocabulary().size(), r.confidence_threshold);
+    } catch (const std::exception& e) {
+        std::cerr << "pbi-speech: " << e.what() << '\n';
+        return 2;
+    }
+
+    try {
+        bus::Participant participant(bus::BusConfig::from_env("pbi-speech"));
+        Publisher out(participant, cfg.source_id);
+        if (cfg.input == "topic") {
+            return run_topic(stop, participant, cfg, *rec, out);
+        }
+        return run_stream(stop, cfg, *rec, out);
+    } catch (const bus::ConfigError& e) {
+        std::cerr << "pbi-speech: " << e.what() << '\n';
+        return 2;
+    } catch (const speech::SpeechError& e) {
+        std::cerr << "pbi-speech: " << e.what() << '\n';
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "pbi-speech: " << e.what() << '\n';
+        return 1;
+    }
+}

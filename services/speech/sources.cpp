@@ -1,0 +1,117 @@
+#include "sources.hpp"
+
+#include <poll.h>
+
+#include <cerrno>
+#include <system_error>
+#include <utility>
+
+namespace pbi::speech_service {
+
+FdStreambuf::int_type FdStreambuf::underflow()
+{
+    if (gptr() < egptr()) {
+        return traits_type::to_int_type(*gptr());
+    }
+    if (stopped_) {
+        return traits_type::eof();
+    }
+    for (;;) {
+        pollfd fds[2] = {{fd_, POLLIN, 0}, {stop_fd_, POLLIN, 0}};
+        if (::poll(fds, 2, -1) < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return traits_type::eof();
+        }
+        if (fds[1].revents & POLLIN) {
+            stopped_ = true;
+            return traits_type::eof();
+        }
+        const ssize_t n = ::read(fd_, buf_, sizeof buf_);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n <= 0) {
+            return traits_type::eof();
+        }
+        setg(buf_, buf_, buf_ + n);
+        return traits_type::to_int_type(*gptr());
+    }
+}
+
+AudioInbox::AudioInbox() : fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC))
+{
+    if (fd_ < 0) {
+        throw std::system_error(errno, std::generic_category(), "eventfd");
+    }
+}
+
+AudioInbox::~AudioInbox() { ::close(fd_); }
+
+void AudioInbox::push(const msg::AudioChunk& c)
+{
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        queue_.push_back(c);
+    }
+    const uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = ::write(fd_, &one, sizeof one);
+}
+
+std::deque<msg::AudioChunk> AudioInbox::drain()
+{
+    uint64_t count = 0;
+    [[maybe_unused]] const ssize_t n = ::read(fd_, &count, sizeof count);
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::exchange(queue_, {});
+}
+
+bool chunk_samples(const msg::AudioChunk& c, std::vector<int16_t>& out, std::string& error)
+{
+    if (c.sample_rate_hz() != static_cast<uint32_t>(speech::kSampleRate)) {
+        error = "pbi/audio source '" + c.source_id() + "': sample_rate_hz " + std::to_string(c.sample_rate_hz()) +
+                " Hz; 16000 Hz needed";
+        return false;
+    }
+    const size_t ch = c.channels();
+    if (ch < 1 || c.samples().size() % ch != 0) {
+        error = "pbi/audio source '" + c.source_id() + "': channels " + std::to_string(ch) + " with " +
+                std::to_string(c.samples().size()) + " samples";
+        return false;
+    }
+    out.resize(c.samples().size() / ch);
+    for (size_t i = 0; i < out.size(); ++i) {
+        int sum = 0;
+        for (size_t k = 0; k < ch; ++k) {
+            sum += c.samples()[i * ch + k];
+        }
+        out[i] = static_cast<int16_t>(sum / static_cast<int>(ch));
+    }
+    return true;
+}
+
+msg::SpeechEvent to_event(const speech::Utterance& u, const std::string& source_id, uint64_t seq)
+{
+    msg::SpeechEvent e;
+    e.event_id(source_id + "-" + std::to_string(seq));
+    e.source_id(source_id);
+    e.start_time(u.start_ns);
+    e.end_time(u.end_ns);
+    std::vector<msg::RecognizedWord> words;
+    for (const auto& w : u.words) {
+        msg::RecognizedWord r;
+        r.text(w.text);
+        r.start_time(w.start_ns);
+        r.end_time(w.end_ns);
+        r.confidence(u.confidence);  // the utterance's: no per-word posterior yet
+        words.push_back(std::move(r));
+    }
+    e.words(std::move(words));
+    e.confidence(u.confidence);
+    e.accepted(u.accepted);
+    e.parse(u.parse);
+    return e;
+}
+
+}  // namespace pbi::speech_service

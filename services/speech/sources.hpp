@@ -1,0 +1,63 @@
+// The audio sources of pbi-speech and the SpeechEvent conversion (no decoding in here).
+//   - a WAV or raw file, or standard input ("-"): read through FdStream, whose reads
+//     wait on the data and on the shutdown fd together, so SIGTERM ends a blocked read;
+//   - the pbi/audio topic: AudioChunks queued by the DDS callback (AudioInbox), taken by
+//     the main loop (pollable fd).
+#pragma once
+
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <deque>
+#include <istream>
+#include <mutex>
+#include <streambuf>
+#include <string>
+#include <vector>
+
+#include <pbi_idl/pbi.h>
+
+#include "speech/stream.hpp"
+
+namespace pbi::speech_service {
+
+// A read-only streambuf on a file descriptor; underflow() polls `fd` and `stop_fd` and
+// reports end of file once `stop_fd` is readable. Borrowed fds, not closed here.
+class FdStreambuf : public std::streambuf {
+public:
+    FdStreambuf(int fd, int stop_fd) : fd_(fd), stop_fd_(stop_fd) {}
+    bool stopped() const { return stopped_; }
+
+protected:
+    int_type underflow() override;
+
+private:
+    int fd_;
+    int stop_fd_;
+    bool stopped_ = false;
+    char buf_[8192];
+};
+
+// Thread-safe queue of AudioChunks with a pollable eventfd.
+class AudioInbox {
+public:
+    AudioInbox();
+    ~AudioInbox();
+    AudioInbox(const AudioInbox&) = delete;
+    AudioInbox& operator=(const AudioInbox&) = delete;
+    void push(const msg::AudioChunk& c);
+    std::deque<msg::AudioChunk> drain();
+    int fd() const { return fd_; }
+
+private:
+    int fd_;
+    std::mutex mutex_;
+    std::deque<msg::AudioChunk> queue_;  // guarded by mutex_
+};
+
+// Mono 16 kHz samples of a chunk, or an error naming the source and the rate/channels.
+bool chunk_samples(const msg::AudioChunk& c, std::vector<int16_t>& out, std::string& error);
+
+msg::SpeechEvent to_event(const speech::Utterance& u, const std::string& source_id, uint64_t seq);
+
+}  // namespace pbi::speech_service

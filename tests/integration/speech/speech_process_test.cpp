@@ -1,0 +1,140 @@
+// Issue 6, done when: a synthesized "program one ... go there ... complete" session is
+// played into pbi-speech (its own process, at real time) and the right SpeechEvents
+// arrive over DDS, with word times inside the audio's true word spans.
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "bus/bus.hpp"
+#include "process.hpp"
+#include "synth.hpp"
+
+namespace pbi::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+namespace st = speech::testing;
+
+class SpeechProcess : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = st::scratch_dir() / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+        fs::create_directories(dir_);
+        const std::string src = PBI_SOURCE_DIR;
+        std::ofstream(dir_ / "speech.yaml") << "grammar: " << src << "/deploy/speech/commands.gram\n"
+                                            << "extra_dictionary: " << src << "/deploy/speech/extra.dict\n"
+                                            << "source_id: test-mic\nlog_level: warn\n";
+        const std::string part = unique_partition();
+        env_ = {part};
+        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    Process start(const std::string& raw)
+    {
+        return Process({bin_dir() + "/pbi-speech", "--config", (dir_ / "speech.yaml").string(), "--input", raw,
+                        "--format", "raw", "--realtime", "--wait-subscribers", "1"},
+                       env_);
+    }
+    static int64_t start_ns_of(Process& p)
+    {
+        auto line = p.wait_for_line("STREAM ", 30s);
+        if (!line) {
+            return -1;
+        }
+        return std::stoll(line->substr(line->find("start_ns=") + 9));
+    }
+
+    fs::path dir_;
+    std::vector<std::string> env_;
+};
+
+TEST_F(SpeechProcess, SessionArrivesAsThreeCommandsWithWordTimesInsideTheTrueSpans)
+{
+    std::vector<int16_t> audio;
+    std::vector<std::vector<st::Span>> truth;
+    st::append_silence(audio, 0.6);
+    for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"go", "there"}, {"complete"}}) {
+        truth.push_back(st::append_words(audio, words, "slt"));
+        st::append_silence(audio, 1.2);
+    }
+    const std::string raw = (dir_ / "session.raw").string();
+    st::write_raw(raw, audio);
+
+    bus::Participant participant(bus::BusConfig::from_env("speech-test"));
+    auto events = participant.subscriber(bus::topics::kSpeech);
+    const int64_t before = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::system_clock::now().time_since_epoch())
+                               .count();
+    Process speech = start(raw);
+    const int64_t t0 = start_ns_of(speech);
+    ASSERT_GT(t0, before) << "the stream is anchored on the system clock when it starts";
+    const auto at = [&](size_t sample) { return t0 + static_cast<int64_t>(sample) * 1'000'000'000 / 16000; };
+
+    const std::vector<std::string> parses = {"program", "goto_deictic", "complete"};
+    for (size_t u = 0; u < truth.size(); ++u) {
+        auto e = events.wait_for_sample(20s);
+        ASSERT_TRUE(e) << "no SpeechEvent " << u;
+        SCOPED_TRACE(e->event_id());
+        EXPECT_EQ(e->source_id(), "test-mic");
+        EXPECT_EQ(e->event_id(), "test-mic-" + std::to_string(u));
+        EXPECT_TRUE(e->accepted()) << e->confidence();
+        EXPECT_GT(e->confidence(), 0.5);
+        EXPECT_EQ(e->parse(), parses[u]);
+        ASSERT_EQ(e->words().size(), truth[u].size());
+        EXPECT_LT(e->start_time(), e->end_time());
+        for (size_t w = 0; w < truth[u].size(); ++w) {
+            const auto& got = e->words()[w];
+            const auto& span = truth[u][w];
+            SCOPED_TRACE(span.word);
+            EXPECT_EQ(got.text(), span.word);
+            // Inside the true span: the middle strictly, the edges within a stop closure
+            // (a word such as "go" or "complete" starts with silence the energy misses).
+            const int64_t mid = (got.start_time() + got.end_time()) / 2;
+            EXPECT_GT(mid, at(span.start));
+            EXPECT_LT(mid, at(span.end));
+            EXPECT_GE(got.start_time(), at(span.start) - 120'000'000);
+            EXPECT_LE(got.end_time(), at(span.end) + 120'000'000);
+            EXPECT_GE(got.start_time(), e->start_time() - 200'000'000);
+        }
+    }
+    EXPECT_FALSE(events.wait_for_sample(500ms)) << "only three utterances were spoken";
+    EXPECT_EQ(speech.wait(10s), 0);
+}
+
+TEST_F(SpeechProcess, SpeechOutsideTheGrammarArrivesRejected)
+{
+    std::vector<int16_t> audio;
+    st::append_silence(audio, 0.4);
+    const auto s = st::synthesize("the weather is nice today", "slt");
+    audio.insert(audio.end(), s.begin(), s.end());
+    st::append_silence(audio, 0.8);
+    const std::string raw = (dir_ / "weather.raw").string();
+    st::write_raw(raw, audio);
+    bus::Participant participant(bus::BusConfig::from_env("speech-test"));
+    auto events = participant.subscriber(bus::topics::kSpeech);
+    Process speech = start(raw);
+    auto e = events.wait_for_sample(20s);
+    ASSERT_TRUE(e);
+    EXPECT_FALSE(e->accepted()) << "heard as a command with confidence " << e->confidence();
+    EXPECT_LT(e->confidence(), 0.5);
+    EXPECT_EQ(speech.wait(10s), 0);
+}
+
+TEST_F(SpeechProcess, BadConfigurationExitsWithOneLineNamingTheProblem)
+{
+    std::ofstream(dir_ / "bad.yaml") << "grammar: /nonexistent.gram\nconfidence:\n  threshold: 2\n";
+    Process p({bin_dir() + "/pbi-speech", "--config", (dir_ / "bad.yaml").string()}, env_);
+    EXPECT_EQ(p.wait(20s), 2);
+    std::ofstream(dir_ / "typo.yaml") << "grammar: /nonexistent.gram\nthreshhold: 0.5\n";
+    Process q({bin_dir() + "/pbi-speech", "--config", (dir_ / "typo.yaml").string()}, env_);
+    EXPECT_EQ(q.wait(20s), 2);
+}
+
+}  // namespace
+}  // namespace pbi::testing
