@@ -86,7 +86,13 @@ public:
                       << (u.parse.empty() ? "-" : u.parse) << ' ' << u.text << std::endl;
         }
     }
-    void flush() { pub_.wait_for_acknowledgments(std::chrono::seconds(2)); }
+    // Waits (at most 2 s) until the readers have every event published.
+    void flush()
+    {
+        if (seq_ > 0) {
+            pub_.wait_for_acknowledgments(std::chrono::seconds(2));
+        }
+    }
     bus::Publisher<msg::SpeechEvent>& raw() { return pub_; }
 
 private:

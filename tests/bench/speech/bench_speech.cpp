@@ -237,12 +237,15 @@ int main(int argc, char** argv)
     cli.add_option("--grammar", grammar, "JSGF grammar");
     cli.add_option("--extra-dictionary", extra, "extra pronunciations");
     cli.add_option("--confidence-offset", offset, "nat/frame at confidence 0.5");
+    double phone_beam = RecognizerConfig{}.phone_beam;
+    cli.add_option("--phone-beam", phone_beam, "beam of the phone loop");
     CLI11_PARSE(cli, argc, argv);
 
     RecognizerConfig rc;
     rc.grammar = grammar;
     rc.extra_dictionary = extra;
     rc.confidence_offset = offset;
+    rc.phone_beam = phone_beam;
     Recognizer rec(rc);
 
     std::vector<std::string> voices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en"};

@@ -1,10 +1,12 @@
 // Issue 6, done when: a synthesized "program one ... go there ... complete" session is
 // played into pbi-speech (its own process, at real time) and the right SpeechEvents
 // arrive over DDS, with word times inside the audio's true word spans.
+#include <signal.h>
 #include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -123,6 +125,54 @@ TEST_F(SpeechProcess, SpeechOutsideTheGrammarArrivesRejected)
     ASSERT_TRUE(e);
     EXPECT_FALSE(e->accepted()) << "heard as a command with confidence " << e->confidence();
     EXPECT_LT(e->confidence(), 0.5);
+    EXPECT_EQ(speech.wait(10s), 0);
+}
+
+TEST_F(SpeechProcess, AudioChunksOnTheTopicAreRecognizedWithTheirStamps)
+{
+    std::vector<int16_t> audio;
+    st::append_silence(audio, 0.5);
+    const auto truth = st::append_words(audio, {"vacuum", "on"}, "slt");
+    st::append_silence(audio, 1.0);
+    bus::Participant participant(bus::BusConfig::from_env("speech-test"));
+    auto events = participant.subscriber(bus::topics::kSpeech);
+    auto mic = participant.publisher(bus::topics::kAudio);
+    Process speech({bin_dir() + "/pbi-speech", "--config", (dir_ / "speech.yaml").string(), "--input", "topic"}, env_);
+    ASSERT_TRUE(mic.wait_for_matched(1, 30s)) << "pbi-speech never subscribed to pbi/audio";
+    ASSERT_TRUE(events.wait_for_matched(1, 30s));
+    const int64_t t0 = 1'800'000'000'000'000'000;  // the microphone's capture clock
+    // A wrong rate first: refused (logged), not decoded.
+    msg::AudioChunk bad;
+    bad.source_id("remote-mic");
+    bad.sample_rate_hz(44100);
+    bad.channels(1);
+    bad.samples(std::vector<int16_t>(441, 0));
+    ASSERT_TRUE(mic.write(bad));
+    // pbi/audio is best effort, newest wins: chunks go out at the microphone's pace (100 ms).
+    const auto pace = std::chrono::steady_clock::now();
+    for (size_t i = 0, seq = 0; i < audio.size(); i += 1600, ++seq) {
+        std::this_thread::sleep_until(pace + std::chrono::milliseconds(100) * seq);
+        msg::AudioChunk c;
+        c.source_id("remote-mic");
+        c.stamp(t0 + static_cast<int64_t>(i) * 62'500);
+        c.seq(seq);
+        c.sample_rate_hz(16000);
+        c.channels(1);
+        c.samples(std::vector<int16_t>(audio.begin() + static_cast<std::ptrdiff_t>(i),
+                                       audio.begin() + static_cast<std::ptrdiff_t>(std::min(audio.size(), i + 1600))));
+        ASSERT_TRUE(mic.write(c));
+    }
+    auto e = events.wait_for_sample(30s);
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->parse(), "vacuum");
+    EXPECT_TRUE(e->accepted());
+    ASSERT_EQ(e->words().size(), 2u);
+    for (size_t w = 0; w < 2; ++w) {
+        const int64_t mid = (e->words()[w].start_time() + e->words()[w].end_time()) / 2;
+        EXPECT_GT(mid, t0 + static_cast<int64_t>(truth[w].start) * 62'500) << truth[w].word;
+        EXPECT_LT(mid, t0 + static_cast<int64_t>(truth[w].end) * 62'500) << truth[w].word;
+    }
+    speech.signal(SIGTERM);
     EXPECT_EQ(speech.wait(10s), 0);
 }
 
