@@ -10,4 +10,6 @@ pair_window: 0.5
 max_gap: 0.25
 idle_timeout: 1.0
 max_age: 0.5
+adapt_online: false    # unsupervised adaptation to the user while running (hand/online.hpp)
+adapt_chunk: 30        # s of one hand's motion per adaptation step
 log_level: info

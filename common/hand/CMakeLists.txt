@@ -17,4 +17,5 @@ pbi_library(hand
     src/adapt.cpp
     src/serial.cpp
     src/decoder.cpp
+    src/online.cpp
   DEPS pbi::hmm pbi::idl Eigen3::Eigen)

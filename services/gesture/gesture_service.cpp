@@ -23,6 +23,8 @@ GestureConfig GestureConfig::load(app::ConfigFile& f)
     f.read("max_gap", c.max_gap, {.min = 0.02, .max = 60});
     f.read("idle_timeout", c.idle_timeout, {.min = 0.05, .max = 600});
     f.read("max_age", c.max_age, {.min = 0.001, .max = 60});
+    f.read("adapt_online", c.adapt_online);
+    f.read("adapt_chunk", c.adapt_chunk, {.min = 1, .max = 3600});
     f.read("log_level", c.log_level);
     f.reject_unknown();
     return c;
@@ -64,6 +66,12 @@ GestureService::GestureService(const GestureConfig& config, std::unique_ptr<hmm:
     auto s = hand::GestureSpotter::create(*models_, config_.spotter_options());
     if (!s) throw app::ConfigError(config_.models + ": " + s.error().message());
     spotter_ = std::move(*s);
+    if (config_.adapt_online) {
+        hand::OnlineAdaptation::Options o;
+        o.chunk_frames = static_cast<int>(config_.adapt_chunk * 60.0);
+        o.penalty = config_.penalty;
+        online_ = std::make_unique<hand::OnlineAdaptation>(*models_, o);
+    }
 }
 
 std::vector<msg::GestureEvent> GestureService::publishable(std::vector<hand::SpottedGesture> gestures)
@@ -90,7 +98,27 @@ std::vector<msg::GestureEvent> GestureService::on_sample(const msg::GloveSample&
         if (n <= 3 || n % 100 == 0) spdlog::warn("dropped a glove sample ({} so far): {}", n, why);
         return {};
     }
-    return publishable(spotter_->push(*s));
+    std::vector<hand::SpottedGesture> out = spotter_->push(*s);
+    if (online_) {
+        if (auto adapted = online_->add(s->side, s->angles)) {
+            latest_ = std::move(adapted);
+            spdlog::info("adapted models ready (update {}): last transcript of {} words", online_->updates(),
+                         online_->last_transcript().size());
+        }
+        const int h = s->side == hand::Side::kLeft ? 0 : 1;
+        hand::HandSpotter& spotter = spotter_->hand(s->side);
+        if (latest_ && in_use_[h] != latest_ && spotter.in_garbage()) {
+            std::vector<hand::SpottedGesture> decided;
+            if (hmm::Status st = spotter.set_models(*latest_, decided); st) {
+                in_use_[h] = latest_;
+                ++counters_.model_swaps;
+                for (auto& g : decided) out.push_back(std::move(g));
+            } else {
+                spdlog::warn("adapted models refused: {}", st.error().message());
+            }
+        }
+    }
+    return publishable(std::move(out));
 }
 
 std::vector<msg::GestureEvent> GestureService::on_idle(std::int64_t now_ns)

@@ -16,6 +16,7 @@
 #include <pbi_idl/pbi.h>
 
 #include "app/config.hpp"
+#include "hand/online.hpp"
 #include "hand/sample.hpp"
 #include "hand/spotter.hpp"
 #include "hmm/model.hpp"
@@ -34,6 +35,8 @@ struct GestureConfig {
     double max_gap = 0.25;        // s: a longer gap between a hand's sample stamps restarts its recogniser
     double idle_timeout = 1.0;    // s: a hand that sent nothing this long is finished (its last gesture reported)
     double max_age = 0.5;         // s: samples older than this on arrival are dropped
+    bool adapt_online = false;    // unsupervised adaptation while running (hand/online.hpp)
+    double adapt_chunk = 30;      // s of one hand's motion per adaptation step
     std::string log_level = "info";
 
     // Throws app::ConfigError (file:line:key) on a bad value or unknown key.
@@ -53,6 +56,7 @@ public:
 
     struct Counters {
         long samples = 0, dropped = 0, other_users = 0, events = 0;
+        int model_swaps = 0;  // adapted models taken into use (adapt_online)
     };
     const Counters& counters() const { return counters_; }
     const hand::SampleValidator::Counters& validation() const { return validator_.counters(); }
@@ -62,8 +66,11 @@ private:
     std::vector<msg::GestureEvent> publishable(std::vector<hand::SpottedGesture> gestures);
 
     const GestureConfig config_;
-    std::unique_ptr<hmm::ModelSet> models_;  // the spotter borrows it
+    std::unique_ptr<hmm::ModelSet> models_;  // the spotter borrows it (and online_ as its base)
     std::unique_ptr<hand::GestureSpotter> spotter_;
+    std::unique_ptr<hand::OnlineAdaptation> online_;   // adapt_online only
+    std::shared_ptr<const hmm::ModelSet> latest_;      // newest adapted models
+    std::shared_ptr<const hmm::ModelSet> in_use_[2];   // what each hand's spotter borrows now
     hand::SampleValidator validator_;
     Counters counters_;
 };

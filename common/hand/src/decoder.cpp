@@ -137,6 +137,24 @@ bool SpottingDecoder::contains(const Token& t, const Link& w) const
     return false;
 }
 
+bool SpottingDecoder::in_garbage(int frames) const
+{
+    const Token* best = nullptr;
+    const Word* best_word = nullptr;
+    for (const Word& x : words_)
+        for (const Token& k : x.tok)
+            if (alive(k.score) && (best == nullptr || k.score > best->score)) best = &k, best_word = &x;
+    if (best == nullptr) return true;
+    if (best_word - words_.data() != garbage_ || t_ - best->start < frames) return false;
+    // And nothing undecided before it.
+    for (int l = best->link; l >= 0; l = links_[static_cast<size_t>(l)].prev) {
+        const Link& k = links_[static_cast<size_t>(l)];
+        if (covered(k)) break;
+        if (k.word != garbage_) return false;
+    }
+    return true;
+}
+
 hmm::RecognisedWord SpottingDecoder::word_of(int l) const
 {
     const Link& k = links_[static_cast<size_t>(l)];

@@ -219,10 +219,14 @@ hmm::Status HandSpotter::set_models(const hmm::ModelSet& models, std::vector<Spo
 {
     auto created = create(models, side_, options_);
     if (!created) return created.error();
-    decided = finish();
+    decided.clear();
+    convert(dec_ ? dec_->finish() : rec_->finish(), decided);
     models_ = &models;
     rec_ = std::move(created.value()->rec_);
     dec_ = std::move(created.value()->dec_);
+    // The next feature out of the stream is the new decoder's frame 0.
+    rec_origin_ += fed_;
+    fed_ = 0;
     return {};
 }
 

@@ -12,6 +12,7 @@ pbi_test(hand_test
     serial_test.cpp
     adapt_test.cpp
     decoder_test.cpp
+    online_test.cpp
     spotter_test.cpp
     services_test.cpp
   DEPS pbi::hand pbi_glove_service pbi_gesture_service)

@@ -8,6 +8,7 @@
 #include "glove_service.hpp"
 #include "gesture_service.hpp"
 #include "hand/msg.hpp"
+#include "hand/script.hpp"
 
 namespace pbi {
 namespace {
@@ -139,6 +140,37 @@ TEST(GestureService, BadSamplesAreDroppedAndCounted)
     EXPECT_EQ(svc->counters().samples, 3);
     EXPECT_EQ(svc->counters().dropped, 2);
     EXPECT_TRUE(svc->on_idle(now + 1'000'000'000).empty());
+}
+
+TEST(GestureService, OnlineAdaptationSwapsModelsInWhileGesturesKeepComing)
+{
+    gesture::GestureConfig c;
+    c.models = std::string(PBI_SOURCE_DIR) + "/deploy/models/gesture.hmm";
+    c.adapt_online = true;
+    c.adapt_chunk = 10;
+    auto svc = gesture::GestureService::create(c);
+    auto steps = hand::parse_script({"right PTI at 2 1 hold 1", "pause 1", "right GPW hold 1", "pause 1", "right OPN", "pause 1"});
+    ASSERT_TRUE(steps.ok());
+    std::int64_t t = 3'000'000'000'000;
+    std::vector<std::string> symbols;
+    for (std::uint64_t rep = 0; rep < 4; ++rep) {
+        const hand::ScriptRun run = hand::perform_script(hand::UserProfile::random("u", 5), *steps, hand::SimulatedWorld{}, rep);
+        for (int k = 0; k < run.frames(); ++k) {
+            hand::HandSample x;
+            x.side = hand::Side::kRight;
+            x.stamp_ns = t;
+            x.angles = run.readings[1][static_cast<size_t>(k)].angles;
+            x.wrist = run.readings[1][static_cast<size_t>(k)].wrist;
+            for (const auto& e : svc->on_sample(hand::to_msg(x), t)) symbols.push_back(e.symbol());
+            t += 16'666'667;
+        }
+    }
+    EXPECT_GE(svc->counters().model_swaps, 1);
+    // Gestures keep coming across the swaps (the unadapted models already split one long
+    // hold of this user in two, so the count is not checked exactly).
+    ASSERT_GE(symbols.size(), 12u) << ::testing::PrintToString(symbols);
+    for (const std::string& sym : symbols) EXPECT_TRUE(sym == "PTI" || sym == "GPW" || sym == "OPN") << sym;
+    EXPECT_EQ(std::vector<std::string>(symbols.end() - 3, symbols.end()), (std::vector<std::string>{"PTI", "GPW", "OPN"}));
 }
 
 }  // namespace

@@ -50,6 +50,10 @@ public:
     std::vector<hmm::RecognisedWord> finish();
     void reset();
     int frames() const { return t_; }
+    // Whether the best token has been in the garbage word for at least `frames` frames, with
+    // no undecided gesture before it (nothing would be lost by finishing here), e.g. to swap
+    // models.
+    bool in_garbage(int frames) const;
 
 private:
     SpottingDecoder(const hmm::ModelSet& models, const DecoderOptions& options);

@@ -94,12 +94,16 @@ public:
     std::vector<SpottedGesture> push(const HandSample& sample);
     // Everything not decided yet (end of input); the recogniser starts afresh.
     std::vector<SpottedGesture> finish();
-    // Uses other models from the next sample on (finishes the current hypothesis first).
+    // Uses other models from the next frame on: the current hypothesis is finished (its
+    // gestures returned in `decided`), the feature stream goes on undisturbed.
     hmm::Status set_models(const hmm::ModelSet& models, std::vector<SpottedGesture>& decided);
     long frames() const { return frames_; }
     // Stamp of the last sample, and whether frames since the last finish() await a decision.
     std::int64_t last_stamp() const { return last_stamp_; }
     bool open() const { return frames_ > rec_origin_; }
+    // Nothing would be lost by set_models() now: the best hypothesis is in garbage with no
+    // undecided gesture (always false with hmm::Recogniser, which cannot tell).
+    bool in_garbage() const { return dec_ && dec_->in_garbage(30); }
     // Every decided word including garbage, for scoring: symbol and frames.
     const std::vector<hmm::RecognisedWord>& last_words() const { return last_words_; }
 
