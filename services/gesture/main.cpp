@@ -78,7 +78,8 @@ int serve(app::ShutdownSignal& shutdown, const std::string& config_path, const s
     std::fflush(stdout);
     auto publish = [&](const std::vector<msg::GestureEvent>& events) {
         for (const msg::GestureEvent& e : events) {
-            spdlog::info("gesture {} hand {} score {:.2f}", e.symbol(), static_cast<int>(e.hand()), e.score());
+            const char* hand = e.hand() == msg::HAND_LEFT ? "left" : e.hand() == msg::HAND_RIGHT ? "right" : "both";
+            spdlog::info("gesture {} hand={} score={:.2f} parameters={}", e.symbol(), hand, e.score(), e.parameters().size());
             if (const bus::Status st = pub.write(e); !st) spdlog::warn("could not publish a gesture: {}", st.message);
             if (echo) {
                 std::printf("%s\n", msg::to_json(e).dump().c_str());
