@@ -1,5 +1,7 @@
 # pbi-glove (simulated user) -> pbi-gesture over DDS, two processes.
-pbi_test(gesture_processes_test SOURCES gesture_processes_test.cpp DEPS pbi_test_support nlohmann_json::nlohmann_json
-  LABELS integration)
-target_compile_definitions(gesture_processes_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(gesture_processes_test pbi-glove pbi-gesture)
+if(TARGET pbi-glove AND TARGET pbi-gesture)
+  pbi_test(gesture_processes_test SOURCES gesture_processes_test.cpp DEPS pbi_test_support nlohmann_json::nlohmann_json
+    LABELS integration)
+  target_compile_definitions(gesture_processes_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(gesture_processes_test pbi-glove pbi-gesture)
+endif()
