@@ -9,7 +9,7 @@ phone_lm: /usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin
 phone_beam: 1.0e-20
 # confidence = logistic((grammar - phone loop score, nat/frame) - offset) / scale); accept >= threshold
 confidence:
-  offset: 0.3
+  offset: 0.3            # nat/frame; pbi-bench-speech: flite commands mostly >= 1, non-commands mostly <= 0.4
   scale: 0.15
   threshold: 0.5
 vad:

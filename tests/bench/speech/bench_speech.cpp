@@ -239,7 +239,21 @@ int main(int argc, char** argv)
     cli.add_option("--confidence-offset", offset, "nat/frame at confidence 0.5");
     double phone_beam = RecognizerConfig{}.phone_beam;
     cli.add_option("--phone-beam", phone_beam, "beam of the phone loop");
+    std::string voices_opt, conds_opt;
+    size_t n_cmd_opt = 0, n_non_opt = 0;
+    cli.add_option("--voices", voices_opt, "comma list, e.g. slt,rms,espeak:en-us (overrides the run's)");
+    cli.add_option("--conditions", conds_opt, "comma list of clean, pink20, pink10, white20, white10");
+    cli.add_option("--commands", n_cmd_opt, "command sentences per voice");
+    cli.add_option("--non-commands", n_non_opt, "non-command sentences per voice");
     CLI11_PARSE(cli, argc, argv);
+    const auto list = [](const std::string& s) {
+        std::vector<std::string> out;
+        std::stringstream ss(s);
+        for (std::string x; std::getline(ss, x, ',');) {
+            out.push_back(x);
+        }
+        return out;
+    };
 
     RecognizerConfig rc;
     rc.grammar = grammar;
@@ -257,6 +271,14 @@ int main(int argc, char** argv)
         n_cmd = 12;
         n_non = 5;
     }
+    if (!voices_opt.empty()) {
+        voices = list(voices_opt);
+    }
+    if (!conds_opt.empty()) {
+        conds = list(conds_opt);
+    }
+    n_cmd = n_cmd_opt > 0 ? std::min(n_cmd_opt, kCommands.size()) : n_cmd;
+    n_non = n_non_opt > 0 ? std::min(n_non_opt, kNonCommands.size()) : n_non;
     std::mt19937 rng(20261213);
     std::map<std::string, Stats> table;  // "flite/clean", "espeak/pink20", ...
     for (const auto& voice : voices) {

@@ -46,7 +46,7 @@ struct RecognizerConfig {
     std::string grammar;
     std::string top_rule = "command";
     // Confidence: logistic of the per-frame grammar-vs-phone-loop log score difference.
-    double confidence_offset = 0.3;     // nat/frame at which confidence is 0.5
+    double confidence_offset = 0.3;     // nat/frame at which confidence is 0.5 (pbi-bench-speech)
     double confidence_scale = 0.15;     // nat/frame, slope of the logistic
     double confidence_threshold = 0.5;  // accept at or above, 0..1
     // PocketSphinx beams and weights (its defaults when 0).
