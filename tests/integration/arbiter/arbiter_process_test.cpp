@@ -72,7 +72,8 @@ protected:
         fs::create_directories(dir_);
         std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\nbox 2.2 -0.3 2.6 0.3\n";
         std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\ndeadman_timeout: 0.6\n"
-                                              "map_period: 0.5\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
+                                              "map_period: 0.5\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n"
+                                              "executor:\n  max_duration: 3600\n";
         std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
                                              << "heartbeat_period: 0.1\nlog_level: warn\nstatus_list_limit: 20000\n";
         const std::string part = unique_partition();
@@ -303,7 +304,8 @@ TEST_F(ArbiterProcess, StopOverridesEverything)
 // in order (none lost), and the Stop after them still overrides everything.
 TEST_F(ArbiterProcess, BurstOfLowPriorityRequestsThenStop)
 {
-    submit("turn", "Turn", 5, {call("Turn", {scalar("angular_velocity", 1.0), scalar("duration", 60)})});
+    // Long enough to outlast the burst on a loaded machine (the robot runs at 4x real time).
+    submit("turn", "Turn", 5, {call("Turn", {scalar("angular_velocity", 1.0), scalar("duration", 600)})});
     ASSERT_TRUE(wait_decision("turn", msg::ARBITRATION_START));
     constexpr int kBurst = 10000;
     for (int i = 0; i < kBurst; ++i) {
