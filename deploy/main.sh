@@ -7,4 +7,6 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"
 build=${PBI_BUILD_DIR:-$root/build}
-exec "$build/bin/pbi" up "$root/deploy/embedded.launch"
+# The launch file names its configs relative to the repository's root.
+cd "$root"
+exec "$build/bin/pbi" up deploy/embedded.launch
