@@ -35,15 +35,6 @@ int64_t now_ns()
         .count();
 }
 
-// Samples owned through their TypeOps.
-struct Sample {
-    explicit Sample(const bus::TypeOps& o) : ops(o), data(o.create()) {}
-    ~Sample() { ops.destroy(data); }
-    Sample(const Sample&) = delete;
-    Sample& operator=(const Sample&) = delete;
-    const bus::TypeOps& ops;
-    void* data;
-};
 
 const TopicEntry* topic_or_error(const std::string& name, int& exit_code)
 {
@@ -145,7 +136,7 @@ int pub(const bus::BusConfig& config, const TopicEntry& topic, const std::string
                   << fields.substr(0, 60) << '\n';
         return 2;
     }
-    Sample sample(*topic.ops);
+    bus::OwnedSample sample(*topic.ops);
     try {
         topic.from_json(j, sample.data);
     } catch (const json_support::FieldError& e) {

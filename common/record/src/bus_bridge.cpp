@@ -13,16 +13,6 @@ uint64_t wall_ns()
                                      .count());
 }
 
-// A sample owned through its TypeOps.
-struct Sample {
-    explicit Sample(const bus::TypeOps& o) : ops(o), data(o.create()) {}
-    ~Sample() { ops.destroy(data); }
-    Sample(const Sample&) = delete;
-    Sample& operator=(const Sample&) = delete;
-    const bus::TypeOps& ops;
-    void* data;
-};
-
 }  // namespace
 
 const std::vector<BusTopic>& bus_topics()
@@ -73,7 +63,7 @@ BusRecorder::~BusRecorder() = default;
 struct BusReplaySink::Out {
     const BusTopic* topic;
     std::unique_ptr<bus::detail::Writer> writer;
-    std::unique_ptr<Sample> sample;
+    std::unique_ptr<bus::OwnedSample> sample;
 };
 
 BusReplaySink::BusReplaySink(bus::Participant& participant, bus::Timeout match_wait)
@@ -101,7 +91,7 @@ Status BusReplaySink::prepare(const Channel& channel, const Schema& schema)
     auto out = std::make_unique<Out>();
     out->topic = t;
     out->writer = participant_.writer(t->name.c_str(), t->intent, *t->ops);
-    out->sample = std::make_unique<Sample>(*t->ops);
+    out->sample = std::make_unique<bus::OwnedSample>(*t->ops);
     out_[channel.id] = std::move(out);
     return {};
 }
@@ -143,7 +133,7 @@ std::string BusReplaySink::state_key(const Channel& channel, const Message& mess
     if (t == nullptr || !t->ops->has_key) {
         return {};
     }
-    Sample s(*t->ops);
+    bus::OwnedSample s(*t->ops);
     if (!bus::decode(*t->ops, s.data, reinterpret_cast<const char*>(message.data.data()), message.data.size())) {
         return {};
     }

@@ -24,6 +24,7 @@
 #include "process.hpp"
 #include "robot/mobile_executor.hpp"
 #include "robot/planner.hpp"
+#include <pbi_idl/parameters.hpp>
 
 using namespace pbi;
 using namespace pbi::robot;
@@ -33,30 +34,10 @@ namespace {
 
 msg::PrimitiveCall call(const std::string& name, std::vector<msg::Parameter> params = {})
 {
-    msg::PrimitiveCall c;
-    c.primitive(name);
-    c.parameters(std::move(params));
-    return c;
+    return msg::primitive_call(name, std::move(params));
 }
-msg::Parameter point(const std::string& name, double x, double y)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_POINT);
-    msg::Point3 q;
-    q.x(x);
-    q.y(y);
-    p.points({q});
-    return p;
-}
-msg::Parameter scalar(const std::string& name, double v)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_SCALAR);
-    p.values({v});
-    return p;
-}
+msg::Parameter point(const std::string& name, double x, double y) { return msg::point_parameter(name, x, y); }
+msg::Parameter scalar(const std::string& name, double v) { return msg::scalar_parameter(name, v); }
 
 MobileParams params_for(const World& w)
 {

@@ -17,6 +17,7 @@
 
 #include "bus/bus.hpp"
 #include "process.hpp"
+#include <pbi_idl/parameters.hpp>
 
 namespace pbi::testing {
 namespace {
@@ -26,39 +27,12 @@ namespace fs = std::filesystem;
 
 constexpr const char* kRobot = "yellow";
 
-msg::Parameter point(double x, double y)
-{
-    msg::Parameter p;
-    p.name("position");
-    p.kind(msg::PARAMETER_POINT);
-    msg::Point3 q;
-    q.x(x);
-    q.y(y);
-    p.points({q});
-    return p;
-}
-msg::Parameter scalar(const std::string& name, double v)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_SCALAR);
-    p.values({v});
-    return p;
-}
-msg::Parameter word(const std::string& name, const std::string& w)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_WORD);
-    p.word(w);
-    return p;
-}
+msg::Parameter point(double x, double y) { return msg::point_parameter("position", x, y); }
+msg::Parameter scalar(const std::string& name, double v) { return msg::scalar_parameter(name, v); }
+msg::Parameter word(const std::string& name, const std::string& w) { return msg::word_parameter(name, w); }
 msg::PrimitiveCall call(const std::string& name, std::vector<msg::Parameter> params = {})
 {
-    msg::PrimitiveCall c;
-    c.primitive(name);
-    c.parameters(std::move(params));
-    return c;
+    return msg::primitive_call(name, std::move(params));
 }
 msg::PrimitiveCall go(double x, double y) { return call("Goto", {point(x, y)}); }
 msg::PrimitiveCall move(double v, double duration) { return call("Move", {scalar("velocity", v), scalar("duration", duration)}); }

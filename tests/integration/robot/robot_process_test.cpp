@@ -18,6 +18,7 @@
 
 #include "bus/bus.hpp"
 #include "process.hpp"
+#include <pbi_idl/parameters.hpp>
 
 namespace pbi::testing {
 namespace {
@@ -27,33 +28,9 @@ namespace fs = std::filesystem;
 
 constexpr const char* kRobot = "yellow";
 
-msg::Parameter point(const std::string& name, double x, double y)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_POINT);
-    msg::Point3 q;
-    q.x(x);
-    q.y(y);
-    p.points({q});
-    return p;
-}
-msg::Parameter scalar(const std::string& name, double v)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_SCALAR);
-    p.values({v});
-    return p;
-}
-msg::Parameter word(const std::string& name, const std::string& w)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_WORD);
-    p.word(w);
-    return p;
-}
+msg::Parameter point(const std::string& name, double x, double y) { return msg::point_parameter(name, x, y); }
+msg::Parameter scalar(const std::string& name, double v) { return msg::scalar_parameter(name, v); }
+msg::Parameter word(const std::string& name, const std::string& w) { return msg::word_parameter(name, w); }
 
 bool terminal(msg::PrimitiveState s)
 {

@@ -1,6 +1,7 @@
 #include "arbitration/arbiter.hpp"
 
 #include <gtest/gtest.h>
+#include <pbi_idl/parameters.hpp>
 
 namespace pbi::arbitration {
 namespace {
@@ -62,30 +63,10 @@ msg::RobotCapabilities caps()
 
 msg::PrimitiveCall call(const std::string& name, std::vector<msg::Parameter> params = {})
 {
-    msg::PrimitiveCall c;
-    c.primitive(name);
-    c.parameters(std::move(params));
-    return c;
+    return msg::primitive_call(name, std::move(params));
 }
-msg::Parameter point(double x, double y)
-{
-    msg::Parameter p;
-    p.name("position");
-    p.kind(msg::PARAMETER_POINT);
-    msg::Point3 q;
-    q.x(x);
-    q.y(y);
-    p.points({q});
-    return p;
-}
-msg::Parameter scalar(const std::string& name, double v)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_SCALAR);
-    p.values({v});
-    return p;
-}
+msg::Parameter point(double x, double y) { return msg::point_parameter("position", x, y); }
+msg::Parameter scalar(const std::string& name, double v) { return msg::scalar_parameter(name, v); }
 
 msg::TaskRequest request(const std::string& id, const std::string& task, long priority, std::vector<msg::PrimitiveCall> prims,
                          std::vector<std::string> pre = {})

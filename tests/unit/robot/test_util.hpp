@@ -7,45 +7,19 @@
 #include <vector>
 
 #include "robot/mobile_executor.hpp"
+#include <pbi_idl/parameters.hpp>
 
 namespace pbi::robot::test {
 
-inline msg::Parameter point(const std::string& name, double x, double y)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_POINT);
-    msg::Point3 q;
-    q.x(x);
-    q.y(y);
-    p.points({q});
-    return p;
-}
+inline msg::Parameter point(const std::string& name, double x, double y) { return msg::point_parameter(name, x, y); }
 
-inline msg::Parameter scalar(const std::string& name, double v)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_SCALAR);
-    p.values({v});
-    return p;
-}
+inline msg::Parameter scalar(const std::string& name, double v) { return msg::scalar_parameter(name, v); }
 
-inline msg::Parameter word(const std::string& name, const std::string& w)
-{
-    msg::Parameter p;
-    p.name(name);
-    p.kind(msg::PARAMETER_WORD);
-    p.word(w);
-    return p;
-}
+inline msg::Parameter word(const std::string& name, const std::string& w) { return msg::word_parameter(name, w); }
 
-inline msg::PrimitiveCall call(const std::string& primitive, std::vector<msg::Parameter> params = {})
+inline msg::PrimitiveCall call(const std::string& name, std::vector<msg::Parameter> params = {})
 {
-    msg::PrimitiveCall c;
-    c.primitive(primitive);
-    c.parameters(std::move(params));
-    return c;
+    return msg::primitive_call(name, std::move(params));
 }
 
 // The last update of `id` among `updates`, if any.

@@ -49,6 +49,17 @@ const TypeOps& type_ops()
     return ops;
 }
 
+// A sample of a type known only by its TypeOps, owned: made on construction, destroyed
+// with this object (tools that treat every topic alike).
+struct OwnedSample {
+    explicit OwnedSample(const TypeOps& o) : ops(o), data(o.create()) {}
+    ~OwnedSample() { ops.destroy(data); }
+    OwnedSample(const OwnedSample&) = delete;
+    OwnedSample& operator=(const OwnedSample&) = delete;
+    const TypeOps& ops;
+    void* const data;
+};
+
 constexpr std::size_t kEncapsulationSize = 4;
 
 // Serialized size of a sample including the 4-byte encapsulation header.
