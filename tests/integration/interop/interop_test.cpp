@@ -4,6 +4,8 @@
 // any of them makes data stop flowing, and this test fail.
 #include <gtest/gtest.h>
 
+#include <bus/topics.hpp>
+
 #include "process.hpp"
 
 namespace pbi::testing {
@@ -27,7 +29,9 @@ void exchange(const std::string& sender, const std::string& receiver)
         EXPECT_NE(line->rfind("mismatch", 0), 0u) << *line;
     }
     EXPECT_EQ(rx.wait(30s), 0) << log;
-    EXPECT_EQ(ok, 16) << "15 topics and the benchmark type\n" << log;
+    int topics = 0;
+    bus::for_each_topic([&](const auto&) { ++topics; });
+    EXPECT_EQ(ok, topics + 1) << "every topic and the benchmark type\n" << log;
     EXPECT_EQ(tx.wait_for_line("sent", 30s).value_or("no 'sent'"), "sent");
     EXPECT_EQ(tx.wait(30s), 0);
 }

@@ -27,7 +27,10 @@ inline constexpr Topic<msg::PrimitiveStatus> kPrimitiveStatus{"pbi/primitive/sta
 inline constexpr Topic<msg::RobotState> kRobotState{"pbi/robot/state", Intent::kSensorStream};
 inline constexpr Topic<msg::RobotCapabilities> kRobotCapabilities{"pbi/robot/capabilities", Intent::kState};
 inline constexpr Topic<msg::GridMap> kRobotMap{"pbi/robot/map", Intent::kState};
+inline constexpr Topic<msg::RobotPath> kRobotPath{"pbi/robot/path", Intent::kState};
 inline constexpr Topic<msg::Program> kProgramLibrary{"pbi/program/library", Intent::kState};
+inline constexpr Topic<msg::ProgramCommand> kProgramCommand{"pbi/program/command", Intent::kCommand};
+inline constexpr Topic<msg::Interpretation> kInterpretation{"pbi/interpretation", Intent::kEvent};
 inline constexpr Topic<msg::Suggestion> kSuggestion{"pbi/intention/suggestion", Intent::kEvent};
 inline constexpr Topic<msg::SuggestionResponse> kSuggestionResponse{"pbi/intention/response", Intent::kCommand};
 inline constexpr Topic<msg::IntentionTrellis> kTrellis{"pbi/intention/trellis", Intent::kSensorStream};
@@ -40,7 +43,8 @@ void for_each_topic(F&& f)
     using namespace topics;
     f(kGlove), f(kAudio), f(kGesture), f(kSpeech), f(kTaskRequest), f(kTaskStatus);
     f(kPrimitiveCommand), f(kPrimitiveStatus), f(kRobotState), f(kRobotCapabilities);
-    f(kRobotMap), f(kProgramLibrary), f(kSuggestion), f(kSuggestionResponse), f(kTrellis);
+    f(kRobotMap), f(kRobotPath), f(kProgramLibrary), f(kProgramCommand), f(kInterpretation);
+    f(kSuggestion), f(kSuggestionResponse), f(kTrellis);
 }
 
 }  // namespace pbi::bus
