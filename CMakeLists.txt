@@ -93,7 +93,7 @@ endif()
 add_subdirectory(idl)
 # Libraries, one per concern. Each folder is added when it exists, so a library can land
 # on its own.
-foreach(lib app bus hmm hand speech intention robot arbitration store record)
+foreach(lib app bus hmm hand speech intention robot arbitration store interpretation record web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/common/${lib}/CMakeLists.txt AND NOT lib IN_LIST PBI_SKIP)
     add_subdirectory(common/${lib})
   endif()
