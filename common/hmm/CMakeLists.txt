@@ -16,5 +16,8 @@ pbi_library(hmm
     src/score.cpp
     src/io.cpp
     src/synth.cpp
+    src/uea_ts.cpp
+    src/features.cpp
+    src/isolated.cpp
   DEPS Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS pbi_hmm_proto)
