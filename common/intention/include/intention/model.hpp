@@ -1,0 +1,127 @@
+// lambda_p: the left-right CDHMM of one stored program (thesis 6.1.1, Figure 14).
+//
+// States: 0 is the start state s_p0, 1..N one per primitive (action) of the program,
+// N + 1 the end state s_pe. Every state k <= N has a recurrent arc (k, k) and a
+// transition arc (k, k + 1); the end state has only its recurrent arc (a = 1: it holds
+// the robot's final pose). Observations o_t = (x, y, theta) are emitted on arcs:
+// b_ij = N(mu_ij, Sigma_ij) . WN(mu_theta_ij, S_theta_ij) (equation 1).
+//
+// Which observation belongs to which arc (Figure 14, tau^{p,aON} / tau^{p,aOFF}):
+//   before the first primitive starts            arc (0, 0)         (the start pose)
+//   while primitive k runs                         arc (k, k)         (ON of action k)
+//   after primitive k ends, before k + 1 starts    arc (k, k + 1)     (OFF of action k)
+//   after the last primitive ends                  arc (N + 1, N + 1) and (N, N + 1)
+// A primitive that ran between two samples (Vacuum) gets the sample nearest its start,
+// so every action has at least one observation per execution. A transition arc with
+// fewer than two OFF samples takes the statistics of the observations around the
+// transition instead: the ON samples of the next action (of the last action for
+// (N, N + 1)) -- the robot is where the next action starts.
+// Equation 10 with one pseudo-count: a_kk = |ON| / (|ON| + |OFF| + e), a_k,k+1 the rest,
+// e = number of executions (each execution passes the transition once, even when no
+// sample fell between the two primitives).
+//
+// Thread-compatible value type.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <pbi_idl/pbi.h>
+
+#include "intention/stats.hpp"
+#include "robot/expected.hpp"
+
+namespace pbi::intention {
+
+using robot::Error;
+using robot::Expected;
+
+// One observation: the robot's pose at time t (seconds on any clock the caller keeps
+// consistent; the world frame, metres and radians).
+struct Observation {
+    double t = 0;
+    double x = 0;
+    double y = 0;
+    double theta = 0;
+};
+
+// When primitive k of the program ran: [start, end] on the observations' clock.
+struct ActionSpan {
+    double start = 0;
+    double end = 0;
+};
+
+// One execution of a program: its observations (any rate; they are used as given,
+// Monitor downsamples to 5 Hz first) and one span per primitive, in program order.
+struct Execution {
+    std::vector<Observation> poses;
+    std::vector<ActionSpan> actions;
+};
+
+struct ModelOptions {
+    double min_sigma = 0.08;        // m: floor of each positional standard deviation
+    double min_sigma_theta = 0.15;  // rad: floor of the heading's sigma
+};
+
+// Per-state, per-execution counts and statistics before densities are made.
+struct StateStats {
+    ArcStats self;    // recurrent arc (k, k)
+    ArcStats next;    // transition arc (k, k + 1) (OFF samples); unused for the end state
+    double on = 0;    // |tau ON| summed over executions
+    double off = 0;   // |tau OFF| + 1 per execution
+};
+
+// The arc densities ready for scoring.
+struct Arc {
+    Gaussian2 position;
+    WrappedNormal heading;
+    double a = 0;     // transition probability
+    double psi = 0;   // equation 14 of the positional density
+    double density(double x, double y, double theta) const
+    {
+        return position.density(x, y) * heading.density(theta);
+    }
+};
+
+class ProgramModel {
+public:
+    // Builds lambda_p from executions of `primitives`, pooling all their statistics
+    // exactly. Errors (one line, naming the execution, the sample or span and the value):
+    // no primitives, no executions, a span count that differs from the primitive count,
+    // a span that ends before it starts or before the previous one, a non-finite pose or
+    // time, poses out of time order, an execution with no poses.
+    static Expected<ProgramModel> build(const std::string& name, std::vector<msg::PrimitiveCall> primitives,
+                                        const std::vector<Execution>& executions, const ModelOptions& options = {});
+
+    // The online update of section 6.1.2: the statistics of `execution` are merged into
+    // the model's with equations 11-13, n_old = n_new (older executions decay). On error
+    // the model is unchanged.
+    Expected<bool> update(const Execution& execution);
+
+    const std::string& name() const { return name_; }
+    const std::vector<msg::PrimitiveCall>& primitives() const { return primitives_; }
+    std::size_t state_count() const { return stats_.size(); }   // N + 2
+    std::size_t executions() const { return executions_; }
+    const StateStats& stats(std::size_t state) const { return stats_[state]; }
+    // Arc (k, k) and, for k <= N, arc (k, k + 1).
+    const Arc& self_arc(std::size_t k) const { return self_[k]; }
+    const Arc& next_arc(std::size_t k) const { return next_[k]; }
+    const ModelOptions& options() const { return options_; }
+
+    // The per-state statistics of one execution alone (what build pools and update
+    // merges); errors as for build.
+    static Expected<std::vector<StateStats>> execution_stats(const Execution& execution, std::size_t primitives,
+                                                             std::size_t index = 0);
+
+private:
+    void make_densities();
+
+    std::string name_;
+    std::vector<msg::PrimitiveCall> primitives_;
+    ModelOptions options_;
+    std::vector<StateStats> stats_;
+    std::vector<Arc> self_, next_;
+    std::size_t executions_ = 0;
+};
+
+}  // namespace pbi::intention

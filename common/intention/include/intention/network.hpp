@@ -1,0 +1,88 @@
+// lambda_net and its recogniser (thesis 6.1.1 Figure 15, 6.2 Figure 16).
+//
+// The network joins the program models at one shared garbage state s00 (state 0). From
+// s00 there are P + 1 arcs, its self-loop and one into each program's start state, all
+// with a = 1 / (P + 1). Figure 16 scores every one of them with the same value psi_mn:
+// equation 14's psi of the arc (m, n) -- among all arcs not leaving s00 -- whose mean is
+// nearest to o_t in the Mahalanobis distance of equation 15 (Figure 20). Inside a program
+// the trained b_ij applies. So an observation within about 3 sigma of some arc can beat
+// the garbage state; anything else leaves s00 the most likely state.
+//
+// step() is Figure 16 as written: token passing in the linear domain; a token that is
+// positive but whose product underflows to 0 becomes epsilon; one token per state
+// (the best); all tokens normalised to sum 1 after every observation; the best state
+// reported. Tokens of states never reached stay exactly 0.
+//
+// The network copies what it needs from the models at construction (they may be
+// destroyed afterwards). Not thread-safe; one step is O(number of states).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "intention/model.hpp"
+
+namespace pbi::intention {
+
+struct NetworkOptions {
+    double epsilon = 1e-300;  // a token that underflows to 0 takes this value
+};
+
+class Network {
+public:
+    Network() : Network(std::vector<const ProgramModel*>{}) {}
+    explicit Network(const std::vector<const ProgramModel*>& models, NetworkOptions options = {});
+
+    std::size_t state_count() const { return program_of_.size(); }
+    std::size_t program_count() const { return names_.size(); }
+    // "s00" for the garbage state, then "<program>/<k>" with k the state's index in its
+    // program (0 start, 1..N the primitives, N + 1 end), in network order.
+    const std::vector<std::string>& labels() const { return labels_; }
+    // -1 for s00, else the index of the state's program (program_name).
+    int program_of(std::size_t state) const { return program_of_[state]; }
+    uint32_t index_in_program(std::size_t state) const { return index_[state]; }
+    const std::string& program_name(std::size_t program) const { return names_[program]; }
+    std::size_t program_offset(std::size_t program) const { return offset_[program]; }
+    std::size_t program_states(std::size_t program) const { return count_[program]; }
+
+    // All tokens 0, s00's 1.
+    void reset();
+    // One observation (t is not used).
+    void step(const Observation& o);
+    // delta_t(i) after the last step, normalised (sum 1).
+    const std::vector<double>& tokens() const { return tokens_; }
+    std::size_t best() const { return best_; }
+    // The psi_mn chosen for the arcs out of s00 at the last step, and its arc's
+    // Mahalanobis distance.
+    double garbage_psi() const { return garbage_psi_; }
+    double nearest_distance() const { return nearest_r_; }
+    uint64_t steps() const { return steps_; }
+
+private:
+    struct FlatArc {
+        double mx, my, i00, i01, i11;
+        double log_scale;  // ln a + ln(1 / (2 pi sqrt|Sigma|))
+        double psi;
+        double mu, coef, inv2s2, rho1, rho2, rho3;
+        bool fourier;
+    };
+    static FlatArc flatten(const Arc& a);
+    static double heading_density(const FlatArc& a, double theta);
+
+    NetworkOptions options_;
+    std::vector<std::string> names_;
+    std::vector<std::size_t> offset_, count_;
+    std::vector<int> program_of_;
+    std::vector<uint32_t> index_;
+    std::vector<std::string> labels_;
+    std::vector<FlatArc> self_, next_;   // per state (index 0, s00's, unused); next_ unused for end states
+    std::vector<uint8_t> has_next_;
+    std::vector<double> tokens_, scratch_;
+    std::size_t best_ = 0;
+    double garbage_psi_ = 0;
+    double nearest_r_ = 0;
+    uint64_t steps_ = 0;
+};
+
+}  // namespace pbi::intention

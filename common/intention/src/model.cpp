@@ -1,0 +1,199 @@
+#include "intention/model.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace pbi::intention {
+
+namespace {
+
+std::string fmt(double v)
+{
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+}
+
+struct Samples {
+    std::vector<Eigen::Vector2d> pos;
+    std::vector<double> theta;
+    void add(const Observation& o)
+    {
+        pos.emplace_back(o.x, o.y);
+        theta.push_back(o.theta);
+    }
+    ArcStats stats() const { return {PositionStats::of(pos), HeadingStats::of(theta)}; }
+};
+
+const Observation& nearest(const std::vector<Observation>& poses, double t)
+{
+    const Observation* best = &poses.front();
+    for (const auto& o : poses) {
+        if (std::abs(o.t - t) < std::abs(best->t - t)) {
+            best = &o;
+        }
+    }
+    return *best;
+}
+
+}  // namespace
+
+Expected<std::vector<StateStats>> ProgramModel::execution_stats(const Execution& e, std::size_t primitives,
+                                                                std::size_t index)
+{
+    const std::string where = "execution " + std::to_string(index);
+    const std::size_t n = primitives;
+    if (e.actions.size() != n) {
+        return Error{where + ": " + std::to_string(e.actions.size()) + " action spans for a program of " +
+                     std::to_string(n) + " primitives"};
+    }
+    if (e.poses.empty()) {
+        return Error{where + ": no observations"};
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        const auto& s = e.actions[k];
+        if (!std::isfinite(s.start) || !std::isfinite(s.end)) {
+            return Error{where + ": action " + std::to_string(k) + " has a non-finite time"};
+        }
+        if (s.end < s.start) {
+            return Error{where + ": action " + std::to_string(k) + " ends at " + fmt(s.end) + " s before it starts at " +
+                         fmt(s.start) + " s"};
+        }
+        if (k > 0 && s.start < e.actions[k - 1].end) {
+            return Error{where + ": action " + std::to_string(k) + " starts at " + fmt(s.start) +
+                         " s before action " + std::to_string(k - 1) + " ends at " + fmt(e.actions[k - 1].end) + " s"};
+        }
+    }
+    std::vector<Samples> on(n + 1), off(n + 1);
+    double last_t = -std::numeric_limits<double>::infinity();
+    std::size_t k = 0;  // first action whose end is >= t
+    for (std::size_t i = 0; i < e.poses.size(); ++i) {
+        const auto& o = e.poses[i];
+        if (!std::isfinite(o.t) || !std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.theta)) {
+            return Error{where + ": observation " + std::to_string(i) + " is not finite (t " + fmt(o.t) + ", x " +
+                         fmt(o.x) + ", y " + fmt(o.y) + ", theta " + fmt(o.theta) + ")"};
+        }
+        if (o.t < last_t) {
+            return Error{where + ": observation " + std::to_string(i) + " at " + fmt(o.t) +
+                         " s comes after one at " + fmt(last_t) + " s"};
+        }
+        last_t = o.t;
+        while (k < n && o.t > e.actions[k].end) {
+            ++k;
+        }
+        if (k == n) {
+            off[n].add(o);  // after the last action
+        } else if (o.t >= e.actions[k].start) {
+            on[k + 1].add(o);
+        } else if (k == 0) {
+            on[0].add(o);  // before the first action
+        } else {
+            off[k].add(o);  // between action k - 1 and action k: OFF of state k
+        }
+    }
+    for (std::size_t s = 0; s <= n; ++s) {
+        if (on[s].pos.empty()) {
+            on[s].add(nearest(e.poses, s == 0 ? e.actions[0].start : e.actions[s - 1].start));
+        }
+    }
+    std::vector<StateStats> out(n + 2);
+    for (std::size_t s = 0; s <= n; ++s) {
+        out[s].self = on[s].stats();
+        out[s].next = off[s].stats();
+        out[s].on = static_cast<double>(on[s].pos.size());
+        out[s].off = static_cast<double>(off[s].pos.size()) + 1;
+    }
+    Samples end = off[n];
+    if (end.pos.empty()) {
+        end.add(e.poses.back());
+    }
+    out[n + 1].self = end.stats();
+    out[n + 1].on = static_cast<double>(end.pos.size());
+    out[n + 1].off = 0;
+    return out;
+}
+
+Expected<ProgramModel> ProgramModel::build(const std::string& name, std::vector<msg::PrimitiveCall> primitives,
+                                           const std::vector<Execution>& executions, const ModelOptions& options)
+{
+    if (primitives.empty()) {
+        return Error{"program '" + name + "': no primitives to model"};
+    }
+    if (executions.empty()) {
+        return Error{"program '" + name + "': no executions to build its model from"};
+    }
+    ProgramModel m;
+    m.name_ = name;
+    m.options_ = options;
+    for (std::size_t i = 0; i < executions.size(); ++i) {
+        auto s = execution_stats(executions[i], primitives.size(), i);
+        if (!s) {
+            return Error{"program '" + name + "': " + s.error().message};
+        }
+        if (m.stats_.empty()) {
+            m.stats_ = std::move(*s);
+            continue;
+        }
+        for (std::size_t k = 0; k < m.stats_.size(); ++k) {
+            auto& a = m.stats_[k];
+            const auto& b = (*s)[k];
+            a.self = merge(a.self, b.self);
+            a.next = merge(a.next, b.next);
+            a.on += b.on;
+            a.off += b.off;
+        }
+    }
+    m.primitives_ = std::move(primitives);
+    m.executions_ = executions.size();
+    m.make_densities();
+    return m;
+}
+
+Expected<bool> ProgramModel::update(const Execution& execution)
+{
+    auto s = execution_stats(execution, primitives_.size(), executions_);
+    if (!s) {
+        return Error{"program '" + name_ + "': " + s.error().message};
+    }
+    for (std::size_t k = 0; k < stats_.size(); ++k) {
+        auto& a = stats_[k];
+        const auto& b = (*s)[k];
+        a.self = merge_decaying(a.self, b.self);
+        a.next = merge_decaying(a.next, b.next);
+        // The counts of equation 10 decay the same way: the old ones weigh as much as
+        // the new execution's.
+        const double old_total = a.on + a.off, add_total = b.on + b.off;
+        const double f = old_total > add_total && old_total > 0 ? add_total / old_total : 1.0;
+        a.on = a.on * f + b.on;
+        a.off = a.off * f + b.off;
+    }
+    ++executions_;
+    make_densities();
+    return true;
+}
+
+void ProgramModel::make_densities()
+{
+    const std::size_t states = stats_.size();
+    self_.assign(states, {});
+    next_.assign(states, {});
+    auto arc = [&](const ArcStats& st, double a) {
+        Arc r;
+        r.position = Gaussian2(st.position, options_.min_sigma);
+        r.heading = WrappedNormal(st.heading, options_.min_sigma_theta);
+        r.a = a;
+        r.psi = r.position.psi();
+        return r;
+    };
+    for (std::size_t k = 0; k + 1 < states; ++k) {
+        const auto& st = stats_[k];
+        const double total = st.on + st.off;
+        self_[k] = arc(st.self, st.on / total);
+        const ArcStats& trans = st.next.position.n >= 2 ? st.next : stats_[k + 1].self;
+        next_[k] = arc(trans, st.off / total);
+    }
+    self_[states - 1] = arc(stats_[states - 1].self, 1.0);
+}
+
+}  // namespace pbi::intention
