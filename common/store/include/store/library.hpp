@@ -1,0 +1,56 @@
+// The program library on disk: every Program in one protobuf file (proto/library.proto),
+// replaced atomically (write_file_atomically) on every change, so a crash at any moment
+// leaves the library as it was before or after the change, every completed save intact.
+// Memory changes only after the file is written: a failed write loses nothing stored.
+//
+//   store::ProgramLibrary lib("/var/lib/pbi/programs.pb");   // loads; throws StoreError
+//   auto saved = lib.save(program, now_ns);                  // revision +1 if the name exists
+//   lib.remove("one"); lib.rename("one", "kitchen");
+// Not thread-safe; one process writes a library file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <pbi_idl/pbi.h>
+
+#include "store/atomic_file.hpp"
+
+namespace pbi::store {
+
+class ProgramLibrary {
+public:
+    // Loads `file` (absent: an empty library; its directory is created on the first save).
+    // A damaged file throws StoreError naming it; it is not overwritten.
+    explicit ProgramLibrary(std::filesystem::path file);
+
+    // Stores `p`: a new name gets revision 1 and created = now; an existing name keeps its
+    // created time and gets the stored revision + 1. modified = now. Returns what was stored.
+    msg::Program save(msg::Program p, int64_t now_ns);
+    // Throws StoreError "no program 'x'" (nothing changes) when absent.
+    void remove(const std::string& name);
+    // The program keeps its contents, gets revision + 1; throws when `from` is absent or
+    // `to` exists or is empty.
+    msg::Program rename(const std::string& from, const std::string& to, int64_t now_ns);
+
+    const std::map<std::string, msg::Program>& programs() const { return programs_; }
+    const msg::Program* find(const std::string& name) const;
+    std::vector<std::string> names() const;
+    const std::filesystem::path& file() const { return file_; }
+
+    // The file format on its own (for tools that read a library without owning it).
+    static std::map<std::string, msg::Program> read(const std::filesystem::path& file);
+    static std::string encode(const std::map<std::string, msg::Program>& programs);
+    static std::map<std::string, msg::Program> decode(const std::string& bytes, const std::string& origin);
+
+private:
+    void write(const std::map<std::string, msg::Program>& next);
+
+    std::filesystem::path file_;
+    std::map<std::string, msg::Program> programs_;
+};
+
+}  // namespace pbi::store
