@@ -9,12 +9,15 @@
 #include <random>
 #include <sstream>
 
+#include "hmm/features.hpp"
 #include "hmm/io.hpp"
+#include "hmm/isolated.hpp"
 #include "hmm/mllr.hpp"
 #include "hmm/recogniser.hpp"
 #include "hmm/score.hpp"
 #include "hmm/synth.hpp"
 #include "hmm/train.hpp"
+#include "hmm/uea_ts.hpp"
 
 namespace pbi::cli {
 
@@ -65,13 +68,45 @@ Expected<std::vector<std::pair<std::string, std::vector<std::string>>>> read_dic
 }
 
 struct TrainArgs {
-  std::string data, manifest, out, dict;
+  std::string data, manifest, out, dict, ts, features;
   int states = 3, mixtures = 1, iterations = 4, threads = 2;
-  double self_loop = 0.6;
+  double self_loop = 0.6, var_floor = 0.01;
 };
+
+// Isolated training from a UEA .ts file: one model per class, each sample one example.
+void train_ts(const TrainArgs& a) {
+  const std::string v = "train";
+  const TsDataset ts = need(v, read_ts(a.ts));
+  const FeatureOptions fo = need(v, parse_features(a.features.empty() ? "pos" : a.features));
+  IsolatedConfig c;
+  c.topology.num_states = a.states;
+  c.topology.self_loop = a.self_loop;
+  c.mixtures = a.mixtures;
+  c.iterations = a.iterations;
+  c.train.threads = a.threads;
+  c.train.var_floor_fraction = a.var_floor;
+  std::cerr << "training " << ts.class_labels.size() << " classes (" << a.states << " states, " << a.mixtures
+            << " mixtures, features " << to_string(fo) << ") on " << ts.size() << " samples of " << a.ts << "\n";
+  std::vector<IterationReport> reports;
+  ModelSet ms = need(v, train_classes(make_features(to_sentences(ts, a.ts), fo), c, &reports));
+  for (size_t i = 0; i < reports.size(); ++i) {
+    std::cerr << "iteration " << i + 1 << "/" << reports.size() << ": log L/frame " << reports[i].per_frame() << ", "
+              << reports[i].sentences << " samples, " << reports[i].skipped << " skipped\n";
+    print_warnings(reports[i]);
+  }
+  ms.set_front_end(to_string(fo));
+  need(v, save_models(ms, a.out));
+  std::cerr << "wrote " << a.out << "\n";
+}
 
 void train(const TrainArgs& a) {
   const std::string v = "train";
+  if (!a.ts.empty()) {
+    if (!a.data.empty() || !a.manifest.empty() || !a.dict.empty()) fail(v, "--ts replaces --data, --manifest and --dict");
+    return train_ts(a);
+  }
+  if (a.data.empty() || a.manifest.empty()) fail(v, "give --data and --manifest, or --ts");
+  if (!a.features.empty()) fail(v, "--features is for --ts (isolated) training");
   auto corpus = need(v, load_corpus(a.data, a.manifest));
   int dim = -1;
   for (const auto& s : corpus) if (s.frames.cols() > 0) { dim = static_cast<int>(s.frames.rows()); break; }
@@ -95,6 +130,7 @@ void train(const TrainArgs& a) {
   }
   TrainOptions opt;
   opt.threads = a.threads;
+  opt.var_floor_fraction = a.var_floor;
   flat_start(ms, need(v, global_stats(corpus)), opt);
   std::cerr << "training " << ms.words().size() << " words, " << ms.units().size() << " units, " << ms.num_states()
             << " states on " << corpus.size() << " sentences\n";
@@ -172,6 +208,8 @@ void recognise_verb(const RecogniseArgs& a) {
   if (!a.transform.empty()) ms = need(v, apply(ms, need(v, load_transform(a.transform))));
   const auto entries = need(v, read_manifest(a.manifest));
   const Network net = need(v, Network::word_loop(ms));
+  const FeatureOptions front_end = ms.front_end().empty() ? FeatureOptions{}
+                                                          : need(v, parse_features(ms.front_end()));
   RecogniserOptions ro;
   ro.word_insertion_penalty = a.penalty;
   ro.beam = a.beam;
@@ -179,7 +217,8 @@ void recognise_verb(const RecogniseArgs& a) {
   size_t done = 0;
   for (const auto& e : entries) {
     const std::string path = (std::filesystem::path(a.data) / e.file).string();
-    const auto frames = need(v, read_frames(path));
+    auto frames = need(v, read_frames(path));
+    if (!ms.front_end().empty()) frames = make_features(frames, front_end);
     const auto words = need(v, recognise(ms, net, frames, ro));
     out << e.file;
     for (const auto& w : words) out << ' ' << w.name;
@@ -205,6 +244,46 @@ void score(const std::string& ref, const std::string& hyp) {
     sc.add(e.labels, it->second);
   }
   std::cout << sc.result().report();
+}
+
+struct EvaluateArgs {
+  std::string model, ts, data, manifest, out;
+};
+
+// Isolated classification: each sample (a .ts sample, or a whole frame file of a manifest
+// with one label) gets the word of highest likelihood; accuracy and confusion matrix.
+void evaluate(const EvaluateArgs& a) {
+  const std::string v = "evaluate";
+  const ModelSet ms = need(v, load_models(a.model));
+  const FeatureOptions fo = ms.front_end().empty() ? FeatureOptions{} : need(v, parse_features(ms.front_end()));
+  std::vector<Sentence> data;
+  if (!a.ts.empty()) {
+    if (!a.data.empty() || !a.manifest.empty()) fail(v, "--ts replaces --data and --manifest");
+    data = to_sentences(need(v, read_ts(a.ts)), a.ts);
+  } else {
+    if (a.data.empty() || a.manifest.empty()) fail(v, "give --ts, or --data and --manifest");
+    data = need(v, load_corpus(a.data, a.manifest));
+    for (const Sentence& s : data) {
+      if (s.labels.size() != 1) fail(v, s.name + ": isolated evaluation needs one label per file, found " + std::to_string(s.labels.size()));
+    }
+  }
+  const IsolatedClassifier clf(ms);
+  Scorer sc;
+  int hits = 0;
+  std::ostringstream hyp;
+  for (const Sentence& s : data) {
+    const auto r = need(v, clf.classify(make_features(s.frames, fo), s.name));
+    sc.add(s.labels, r.word < 0 ? std::vector<std::string>{} : std::vector<std::string>{r.name});
+    hits += r.name == s.labels[0];
+    hyp << s.name << ' ' << (r.word < 0 ? "!NULL" : r.name) << '\n';
+  }
+  if (!a.out.empty()) {
+    std::ofstream f(a.out);
+    if (!(f << hyp.str())) fail(v, a.out + ": cannot write");
+  }
+  std::cout << "accuracy " << static_cast<double>(hits) / static_cast<double>(data.size()) << " (" << hits << " of "
+            << data.size() << ")\n"
+            << sc.result().report();
 }
 
 struct GenerateArgs {
@@ -259,8 +338,11 @@ void add_model_verbs(CLI::App& pbi) {
 
   auto ta = std::make_shared<TrainArgs>();
   CLI::App* t = model->add_subcommand("train", "Embedded Baum-Welch training from unsegmented labelled sentences");
-  t->add_option("--data", ta->data, "Folder of frame files")->required();
-  t->add_option("--manifest", ta->manifest, "Manifest: <frame file> <label>... per line")->required();
+  t->add_option("--data", ta->data, "Folder of frame files (with --manifest)");
+  t->add_option("--manifest", ta->manifest, "Manifest: <frame file> <label>... per line");
+  t->add_option("--ts", ta->ts, "Or: a UEA archive .ts file; one isolated model per class");
+  t->add_option("--features", ta->features, "With --ts: feature spec, e.g. pos+rel+d1,norm=centre (saved in the model)");
+  t->add_option("--var-floor", ta->var_floor, "Variance floor as a fraction of the global variance")->check(CLI::Range(1e-6, 10.0));
   t->add_option("--out", ta->out, "Model file to write")->required();
   t->add_option("--dict", ta->dict, "Dictionary: <WORD> <unit>... per line (default: one unit per label)");
   t->add_option("--states", ta->states, "Emitting states per unit")->check(CLI::Range(1, 50));
@@ -299,6 +381,15 @@ void add_model_verbs(CLI::App& pbi) {
   s->add_option("--ref", refs->first, "Reference manifest")->required();
   s->add_option("--hyp", refs->second, "Hypotheses from 'pbi model recognise'")->required();
   s->callback([refs] { score(refs->first, refs->second); });
+
+  auto ea = std::make_shared<EvaluateArgs>();
+  CLI::App* e = model->add_subcommand("evaluate", "Isolated classification: accuracy and confusion matrix");
+  e->add_option("--model", ea->model, "Model file")->required();
+  e->add_option("--ts", ea->ts, "UEA archive .ts file to classify");
+  e->add_option("--data", ea->data, "Or: folder of frame files (with --manifest, one label per file)");
+  e->add_option("--manifest", ea->manifest, "Manifest: <frame file> <label> per line");
+  e->add_option("--out", ea->out, "Write '<sample> <recognised class>' per line here");
+  e->callback([ea] { evaluate(*ea); });
 
   auto ga = std::make_shared<GenerateArgs>();
   CLI::App* g = model->add_subcommand("generate", "Write a synthetic gesture dataset (frames, manifest, dictionary)");

@@ -1,6 +1,8 @@
-// `pbi model ...`: train, adapt, recognise, score (and generate) HMM gesture models on a
-// user's own data: a folder of frame files (one frame per line) and a manifest of label
-// sequences (see common/hmm/include/hmm/io.hpp for both formats).
+// `pbi model ...`: train, adapt, recognise, score, evaluate (and generate) HMM gesture models
+// on a user's own data: a folder of frame files (one frame per line) and a manifest of label
+// sequences (see common/hmm/include/hmm/io.hpp for both formats), or a UEA archive `.ts`
+// file (common/hmm/include/hmm/uea_ts.hpp) for isolated training (`train --ts`) and
+// classification (`evaluate --ts`: accuracy and confusion matrix).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -19,9 +19,10 @@ Expected<FeatureOptions> parse_features(const std::string& spec) {
       std::string s;
       while (std::getline(ps, s, '+')) {
         if (s == "pos") o.positions = true;
+        else if (s == "rel") o.relative = true;
         else if (s == "d1") o.deltas = std::max(o.deltas, 1);
         else if (s == "d2") o.deltas = 2;
-        else return Error("features '" + spec + "': unknown stream '" + s + "'; expected pos, d1 or d2");
+        else return Error("features '" + spec + "': unknown stream '" + s + "'; expected pos, rel, d1 or d2");
       }
       streams = true;
       continue;
@@ -53,13 +54,14 @@ Expected<FeatureOptions> parse_features(const std::string& spec) {
     }
   }
   if (!streams) o.positions = true;
-  if (!o.positions && o.deltas == 0) return Error("features '" + spec + "': no stream; use pos, d1 or d2");
+  if (!o.positions && !o.relative && o.deltas == 0) return Error("features '" + spec + "': no stream; use pos, rel, d1 or d2");
   return o;
 }
 
 std::string to_string(const FeatureOptions& o) {
   std::string s;
   if (o.positions) s = "pos";
+  if (o.relative) s += s.empty() ? "rel" : "+rel";
   if (o.deltas >= 1) s += s.empty() ? "d1" : "+d1";
   if (o.deltas >= 2) s += "+d2";
   s += std::string(",norm=") + (o.norm == SampleNorm::none ? "none" : o.norm == SampleNorm::centre ? "centre" : "z");
@@ -102,17 +104,32 @@ Eigen::MatrixXd make_features(const Eigen::MatrixXd& frames, const FeatureOption
     }
   }
   const Eigen::Index dim = x.rows();
+  Eigen::MatrixXd base = x;
+  if (o.relative) {
+    const Eigen::Index p = dim / 3;
+    base.resize(dim + 3 * p * (p - 1) / 2, x.cols());
+    base.topRows(dim) = x;
+    Eigen::Index r = dim;
+    for (Eigen::Index a = 0; a < p; ++a) {
+      for (Eigen::Index b = a + 1; b < p; ++b, r += 3) base.middleRows(r, 3) = x.middleRows(3 * b, 3) - x.middleRows(3 * a, 3);
+    }
+  }
+  const Eigen::Index nb = base.rows();
   Eigen::MatrixXd out(o.output_dim(static_cast<int>(dim)), x.cols());
   Eigen::Index row = 0;
   if (o.positions) {
     out.middleRows(row, dim) = x;
     row += dim;
   }
+  if (o.relative) {
+    out.middleRows(row, nb - dim) = base.bottomRows(nb - dim);
+    row += nb - dim;
+  }
   if (o.deltas >= 1) {
-    const Eigen::MatrixXd d1 = deltas(x, o.delta_window);
-    out.middleRows(row, dim) = o.delta_scale * d1;
-    row += dim;
-    if (o.deltas >= 2) out.middleRows(row, dim) = o.delta_scale * deltas(d1, o.delta_window);
+    const Eigen::MatrixXd d1 = deltas(base, o.delta_window);
+    out.middleRows(row, nb) = o.delta_scale * d1;
+    row += nb;
+    if (o.deltas >= 2) out.middleRows(row, nb) = o.delta_scale * deltas(d1, o.delta_window);
   }
   return out;
 }

@@ -130,6 +130,7 @@ std::string serialize_models(const ModelSet& ms) {
     for (int u : w.units) pw->add_units(ms.units()[u].name);
   }
   for (int d = 0; d < ms.var_floor().size(); ++d) p.add_var_floor(ms.var_floor()(d));
+  p.set_front_end(ms.front_end());
   return wrap(kModelMagic, p.SerializeAsString());
 }
 
@@ -182,6 +183,7 @@ Expected<ModelSet> parse_models(const std::string& bytes, const std::string& nam
     if (Status st = ms.add_word(pw.name(), units); !st) return Error(name + ": " + st.error().message());
   }
   if (p.var_floor_size() > 0) ms.set_var_floor(vec(p.var_floor()));
+  ms.set_front_end(p.front_end());
   if (Status st = ms.validate(); !st) return Error(name + ": " + st.error().message());
   return ms;
 }

@@ -1,4 +1,4 @@
-// pbi-bench-natops [--quick] [--data DIR] [--folds K] [--config SPEC] [--threads N]
+// pbi-bench-natops [--quick] [--data DIR] [--folds K] [--config SPEC [--cv-only]] [--threads N]
 //
 // The gesture HMMs on real hand-motion data nobody here recorded: NATOPS (Song, Demirdjian
 // and Davis 2011) as distributed in the UEA multivariate archive (Bagnall et al. 2018):
@@ -210,7 +210,7 @@ void print_confusion(const Eigen::MatrixXi& m, const std::vector<std::string>& c
 
 int main(int argc, char** argv) {
   CLI::App app("NATOPS: isolated-gesture HMMs against the published UEA table");
-  bool quick = false, no_dtw = false;
+  bool quick = false, no_dtw = false, cv_only = false;
   std::string data_dir = PBI_NATOPS_DEFAULT_DIR, fixed;
   int folds = 5, threads = 1;
   app.add_flag("--quick", quick, "One fixed configuration, no search");
@@ -219,6 +219,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", fixed, "Skip the search: e.g. \"features=pos+d1,norm=centre states=10 mixtures=2\"");
   app.add_option("--threads", threads, "Baum-Welch accumulation threads")->check(CLI::Range(1, 64));
   app.add_flag("--no-dtw", no_dtw, "Leave out the 1-NN DTW check");
+  app.add_flag("--cv-only", cv_only, "With --config: print its cross-validation accuracy on the training split and stop");
   CLI11_PARSE(app, argc, argv);
 
   auto train = read_ts(data_dir + "/NATOPS_TRAIN.ts");
@@ -246,7 +247,7 @@ int main(int argc, char** argv) {
   best.hmm.train.threads = threads;
   double search_time = 0;
   if (!fixed.empty() || quick) {
-    auto c = parse_config(fixed.empty() ? "features=pos+d1,norm=centre states=10 mixtures=1 iterations=4" : fixed);
+    auto c = parse_config(fixed.empty() ? "features=pos+rel+d1,norm=centre states=6 mixtures=1 iterations=4 varfloor=0.1" : fixed);
     if (!c) {
       std::fprintf(stderr, "pbi-bench-natops: %s\n", c.error().message().c_str());
       return 2;
@@ -254,19 +255,33 @@ int main(int argc, char** argv) {
     best = *c;
     best.hmm.train.threads = threads;
     std::printf("fixed configuration: %s\n", best.str().c_str());
+    if (cv_only) {
+      auto a = cross_validate(best, tr, folds_of(tr, folds), folds, classes);
+      if (!a) {
+        std::fprintf(stderr, "pbi-bench-natops: %s\n", a.error().message().c_str());
+        return 1;
+      }
+      std::printf("cv %.4f\n", *a);
+      return 0;
+    }
   } else {
     const double t0 = now();
     const auto fold = folds_of(tr, folds);
     std::vector<Config> grid;
-    for (const char* f : {"pos,norm=none", "pos,norm=centre", "pos+d1,norm=none", "pos+d1,norm=centre", "pos+d1+d2,norm=centre"}) {
-      for (int states : {6, 10, 14}) {
-        for (int mix : {1, 2}) {
-          Config c;
-          c.features = parse_features(f).value();
-          c.hmm.topology.num_states = states;
-          c.hmm.mixtures = mix;
-          c.hmm.train.threads = threads;
-          grid.push_back(c);
+    // Simplest first: a later configuration must be strictly better to be chosen.
+    for (const char* f : {"pos,norm=none", "pos+d1,norm=centre", "pos+rel+d1,norm=none", "pos+rel+d1,norm=centre",
+                          "pos+rel+d1+d2,norm=centre"}) {
+      for (double floor : {0.01, 0.1}) {
+        for (int states : {6, 10, 14}) {
+          for (int mix : {1, 2}) {
+            Config c;
+            c.features = parse_features(f).value();
+            c.hmm.topology.num_states = states;
+            c.hmm.mixtures = mix;
+            c.hmm.train.var_floor_fraction = floor;
+            c.hmm.train.threads = threads;
+            grid.push_back(c);
+          }
         }
       }
     }

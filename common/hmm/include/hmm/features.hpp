@@ -8,8 +8,12 @@
 //    deviation in the sample, when that is above 1e-8);
 //  - deltas by HTK's regression formula over +-window frames (edges repeat the first and
 //    last frame), and deltas of deltas;
-//  - positions (the normalised frames) may be left out, keeping only the deltas.
-// A spec string names them: e.g. "pos+d1,norm=centre,w=2" or "pos+d1+d2,norm=z".
+//  - positions (the normalised frames) may be left out, keeping only the deltas;
+//  - rel: when the channels are x, y, z of P points (D = 3P), the differences between every
+//    pair of points (3 P(P-1)/2 channels, after the positions, before the deltas): the
+//    shape of the body independent of where it is, which diagonal Gaussians over positions
+//    alone cannot express. Deltas are taken of positions and of these.
+// A spec string names them: e.g. "pos+d1,norm=centre,w=2" or "pos+rel+d1,norm=z".
 #pragma once
 
 #include <Eigen/Core>
@@ -27,12 +31,16 @@ enum class SampleNorm { none, centre, z };
 struct FeatureOptions {
   SampleNorm norm = SampleNorm::none;
   bool positions = true;
+  bool relative = false;  // pairwise differences of 3-D points
   int deltas = 0;        // 0: none, 1: deltas, 2: deltas and accelerations
   int delta_window = 2;  // frames either side (>= 1)
   double delta_scale = 1.0;  // deltas are multiplied by this (their weight against positions)
 
-  // Channels out for `dim` channels in.
-  int output_dim(int dim) const { return dim * ((positions ? 1 : 0) + deltas); }
+  // Channels out for `dim` channels in (dim must be a multiple of 3 with `relative`).
+  int output_dim(int dim) const {
+    const int base = dim + (relative ? 3 * (dim / 3) * (dim / 3 - 1) / 2 : 0);
+    return (positions ? base : (relative ? base - dim : 0)) + deltas * base;
+  }
 };
 
 // "pos+d1+d2,norm=none|centre|z,w=N,ds=X": errors name the bad part.

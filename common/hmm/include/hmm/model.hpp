@@ -99,6 +99,11 @@ class ModelSet {
   const Eigen::VectorXd& var_floor() const { return var_floor_; }
   void set_var_floor(Eigen::VectorXd floor) { var_floor_ = std::move(floor); }
 
+  // The feature transform the models expect on raw frames (a spec of hmm/features.hpp, e.g.
+  // "pos+rel+d1,norm=centre"); empty for raw frames. Saved in the model file.
+  const std::string& front_end() const { return front_end_; }
+  void set_front_end(std::string spec) { front_end_ = std::move(spec); }
+
   // Every number finite, variances > 0, weights and transition rows sum to 1 (within 1e-6),
   // words refer to existing units, dimensions agree. The error names unit, state and field.
   Status validate() const;
@@ -112,6 +117,7 @@ class ModelSet {
   std::vector<int> gaussian_offset_;  // per global state: global index of first Gaussian
   int total_gaussians_ = 0;
   Eigen::VectorXd var_floor_;
+  std::string front_end_;
 };
 
 // Log of 0 used throughout: probabilities live in the log domain.
