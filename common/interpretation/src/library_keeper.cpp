@@ -1,0 +1,64 @@
+#include "interpretation/library_keeper.hpp"
+
+namespace pbi::interpretation {
+
+LibraryKeeper::LibraryKeeper(store::ProgramLibrary& library, LibraryOutputs& out, std::string id_prefix)
+    : library_(library), out_(out), prefix_(std::move(id_prefix))
+{
+}
+
+void LibraryKeeper::publish_all()
+{
+    for (const auto& [name, p] : library_.programs()) {
+        out_.program(p);
+    }
+}
+
+void LibraryKeeper::answer(const msg::ProgramCommand& c, bool ok, const std::string& text, int64_t now)
+{
+    msg::Interpretation i;
+    i.interpretation_id(prefix_ + std::to_string(++seq_));
+    i.stamp(now);
+    i.understood(ok);
+    i.rule("program_command");
+    (ok ? i.summary(text) : i.reason(text));
+    i.command_id(c.command_id());
+    out_.interpretation(i);
+}
+
+void LibraryKeeper::on_command(const msg::ProgramCommand& c, int64_t now)
+{
+    const std::string& name = c.target().name();
+    try {
+        switch (c.action()) {
+        case msg::PROGRAM_SAVE: {
+            msg::Program p = c.target();
+            if (p.author().empty()) {
+                p.author(c.source());
+            }
+            const msg::Program saved = library_.save(p, now);
+            out_.program(saved);
+            answer(c, true, "saved program " + saved.name() + " rev " + std::to_string(saved.revision()), now);
+            return;
+        }
+        case msg::PROGRAM_DELETE:
+            library_.remove(name);
+            out_.program_removed(name);
+            answer(c, true, "deleted program " + name, now);
+            return;
+        case msg::PROGRAM_RENAME: {
+            const msg::Program renamed = library_.rename(name, c.new_name(), now);
+            out_.program_removed(name);
+            out_.program(renamed);
+            answer(c, true, "renamed program " + name + " to " + renamed.name() + " rev " +
+                                std::to_string(renamed.revision()), now);
+            return;
+        }
+        }
+        answer(c, false, "unknown program action " + std::to_string(static_cast<int>(c.action())), now);
+    } catch (const std::exception& e) {
+        answer(c, false, e.what(), now);
+    }
+}
+
+}  // namespace pbi::interpretation
