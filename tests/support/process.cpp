@@ -66,9 +66,14 @@ Process::Process(std::vector<std::string> argv, std::vector<std::string> env)
 
 Process::~Process()
 {
+    // SIGTERM first: a SIGKILLed DDS process leaves its Fast DDS shared-memory port
+    // behind, and 2.9's clean-up of such ports can crash other participants at exit.
     if (!status_ && pid_ > 0) {
-        ::kill(pid_, SIGKILL);
-        waitpid(pid_, nullptr, 0);
+        ::kill(pid_, SIGTERM);
+        if (!wait(std::chrono::seconds(5))) {
+            ::kill(pid_, SIGKILL);
+            waitpid(pid_, nullptr, 0);
+        }
     }
     close(out_fd_);
     close(in_fd_);

@@ -14,7 +14,7 @@ public:
     // Starts `argv[0]` (a path) with the current environment plus `env` ("K=V").
     // stderr is inherited, so a failing child's message shows in the test log.
     Process(std::vector<std::string> argv, std::vector<std::string> env = {});
-    ~Process();  // SIGKILLs the child if it is still running
+    ~Process();  // a running child gets SIGTERM, and SIGKILL if it is still there after 5 s
     Process(const Process&) = delete;
     Process& operator=(const Process&) = delete;
 
