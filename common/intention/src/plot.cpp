@@ -54,34 +54,39 @@ Expected<bool> write_png(const std::string& path, const Image& image)
     return true;
 }
 
-Image trellis_image(const std::vector<std::vector<double>>& scores, double lo, double hi, int cell,
+Image trellis_image(const std::vector<std::vector<double>>& scores, double lo, double hi, int cell_x, int cell_y,
                     const std::vector<std::size_t>& program_rows)
 {
     const int steps = static_cast<int>(scores.size());
     const int states = scores.empty() ? 1 : static_cast<int>(scores.front().size());
     const int margin = 4;
-    Image img(margin + steps * cell, states * cell, 255);
+    Image img(margin + steps * cell_x, states * cell_y, 255);
     for (int t = 0; t < steps; ++t) {
         for (int i = 0; i < states && i < static_cast<int>(scores[t].size()); ++i) {
             double v = (scores[t][i] - lo) / (hi - lo);
             v = std::clamp(std::isfinite(v) ? v : 0.0, 0.0, 1.0);
             const auto g = static_cast<uint8_t>(std::lround(255 * v));
-            for (int dy = 0; dy < cell; ++dy) {
-                for (int dx = 0; dx < cell; ++dx) {
-                    img.set(margin + t * cell + dx, i * cell + dy, g, g, g);
+            for (int dy = 0; dy < cell_y; ++dy) {
+                for (int dx = 0; dx < cell_x; ++dx) {
+                    img.set(margin + t * cell_x + dx, i * cell_y + dy, g, g, g);
                 }
             }
         }
     }
     for (std::size_t r : program_rows) {
         for (int x = 0; x < margin - 1; ++x) {
-            img.set(x, static_cast<int>(r) * cell, 200, 0, 0);
+            img.set(x, static_cast<int>(r) * cell_y, 200, 0, 0);
         }
     }
     return img;
 }
 
 Image trajectory_image(const robot::World& world, const std::vector<Observation>& poses, double ppm)
+{
+    return trajectory_image(world, std::vector<std::vector<Observation>>{poses}, ppm);
+}
+
+Image trajectory_image(const robot::World& world, const std::vector<std::vector<Observation>>& runs, double ppm)
 {
     const auto& room = world.room;
     const int w = static_cast<int>(std::ceil((room.max.x - room.min.x) * ppm)) + 1;
@@ -104,6 +109,7 @@ Image trajectory_image(const robot::World& world, const std::vector<Observation>
         img.set(0, y, 0, 0, 0);
         img.set(w - 1, y, 0, 0, 0);
     }
+    for (const auto& poses : runs) {
     const std::size_t n = poses.size();
     for (std::size_t i = 0; i + 1 < n; ++i) {
         const double f = n > 1 ? static_cast<double>(i) / static_cast<double>(n - 1) : 0;
@@ -114,6 +120,7 @@ Image trajectory_image(const robot::World& world, const std::vector<Observation>
             const double a = static_cast<double>(s) / seg;
             img.set(px(x0 + a * (x1 - x0)), py(y0 + a * (y1 - y0)), r, 0, b);
         }
+    }
     }
     return img;
 }

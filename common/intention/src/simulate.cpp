@@ -95,7 +95,7 @@ Expected<Execution> run_program(const robot::World& world, const std::vector<msg
             track(us);
         }
         span.end = t;
-        if (state != msg::PRIMITIVE_SUCCEEDED) {
+        if (state != msg::PRIMITIVE_SUCCEEDED && (o.require_success || state != msg::PRIMITIVE_FAILED)) {
             std::string msg = "primitive ";
             msg += std::to_string(k);
             msg += " (";
@@ -111,6 +111,57 @@ Expected<Execution> run_program(const robot::World& world, const std::vector<msg
     // A moment at rest after the program, like a user who waits before the next command.
     for (double w = 0; w < 1.0; w += o.control_period) {
         advance(o.control_period, nullptr);
+    }
+    return out;
+}
+
+Expected<Execution> random_drive(const robot::World& world, double seconds, const RunOptions& o)
+{
+    std::mt19937_64 rng(o.seed);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    robot::SimParams sp;
+    sp.start = {o.start.x + o.start_jitter * gauss(rng), o.start.y + o.start_jitter * gauss(rng),
+                robot::wrap_angle(o.start.theta + o.heading_jitter * gauss(rng))};
+    sp.odometry.seed = o.seed * 7919 + 1;
+    auto ex = robot::make_simulated_executor(world, sp, params_for(world));
+    Execution out;
+    double t = 0, next_sample = 0;
+    int segment = 0;
+    bool bumped = false;
+    while (t < seconds) {
+        double d = 1 + 2 * unit(rng);
+        double v = 0.1 + 0.3 * unit(rng), w = -1 + 2 * unit(rng);
+        if (bumped) {  // back off and turn away, like a person steering off a wall
+            d = 1.5;
+            v = -0.2;
+            w = w < 0 ? -1.5 : 1.5;
+            bumped = false;
+        }
+        const std::string id = std::to_string(segment++);
+        auto us = ex->submit("m" + id, msg::primitive_call("Move", {msg::scalar_parameter("velocity", v),
+                                                                   msg::scalar_parameter("duration", d)}));
+        for (const auto& u : us) {
+            if (u.state == msg::PRIMITIVE_REJECTED) {
+                return Error{"random_drive: Move refused: " + u.message};
+            }
+        }
+        ex->submit("t" + id, msg::primitive_call("Turn", {msg::scalar_parameter("angular_velocity", w),
+                                                         msg::scalar_parameter("duration", d)}));
+        const double end = t + d;
+        while (t < end && t < seconds && !bumped) {
+            for (const auto& u : ex->step(o.control_period)) {
+                bumped = bumped || u.state == msg::PRIMITIVE_FAILED;
+            }
+            t += o.control_period;
+            if (t + 1e-9 >= next_sample) {
+                msg::RobotState s;
+                ex->fill_state(s);
+                out.poses.push_back({t, s.pose().x() + o.pose_noise * gauss(rng),
+                                     s.pose().y() + o.pose_noise * gauss(rng), s.pose().theta()});
+                next_sample += o.sample_period;
+            }
+        }
     }
     return out;
 }

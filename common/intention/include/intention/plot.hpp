@@ -25,13 +25,16 @@ struct Image {
 Expected<bool> write_png(const std::string& path, const Image& image);
 
 // scores[t][i]: the value of state i at step t. Each value v is drawn as a grey level
-// (v - lo) / (hi - lo), clamped, white = hi; `cell` pixels per step and per state.
+// (v - lo) / (hi - lo), clamped, white = hi; `cell_x` pixels per step, `cell_y` per state.
 // Rows where a program's states begin are marked with a thin grey line on the left.
-Image trellis_image(const std::vector<std::vector<double>>& scores, double lo, double hi, int cell = 3,
+Image trellis_image(const std::vector<std::vector<double>>& scores, double lo, double hi, int cell_x = 3, int cell_y = 10,
                     const std::vector<std::size_t>& program_rows = {});
 
 // The room's walls and boxes in grey and the observations as a polyline whose colour
 // goes from blue (first) to red (last); `pixels_per_metre` sets the scale.
 Image trajectory_image(const robot::World& world, const std::vector<Observation>& poses, double pixels_per_metre = 60);
+// Several sequences (e.g. the training runs of one program), each its own polyline.
+Image trajectory_image(const robot::World& world, const std::vector<std::vector<Observation>>& runs,
+                       double pixels_per_metre = 60);
 
 }  // namespace pbi::intention

@@ -28,12 +28,22 @@ struct RunOptions {
     double pose_noise = 0.01;       // m, Gaussian on each sampled x and y
     double time_limit = 240;        // s of simulated time per primitive
     double control_period = 0.02;   // s (50 Hz)
+    // A primitive that FAILED (e.g. GoHome that cannot find the station after odometry
+    // drift) ends the run with an error when true; when false the run goes on with the
+    // next primitive, the failed one's span recorded as it ran.
+    bool require_success = true;
 };
 
 // Runs `primitives` one after the other. Errors name the primitive index and why it did
-// not succeed (rejected, failed, timed out).
+// not succeed (rejected, timed out, or failed when require_success).
 Expected<Execution> run_program(const robot::World& world, const std::vector<msg::PrimitiveCall>& primitives,
                                 const RunOptions& options);
+
+// Random driving for `seconds`: Move and Turn run together with a new random forward
+// speed (0.1..0.4 m/s) and turn rate (-1..1 rad/s) every 1..3 s, from the start pose of
+// `options` (bumps end a segment early). Observations at options.sample_period, no
+// action spans.
+Expected<Execution> random_drive(const robot::World& world, double seconds, const RunOptions& options);
 
 // Goto(x, y) as a PrimitiveCall.
 msg::PrimitiveCall goto_call(double x, double y);
