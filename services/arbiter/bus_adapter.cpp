@@ -48,7 +48,7 @@ std::deque<Inbound> Inbox::drain(std::size_t limit)
 
 BusOutputs::BusOutputs(bus::Participant& p)
     : command_(p.publisher(bus::topics::kPrimitiveCommand)), status_(p.publisher(bus::topics::kTaskStatus)),
-      program_(p.publisher(bus::topics::kProgramLibrary))
+      program_(p.publisher(bus::topics::kProgramCommand))
 {
 }
 
@@ -83,8 +83,14 @@ void BusOutputs::command(const msg::PrimitiveCommand& c)
 void BusOutputs::status(const msg::ArbitrationStatus& s) { check(status_.write(s), bus::topics::kTaskStatus.name); }
 void BusOutputs::program(const msg::Program& p)
 {
-    spdlog::info("program stored name={} primitives={}", p.name(), p.primitives().size());
-    check(program_.write(p), bus::topics::kProgramLibrary.name);
+    msg::ProgramCommand c;
+    c.command_id("arbiter-" + std::to_string(::getpid()) + "-save-" + std::to_string(++saves_));
+    c.stamp(p.modified());
+    c.action(msg::PROGRAM_SAVE);
+    c.target(p);
+    c.source("arbiter");
+    spdlog::info("program recorded name={} primitives={} command_id={}", p.name(), p.primitives().size(), c.command_id());
+    check(program_.write(c), bus::topics::kProgramCommand.name);
 }
 void BusOutputs::decision(const std::string& robot_id, msg::ArbitrationOutcome outcome, const std::string& request_id,
                           const std::string& reason)
@@ -105,6 +111,9 @@ void BusOutputs::flush(std::chrono::milliseconds timeout)
     }
     if (status_.matched() > 0) {
         status_.wait_for_acknowledgments(timeout);
+    }
+    if (program_.matched() > 0) {
+        program_.wait_for_acknowledgments(timeout);
     }
 }
 

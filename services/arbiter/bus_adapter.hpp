@@ -33,7 +33,9 @@ private:
     std::deque<Inbound> items_;  // guarded by mutex_
 };
 
-// The Arbiter's outputs on the bus; each decision is logged (debug).
+// The Arbiter's outputs on the bus; each decision is logged (debug). A finished program
+// goes to pbi-interpret, the library's one writer, as a ProgramCommand PROGRAM_SAVE
+// (source "arbiter") on pbi/program/command; the library topic brings it back stored.
 class BusOutputs : public arbitration::Outputs {
 public:
     explicit BusOutputs(bus::Participant& p);
@@ -48,7 +50,8 @@ public:
 private:
     bus::Publisher<msg::PrimitiveCommand> command_;
     bus::Publisher<msg::ArbitrationStatus> status_;
-    bus::Publisher<msg::Program> program_;
+    bus::Publisher<msg::ProgramCommand> program_;
+    uint64_t saves_ = 0;
 };
 
 }  // namespace pbi::arbiter_service

@@ -13,8 +13,9 @@
 //                                    long), and every known
 //                                    robot each heartbeat_period: the robot executor's
 //                                    deadman heartbeat)
-//           pbi/program/library      Program               (Outputs::program, when a
-//                                    recorded program is finished)
+//           pbi/program/command      ProgramCommand SAVE   (Outputs::program, when a
+//                                    recorded program is finished; pbi-interpret, the
+//                                    library's writer, stores and publishes it)
 // Before the first sample it knows no robot and publishes nothing.
 //
 // Requests: TASK_EXECUTE runs its primitives (a request with none whose task names a

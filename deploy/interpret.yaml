@@ -1,0 +1,13 @@
+# pbi-interpret: speech + gesture -> TaskRequests (thesis 5.2), the program library's writer.
+# Every key is optional. `pbi-interpret --config deploy/interpret.yaml [--library FILE]`.
+log_level: info
+semantics: semantics.xml     # the semantics database (Table 5), relative to this file
+# library: programs.pb       # the program library file, relative to this file; default
+                             # $XDG_DATA_HOME/pbi/programs.pb, else ~/.local/share/pbi/programs.pb
+binding_window: 1.5          # s: a deictic word binds the nearest pointing gesture this close, before or after
+gesture_latency: 0.6         # s more to wait for the gesture event (the spotter decides ~150-300 ms late)
+gesture_history: 20          # s of gestures kept for binding
+robots: [cye]                # robot ids (deploy/robot.yaml's robot_id); the first is addressed at start
+names:
+  cye: [cye, yellow]         # words that address it ("yellow robot go there")
+address_words: [yellow, green, black]   # colours: one that names no robot is refused

@@ -1,0 +1,108 @@
+#include "bus_adapter.hpp"
+
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <system_error>
+
+#include <spdlog/spdlog.h>
+
+#include "app/log.hpp"
+
+namespace pbi::interpret_service {
+
+Inbox::Inbox() : fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC))
+{
+    if (fd_ < 0) {
+        throw std::system_error(errno, std::generic_category(), "eventfd");
+    }
+}
+
+Inbox::~Inbox() { ::close(fd_); }
+
+void Inbox::push(Inbound item)
+{
+    {
+        std::lock_guard lock(mutex_);
+        items_.push_back(std::move(item));
+    }
+    const uint64_t one = 1;
+    [[maybe_unused]] const auto n = ::write(fd_, &one, sizeof one);
+}
+
+std::deque<Inbound> Inbox::drain()
+{
+    uint64_t count = 0;
+    [[maybe_unused]] const auto n = ::read(fd_, &count, sizeof count);
+    std::lock_guard lock(mutex_);
+    std::deque<Inbound> out;
+    out.swap(items_);
+    return out;
+}
+
+namespace {
+void check(const bus::Status& s, const char* topic)
+{
+    if (!s) {
+        spdlog::warn("write failed topic={} reason={}", topic, app::quoted(s.message));
+    }
+}
+}  // namespace
+
+BusOutputs::BusOutputs(bus::Participant& p)
+    : requests_(p.publisher(bus::topics::kTaskRequest)), interpretations_(p.publisher(bus::topics::kInterpretation)),
+      responses_(p.publisher(bus::topics::kSuggestionResponse)), library_(p.publisher(bus::topics::kProgramLibrary))
+{
+}
+
+void BusOutputs::request(const msg::TaskRequest& r)
+{
+    check(requests_.write(r), bus::topics::kTaskRequest.name);
+}
+
+void BusOutputs::interpretation(const msg::Interpretation& i)
+{
+    if (i.understood()) {
+        spdlog::info("understood robot_id={} rule={} summary={} request_id={} command_id={}", i.robot_id(), i.rule(),
+                     app::quoted(i.summary()), i.request_id(), i.command_id());
+    } else {
+        spdlog::info("not_understood robot_id={} rule={} reason={} command_id={}", i.robot_id(), i.rule(),
+                     app::quoted(i.reason()), i.command_id());
+    }
+    check(interpretations_.write(i), bus::topics::kInterpretation.name);
+}
+
+void BusOutputs::suggestion_response(const msg::SuggestionResponse& r)
+{
+    check(responses_.write(r), bus::topics::kSuggestionResponse.name);
+}
+
+void BusOutputs::program(const msg::Program& p)
+{
+    spdlog::info("library program={} revision={} primitives={}", p.name(), p.revision(), p.primitives().size());
+    check(library_.write(p), bus::topics::kProgramLibrary.name);
+}
+
+void BusOutputs::program_removed(const std::string& name)
+{
+    spdlog::info("library removed program={}", name);
+    msg::Program key;
+    key.name(name);
+    check(library_.dispose(key), bus::topics::kProgramLibrary.name);
+}
+
+void BusOutputs::flush(std::chrono::milliseconds timeout)
+{
+    if (requests_.matched() > 0) {
+        requests_.wait_for_acknowledgments(timeout);
+    }
+    if (interpretations_.matched() > 0) {
+        interpretations_.wait_for_acknowledgments(timeout);
+    }
+    if (library_.matched() > 0) {
+        library_.wait_for_acknowledgments(timeout);
+    }
+}
+
+}  // namespace pbi::interpret_service

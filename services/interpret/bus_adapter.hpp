@@ -1,0 +1,55 @@
+// pbi-interpret's transport: samples from middleware threads are queued in arrival order
+// and wake the service loop through an eventfd; only the loop calls the interpreter and
+// the library keeper. Outputs go straight to the publishers (thread-safe writes).
+#pragma once
+
+#include <deque>
+#include <mutex>
+#include <variant>
+
+#include "bus/bus.hpp"
+#include "interpretation/interpreter.hpp"
+#include "interpretation/library_keeper.hpp"
+
+namespace pbi::interpret_service {
+
+using Inbound = std::variant<msg::SpeechEvent, msg::GestureEvent, msg::Suggestion, msg::ProgramCommand,
+                             msg::ArbitrationStatus, msg::RobotState>;
+
+class Inbox {
+public:
+    Inbox();  // throws std::system_error if the eventfd cannot be made
+    ~Inbox();
+    Inbox(const Inbox&) = delete;
+    Inbox& operator=(const Inbox&) = delete;
+
+    void push(Inbound item);
+    std::deque<Inbound> drain();
+    int fd() const { return fd_; }
+
+private:
+    int fd_ = -1;
+    std::mutex mutex_;
+    std::deque<Inbound> items_;  // guarded by mutex_
+};
+
+// Everything the interpreter and the keeper publish; each logged (info: what was
+// understood or not, the library's changes).
+class BusOutputs : public interpretation::Outputs, public interpretation::LibraryOutputs {
+public:
+    explicit BusOutputs(bus::Participant& p);
+    void request(const msg::TaskRequest& r) override;
+    void interpretation(const msg::Interpretation& i) override;
+    void suggestion_response(const msg::SuggestionResponse& r) override;
+    void program(const msg::Program& p) override;
+    void program_removed(const std::string& name) override;
+    void flush(std::chrono::milliseconds timeout);
+
+private:
+    bus::Publisher<msg::TaskRequest> requests_;
+    bus::Publisher<msg::Interpretation> interpretations_;
+    bus::Publisher<msg::SuggestionResponse> responses_;
+    bus::Publisher<msg::Program> library_;
+};
+
+}  // namespace pbi::interpret_service

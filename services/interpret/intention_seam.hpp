@@ -1,0 +1,34 @@
+// The seam for intention recognition (thesis chapter 6) in pbi-interpret. The service
+// hands what the recogniser needs to an IntentionSeam and calls tick() from its loop;
+// common/intention's monitor (robot states, program-execution start/stop, the library ->
+// trellis + suggestions) plugs in by implementing this and being made in main.cpp's
+// make_intention(). The default does nothing. Suggestions it publishes on
+// pbi/intention/suggestion come back to the interpreter (the service subscribes), so
+// "yes"/"no" answer them; the answers go out on pbi/intention/response.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include <pbi_idl/pbi.h>
+
+namespace pbi::interpret_service {
+
+class IntentionSeam {
+public:
+    virtual ~IntentionSeam() = default;
+    // The whole library, at start and after every change.
+    virtual void on_library(const std::map<std::string, msg::Program>& /*programs*/) {}
+    // The arbiter's status: a running task with program_name set is a program executing;
+    // its start and stop are the changes of that.
+    virtual void on_task_status(const msg::ArbitrationStatus& /*status*/) {}
+    // Robot poses, when wants_robot_state() (pbi/robot/state is 50 Hz per robot, so the
+    // service subscribes only then).
+    virtual bool wants_robot_state() const { return false; }
+    virtual void on_robot_state(const msg::RobotState& /*state*/) {}
+    // Called from the service loop at least every 100 ms.
+    virtual void tick(int64_t /*now_ns*/) {}
+};
+
+}  // namespace pbi::interpret_service

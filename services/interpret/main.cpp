@@ -1,0 +1,210 @@
+// pbi-interpret: interpretation (thesis 5.2). Speech and gesture events become prioritized
+// TaskRequests through the semantics database; what was understood, or why not, goes out
+// on pbi/interpretation. It is also the program library's one writer: ProgramCommands in,
+// the file on disk, pbi/program/library out. Logic in common/interpretation (no DDS).
+#include <poll.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/config.hpp"
+#include "app/log.hpp"
+#include "app/shutdown.hpp"
+#include "bus/bus.hpp"
+#include "bus_adapter.hpp"
+#include "intention_seam.hpp"
+#include "interpretation/interpreter.hpp"
+#include "interpretation/library_keeper.hpp"
+#include "store/library.hpp"
+
+using namespace pbi;
+namespace fs = std::filesystem;
+
+namespace {
+
+int64_t now_ns()
+{
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// $XDG_DATA_HOME/pbi/programs.pb, else ~/.local/share/pbi/programs.pb.
+fs::path default_library()
+{
+    if (const char* x = std::getenv("XDG_DATA_HOME"); x && *x) {
+        return fs::path(x) / "pbi" / "programs.pb";
+    }
+    const char* home = std::getenv("HOME");
+    return fs::path(home && *home ? home : ".") / ".local" / "share" / "pbi" / "programs.pb";
+}
+
+// Intention recognition plugs in here (intention_seam.hpp).
+std::unique_ptr<interpret_service::IntentionSeam> make_intention()
+{
+    return std::make_unique<interpret_service::IntentionSeam>();
+}
+
+struct Service {
+    interpretation::Interpreter& interp;
+    interpretation::LibraryKeeper& keeper;
+    interpret_service::IntentionSeam& intention;
+};
+
+void handle(Service& s, interpret_service::Inbound& item, int64_t now)
+{
+    if (auto* e = std::get_if<msg::SpeechEvent>(&item)) {
+        s.interp.on_speech(*e, now);
+    } else if (auto* g = std::get_if<msg::GestureEvent>(&item)) {
+        s.interp.on_gesture(*g, now);
+    } else if (auto* q = std::get_if<msg::Suggestion>(&item)) {
+        s.interp.on_suggestion(*q);
+    } else if (auto* c = std::get_if<msg::ProgramCommand>(&item)) {
+        spdlog::info("program_command id={} action={} program={} source={}", c->command_id(), static_cast<int>(c->action()),
+                     c->target().name(), c->source());
+        s.keeper.on_command(*c, now);
+        s.intention.on_library(s.keeper.library().programs());
+    } else if (auto* a = std::get_if<msg::ArbitrationStatus>(&item)) {
+        s.intention.on_task_status(*a);
+    } else {
+        s.intention.on_robot_state(std::get<msg::RobotState>(item));
+    }
+}
+
+int run(app::ShutdownSignal& stop, Service& s, interpret_service::Inbox& inbox)
+{
+    pollfd fds[2] = {{stop.fd(), POLLIN, 0}, {inbox.fd(), POLLIN, 0}};
+    constexpr int64_t kMaxWait = 100'000'000;  // the intention seam ticks at least at 10 Hz
+    for (;;) {
+        const int64_t now = now_ns();
+        const int64_t wait = std::clamp<int64_t>(s.interp.next_deadline() - now, 0, kMaxWait);
+        const timespec ts{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
+        if (::ppoll(fds, 2, &ts, nullptr) < 0 && errno != EINTR) {
+            throw std::system_error(errno, std::generic_category(), "ppoll");
+        }
+        if (fds[0].revents & POLLIN) {
+            return stop.wait_for(std::chrono::nanoseconds(0));
+        }
+        if (fds[1].revents & POLLIN) {
+            for (auto& item : inbox.drain()) {
+                try {
+                    handle(s, item, now_ns());
+                } catch (const std::exception& e) {  // a malformed sample never ends the service
+                    spdlog::error("sample failed reason={}", app::quoted(e.what()));
+                }
+            }
+        }
+        s.interp.tick(now_ns());
+        s.intention.tick(now_ns());
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    app::ShutdownSignal stop;
+    CLI::App cli{"pbi-interpret: speech and gesture in, prioritized TaskRequests out (semantics database); "
+                 "the program library's writer"};
+    std::string config_path, log_level, library_flag;
+    cli.add_option("--config", config_path, "YAML config file (e.g. deploy/interpret.yaml); defaults without one");
+    cli.add_option("--library", library_flag, "program library file (overrides the config)");
+    cli.add_option("--log-level", log_level, "trace, debug, info, warn or error (overrides the config)");
+    CLI11_PARSE(cli, argc, argv);
+
+    interpretation::InterpreterConfig icfg;
+    std::string level = "info", semantics_file = "semantics.xml", library_file;
+    std::optional<interpretation::Semantics> semantics;
+    std::unique_ptr<store::ProgramLibrary> library;
+    try {
+        app::ConfigFile file = config_path.empty() ? app::ConfigFile() : app::ConfigFile(config_path);
+        const fs::path dir = config_path.empty() ? fs::path(PBI_DEPLOY_DIR) : fs::absolute(config_path).parent_path();
+        file.read("log_level", level);
+        file.read("semantics", semantics_file);
+        file.read("library", library_file);
+        file.read("binding_window", icfg.binding_window, {.min = 0, .max = 30});
+        file.read("gesture_latency", icfg.gesture_latency, {.min = 0, .max = 10});
+        file.read("gesture_history", icfg.history, {.min = 1, .max = 3600});
+        std::vector<std::string> robots = {"cye"};
+        file.read("robots", robots);
+        if (robots.empty()) {
+            throw app::ConfigError(file.where("robots") + "at least one robot");
+        }
+        icfg.robots.clear();
+        for (const std::string& id : robots) {
+            std::vector<std::string> names = {id};
+            file.read("names." + id, names);
+            icfg.robots.push_back({id, names});
+        }
+        file.read("address_words", icfg.address_words);
+        file.reject_unknown();
+        if (!log_level.empty()) {
+            level = log_level;
+        }
+        semantics = interpretation::Semantics::load((dir / semantics_file).string());
+        fs::path lib = library_flag.empty() ? (library_file.empty() ? default_library() : dir / library_file)
+                                            : fs::path(library_flag);
+        library = std::make_unique<store::ProgramLibrary>(lib);
+        app::init_logging("pbi-interpret", level);
+    } catch (const std::exception& e) {
+        std::cerr << "pbi-interpret: " << e.what() << '\n';
+        return 2;
+    }
+    icfg.id_prefix = "interpret-" + std::to_string(::getpid()) + "-" + std::to_string(now_ns() / 1'000'000 % 100000000) + "-";
+
+    int code = 0;
+    try {
+        bus::Participant participant(bus::BusConfig::from_env("pbi-interpret"));
+        interpret_service::BusOutputs outputs(participant);
+        interpret_service::Inbox inbox;
+        const std::size_t rules = semantics->rules().size();
+        interpretation::Interpreter interp(std::move(*semantics), icfg, outputs);
+        interpretation::LibraryKeeper keeper(*library, outputs, icfg.id_prefix + "c");
+        interp.set_program_lookup([&](const std::string& name) { return library->find(name) != nullptr; });
+        auto intention = make_intention();
+        Service service{interp, keeper, *intention};
+        keeper.publish_all();
+        intention->on_library(library->programs());
+        auto push = [&inbox](const auto& sample, const bus::SampleInfo& info) {
+            if (info.valid_data) {
+                inbox.push(sample);
+            }
+        };
+        auto speech = participant.subscriber(bus::topics::kSpeech,
+                                             [&](const msg::SpeechEvent& s, const bus::SampleInfo& i) { push(s, i); });
+        auto gesture = participant.subscriber(bus::topics::kGesture,
+                                              [&](const msg::GestureEvent& s, const bus::SampleInfo& i) { push(s, i); });
+        auto suggestions = participant.subscriber(bus::topics::kSuggestion,
+                                                  [&](const msg::Suggestion& s, const bus::SampleInfo& i) { push(s, i); });
+        auto commands = participant.subscriber(bus::topics::kProgramCommand,
+                                               [&](const msg::ProgramCommand& s, const bus::SampleInfo& i) { push(s, i); });
+        auto statuses = participant.subscriber(bus::topics::kTaskStatus,
+                                               [&](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) { push(s, i); });
+        std::optional<bus::Subscriber<msg::RobotState>> states;
+        if (intention->wants_robot_state()) {
+            states.emplace(participant.subscriber(bus::topics::kRobotState,
+                                                  [&](const msg::RobotState& s, const bus::SampleInfo& i) { push(s, i); }));
+        }
+        spdlog::info("active semantics={} rules={} library={} programs={} robots={} addressed={}", semantics_file, rules,
+                     library->file().string(), library->programs().size(), icfg.robots.size(), interp.addressed());
+        try {
+            const int sig = run(stop, service, inbox);
+            spdlog::info("stopped signal={}", sig);
+        } catch (const std::exception& e) {
+            spdlog::error("failed reason={}", app::quoted(e.what()));
+            code = 1;
+        }
+        outputs.flush(std::chrono::milliseconds(1000));
+    } catch (const bus::ConfigError& e) {
+        std::cerr << "pbi-interpret: " << e.what() << '\n';
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "pbi-interpret: " << e.what() << '\n';
+        return 1;
+    }
+    return code;
+}
