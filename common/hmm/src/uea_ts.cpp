@@ -174,6 +174,7 @@ struct Parser {
         const char* b = v.data();
         const char* e = b + v.size();
         auto [p, ec] = std::from_chars(b, e, x);
+        if (ec == std::errc::result_out_of_range) return Error(where() + at + shown(v) + " is out of range for a double");
         if (v.empty() || ec != std::errc() || p != e) return Error(where() + at + shown(v) + " is not a number");
         if (!std::isfinite(x)) return Error(where() + at + shown(v) + " is not finite");
         cols[static_cast<size_t>(k)].push_back(x);

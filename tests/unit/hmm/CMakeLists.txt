@@ -15,10 +15,15 @@ pbi_test(hmm_test
     score_test.cpp
     io_test.cpp
     mllr_test.cpp
+    uea_ts_test.cpp
+    features_test.cpp
+    isolated_test.cpp
   DEPS pbi::hmm pbi_hmm_ghmm_bridge)
+# NATOPS beside the repository (skipped when absent).
+target_compile_definitions(hmm_test PRIVATE PBI_NATOPS_DIR="${PROJECT_SOURCE_DIR}/../shared/data/natops")
 
 # The `pbi model` verbs (services/cli/model_verbs.cpp), end to end on a generated dataset.
 pbi_test(hmm_model_verbs_test
-  SOURCES model_verbs_test.cpp ${PROJECT_SOURCE_DIR}/services/cli/model_verbs.cpp
+  SOURCES model_verbs_test.cpp model_verbs_ts_test.cpp ${PROJECT_SOURCE_DIR}/services/cli/model_verbs.cpp
   DEPS pbi::hmm CLI11::CLI11)
 target_include_directories(hmm_model_verbs_test PRIVATE ${PROJECT_SOURCE_DIR}/services/cli)
