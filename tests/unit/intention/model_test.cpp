@@ -1,1 +1,151 @@
+// lambda_p from executions: which observation goes to which arc, equation 10, the
+// online update, and the errors for bad executions.
+#include "intention/model.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include <pbi_idl/parameters.hpp>
+
+namespace pbi::intention {
+namespace {
+
+std::vector<msg::PrimitiveCall> two_gotos()
+{
+    return {msg::primitive_call("Goto", {msg::point_parameter("position", 4, 0)}),
+            msg::primitive_call("Goto", {msg::point_parameter("position", 4, 3)})};
+}
+
+// Samples at t = 0..9 s; action 0 runs over [1, 4], action 1 over [6, 8].
+Execution hand_execution(double dx = 0)
+{
+    Execution e;
+    for (int t = 0; t <= 9; ++t) {
+        double x = 0, y = 0;
+        if (t >= 1 && t <= 4) {
+            x = t;  // driving along x
+        } else if (t == 5) {
+            x = 4;
+        } else if (t >= 6) {
+            x = 4;
+            y = std::min(t - 5, 3);
+        }
+        e.poses.push_back({static_cast<double>(t), x + dx, y, t >= 6 ? 1.5707963 : 0.0});
+    }
+    e.actions = {{1, 4}, {6, 8}};
+    return e;
+}
+
+TEST(ProgramModel, ObservationsGoToTheirArcsAndEquation10)
+{
+    auto m = ProgramModel::build("p", two_gotos(), {hand_execution()});
+    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_EQ(m->state_count(), 4u);
+    // state 0: t = 0 (before the first action); state 1: t = 1..4 ON, t = 5 OFF;
+    // state 2: t = 6..8 ON, t = 9 OFF (after the last action, also the end state's).
+    EXPECT_EQ(m->stats(0).on, 1);
+    EXPECT_EQ(m->stats(0).off, 1);  // no OFF sample + one transition
+    EXPECT_EQ(m->stats(1).on, 4);
+    EXPECT_EQ(m->stats(1).off, 2);
+    EXPECT_EQ(m->stats(2).on, 3);
+    EXPECT_EQ(m->stats(2).off, 2);
+    EXPECT_EQ(m->stats(3).on, 1);
+    EXPECT_DOUBLE_EQ(m->self_arc(1).a, 4.0 / 6);
+    EXPECT_DOUBLE_EQ(m->next_arc(1).a, 2.0 / 6);
+    EXPECT_DOUBLE_EQ(m->self_arc(2).a, 3.0 / 5);
+    EXPECT_DOUBLE_EQ(m->self_arc(0).a, 0.5);
+    EXPECT_DOUBLE_EQ(m->self_arc(3).a, 1.0);
+    // Action 0's arc: x = 1..4 at y = 0: mean 2.5, variance 5/3 (n - 1).
+    EXPECT_DOUBLE_EQ(m->stats(1).self.position.mean.x(), 2.5);
+    EXPECT_NEAR(m->stats(1).self.position.cov(0, 0), 5.0 / 3, 1e-12);
+    EXPECT_NEAR(m->self_arc(1).position.covariance()(0, 0), 5.0 / 3, 1e-12);
+    // Its transition arc has one OFF sample: it takes action 1's observations.
+    EXPECT_EQ(m->stats(1).next.position.n, 1);
+    EXPECT_NEAR(m->next_arc(1).position.mean().y(), 2.0, 1e-12);
+    // Headings: action 1 points along +y.
+    EXPECT_NEAR(m->self_arc(2).heading.mu(), 1.5707963, 1e-6);
+}
+
+TEST(ProgramModel, BuildPoolsExecutionsExactly)
+{
+    auto one = ProgramModel::execution_stats(hand_execution(0), 2);
+    auto two = ProgramModel::execution_stats(hand_execution(1), 2);
+    ASSERT_TRUE(one && two);
+    auto m = ProgramModel::build("p", two_gotos(), {hand_execution(0), hand_execution(1)});
+    ASSERT_TRUE(m);
+    // Action 0 of both: x = 1..4 and 2..5, y = 0: mean 3, variance of {1,2,3,4,2,3,4,5} = 12/7.
+    EXPECT_DOUBLE_EQ(m->stats(1).self.position.mean.x(), 3);
+    EXPECT_NEAR(m->stats(1).self.position.cov(0, 0), 12.0 / 7, 1e-12);
+    EXPECT_EQ(m->stats(1).on, 8);
+    EXPECT_EQ(m->executions(), 2u);
+}
+
+TEST(ProgramModel, UpdateMergesWithOldWeighingLikeNew)
+{
+    auto m = ProgramModel::build("p", two_gotos(), {hand_execution(0), hand_execution(0), hand_execution(0)});
+    ASSERT_TRUE(m);
+    auto r = m->update(hand_execution(2));
+    ASSERT_TRUE(r) << r.error().message;
+    // n_old := n_new = 4: the mean of action 0 moves half way, from 2.5 to 3.5.
+    EXPECT_NEAR(m->stats(1).self.position.mean.x(), 3.5, 1e-12);
+    EXPECT_EQ(m->executions(), 4u);
+    // Counts decay too: a_11 stays 4 / 6 since every execution has the same counts.
+    EXPECT_NEAR(m->self_arc(1).a, 4.0 / 6, 1e-12);
+}
+
+TEST(ProgramModel, ZeroLengthActionGetsTheNearestSample)
+{
+    Execution e = hand_execution();
+    std::vector<msg::PrimitiveCall> calls = two_gotos();
+    calls.insert(calls.begin() + 1, msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")}));
+    e.actions = {{1, 4}, {4.6, 4.6}, {6, 8}};  // the vacuum switched between samples
+    auto m = ProgramModel::build("p", calls, {e});
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m->stats(2).on, 1);
+    EXPECT_DOUBLE_EQ(m->stats(2).self.position.mean.x(), 4);  // the sample at t = 5
+}
+
+TEST(ProgramModel, BadExecutionsAreRefusedWithTheirReason)
+{
+    auto expect_error = [](const Execution& e, const std::string& text) {
+        auto m = ProgramModel::build("p", two_gotos(), {hand_execution(), e});
+        ASSERT_FALSE(m);
+        EXPECT_EQ(m.error().message, text);
+    };
+    Execution e = hand_execution();
+    e.actions.pop_back();
+    expect_error(e, "program 'p': execution 1: 1 action spans for a program of 2 primitives");
+    e = hand_execution();
+    e.actions[1] = {8, 6};
+    expect_error(e, "program 'p': execution 1: action 1 ends at 6 s before it starts at 8 s");
+    e = hand_execution();
+    e.actions[1] = {3, 8};
+    expect_error(e, "program 'p': execution 1: action 1 starts at 3 s before action 0 ends at 4 s");
+    e = hand_execution();
+    e.poses[3].x = std::numeric_limits<double>::quiet_NaN();
+    expect_error(e, "program 'p': execution 1: observation 3 is not finite (t 3, x nan, y 0, theta 0)");
+    e = hand_execution();
+    e.poses[5].t = 1;
+    expect_error(e, "program 'p': execution 1: observation 5 at 1 s comes after one at 4 s");
+    e = hand_execution();
+    e.poses.clear();
+    expect_error(e, "program 'p': execution 1: no observations");
+    EXPECT_EQ(ProgramModel::build("p", {}, {hand_execution()}).error().message, "program 'p': no primitives to model");
+    EXPECT_EQ(ProgramModel::build("p", two_gotos(), {}).error().message,
+              "program 'p': no executions to build its model from");
+
+    // A failed update leaves the model as it was.
+    auto m = ProgramModel::build("p", two_gotos(), {hand_execution()});
+    ASSERT_TRUE(m);
+    const double before = m->stats(1).self.position.mean.x();
+    Execution bad = hand_execution(5);
+    bad.actions.pop_back();
+    EXPECT_FALSE(m->update(bad));
+    EXPECT_EQ(m->stats(1).self.position.mean.x(), before);
+    EXPECT_EQ(m->executions(), 1u);
+}
+
+}  // namespace
+}  // namespace pbi::intention

@@ -1,1 +1,251 @@
+// lambda_net and Figure 16, against a second implementation written here from the
+// figure (log domain, arcs enumerated from the models' public accessors).
+#include "intention/network.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <array>
+#include <random>
+
+#include <pbi_idl/parameters.hpp>
+
+namespace pbi::intention {
+namespace {
+
+// A program of straight drives through `points`, one Goto each, sampled every 0.2 s at
+// 0.5 m/s with a little noise; `runs` executions.
+ProgramModel straight_program(const std::string& name, std::vector<std::array<double, 2>> points, int runs,
+                              uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> g(0.0, 0.03);
+    std::vector<msg::PrimitiveCall> calls;
+    for (std::size_t i = 1; i < points.size(); ++i) {
+        calls.push_back(msg::primitive_call("Goto", {msg::point_parameter("position", points[i][0], points[i][1])}));
+    }
+    std::vector<Execution> ex;
+    for (int r = 0; r < runs; ++r) {
+        Execution e;
+        double t = 0;
+        e.poses.push_back({t, points[0][0], points[0][1], 0});
+        for (std::size_t i = 1; i < points.size(); ++i) {
+            const double dx = points[i][0] - points[i - 1][0], dy = points[i][1] - points[i - 1][1];
+            const double len = std::hypot(dx, dy), th = std::atan2(dy, dx);
+            const int steps = std::max(1, static_cast<int>(len / 0.1));
+            ActionSpan span{t + 0.1, 0};
+            for (int s = 1; s <= steps; ++s) {
+                t += 0.2;
+                const double f = static_cast<double>(s) / steps;
+                e.poses.push_back({t, points[i - 1][0] + f * dx + g(rng), points[i - 1][1] + f * dy + g(rng), th + g(rng)});
+            }
+            span.end = t;
+            e.actions.push_back(span);
+            t += 0.2;
+            e.poses.push_back({t, points[i][0] + g(rng), points[i][1] + g(rng), th});
+        }
+        ex.push_back(e);
+    }
+    return *ProgramModel::build(name, calls, ex);
+}
+
+// Figure 16 again, in logs: delta_j = max over incoming arcs of delta_i + ln a_ij +
+// ln b_ij(o); arcs out of s00 use ln(psi of the nearest arc / (P + 1)); normalised by
+// log-sum-exp. No epsilon (nothing underflows in logs): compared only where the linear
+// tokens are far from underflow.
+struct Reference {
+    std::vector<const ProgramModel*> models;
+    std::vector<double> logd;  // network order: s00, then each program's states
+    explicit Reference(std::vector<const ProgramModel*> m) : models(std::move(m))
+    {
+        std::size_t n = 1;
+        for (auto* p : models) {
+            n += p->state_count();
+        }
+        logd.assign(n, -std::numeric_limits<double>::infinity());
+        logd[0] = 0;
+    }
+    void step(const Observation& o)
+    {
+        const double ninf = -std::numeric_limits<double>::infinity();
+        std::vector<double> next(logd.size(), ninf);
+        double best_r2 = std::numeric_limits<double>::infinity(), psi = 0;
+        std::size_t off = 1;
+        for (auto* p : models) {
+            for (std::size_t k = 0; k < p->state_count(); ++k) {
+                const std::size_t i = off + k;
+                auto consider = [&](const Arc& arc, std::size_t j) {
+                    const double r2 = arc.position.mahalanobis2(o.x, o.y);
+                    if (r2 < best_r2) {
+                        best_r2 = r2;
+                        psi = arc.psi;
+                    }
+                    const double v = logd[i] + std::log(arc.a) + arc.position.log_density(o.x, o.y) +
+                                     std::log(arc.heading.density(o.theta));
+                    next[j] = std::max(next[j], v);
+                };
+                consider(p->self_arc(k), i);
+                if (k + 1 < p->state_count()) {
+                    consider(p->next_arc(k), i + 1);
+                }
+            }
+            off += p->state_count();
+        }
+        const double g = logd[0] + std::log(psi / static_cast<double>(models.size() + 1));
+        next[0] = std::max(next[0], g);
+        off = 1;
+        for (auto* p : models) {
+            next[off] = std::max(next[off], g);
+            off += p->state_count();
+        }
+        double mx = ninf;
+        for (double v : next) {
+            mx = std::max(mx, v);
+        }
+        double sum = 0;
+        for (double v : next) {
+            sum += std::exp(v - mx);
+        }
+        for (auto& v : next) {
+            v -= mx + std::log(sum);
+        }
+        logd = next;
+    }
+};
+
+class NetworkTest : public ::testing::Test {
+protected:
+    ProgramModel a = straight_program("a", {{0, 0}, {3, 0}, {3, 2}}, 3, 1);
+    ProgramModel b = straight_program("b", {{0, 0}, {0, -3}, {-2, -3}}, 3, 2);
+};
+
+TEST_F(NetworkTest, LabelsAndLayout)
+{
+    Network net({&a, &b});
+    ASSERT_EQ(net.state_count(), 1u + 4 + 4);
+    EXPECT_EQ(net.labels()[0], "s00");
+    EXPECT_EQ(net.labels()[1], "a/0");
+    EXPECT_EQ(net.labels()[4], "a/3");
+    EXPECT_EQ(net.labels()[5], "b/0");
+    EXPECT_EQ(net.program_of(0), -1);
+    EXPECT_EQ(net.program_of(6), 1);
+    EXPECT_EQ(net.index_in_program(6), 1u);
+    EXPECT_EQ(net.program_offset(1), 5u);
+    EXPECT_EQ(net.best(), 0u);
+    EXPECT_EQ(net.tokens()[0], 1.0);
+}
+
+TEST_F(NetworkTest, AgreesWithALogDomainReimplementation)
+{
+    Network net({&a, &b});
+    Reference ref({&a, &b});
+    // Drive program a's path, then wander, then program b's.
+    std::vector<Observation> obs;
+    for (double x = 0; x <= 3; x += 0.1) {
+        obs.push_back({0, x, 0.02, 0.0});
+    }
+    for (double y = 0; y <= 2; y += 0.1) {
+        obs.push_back({0, 3.0, y, 1.57});
+    }
+    for (int i = 0; i < 10; ++i) {
+        obs.push_back({0, 2.0 - 0.2 * i, 1.0 - 0.1 * i, 3.5});
+    }
+    for (const auto& o : obs) {
+        net.step(o);
+        ref.step(o);
+        double sum = 0;
+        std::size_t ref_best = 0;
+        for (std::size_t i = 0; i < net.state_count(); ++i) {
+            sum += net.tokens()[i];
+            if (ref.logd[i] > -500) {
+                EXPECT_NEAR(std::log(net.tokens()[i]), ref.logd[i], 1e-6 * std::max(1.0, std::abs(ref.logd[i])));
+            } else if (!std::isfinite(ref.logd[i])) {
+                EXPECT_EQ(net.tokens()[i], 0.0) << "unreached state " << i;
+            }
+            if (ref.logd[i] > ref.logd[ref_best]) {
+                ref_best = i;
+            }
+        }
+        EXPECT_NEAR(sum, 1.0, 1e-12);
+        EXPECT_EQ(net.best(), ref_best);
+    }
+}
+
+TEST_F(NetworkTest, FollowsProgramsAndFallsBackToGarbage)
+{
+    Network net({&a, &b});
+    auto program_after = [&](std::vector<Observation> obs) {
+        net.reset();
+        for (const auto& o : obs) {
+            net.step(o);
+        }
+        const int p = net.program_of(net.best());
+        return p < 0 ? std::string("s00") : net.program_name(static_cast<std::size_t>(p));
+    };
+    std::vector<Observation> along_a, along_b, far;
+    for (double x = 0; x <= 2; x += 0.1) {
+        along_a.push_back({0, x, 0.0, 0.0});
+        along_b.push_back({0, 0.0, -1.5 * x, -1.5708});
+        far.push_back({0, 10 + x, 10, 0.0});
+    }
+    EXPECT_EQ(program_after(along_a), "a");
+    EXPECT_EQ(net.index_in_program(net.best()), 1u);
+    EXPECT_EQ(program_after(along_b), "b");
+    EXPECT_EQ(program_after(far), "s00");
+    // Along a's path but against its heading: the heading density rejects it.
+    std::vector<Observation> backwards;
+    for (double x = 2; x >= 0.5; x -= 0.1) {
+        backwards.push_back({0, x, 0.0, 3.14159});
+    }
+    EXPECT_EQ(program_after(backwards), "s00");
+}
+
+TEST_F(NetworkTest, GarbageUsesThePsiOfTheNearestArc)
+{
+    Network net({&a, &b});
+    const Observation o{0, 3.0, 1.0, 1.57};
+    net.step(o);
+    double best = std::numeric_limits<double>::infinity(), psi = 0;
+    for (const ProgramModel* m : {&a, &b}) {
+        for (std::size_t k = 0; k < m->state_count(); ++k) {
+            for (const Arc* arc : {&m->self_arc(k), k + 1 < m->state_count() ? &m->next_arc(k) : nullptr}) {
+                if (arc && arc->position.mahalanobis2(o.x, o.y) < best) {
+                    best = arc->position.mahalanobis2(o.x, o.y);
+                    psi = arc->psi;
+                }
+            }
+        }
+    }
+    EXPECT_DOUBLE_EQ(net.garbage_psi(), psi);
+    EXPECT_NEAR(net.nearest_distance(), std::sqrt(best), 1e-12);
+    // s00's token after one step from (1, 0, ...): psi / 3 before normalisation, the
+    // same value entering both start states.
+    EXPECT_DOUBLE_EQ(net.tokens()[1], net.tokens()[0]);
+    EXPECT_DOUBLE_EQ(net.tokens()[5], net.tokens()[0]);
+}
+
+TEST_F(NetworkTest, UnderflowBecomesEpsilon)
+{
+    Network net({&a});
+    for (double x = 0; x <= 2; x += 0.1) {
+        net.step({0, x, 0.0, 0.0});
+    }
+    net.step({0, 1e4, 1e4, 0.0});  // every b underflows to 0
+    for (std::size_t i = 1; i < net.state_count(); ++i) {
+        EXPECT_GT(net.tokens()[i], 0.0) << i;
+    }
+    EXPECT_EQ(net.best(), 0u);
+}
+
+TEST(Network, EmptyNetworkIsAlwaysGarbage)
+{
+    Network net;
+    net.step({0, 1, 2, 3});
+    EXPECT_EQ(net.state_count(), 1u);
+    EXPECT_EQ(net.best(), 0u);
+    EXPECT_EQ(net.tokens()[0], 1.0);
+}
+
+}  // namespace
+}  // namespace pbi::intention
