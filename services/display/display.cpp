@@ -94,7 +94,7 @@ void DisplayCore::on_robot_state(const msg::RobotState& s)
         r.pose = s.pose();
         r.have_pose = true;
         const double x = r3(s.pose().x()), y = r3(s.pose().y());
-        if (r.trail.empty() || std::hypot(x - r.trail.back().first, y - r.trail.back().second) >= config_.trail_spacing) {
+        if (r.trail.empty() || std::hypot(x - r.trail.back().first, y - r.trail.back().second) >= config_.trail_spacing - 1e-9) {
             r.trail.emplace_back(x, y);
             if (r.trail.size() > config_.trail_length) {
                 r.trail.erase(r.trail.begin(), r.trail.begin() + static_cast<long>(r.trail.size() - config_.trail_length));

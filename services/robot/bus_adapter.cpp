@@ -42,7 +42,8 @@ std::deque<Inbound> Inbox::drain()
 
 BusOutputs::BusOutputs(bus::Participant& p)
     : caps_(p.publisher(bus::topics::kRobotCapabilities)), state_(p.publisher(bus::topics::kRobotState)),
-      map_(p.publisher(bus::topics::kRobotMap)), status_(p.publisher(bus::topics::kPrimitiveStatus))
+      map_(p.publisher(bus::topics::kRobotMap)), status_(p.publisher(bus::topics::kPrimitiveStatus)),
+      path_(p.publisher(bus::topics::kRobotPath))
 {
 }
 
@@ -59,6 +60,8 @@ void BusOutputs::capabilities(const msg::RobotCapabilities& c) { check(caps_.wri
 void BusOutputs::state(const msg::RobotState& s) { check(state_.write(s), bus::topics::kRobotState.name); }
 void BusOutputs::map(const msg::GridMap& m) { check(map_.write(m), bus::topics::kRobotMap.name); }
 void BusOutputs::status(const msg::PrimitiveStatus& s) { check(status_.write(s), bus::topics::kPrimitiveStatus.name); }
+
+void BusOutputs::path(const msg::RobotPath& p) { check(path_.write(p), bus::topics::kRobotPath.name); }
 
 void BusOutputs::flush(std::chrono::milliseconds timeout)
 {

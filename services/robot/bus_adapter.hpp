@@ -42,6 +42,8 @@ public:
     void state(const msg::RobotState& state) override;
     void map(const msg::GridMap& map) override;
     void status(const msg::PrimitiveStatus& status) override;
+    // The planned path of the running primitive (pbi/robot/path), for displays.
+    void path(const msg::RobotPath& path);
     // Waits (bounded) until the reliable statuses written so far are acknowledged.
     void flush(std::chrono::milliseconds timeout);
 
@@ -50,6 +52,7 @@ private:
     bus::Publisher<msg::RobotState> state_;
     bus::Publisher<msg::GridMap> map_;
     bus::Publisher<msg::PrimitiveStatus> status_;
+    bus::Publisher<msg::RobotPath> path_;
 };
 
 }  // namespace pbi::robot_service

@@ -35,8 +35,33 @@ int64_t steady_ns()
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-int run(app::ShutdownSignal& stop, robot::RobotNode& node, robot_service::Inbox& inbox)
+// Publishes the executor's planned path when it changed since `revision`.
+void publish_path(robot::RobotNode& node, robot_service::BusOutputs& outputs, uint64_t& revision)
 {
+    const robot::Executor& ex = node.executor();
+    if (ex.path_revision() == revision) {
+        return;
+    }
+    revision = ex.path_revision();
+    const robot::PlannedPath planned = ex.planned_path();
+    msg::RobotPath p;
+    p.robot_id(node.config().robot_id);
+    p.stamp(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+    p.command_id(planned.command_id);
+    std::vector<msg::Point3> points;
+    for (const auto& w : planned.waypoints) {
+        msg::Point3 q;
+        q.x(w.x);
+        q.y(w.y);
+        points.push_back(q);
+    }
+    p.waypoints(std::move(points));
+    outputs.path(p);
+}
+
+int run(app::ShutdownSignal& stop, robot::RobotNode& node, robot_service::Inbox& inbox, robot_service::BusOutputs& outputs)
+{
+    uint64_t path_revision = node.executor().path_revision();
     node.activate();
     spdlog::info("active robot_id={} kind={} time_scale={} deadman_s={}", node.config().robot_id, node.executor().kind(),
                  node.config().time_scale, node.config().deadman_timeout);
@@ -70,6 +95,7 @@ int run(app::ShutdownSignal& stop, robot::RobotNode& node, robot_service::Inbox&
             node.tick();
             next += period;
         }
+        publish_path(node, outputs, path_revision);
     }
 }
 
@@ -139,7 +165,7 @@ int main(int argc, char** argv)
                                                      }
                                                  });
         try {
-            const int sig = run(stop, node, inbox);
+            const int sig = run(stop, node, inbox, outputs);
             node.deactivate("shutdown: pbi-robot received signal " + std::to_string(sig));
             spdlog::info("stopped signal={}", sig);
         } catch (const std::exception& e) {

@@ -65,6 +65,7 @@ public:
                 return Outcome::kFailed;
             }
             path_ = std::move(*path);
+            ++plans;
             next_ = 0;
             mode_ = Mode::kFollow;
         }
@@ -106,6 +107,8 @@ public:
     double remaining = 0;
     double initial = -1;
     std::string message;
+    uint64_t plans = 0;  // +1 per (re)plan
+    const std::vector<Vec2>& path() const { return path_; }
 
 private:
     PlannerParams planner() const
@@ -141,6 +144,9 @@ public:
     // Adds this primitive's velocity to v and w.
     virtual Outcome step(const Sensing& s, bool bump, double dt, double& v, double& w) = 0;
     virtual double progress() const = 0;
+    // The path planned so far (world frame) and a count that changes with it.
+    virtual std::vector<Vec2> path() const { return {}; }
+    virtual uint64_t plans() const { return 0; }
     std::string message;
 };
 
@@ -161,6 +167,8 @@ public:
         return o;
     }
     double progress() const override { return f_.initial > 0 ? std::clamp(1 - f_.remaining / f_.initial, 0.0, 1.0) : 0.0; }
+    std::vector<Vec2> path() const override { return f_.path(); }
+    uint64_t plans() const override { return f_.plans; }
 
 private:
     PathFollower f_;
@@ -191,6 +199,8 @@ public:
         return Outcome::kSucceeded;
     }
     double progress() const override { return done_ ? 1.0 : goto_.progress(); }
+    std::vector<Vec2> path() const override { return goto_.path(); }
+    uint64_t plans() const override { return goto_.plans(); }
 
 private:
     GotoPolicy goto_;
@@ -236,6 +246,15 @@ public:
     {
         return waypoints_.empty() ? 0.0 : static_cast<double>(next_) / static_cast<double>(waypoints_.size());
     }
+    std::vector<Vec2> path() const override
+    {
+        std::vector<Vec2> out;
+        for (const auto& wp : waypoints_) {
+            out.push_back(wp.p);
+        }
+        return out;
+    }
+    uint64_t plans() const override { return waypoints_.empty() ? 0 : 1; }
 
 private:
     struct Waypoint {
@@ -430,6 +449,7 @@ Updates MobileExecutor::submit(const std::string& command_id, const msg::Primiti
     } else {
         return reject(name + ": advertised but not implemented");  // unreachable with make_definitions
     }
+    note_path();
     return out;
 }
 
@@ -489,6 +509,7 @@ Updates MobileExecutor::step(double dt)
         last_v_ = v;
     }
     base_->advance(dt);
+    note_path();
     return out;
 }
 
@@ -500,7 +521,25 @@ Updates MobileExecutor::halt(msg::PrimitiveState state, const std::string& reaso
         auto end = finish(*slot, state, reason);
         out.insert(out.end(), end.begin(), end.end());
     }
+    note_path();
     return out;
+}
+
+PlannedPath MobileExecutor::planned_path() const
+{
+    if (!main_) {
+        return {};
+    }
+    return {main_->command_id, main_->policy->path()};
+}
+
+void MobileExecutor::note_path()
+{
+    std::pair<std::string, uint64_t> key{main_ ? main_->command_id : "", main_ ? main_->policy->plans() : 0};
+    if (key != path_key_) {
+        path_key_ = std::move(key);
+        ++path_revision_;
+    }
 }
 
 bool MobileExecutor::active() const

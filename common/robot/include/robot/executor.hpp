@@ -32,6 +32,12 @@ struct StatusUpdate {
 };
 using Updates = std::vector<StatusUpdate>;
 
+// The path a running primitive's planner chose, world frame, for displays.
+struct PlannedPath {
+    std::string command_id;      // empty when nothing planned runs
+    std::vector<Vec2> waypoints;
+};
+
 class Executor {
 public:
     virtual ~Executor() = default;
@@ -58,6 +64,10 @@ public:
     virtual bool fill_map(msg::GridMap& map) const = 0;
     // Changes whenever the map does.
     virtual uint64_t map_revision() const = 0;
+    // The running primitive's planned path (none for executors that do not plan).
+    virtual PlannedPath planned_path() const { return {}; }
+    // Changes whenever planned_path() does.
+    virtual uint64_t path_revision() const { return 0; }
 };
 
 // ---------------------------------------------------------------- parameters

@@ -59,6 +59,9 @@ public:
     void fill_state(msg::RobotState& state) const override;
     bool fill_map(msg::GridMap& map) const override;
     uint64_t map_revision() const override { return map_.revision(); }
+    // Goto and GoHome: the A* path of the latest (re)plan; AreaCoverage: its waypoints.
+    PlannedPath planned_path() const override;
+    uint64_t path_revision() const override { return path_revision_; }
 
     const ProbabilityGrid& map() const { return map_; }
     Base& base() { return *base_; }
@@ -91,6 +94,9 @@ private:
     bool prev_bumper_ = false;
     double last_v_ = 0;             // last commanded forward velocity (bump direction)
     std::optional<Vec2> last_free_mark_;
+    void note_path();
+    std::pair<std::string, uint64_t> path_key_;  // running command and its policy's plan count
+    uint64_t path_revision_ = 0;
 };
 
 // The "mobile-vacuum" kind: a SimulatedRobot in the world file named by the config key
