@@ -69,6 +69,7 @@ Expected<bool> Monitor::program_started(const std::string& name, double t)
     it->second.running = true;
     it->second.started = t;
     clear_suppression();
+    episode_program_.clear();
     return true;
 }
 
@@ -141,7 +142,11 @@ void Monitor::decline(const std::string& suggestion_id)
 
 void Monitor::accept(const std::string& suggestion_id) { decline(suggestion_id); }
 
-void Monitor::user_activity() { clear_suppression(); }
+void Monitor::user_activity()
+{
+    clear_suppression();
+    episode_program_.clear();
+}
 
 const ProgramModel* Monitor::model(const std::string& name) const
 {
@@ -198,8 +203,11 @@ std::optional<Tick> Monitor::observe(const Observation& o)
         run_length_ = 1;
     }
     const std::string name = p >= 0 ? net.program_name(static_cast<std::size_t>(p)) : std::string();
-    if (name != episode_program_) {
-        episode_program_.clear();
+    if (!episode_program_.empty()) {
+        episode_other_ = name == episode_program_ ? 0 : episode_other_ + 1;
+        if (episode_other_ >= config_.min_steps) {
+            episode_program_.clear();
+        }
     }
     if (!declined_.empty()) {
         other_run_ = name == declined_ ? 0 : other_run_ + 1;
@@ -232,6 +240,7 @@ std::optional<Tick> Monitor::observe(const Observation& o)
     if (episode_program_ != name) {
         episode_program_ = name;
         episode_id_ = name + "#" + std::to_string(++suggestions_);
+        episode_other_ = 0;
     }
     episode_state_ = state;
     Suggestion s;

@@ -1,1 +1,255 @@
+// intention::Monitor as pbi-interpret uses it: programs executed in the simulated lab
+// build their models, then the user drives the first part of one by hand and gets it
+// suggested; declines, running programs, downsampling and bad input.
+#include "intention/monitor.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "intention/simulate.hpp"
+
+namespace pbi::intention {
+namespace {
+
+constexpr double T1[2] = {5.6, -2.0}, T2[2] = {5.6, -0.2}, T3[2] = {3.2, -0.2};
+constexpr double S1[2] = {1.5, 1.9}, S2[2] = {4.0, 2.0};
+
+std::vector<msg::PrimitiveCall> tour() { return {goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1]), goto_call(T3[0], T3[1])}; }
+std::vector<msg::PrimitiveCall> corner() { return {goto_call(S1[0], S1[1]), goto_call(S2[0], S2[1])}; }
+
+const robot::World& lab()
+{
+    static const robot::World w = [] {
+        auto r = robot::load_world(std::string(PBI_SOURCE_DIR) + "/deploy/worlds/lab.world");
+        if (!r) {
+            throw std::runtime_error(r.error().message);
+        }
+        return *r;
+    }();
+    return w;
+}
+
+// A run at 50 Hz (what pbi/robot/state delivers), times shifted by `t0`.
+Execution run50(const std::vector<msg::PrimitiveCall>& calls, uint64_t seed, double t0)
+{
+    RunOptions o;
+    o.seed = seed;
+    o.sample_period = 0.02;
+    auto e = run_program(lab(), calls, o);
+    if (!e) {
+        throw std::runtime_error(e.error().message);
+    }
+    for (auto& p : e->poses) {
+        p.t += t0;
+    }
+    for (auto& a : e->actions) {
+        a.start += t0;
+        a.end += t0;
+    }
+    return *e;
+}
+
+struct Feed {
+    std::size_t ticks = 0;
+    std::vector<Suggestion> suggestions;
+    std::vector<std::size_t> at;  // tick of each suggestion
+    std::vector<std::string> best;
+};
+
+Feed feed(Monitor& m, const std::vector<Observation>& poses)
+{
+    Feed f;
+    for (const auto& o : poses) {
+        if (auto t = m.observe(o)) {
+            ++f.ticks;
+            f.best.push_back(t->trellis.best_label);
+            EXPECT_EQ(t->trellis.log_scores.size(), t->trellis.labels->size());
+            if (t->suggestion) {
+                f.suggestions.push_back(*t->suggestion);
+                f.at.push_back(f.ticks);
+            }
+        }
+    }
+    return f;
+}
+
+class MonitorTest : public ::testing::Test {
+protected:
+    Monitor m;
+    double clock = 0;
+
+    // The user runs `name` as a program: start, poses, end with the spans only (the
+    // monitor uses the poses it saw).
+    Feed execute(const std::string& name, const std::vector<msg::PrimitiveCall>& calls, uint64_t seed)
+    {
+        const Execution e = run50(calls, seed, clock);
+        EXPECT_TRUE(m.program_started(name, clock));
+        Feed f = feed(m, e.poses);
+        Execution spans;
+        spans.actions = e.actions;
+        auto r = m.program_ended(name, spans);
+        EXPECT_TRUE(r) << (r ? "" : r.error().message);
+        clock = e.poses.back().t + 1;
+        return f;
+    }
+
+    void train()
+    {
+        m.set_library({{"tour", tour()}, {"corner", corner()}});
+        for (uint64_t s = 1; s <= 2; ++s) {
+            for (const auto& x : execute("tour", tour(), s).suggestions) {
+                std::printf("while tour ran: %s state %u confidence %.2f\n", x.program.c_str(), x.state, x.confidence);
+            }
+            for (const auto& x : execute("corner", corner(), 10 + s).suggestions) {
+                std::printf("while corner ran: %s state %u confidence %.2f\n", x.program.c_str(), x.state, x.confidence);
+            }
+        }
+    }
+
+    // The user drives by hand (no program started).
+    Feed drive(const std::vector<msg::PrimitiveCall>& calls, uint64_t seed)
+    {
+        const Execution e = run50(calls, seed, clock);
+        Feed f = feed(m, e.poses);
+        clock = e.poses.back().t + 1;
+        return f;
+    }
+};
+
+TEST_F(MonitorTest, BuildsModelsFromExecutionsAndDownsamplesTo5Hz)
+{
+    m.set_library({{"tour", tour()}, {"corner", corner()}});
+    EXPECT_EQ(m.network().state_count(), 1u);
+    const Execution e = run50(tour(), 1, 0);
+    ASSERT_TRUE(m.program_started("tour", 0));
+    EXPECT_TRUE(m.running("tour"));
+    const Feed f = feed(m, e.poses);
+    const double seconds = e.poses.back().t - e.poses.front().t;
+    EXPECT_NEAR(static_cast<double>(f.ticks), seconds * 5, 2);
+    EXPECT_TRUE(f.suggestions.empty());
+    Execution spans;
+    spans.actions = e.actions;
+    ASSERT_TRUE(m.program_ended("tour", spans));
+    EXPECT_FALSE(m.running("tour"));
+    ASSERT_NE(m.model("tour"), nullptr);
+    EXPECT_EQ(m.model("tour")->state_count(), 5u);
+    EXPECT_EQ(m.model("corner"), nullptr);
+    EXPECT_EQ(m.network().labels(),
+              (std::vector<std::string>{"s00", "tour/0", "tour/1", "tour/2", "tour/3", "tour/4"}));
+    // Its Goto(T1) arc holds about the 5 Hz samples of that primitive, not the 50 Hz ones.
+    const double on = m.model("tour")->stats(1).on;
+    EXPECT_NEAR(on, (e.actions[0].end - e.actions[0].start) * 5, 3);
+    // A second execution updates the model.
+    m.program_started("tour", 1000);
+    m.program_ended("tour", run50(tour(), 2, 1000));
+    EXPECT_EQ(m.model("tour")->executions(), 2u);
+}
+
+TEST_F(MonitorTest, SuggestsTheProgramTheUserStartsByHand)
+{
+    train();
+    // Driving the first two Gotos of "tour" by hand.
+    const Feed f = drive({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 77);
+    ASSERT_FALSE(f.suggestions.empty());
+    const Suggestion& s = f.suggestions.front();
+    EXPECT_EQ(s.program, "tour");
+    EXPECT_EQ(s.id.rfind("tour#", 0), 0u);
+    EXPECT_GE(s.confidence, 0.5);
+    EXPECT_LE(s.confidence, 1.0);
+    ASSERT_EQ(s.remaining.size(), 3u - s.state);
+    EXPECT_EQ(s.remaining.back(), tour().back());
+    // Issued again with the same id only as the matched primitive advances (a pause in
+    // s00 longer than min_steps, as at T1 where the robot turns on the spot, starts a new
+    // episode with a new id).
+    for (std::size_t i = 1; i < f.suggestions.size(); ++i) {
+        if (f.suggestions[i].id == f.suggestions[i - 1].id) {
+            EXPECT_GT(f.suggestions[i].state, f.suggestions[i - 1].state);
+        } else {
+            EXPECT_GE(f.at[i] - f.at[i - 1], 10u);
+        }
+    }
+    // On Goto(T2) by the end, or already on Goto(T3), whose path starts where the robot stops.
+    EXPECT_GE(f.suggestions.back().state, 1u);
+    std::printf("first suggestion after %zu ticks (%.1f s)\n", f.at.front(), f.at.front() * 0.2);
+    std::string line;
+    for (std::size_t i = 0; i < f.best.size(); ++i) {
+        line += f.best[i] + " ";
+        for (std::size_t k = 0; k < f.at.size(); ++k) {
+            if (f.at[k] == i + 1) {
+                line += "[" + f.suggestions[k].id + "] ";
+            }
+        }
+    }
+    std::printf("best states: %s\n", line.c_str());
+    for (const auto& x : f.suggestions) {
+        EXPECT_NE(x.program, "corner");
+    }
+}
+
+TEST_F(MonitorTest, NoSuggestionOfTheProgramThatRuns)
+{
+    train();
+    const Feed f = execute("tour", tour(), 5);
+    for (const auto& s : f.suggestions) {
+        EXPECT_NE(s.program, "tour");
+    }
+}
+
+TEST_F(MonitorTest, DeclineSuppressesUntilTheUserDoesSomethingElse)
+{
+    train();
+    const Execution e = run50({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 78, clock);
+    std::size_t i = 0;
+    std::optional<Suggestion> first;
+    for (; i < e.poses.size() && !first; ++i) {
+        if (auto t = m.observe(e.poses[i])) {
+            first = t->suggestion;
+        }
+    }
+    ASSERT_TRUE(first);
+    m.decline(first->id);
+    // The rest of the drive: no suggestion of "tour" although it stays the most likely.
+    std::vector<Observation> rest(e.poses.begin() + static_cast<long>(i), e.poses.end());
+    Feed f = feed(m, rest);
+    EXPECT_TRUE(f.suggestions.empty());
+    EXPECT_EQ(f.best.back().rfind("tour/", 0), 0u);
+    // The user does something else: the next drive along it is suggested again, new id.
+    m.user_activity();
+    clock = e.poses.back().t + 1;
+    f = drive({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 79);
+    ASSERT_FALSE(f.suggestions.empty());
+    EXPECT_EQ(f.suggestions.front().program, "tour");
+    EXPECT_NE(f.suggestions.front().id, first->id);
+}
+
+TEST_F(MonitorTest, BadInputIsRefusedAndChangesNothing)
+{
+    train();
+    auto r = m.program_started("nope", 0);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "program 'nope' started, but it is not in the library");
+    const std::size_t before = m.model("tour")->executions();
+    Execution bad;
+    bad.poses = {{clock, 0, 0, 0}};
+    bad.actions = {{clock, clock + 1}};  // one span for three primitives
+    m.program_started("tour", clock);
+    r = m.program_ended("tour", bad);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "program 'tour': execution 2: 1 action spans for a program of 3 primitives");
+    EXPECT_EQ(m.model("tour")->executions(), before);
+    EXPECT_FALSE(m.running("tour"));
+    // Non-finite and backwards poses are ignored.
+    EXPECT_FALSE(m.observe({std::nan(""), 0, 0, 0}));
+    EXPECT_TRUE(m.observe({clock + 10, 0, 0, 0}));
+    EXPECT_FALSE(m.observe({clock + 5, 0, 0, 0}));
+    // A changed program drops its model; a removed one leaves the network.
+    m.set_program("tour", corner());
+    EXPECT_EQ(m.model("tour"), nullptr);
+    m.remove_program("corner");
+    EXPECT_EQ(m.network().state_count(), 1u);
+}
+
+}  // namespace
+}  // namespace pbi::intention

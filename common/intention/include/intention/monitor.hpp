@@ -19,7 +19,9 @@
 // start or end state); P is not running; P's share of the normalised tokens (the
 // confidence) is at least min_confidence; and P has held the best state for
 // min_steps consecutive ticks. A suggestion is issued once for such an episode and again
-// (same id) whenever the matched primitive advances. decline(id) suppresses P until the
+// (same id) whenever the matched primitive advances; the episode ends when other states
+// have held the best state for min_steps ticks, at user_activity() or at a program
+// start (a later suggestion of P gets a new id). decline(id) suppresses P until the
 // user does something else: user_activity(), any program start or end, or another state
 // (another program or s00) being the best for min_steps ticks.
 //
@@ -130,6 +132,7 @@ private:
     int run_length_ = 0;
     std::string episode_program_;   // program suggested in this episode
     uint32_t episode_state_ = 0;
+    int episode_other_ = 0;         // ticks something else held the best state in the episode
     std::string episode_id_;
     uint64_t suggestions_ = 0;
     std::string declined_;          // suppressed program
