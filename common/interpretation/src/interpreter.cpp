@@ -187,7 +187,7 @@ bool Interpreter::matches(const GestureSpec& g, const msg::GestureEvent& e) cons
     return g.requires_param.empty() || find_param(e, g.requires_param) != nullptr;
 }
 
-Interpreter::Gesture* Interpreter::bind(const Rule& r, const msg::SpeechEvent& e)
+Interpreter::Gesture* Interpreter::bind(const Rule& r, const msg::SpeechEvent& e, bool allow_joined)
 {
     int64_t a0 = e.start_time(), a1 = e.end_time();
     if (!e.words().empty()) {
@@ -221,7 +221,7 @@ Interpreter::Gesture* Interpreter::bind(const Rule& r, const msg::SpeechEvent& e
             best_joined = &g;
         }
     }
-    return best_unused ? best_unused : best_joined;
+    return best_unused ? best_unused : (allow_joined ? best_joined : nullptr);
 }
 
 std::optional<std::vector<msg::PrimitiveCall>> Interpreter::calls(const Rule& r, const msg::GestureEvent* g,
@@ -393,50 +393,60 @@ Interpreter::Outcome Interpreter::interpret(const msg::SpeechEvent& e, const std
     const std::string said = utterance(e);
     const Rule* needs_gesture = nullptr;
     bool any = false;
-    for (const Rule& r : semantics_.rules()) {
-        if (!r.parse || *r.parse != e.parse() || !words_match(r, e)) {
-            continue;
-        }
-        any = true;
-        if (r.gesture) {
-            Gesture* g = bind(r, e);
-            if (!g) {
-                needs_gesture = needs_gesture ? needs_gesture : &r;
+    // Two passes: a rule whose gesture is unused wins over one that would join a gesture
+    // already turned into a request.
+    for (const bool allow_joined : {false, true}) {
+        for (const Rule& r : semantics_.rules()) {
+            if (!r.parse || *r.parse != e.parse() || !words_match(r, e)) {
                 continue;
             }
-            if (g->used) {
-                // "go" after the waive that already became a request: the same command.
-                msg::Interpretation i = base(robot, r.name, &e, &g->event, now);
-                i.understood(true);
-                i.summary("'" + said + "' joins the " + g->event.symbol() + " already requested");
-                i.request_id(g->used_by);
-                out_.interpretation(i);
+            any = true;
+            if (r.gesture) {
+                Gesture* g = bind(r, e, allow_joined);
+                if (!g) {
+                    needs_gesture = needs_gesture ? needs_gesture : &r;
+                    continue;
+                }
+                if (g->used) {
+                    // "go" after the waive that already became a request: the same command.
+                    msg::Interpretation i = base(robot, r.name, &e, &g->event, now);
+                    i.understood(true);
+                    i.summary("'" + said + "' joins the " + g->event.symbol() + " already requested");
+                    i.request_id(g->used_by);
+                    out_.interpretation(i);
+                    return Outcome::kDone;
+                }
+                std::string why;
+                auto prims = calls(r, &g->event, why);
+                if (!prims) {
+                    refuse(robot, r.name, "'" + said + "': " + why, &e, &g->event, now);
+                    g->used = true;
+                    return Outcome::kDone;
+                }
+                execute(r, robot, std::move(*prims), "voice+gesture", &e, g, now);
                 return Outcome::kDone;
             }
-            std::string why;
-            auto prims = calls(r, &g->event, why);
-            if (!prims) {
-                refuse(robot, r.name, "'" + said + "': " + why, &e, &g->event, now);
-                g->used = true;
-                return Outcome::kDone;
+            if (allow_joined) {
+                continue;  // speech-only rules were tried in the first pass
             }
-            execute(r, robot, std::move(*prims), "voice+gesture", &e, g, now);
+            if (r.action == Rule::Action::kExecute) {
+                std::string why;
+                auto prims = calls(r, nullptr, why);
+                if (!prims) {
+                    refuse(robot, r.name, "'" + said + "': " + why, &e, nullptr, now);
+                } else {
+                    execute(r, robot, std::move(*prims), "voice", &e, nullptr, now);
+                }
+            } else if (r.action == Rule::Action::kAccept || r.action == Rule::Action::kDecline) {
+                answer(r, robot, e, now);
+            } else {
+                programming(r, robot, e, now);
+            }
             return Outcome::kDone;
         }
-        if (r.action == Rule::Action::kExecute) {
-            std::string why;
-            auto prims = calls(r, nullptr, why);
-            if (!prims) {
-                refuse(robot, r.name, "'" + said + "': " + why, &e, nullptr, now);
-            } else {
-                execute(r, robot, std::move(*prims), "voice", &e, nullptr, now);
-            }
-        } else if (r.action == Rule::Action::kAccept || r.action == Rule::Action::kDecline) {
-            answer(r, robot, e, now);
-        } else {
-            programming(r, robot, e, now);
+        if (!any) {
+            break;
         }
-        return Outcome::kDone;
     }
     if (!any) {
         refuse(robot, "", "no rule for '" + said + "' (parse '" + e.parse() + "')", &e, nullptr, now);

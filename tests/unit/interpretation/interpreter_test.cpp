@@ -323,6 +323,16 @@ TEST_F(InterpreterTest, Row4GoAfterTheWaiveIsNotSentTwice)
     EXPECT_EQ(out_.interpretations[1].request_id(), out_.requests[0].request_id());
 }
 
+TEST_F(InterpreterTest, Row4AWaiveTooLongBeforeGoIsNotJoined)
+{
+    interp_.on_gesture(waive("WVF", 0, 1.0, 0.3), at(1.2));
+    interp_.on_speech(speech("move", "go", 2.6), at(3.0));  // 1.6 s after the waive ended
+    interp_.on_gesture(waive("WVB", 2.7, 3.4, 0.2), at(3.5));
+    ASSERT_EQ(out_.requests.size(), 2u);
+    EXPECT_EQ(out_.requests[1].source(), "voice+gesture");
+    EXPECT_DOUBLE_EQ(scalar(out_.requests[1].primitives().at(0), "velocity"), -0.2);
+}
+
 TEST_F(InterpreterTest, Row4GoWithoutAWaiveIsRefused)
 {
     interp_.on_speech(speech("move", "go", 0), at(0.5));

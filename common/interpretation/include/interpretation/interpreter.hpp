@@ -103,7 +103,7 @@ private:
     enum class Outcome { kDone, kWait };
 
     Outcome interpret(const msg::SpeechEvent& e, const std::string& robot, bool last_chance, int64_t now);
-    Gesture* bind(const Rule& r, const msg::SpeechEvent& e);
+    Gesture* bind(const Rule& r, const msg::SpeechEvent& e, bool allow_joined);
     bool matches(const GestureSpec& g, const msg::GestureEvent& e) const;
     bool words_match(const Rule& r, const msg::SpeechEvent& e) const;
     std::optional<std::string> address(const msg::SpeechEvent& e, std::string& robot) const;

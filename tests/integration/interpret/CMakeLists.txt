@@ -1,0 +1,9 @@
+# pbi-interpret as its own process: hand-made speech and gesture events for every Table 5
+# row, program commands, a malformed database; scenario 1's programming session end to end
+# with pbi-arbiter and pbi-robot.
+if(TARGET pbi-interpret AND TARGET pbi-arbiter AND TARGET pbi-robot)
+  pbi_test(interpret_process_test SOURCES interpret_process_test.cpp
+    DEPS pbi_test_support pbi::bus pbi::store LABELS integration TIMEOUT 240)
+  add_dependencies(interpret_process_test pbi-interpret pbi-arbiter pbi-robot)
+  target_compile_definitions(interpret_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,574 @@
+// Issue 8: pbi-interpret in its own process, driven by hand-made SpeechEvents and
+// GestureEvents over DDS: every row of Table 5 gives its TaskRequest (task, priority,
+// bound parameters, robot), refusals are published with their reason, ProgramCommands
+// change the library file and topic, a malformed database exits 2 with one line. Then
+// thesis scenario 1's programming session with the real pbi-arbiter and pbi-robot:
+// "program one"; point + "go there" twice; "complete"; "execute program one".
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include <pbi_idl/parameters.hpp>
+
+#include "bus/bus.hpp"
+#include "process.hpp"
+#include "store/library.hpp"
+
+namespace pbi::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+int64_t now_ns()
+{
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Thread-safe log of one topic's samples, with waiting.
+template <class T>
+class Log {
+public:
+    void add(const T& s)
+    {
+        std::lock_guard lock(m_);
+        items_.push_back(s);
+        cv_.notify_all();
+    }
+    // The first sample from the read position on satisfying pred (the position moves past it).
+    std::optional<T> wait(std::function<bool(const T&)> pred, std::chrono::milliseconds timeout = 20s)
+    {
+        std::unique_lock lock(m_);
+        std::optional<T> found;
+        cv_.wait_for(lock, timeout, [&] {
+            for (; seen_ < items_.size(); ++seen_) {
+                if (pred(items_[seen_])) {
+                    found = items_[seen_++];
+                    return true;
+                }
+            }
+            return false;
+        });
+        return found;
+    }
+    std::optional<T> next(std::chrono::milliseconds timeout = 20s)
+    {
+        return wait([](const T&) { return true; }, timeout);
+    }
+    std::size_t size()
+    {
+        std::lock_guard lock(m_);
+        return items_.size();
+    }
+
+private:
+    std::mutex m_;
+    std::condition_variable cv_;
+    std::vector<T> items_;
+    std::size_t seen_ = 0;
+};
+
+class InterpretProcess : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() / ("pbi-interpret-test-" + std::to_string(::getpid()) + "-" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        std::ofstream(dir_ / "interpret.yaml")
+            << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\nlibrary: programs.pb\nlog_level: warn\n"
+            << "binding_window: 1.5\ngesture_latency: 0.5\nrobots: [cye, yellow]\nnames:\n  cye: [cye]\n  yellow: [yellow]\n";
+        const std::string part = unique_partition();
+        env_ = {part};
+        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("interpret-process-test"));
+        speech_.emplace(participant_->publisher(bus::topics::kSpeech));
+        gesture_.emplace(participant_->publisher(bus::topics::kGesture));
+        commands_.emplace(participant_->publisher(bus::topics::kProgramCommand));
+        suggestions_.emplace(participant_->publisher(bus::topics::kSuggestion));
+        auto keep = [](auto& log) {
+            return [&log](const auto& s, const bus::SampleInfo& i) {
+                if (i.valid_data) {
+                    log.add(s);
+                }
+            };
+        };
+        requests_sub_.emplace(participant_->subscriber(bus::topics::kTaskRequest, keep(requests_)));
+        interp_sub_.emplace(participant_->subscriber(bus::topics::kInterpretation, keep(interpretations_)));
+        responses_sub_.emplace(participant_->subscriber(bus::topics::kSuggestionResponse, keep(responses_)));
+        library_sub_.emplace(participant_->subscriber(bus::topics::kProgramLibrary,
+                                                      [this](const msg::Program& p, const bus::SampleInfo& i) {
+                                                          if (i.valid_data) {
+                                                              library_.add(p);
+                                                          } else {
+                                                              disposals_.add(msg::Program());
+                                                          }
+                                                      }));
+    }
+    void TearDown() override
+    {
+        for (auto* p : {&interpret_, &arbiter_, &robot_}) {
+            if (*p) {
+                (*p)->signal(SIGTERM);
+                EXPECT_EQ((*p)->wait(10s), std::optional<int>(0));
+                p->reset();
+            }
+        }
+        speech_.reset();
+        gesture_.reset();
+        commands_.reset();
+        suggestions_.reset();
+        requests_sub_.reset();
+        interp_sub_.reset();
+        responses_sub_.reset();
+        library_sub_.reset();
+        participant_.reset();
+        std::error_code ec;
+        fs::remove_all(dir_, ec);
+    }
+
+    void start_interpret()
+    {
+        interpret_ = std::make_unique<Process>(
+            std::vector<std::string>{bin_dir() + "/pbi-interpret", "--config", (dir_ / "interpret.yaml").string()}, env_);
+        ASSERT_TRUE(speech_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(gesture_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(suggestions_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(requests_sub_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(interp_sub_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(library_sub_->wait_for_matched(1, 20s));
+    }
+
+    // An utterance of `words` (0.3 s per word) that started `ago` seconds before now.
+    msg::SpeechEvent say(const std::string& parse, const std::string& words, double ago = 0.6)
+    {
+        msg::SpeechEvent e;
+        e.event_id("speech-" + std::to_string(++seq_));
+        e.source_id("test");
+        e.parse(parse);
+        e.accepted(true);
+        std::istringstream in(words);
+        std::string w;
+        std::vector<msg::RecognizedWord> ws;
+        int64_t t = now_ns() - static_cast<int64_t>(ago * 1e9);
+        e.start_time(t);
+        while (in >> w) {
+            msg::RecognizedWord rw;
+            rw.text(w);
+            rw.start_time(t);
+            rw.end_time(t + 300'000'000);
+            rw.confidence(0.9);
+            ws.push_back(rw);
+            t += 300'000'000;
+        }
+        e.end_time(t);
+        e.words(ws);
+        e.confidence(0.9);
+        EXPECT_TRUE(speech_->write(e));
+        return e;
+    }
+    msg::GestureEvent gesture(const std::string& symbol, const std::string& cls, std::vector<msg::Parameter> params,
+                              double ago = 0.8, double length = 0.6)
+    {
+        msg::GestureEvent g;
+        g.event_id("gesture-" + std::to_string(++seq_));
+        g.user_id("tester");
+        g.symbol(symbol);
+        g.start_time(now_ns() - static_cast<int64_t>(ago * 1e9));
+        g.end_time(g.start_time() + static_cast<int64_t>(length * 1e9));
+        params.push_back(msg::word_parameter("class", cls));
+        g.parameters(params);
+        EXPECT_TRUE(gesture_->write(g));
+        return g;
+    }
+    msg::GestureEvent point(double x, double y, double ago = 0.8)
+    {
+        return gesture("PTI", "Point", {msg::point_parameter("target", x, y)}, ago);
+    }
+    msg::GestureEvent two_hands(double x0, double y0, double x1, double y1)
+    {
+        msg::Parameter c;
+        c.name("corners");
+        c.kind(msg::PARAMETER_POINTS);
+        msg::Point3 a, b;
+        a.x(x0);
+        a.y(y0);
+        b.x(x1);
+        b.y(y1);
+        c.points({a, b});
+        return gesture("PT2", "Point", {c});
+    }
+    // The next TaskRequest, and the Interpretation that names it.
+    msg::TaskRequest request()
+    {
+        auto q = requests_.next();
+        EXPECT_TRUE(q) << "no TaskRequest";
+        if (!q) {
+            return {};
+        }
+        const std::string id = q->request_id();
+        auto i = interpretations_.wait([&](const msg::Interpretation& x) { return x.request_id() == id; });
+        EXPECT_TRUE(i && i->understood()) << id;
+        return *q;
+    }
+    msg::Interpretation refusal()
+    {
+        auto i = interpretations_.wait([](const msg::Interpretation& x) { return !x.understood(); });
+        EXPECT_TRUE(i) << "no refusal";
+        return i ? *i : msg::Interpretation();
+    }
+
+    fs::path dir_;
+    std::vector<std::string> env_;
+    int seq_ = 0;
+    std::unique_ptr<bus::Participant> participant_;
+    std::optional<bus::Publisher<msg::SpeechEvent>> speech_;
+    std::optional<bus::Publisher<msg::GestureEvent>> gesture_;
+    std::optional<bus::Publisher<msg::ProgramCommand>> commands_;
+    std::optional<bus::Publisher<msg::Suggestion>> suggestions_;
+    Log<msg::TaskRequest> requests_;
+    Log<msg::Interpretation> interpretations_;
+    Log<msg::SuggestionResponse> responses_;
+    Log<msg::Program> library_, disposals_;
+    std::optional<bus::Subscriber<msg::TaskRequest>> requests_sub_;
+    std::optional<bus::Subscriber<msg::Interpretation>> interp_sub_;
+    std::optional<bus::Subscriber<msg::SuggestionResponse>> responses_sub_;
+    std::optional<bus::Subscriber<msg::Program>> library_sub_;
+    std::unique_ptr<Process> interpret_, arbiter_, robot_;
+};
+
+double scalar(const msg::PrimitiveCall& c, const std::string& name)
+{
+    for (const auto& p : c.parameters()) {
+        if (p.name() == name && !p.values().empty()) {
+            return p.values()[0];
+        }
+    }
+    ADD_FAILURE() << c.primitive() << " has no " << name;
+    return 0;
+}
+msg::Point3 point_of(const msg::PrimitiveCall& c, const std::string& name)
+{
+    for (const auto& p : c.parameters()) {
+        if (p.name() == name && !p.points().empty()) {
+            return p.points()[0];
+        }
+    }
+    ADD_FAILURE() << c.primitive() << " has no " << name;
+    return {};
+}
+
+TEST_F(InterpretProcess, EveryTable5RowBecomesItsTaskRequest)
+{
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    // Row 1: "Stop" / two closed fists -> Stop, high
+    say("stop", "stop");
+    auto q = request();
+    EXPECT_EQ(q.task(), "Stop");
+    EXPECT_EQ(q.priority(), 10);
+    EXPECT_EQ(q.robot_id(), "cye");
+    EXPECT_EQ(q.source(), "voice");
+    gesture("GP2", "Grasp", {});
+    q = request();
+    EXPECT_EQ(q.task(), "Stop");
+    EXPECT_EQ(q.priority(), 10);
+    EXPECT_EQ(q.source(), "gesture");
+    // Row 2: "go there" + Point -> Goto(P), medium; the point before the words
+    point(1.2, 0.4, 0.9);
+    say("goto_deictic", "go there", 0.5);
+    q = request();
+    EXPECT_EQ(q.task(), "Goto");
+    EXPECT_EQ(q.priority(), 5);
+    EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").x(), 1.2);
+    EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").y(), 0.4);
+    // ... and the point after the words
+    say("goto_deictic", "go to that", 1.0);
+    std::this_thread::sleep_for(200ms);
+    point(-0.5, 1.5, 0.1);
+    q = request();
+    EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").x(), -0.5);
+    // Row 3: "go"/"move" + direction -> Move(v)
+    say("move_direction", "move forward");
+    q = request();
+    EXPECT_EQ(q.task(), "Move");
+    EXPECT_EQ(q.priority(), 5);
+    EXPECT_DOUBLE_EQ(scalar(q.primitives().at(0), "velocity"), 0.3);
+    say("move_direction", "go left");
+    q = request();
+    ASSERT_EQ(q.primitives().size(), 2u);
+    EXPECT_EQ(q.primitives()[0].primitive(), "Turn");
+    EXPECT_EQ(q.primitives()[1].primitive(), "Move");
+    // Row 4: Waive, or "go" + Waive -> Move(v) at the waive's speed
+    gesture("WVF", "Waive", {msg::scalar_parameter("speed", 0.25)}, 2.6);  // well before the "go" below
+    q = request();
+    EXPECT_EQ(q.task(), "Move");
+    EXPECT_DOUBLE_EQ(scalar(q.primitives().at(0), "velocity"), 0.25);
+    say("move", "go", 0.2);
+    gesture("WVB", "Waive", {msg::scalar_parameter("speed", 0.2)}, 0.4);
+    q = request();
+    EXPECT_DOUBLE_EQ(scalar(q.primitives().at(0), "velocity"), -0.2);
+    EXPECT_EQ(q.source(), "voice+gesture");
+    // Row 5: "go home"
+    say("go_home", "go home");
+    q = request();
+    EXPECT_EQ(q.task(), "GoHome");
+    EXPECT_EQ(q.priority(), 5);
+    // Row 6: "vacuum on" / "off"
+    say("vacuum", "vacuum on");
+    q = request();
+    EXPECT_EQ(q.task(), "Vacuum");
+    EXPECT_EQ(q.primitives().at(0).parameters().at(0).word(), "on");
+    say("vacuum", "vacuum off");
+    EXPECT_EQ(request().primitives().at(0).parameters().at(0).word(), "off");
+    // Row 7: "turn" / "turn right"
+    say("turn", "turn");
+    q = request();
+    EXPECT_EQ(q.task(), "Turn");
+    EXPECT_GT(scalar(q.primitives().at(0), "angular_velocity"), 0);
+    say("turn", "turn right");
+    EXPECT_LT(scalar(request().primitives().at(0), "angular_velocity"), 0);
+    // Row 8: "cover this area" + two hands pointing -> AreaCoverage(P1, P2)
+    two_hands(0.5, -1.0, 2.5, 1.0);
+    say("cover_area", "cover this area", 0.5);
+    q = request();
+    EXPECT_EQ(q.task(), "AreaCoverage");
+    EXPECT_EQ(q.priority(), 5);
+    EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "p0").x(), 0.5);
+    EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "p1").y(), 1.0);
+    // Rows 9-11: "program one", "complete", "execute program one" -> low
+    say("program", "program one");
+    q = request();
+    EXPECT_EQ(q.action(), msg::TASK_START_PROGRAMMING);
+    EXPECT_EQ(q.program_name(), "one");
+    EXPECT_EQ(q.priority(), 3);
+    say("complete", "complete");
+    q = request();
+    EXPECT_EQ(q.action(), msg::TASK_FINISH_PROGRAMMING);
+    EXPECT_EQ(q.program_name(), "one");
+    EXPECT_EQ(q.priority(), 3);
+    // (no program "one" is in the library yet: interpretation refuses to execute it)
+    say("execute_program", "execute program one");
+    EXPECT_EQ(refusal().reason(), "'execute program one': no program 'one' in the library");
+    // Addressing: a name addresses a robot, which stays addressed
+    say("stop", "yellow robot stop");
+    EXPECT_EQ(request().robot_id(), "yellow");
+    say("go_home", "go home");
+    EXPECT_EQ(request().robot_id(), "yellow");
+    EXPECT_EQ(requests_.size(), 18u);
+}
+
+TEST_F(InterpretProcess, GoThereWithoutAPointingGestureIsRefusedWithTheReason)
+{
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    const auto e = say("goto_deictic", "go there");
+    const auto i = refusal();
+    EXPECT_EQ(i.reason(), "'go there' without a pointing gesture");
+    EXPECT_EQ(i.rule(), "goto_deictic");
+    ASSERT_EQ(i.speech_event_ids().size(), 1u);
+    EXPECT_EQ(i.speech_event_ids()[0], e.event_id());
+    EXPECT_EQ(requests_.size(), 0u);
+    say("stop", "green stop");
+    EXPECT_EQ(refusal().reason(), "'green stop': no robot called 'green'");
+}
+
+TEST_F(InterpretProcess, ProgramCommandsChangeTheFileAndTheLibraryTopic)
+{
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    msg::ProgramCommand c;
+    c.command_id("save-1");
+    c.action(msg::PROGRAM_SAVE);
+    c.source("test");
+    msg::Program p;
+    p.name("one");
+    p.robot_kind("mobile-vacuum");
+    p.primitives({msg::primitive_call("Goto", {msg::point_parameter("position", 1, 1)})});
+    c.target(p);
+    ASSERT_TRUE(commands_->write(c));
+    c.command_id("save-2");
+    ASSERT_TRUE(commands_->write(c));
+    auto answer = interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-2"; });
+    ASSERT_TRUE(answer);
+    EXPECT_TRUE(answer->understood());
+    EXPECT_EQ(answer->summary(), "saved program one rev 2");
+    auto stored = library_.wait([](const msg::Program& x) { return x.revision() == 2; });
+    ASSERT_TRUE(stored);
+    EXPECT_EQ(stored->name(), "one");
+    EXPECT_EQ(store::ProgramLibrary::read(dir_ / "programs.pb").at("one").revision(), 2u);
+    // A deletion of a program that does not exist names it and changes nothing.
+    c.command_id("del-x");
+    c.action(msg::PROGRAM_DELETE);
+    msg::Program x;
+    x.name("nine");
+    c.target(x);
+    ASSERT_TRUE(commands_->write(c));
+    answer = interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "del-x"; });
+    ASSERT_TRUE(answer);
+    EXPECT_FALSE(answer->understood());
+    EXPECT_EQ(answer->reason(), "no program 'nine'");
+    // A restarted pbi-interpret republishes the stored library for late joiners.
+    interpret_->signal(SIGTERM);
+    EXPECT_EQ(interpret_->wait(10s), std::optional<int>(0));
+    Log<msg::Program> late;
+    auto late_sub = participant_->subscriber(bus::topics::kProgramLibrary, [&](const msg::Program& s, const bus::SampleInfo& i) {
+        if (i.valid_data) {
+            late.add(s);
+        }
+    });
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    auto again = late.wait([](const msg::Program& s) { return s.name() == "one"; });
+    ASSERT_TRUE(again);
+    EXPECT_EQ(again->revision(), 2u);
+    // Delete disposes the instance.
+    c.command_id("del-1");
+    x.name("one");
+    c.target(x);
+    ASSERT_TRUE(commands_->write(c));
+    answer = interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "del-1"; });
+    ASSERT_TRUE(answer);
+    EXPECT_EQ(answer->summary(), "deleted program one");
+    EXPECT_TRUE(disposals_.next(10s));
+    EXPECT_TRUE(store::ProgramLibrary::read(dir_ / "programs.pb").empty());
+}
+
+TEST_F(InterpretProcess, YesAnswersTheSuggestion)
+{
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    msg::Suggestion s;
+    s.robot_id("cye");
+    s.suggestion_id("sug-7");
+    s.program_name("one");
+    ASSERT_TRUE(suggestions_->write(s));
+    std::this_thread::sleep_for(300ms);
+    say("accept", "yes");
+    auto r = responses_.next();
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->suggestion_id(), "sug-7");
+    EXPECT_EQ(r->answer(), msg::SUGGESTION_ACCEPT);
+    EXPECT_EQ(r->responder(), "voice");
+}
+
+TEST_F(InterpretProcess, AMalformedDatabaseExitsTwoWithOneLine)
+{
+    std::ofstream(dir_ / "bad.xml") << "<semantics>\n<rule name=\"go\" task=\"Goto\" priority=\"medium\">\n"
+                                       "<speech parse=\"goto_deictic\"/>\n<call primitive=\"Goto\">\n"
+                                       "<point name=\"position\" from=\"gesture\" param=\"target\"/>\n</call>\n"
+                                       "</rule>\n</semantics>\n";
+    std::ofstream(dir_ / "bad.yaml") << "semantics: bad.xml\nlibrary: programs.pb\n";
+    Process p({"/bin/sh", "-c", bin_dir() + "/pbi-interpret --config " + (dir_ / "bad.yaml").string() + " 2>&1"}, env_);
+    const auto line = p.read_line(20s);
+    ASSERT_TRUE(line);
+    EXPECT_EQ(*line, "pbi-interpret: " + (dir_ / "bad.xml").string() +
+                         ":5: rule 'go': parameter 'position' binds from the gesture, but the rule has no <gesture> (put it first)");
+    EXPECT_FALSE(p.read_line(2s));
+    EXPECT_EQ(p.wait(10s), std::optional<int>(2));
+}
+
+// ---- Scenario 1's programming session, with pbi-arbiter and pbi-robot.
+
+class ProgrammingSession : public InterpretProcess {
+protected:
+    void start_all()
+    {
+        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\n";
+        std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
+        std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
+                                             << "heartbeat_period: 0.1\nlog_level: warn\n";
+        statuses_sub_.emplace(participant_->subscriber(bus::topics::kTaskStatus,
+                                                       [this](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
+                                                           if (i.valid_data && s.robot_id() == "cye") {
+                                                               statuses_.add(s);
+                                                           }
+                                                       }));
+        robot_ = std::make_unique<Process>(
+            std::vector<std::string>{bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string()}, env_);
+        arbiter_ = std::make_unique<Process>(
+            std::vector<std::string>{bin_dir() + "/pbi-arbiter", "--config", (dir_ / "arbiter.yaml").string()}, env_);
+        ASSERT_NO_FATAL_FAILURE(start_interpret());
+        ASSERT_TRUE(statuses_.next(30s)) << "no ArbitrationStatus: the arbiter does not know the robot";
+        // pbi-interpret's requests reach the arbiter.
+        ASSERT_TRUE(participant_->wait_for_endpoints(
+            [](const std::vector<bus::EndpointInfo>& eps) {
+                int n = 0;
+                for (const auto& e : eps) {
+                    n += e.topic == bus::topics::kTaskRequest.name && e.participant.rfind("pbi-arbiter", 0) == 0 &&
+                         e.kind == bus::EndpointInfo::Kind::kSubscriber;
+                    n += e.topic == bus::topics::kProgramCommand.name && e.participant.rfind("pbi-arbiter", 0) == 0 &&
+                         e.kind == bus::EndpointInfo::Kind::kPublisher;
+                }
+                return n >= 2;
+            },
+            20s));
+    }
+    std::optional<msg::ArbitrationStatus> decision(const std::string& id, msg::ArbitrationOutcome o,
+                                                   std::chrono::milliseconds timeout = 60s)
+    {
+        return statuses_.wait(
+            [&](const msg::ArbitrationStatus& s) { return s.last_request_id() == id && s.last_outcome() == o; }, timeout);
+    }
+    Log<msg::ArbitrationStatus> statuses_;
+    std::optional<bus::Subscriber<msg::ArbitrationStatus>> statuses_sub_;
+};
+
+TEST_F(ProgrammingSession, Scenario1ProgramOneGoThereTwiceCompleteExecute)
+{
+    ASSERT_NO_FATAL_FAILURE(start_all());
+    say("program", "program one");
+    auto q = request();
+    ASSERT_EQ(q.action(), msg::TASK_START_PROGRAMMING);
+    ASSERT_TRUE(statuses_.wait([](const msg::ArbitrationStatus& s) { return s.learning() && s.learning_program() == "one"; }));
+    const std::vector<std::pair<double, double>> targets = {{1.0, 0.5}, {1.6, -0.4}};
+    for (const auto& [x, y] : targets) {
+        point(x, y, 0.9);
+        say("goto_deictic", "go there", 0.5);
+        q = request();
+        ASSERT_EQ(q.task(), "Goto");
+        ASSERT_TRUE(decision(q.request_id(), msg::ARBITRATION_COMPLETE)) << "Goto (" << x << ", " << y << ") did not complete";
+    }
+    say("complete", "complete");
+    q = request();
+    ASSERT_EQ(q.action(), msg::TASK_FINISH_PROGRAMMING);
+    // The arbiter sends what it recorded; pbi-interpret stores it and publishes it.
+    const auto saved = interpretations_.wait([](const msg::Interpretation& i) { return !i.command_id().empty(); }, 30s);
+    ASSERT_TRUE(saved);
+    EXPECT_TRUE(saved->understood()) << saved->reason();
+    EXPECT_EQ(saved->summary(), "saved program one rev 1");
+    const auto published = library_.wait([](const msg::Program& p) { return p.name() == "one"; });
+    ASSERT_TRUE(published);
+    const auto lib = store::ProgramLibrary::read(dir_ / "programs.pb");
+    ASSERT_EQ(lib.count("one"), 1u);
+    const msg::Program& one = lib.at("one");
+    EXPECT_EQ(one.revision(), 1u);
+    EXPECT_EQ(one.author(), "voice");  // the arbiter names who finished it
+    ASSERT_EQ(one.primitives().size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+        EXPECT_EQ(one.primitives()[k].primitive(), "Goto");
+        EXPECT_DOUBLE_EQ(point_of(one.primitives()[k], "position").x(), targets[k].first);
+        EXPECT_DOUBLE_EQ(point_of(one.primitives()[k], "position").y(), targets[k].second);
+    }
+    EXPECT_EQ(*published, one);
+    // "execute program one": a low-priority task that the arbiter starts.
+    say("execute_program", "execute program one");
+    q = request();
+    EXPECT_EQ(q.action(), msg::TASK_EXECUTE_PROGRAM);
+    EXPECT_EQ(q.program_name(), "one");
+    EXPECT_EQ(q.priority(), 3);
+    const auto started = decision(q.request_id(), msg::ARBITRATION_START);
+    ASSERT_TRUE(started);
+    ASSERT_EQ(started->running().size(), 1u);
+    EXPECT_EQ(started->running()[0].program_name(), "one");
+    EXPECT_EQ(started->running()[0].primitive_count(), 2u);
+}
+
+}  // namespace
+}  // namespace pbi::testing
