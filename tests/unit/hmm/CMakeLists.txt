@@ -18,6 +18,7 @@ pbi_test(hmm_test
     uea_ts_test.cpp
     features_test.cpp
     isolated_test.cpp
+    natops_dtw_test.cpp
   DEPS pbi::hmm pbi_hmm_ghmm_bridge)
 # NATOPS beside the repository (skipped when absent).
 target_compile_definitions(hmm_test PRIVATE PBI_NATOPS_DIR="${PROJECT_SOURCE_DIR}/../shared/data/natops")
