@@ -10,6 +10,8 @@ namespace pbi::intention {
 namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2 * std::numbers::pi;
+constexpr double kLn2 = std::numbers::ln2;
+constexpr double kLogFourierMax = 1.0986122886681098;  // ln 3 >= ln(1 + 2 (h1 + h2 + h3))
 }  // namespace
 
 Network::FlatArc Network::flatten(const Arc& a)
@@ -20,37 +22,56 @@ Network::FlatArc Network::flatten(const Arc& a)
     f.i00 = a.position.inv00();
     f.i01 = a.position.inv01();
     f.i11 = a.position.inv11();
-    f.log_scale = std::log(a.a) + a.position.log_norm();
     f.psi = a.psi;
     const double s2 = a.heading.sigma2();
     f.mu = a.heading.mu();
-    f.coef = 1 / std::sqrt(kTwoPi * s2);
-    f.inv2s2 = 1 / (2 * s2);
-    f.rho1 = std::exp(-0.5 * s2);
-    f.rho2 = std::exp(-2 * s2);
-    f.rho3 = std::exp(-4.5 * s2);
-    f.fourier = s2 > kPi;
+    const double base = std::log(a.a) + a.position.log_norm();
+    if (s2 > kPi) {
+        f.kind = kFourier;
+        f.log_scale = base - std::log(kTwoPi);
+        f.h1 = std::exp(-0.5 * s2);
+        f.h2 = std::exp(-2 * s2);
+        f.h3 = std::exp(-4.5 * s2);
+    } else {
+        f.kind = s2 <= 1.0 ? kNarrow : kMedium;
+        f.log_scale = base - 0.5 * std::log(kTwoPi * s2);
+        f.h1 = 1 / (2 * s2);
+    }
     return f;
 }
 
-double Network::heading_density(const FlatArc& a, double theta)
+double Network::arc_value(const FlatArc& a, double r2, double theta, double log_token, double log_floor)
 {
-    double d = std::remainder(theta - a.mu, kTwoPi);
-    if (a.fourier) {
+    // theta and mu both lie in (-pi, pi]: one correction folds the difference.
+    double d = theta - a.mu;
+    if (d > kPi) {
+        d -= kTwoPi;
+    } else if (d <= -kPi) {
+        d += kTwoPi;
+    }
+    const double g = log_token + a.log_scale - 0.5 * r2;
+    if (a.kind == kFourier) {
+        if (g + kLogFourierMax < log_floor) {
+            return 0;
+        }
         const double c1 = std::cos(d);
         const double c2 = 2 * c1 * c1 - 1;
         const double c3 = c1 * (2 * c2 - 1);
-        return (1 + 2 * (a.rho1 * c1 + a.rho2 * c2 + a.rho3 * c3)) / kTwoPi;
+        return std::exp(g) * (1 + 2 * (a.h1 * c1 + a.h2 * c2 + a.h3 * c3));
     }
-    if (d <= -kPi) {
-        d += kTwoPi;
+    const double x0 = g - d * d * a.h1;
+    if (x0 + kLn2 < log_floor && a.kind == kNarrow) {
+        // The k = 0 term is the larger of the two kept ones (|d| <= pi <= |e1|).
+        return 0;
     }
-    // Same terms as WrappedNormal::density: k = 0, both k = +-1, and k = +-2 on d's side.
     const double e1 = d > 0 ? d - kTwoPi : d + kTwoPi;
-    const double e2 = d > 0 ? d + kTwoPi : d - kTwoPi;
-    const double e3 = d > 0 ? d - 2 * kTwoPi : d + 2 * kTwoPi;
-    return a.coef * (std::exp(-d * d * a.inv2s2) + std::exp(-e1 * e1 * a.inv2s2) + std::exp(-e2 * e2 * a.inv2s2) +
-                     std::exp(-e3 * e3 * a.inv2s2));
+    double v = std::exp(x0) + std::exp(g - e1 * e1 * a.h1);
+    if (a.kind == kMedium) {
+        const double e2 = d > 0 ? d + kTwoPi : d - kTwoPi;
+        const double e3 = d > 0 ? d - 2 * kTwoPi : d + 2 * kTwoPi;
+        v += std::exp(g - e2 * e2 * a.h1) + std::exp(g - e3 * e3 * a.h1);
+    }
+    return v;
 }
 
 Network::Network(const std::vector<const ProgramModel*>& models, NetworkOptions options) : options_(options)
@@ -95,7 +116,15 @@ void Network::step(const Observation& o)
     double best_r2 = std::numeric_limits<double>::infinity();
     double psi = 0;
     const double eps = options_.epsilon;
-    auto pass = [&](const FlatArc& a, double token, double& into) {
+    double theta = std::remainder(o.theta, kTwoPi);
+    if (theta <= -kPi) {
+        theta += kTwoPi;
+    }
+    const double log_eps = std::log(eps);
+    // Token times a_ij b_ij(o), computed from ln(token) so that nothing passes through
+    // subnormal numbers: a product below epsilon (in particular one that underflows)
+    // becomes epsilon.
+    auto pass = [&](const FlatArc& a, double token, double log_token, double& into) {
         const double dx = o.x - a.mx, dy = o.y - a.my;
         const double r2 = a.i00 * dx * dx + 2 * a.i01 * dx * dy + a.i11 * dy * dy;
         if (r2 < best_r2) {
@@ -105,25 +134,23 @@ void Network::step(const Observation& o)
         if (token <= 0) {
             return;
         }
-        double v = token * std::exp(a.log_scale - 0.5 * r2);
-        if (v > 0) {
-            v *= heading_density(a, o.theta);
-        }
-        if (!(v > 0)) {
+        double v = arc_value(a, r2, theta, log_token, log_eps);
+        if (!(v >= eps)) {
             v = eps;
         }
         into = std::max(into, v);
     };
     for (std::size_t i = 1; i < n; ++i) {
         const double tok = tokens_[i];
-        pass(self_[i], tok, scratch_[i]);
+        const double lt = tok > 0 ? std::log(tok) : 0.0;
+        pass(self_[i], tok, lt, scratch_[i]);
         if (has_next_[i]) {
-            pass(next_[i], tok, scratch_[i + 1]);
+            pass(next_[i], tok, lt, scratch_[i + 1]);
         }
     }
     if (n > 1) {
         const double g = tokens_[0] * psi / static_cast<double>(names_.size() + 1);
-        const double v = g > 0 || tokens_[0] <= 0 ? g : eps;
+        const double v = g >= eps || tokens_[0] <= 0 ? g : eps;
         scratch_[0] = std::max(scratch_[0], v);
         for (std::size_t p = 0; p < names_.size(); ++p) {
             scratch_[offset_[p]] = std::max(scratch_[offset_[p]], v);

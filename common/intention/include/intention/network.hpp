@@ -9,7 +9,8 @@
 // the garbage state; anything else leaves s00 the most likely state.
 //
 // step() is Figure 16 as written: token passing in the linear domain; a token that is
-// positive but whose product underflows to 0 becomes epsilon; one token per state
+// positive but whose product underflows -- falls below epsilon, so that no subnormal
+// number is ever computed -- becomes epsilon; one token per state
 // (the best); all tokens normalised to sum 1 after every observation; the best state
 // reported. Tokens of states never reached stay exactly 0.
 //
@@ -60,15 +61,25 @@ public:
     uint64_t steps() const { return steps_; }
 
 private:
+    // One arc, laid out for the step loop. log_scale = ln a + ln N's normaliser + ln of
+    // the heading density's constant factor; the heading terms by kind: kNarrow
+    // (sigma^2 <= 1: k = 0 and the nearer k = +-1, the rest below 1e-17 relative),
+    // kMedium (1 < sigma^2 <= pi: also the other k = +-1 and the nearer k = +-2),
+    // kFourier (sigma^2 > pi: p = 1..3 with h1..h3 = rho^(p^2)).
+    enum Kind : uint8_t { kNarrow, kMedium, kFourier };
     struct FlatArc {
         double mx, my, i00, i01, i11;
-        double log_scale;  // ln a + ln(1 / (2 pi sqrt|Sigma|))
+        double log_scale;
         double psi;
-        double mu, coef, inv2s2, rho1, rho2, rho3;
-        bool fourier;
+        double mu;
+        double h1, h2, h3;  // kNarrow / kMedium: h1 = 1 / (2 sigma^2)
+        Kind kind;
     };
     static FlatArc flatten(const Arc& a);
-    static double heading_density(const FlatArc& a, double theta);
+    // token * a_ij * b_ij(o) for an arc, given ln(token), o's squared Mahalanobis
+    // distance r2 to it and its heading theta in (-pi, pi]; 0 when it is surely below
+    // exp(log_floor).
+    static double arc_value(const FlatArc& a, double r2, double theta, double log_token, double log_floor);
 
     NetworkOptions options_;
     std::vector<std::string> names_;

@@ -1,0 +1,328 @@
+// pbi-bench-intention [--quick] [--seed N]
+//   BENCH intention_step_<P> N ms            one observation through lambda_net of P programs
+//                                             (10 states each: 8 Gotos + start + end), one core
+//   BENCH intention_step_per_state N ns       slope of step time against states (linear fit)
+//   BENCH intention_step_linearity N          largest / smallest time per state, sizes >= 100
+//   BENCH intention_first_suggestion_p50 N obs  5 Hz observations from the start of a hand
+//                                             drive of a stored program to its first suggestion
+//   BENCH intention_suggested N %             hand drives of a stored program that got it suggested
+//   BENCH intention_wrong_first N %           hand drives whose first suggestion named another program
+//   BENCH intention_false_per_min N /min      suggestions during random driving (none is right)
+// Quality runs on the real simulator in deploy/worlds/lab.world with libraries of random
+// Goto programs (3 Gotos each from home), every program executed 3 times to build its
+// model through intention::Monitor, exactly as pbi-interpret does.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include <CLI/CLI.hpp>
+#include <pbi_idl/parameters.hpp>
+
+#include "intention/monitor.hpp"
+#include "intention/network.hpp"
+#include "intention/simulate.hpp"
+
+using namespace pbi;
+using namespace pbi::intention;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// A program of straight drives through random waypoints in a 20 m x 20 m area, its model
+// built from two synthetic executions at 0.5 m/s, 5 Hz, with noise.
+ProgramModel synthetic_program(const std::string& name, int gotos, std::mt19937_64& rng)
+{
+    std::uniform_real_distribution<double> u(0.0, 20.0);
+    std::normal_distribution<double> g(0.0, 0.05);
+    std::vector<std::array<double, 2>> pts = {{u(rng), u(rng)}};
+    std::vector<msg::PrimitiveCall> calls;
+    for (int i = 0; i < gotos; ++i) {
+        pts.push_back({u(rng), u(rng)});
+        calls.push_back(goto_call(pts.back()[0], pts.back()[1]));
+    }
+    std::vector<Execution> ex;
+    for (int r = 0; r < 2; ++r) {
+        Execution e;
+        double t = 0;
+        e.poses.push_back({t, pts[0][0], pts[0][1], 0});
+        for (std::size_t i = 1; i < pts.size(); ++i) {
+            const double dx = pts[i][0] - pts[i - 1][0], dy = pts[i][1] - pts[i - 1][1];
+            const double th = std::atan2(dy, dx);
+            const int steps = std::max(2, static_cast<int>(std::hypot(dx, dy) / 0.1));
+            ActionSpan span{t + 0.1, 0};
+            for (int s = 1; s <= steps; ++s) {
+                t += 0.2;
+                const double f = static_cast<double>(s) / steps;
+                e.poses.push_back({t, pts[i - 1][0] + f * dx + g(rng), pts[i - 1][1] + f * dy + g(rng), th + g(rng)});
+            }
+            span.end = t;
+            e.actions.push_back(span);
+            t += 0.2;
+        }
+        ex.push_back(e);
+    }
+    auto m = ProgramModel::build(name, calls, ex);
+    if (!m) {
+        std::fprintf(stderr, "%s\n", m.error().message.c_str());
+        std::exit(1);
+    }
+    return *m;
+}
+
+struct StepResult {
+    std::size_t programs, states;
+    double ms;
+};
+
+StepResult bench_step(std::size_t programs, int steps, uint64_t seed)
+{
+    std::mt19937_64 rng(seed + programs);
+    std::vector<ProgramModel> models;
+    models.reserve(programs);
+    for (std::size_t p = 0; p < programs; ++p) {
+        models.push_back(synthetic_program("p" + std::to_string(p), 8, rng));
+    }
+    std::vector<const ProgramModel*> ptrs;
+    for (const auto& m : models) {
+        ptrs.push_back(&m);
+    }
+    Network net(ptrs);
+    // A wandering observation sequence over the same area.
+    std::vector<Observation> obs;
+    double x = 10, y = 10, th = 0;
+    std::normal_distribution<double> g(0.0, 0.3);
+    for (int i = 0; i < steps; ++i) {
+        th += g(rng);
+        x = std::clamp(x + 0.1 * std::cos(th), 0.0, 20.0);
+        y = std::clamp(y + 0.1 * std::sin(th), 0.0, 20.0);
+        obs.push_back({0.2 * i, x, y, th});
+    }
+    for (int i = 0; i < std::min(steps, 20); ++i) {  // warm up
+        net.step(obs[static_cast<std::size_t>(i)]);
+    }
+    const auto t0 = Clock::now();
+    std::size_t sink = 0;
+    for (const auto& o : obs) {
+        net.step(o);
+        sink += net.best();
+    }
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / steps;
+    if (sink == 0xFFFFFFFF) {
+        std::printf(" ");
+    }
+    return {programs, net.state_count(), ms};
+}
+
+struct Quality {
+    std::vector<double> first;  // observations to the first right suggestion
+    int drives = 0, suggested = 0, wrong_first = 0;
+    double random_minutes = 0;
+    int random_suggestions = 0;
+};
+
+void quality(const robot::World& world, int library, int drives, double random_minutes, uint64_t seed, Quality& q)
+{
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> ux(world.room.min.x + 0.4, world.room.max.x - 0.4),
+        uy(world.room.min.y + 0.4, world.room.max.y - 0.4);
+    auto free_point = [&] {
+        for (;;) {
+            const robot::Vec2 p{ux(rng), uy(rng)};
+            if (world.clearance(p) > 0.45 && p.norm() > 1.0) {
+                return p;
+            }
+        }
+    };
+    std::map<std::string, std::vector<msg::PrimitiveCall>> lib;
+    for (int p = 0; p < library; ++p) {
+        std::vector<msg::PrimitiveCall> calls;
+        for (int k = 0; k < 3; ++k) {
+            const auto v = free_point();
+            calls.push_back(goto_call(v.x, v.y));
+        }
+        lib["prog" + std::to_string(p)] = calls;
+    }
+    Monitor m;
+    m.set_library(lib);
+    double clock = 0;
+    uint64_t run_seed = seed * 1000;
+    auto shifted = [&](Execution e) {
+        for (auto& o : e.poses) {
+            o.t += clock;
+        }
+        for (auto& a : e.actions) {
+            a.start += clock;
+            a.end += clock;
+        }
+        clock = e.poses.back().t + 1;
+        return e;
+    };
+    for (const auto& [name, calls] : lib) {
+        for (int r = 0; r < 3; ++r) {
+            RunOptions o;
+            o.seed = ++run_seed;
+            o.require_success = false;
+            auto e = run_program(world, calls, o);
+            if (!e) {
+                continue;  // an unreachable goal: that execution is not recorded
+            }
+            Execution ex = shifted(*e);
+            m.program_started(name, ex.poses.front().t);
+            for (const auto& obs : ex.poses) {
+                m.observe(obs);
+            }
+            if (auto ok = m.program_ended(name, ex); !ok) {
+                std::fprintf(stderr, "%s\n", ok.error().message.c_str());
+            }
+        }
+    }
+    // Hand drives: the first two Gotos of a stored program, no program started.
+    int d = 0;
+    for (const auto& [name, calls] : lib) {
+        if (d++ >= drives) {
+            break;
+        }
+        m.user_activity();
+        RunOptions o;
+        o.seed = ++run_seed;
+        o.require_success = false;
+        auto e = run_program(world, {calls[0], calls[1]}, o);
+        if (!e) {
+            continue;
+        }
+        const Execution ex = shifted(*e);
+        ++q.drives;
+        int ticks = 0;
+        bool first_seen = false, right = false;
+        for (const auto& obs : ex.poses) {
+            auto t = m.observe(obs);
+            if (!t) {
+                continue;
+            }
+            ++ticks;
+            if (t->suggestion && !right) {
+                if (t->suggestion->program == name) {
+                    right = true;
+                    q.first.push_back(ticks);
+                } else if (!first_seen) {
+                    ++q.wrong_first;
+                }
+                first_seen = true;
+            }
+        }
+        q.suggested += right ? 1 : 0;
+    }
+    // Random driving from random places: every suggestion is false.
+    const int segments = std::max(1, static_cast<int>(random_minutes));
+    for (int s = 0; s < segments; ++s) {
+        m.user_activity();
+        RunOptions o;
+        o.seed = ++run_seed;
+        const auto p = free_point();
+        o.start = {p.x, p.y, 0};
+        auto e = random_drive(world, 60 * random_minutes / segments, o);
+        if (!e) {
+            continue;
+        }
+        const Execution ex = shifted(*e);
+        for (const auto& obs : ex.poses) {
+            if (auto t = m.observe(obs); t && t->suggestion) {
+                ++q.random_suggestions;
+            }
+        }
+        q.random_minutes += (ex.poses.back().t - ex.poses.front().t) / 60;
+    }
+}
+
+double percentile(std::vector<double> v, double p)
+{
+    if (v.empty()) {
+        return NAN;
+    }
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"pbi-bench-intention: intention recognition speed and suggestion quality"};
+    bool quick = false;
+    uint64_t seed = 1;
+    app.add_flag("--quick", quick, "a few seconds instead of the full run");
+    app.add_option("--seed", seed, "seed of the random libraries");
+    CLI11_PARSE(app, argc, argv);
+
+    std::vector<std::size_t> sizes = {10, 100, 1000, 10000};
+    std::printf("%10s %10s %14s %14s\n", "programs", "states", "ms/step", "ns/state");
+    std::vector<StepResult> rs;
+    for (std::size_t p : sizes) {
+        const int steps = quick ? (p >= 10000 ? 20 : 100) : (p >= 10000 ? 300 : 2000);
+        rs.push_back(bench_step(p, steps, seed));
+        const auto& r = rs.back();
+        std::printf("%10zu %10zu %14.4f %14.1f\n", r.programs, r.states, r.ms, 1e6 * r.ms / static_cast<double>(r.states));
+    }
+    // Least-squares slope of ms against states; linearity = the largest over the smallest
+    // time per state for the sizes >= 100 (at 10 programs fixed costs dominate): 1 is
+    // exactly linear.
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& r : rs) {
+        const double x = static_cast<double>(r.states);
+        sx += x;
+        sy += r.ms;
+        sxx += x * x;
+        sxy += x * r.ms;
+    }
+    const double n = static_cast<double>(rs.size());
+    const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    double lo = INFINITY, hi = 0;
+    for (const auto& r : rs) {
+        if (r.programs >= 100) {
+            const double per = r.ms / static_cast<double>(r.states);
+            lo = std::min(lo, per);
+            hi = std::max(hi, per);
+        }
+    }
+    const double worst = hi / lo;
+
+    auto world = robot::load_world(std::string(PBI_SOURCE_DIR) + "/deploy/worlds/lab.world");
+    if (!world) {
+        std::fprintf(stderr, "%s\n", world.error().message.c_str());
+        return 1;
+    }
+    Quality q;
+    const std::vector<int> libraries = quick ? std::vector<int>{5} : std::vector<int>{5, 10, 20};
+    std::printf("\n%10s %8s %10s %12s %12s %14s\n", "library", "drives", "suggested", "first p50", "wrong first",
+                "false /min");
+    for (int lib : libraries) {
+        Quality one;
+        quality(*world, lib, quick ? 3 : lib, quick ? 1.0 : 5.0, seed + static_cast<uint64_t>(lib), one);
+        std::printf("%10d %8d %9.0f%% %8.0f obs %11.0f%% %14.2f\n", lib, one.drives,
+                    one.drives ? 100.0 * one.suggested / one.drives : 0.0, percentile(one.first, 0.5),
+                    one.drives ? 100.0 * one.wrong_first / one.drives : 0.0,
+                    one.random_minutes > 0 ? one.random_suggestions / one.random_minutes : 0.0);
+        q.first.insert(q.first.end(), one.first.begin(), one.first.end());
+        q.drives += one.drives;
+        q.suggested += one.suggested;
+        q.wrong_first += one.wrong_first;
+        q.random_minutes += one.random_minutes;
+        q.random_suggestions += one.random_suggestions;
+    }
+    std::printf("\n");
+    for (const auto& r : rs) {
+        std::printf("BENCH intention_step_%zu %.4f ms\n", r.programs, r.ms);
+    }
+    std::printf("BENCH intention_step_per_state %.2f ns\n", b * 1e6);
+    std::printf("BENCH intention_step_linearity %.3f ratio\n", worst);
+    std::printf("BENCH intention_first_suggestion_p50 %.0f obs\n", percentile(q.first, 0.5));
+    std::printf("BENCH intention_suggested %.1f %%\n", q.drives ? 100.0 * q.suggested / q.drives : 0.0);
+    std::printf("BENCH intention_wrong_first %.1f %%\n", q.drives ? 100.0 * q.wrong_first / q.drives : 0.0);
+    std::printf("BENCH intention_false_per_min %.2f /min\n",
+                q.random_minutes > 0 ? q.random_suggestions / q.random_minutes : 0.0);
+    return 0;
+}
