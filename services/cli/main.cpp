@@ -13,6 +13,9 @@
 #ifdef PBI_HAVE_RECORD_VERBS
 #include "record_verbs.hpp"
 #endif
+#ifdef PBI_HAVE_PROGRAM_VERBS
+#include "program_verbs.hpp"
+#endif
 
 int main(int argc, char** argv)
 {
@@ -32,6 +35,9 @@ int main(int argc, char** argv)
 #endif
 #ifdef PBI_HAVE_RECORD_VERBS
     pbi::cli::add_record_verbs(app, config, exit_code);
+#endif
+#ifdef PBI_HAVE_PROGRAM_VERBS
+    pbi::cli::add_program_verbs(app, config, exit_code);
 #endif
     // The bus settings are read before any verb's callback runs.
     app.parse_complete_callback([&] {

@@ -4,6 +4,6 @@
 if(TARGET pbi-interpret AND TARGET pbi-arbiter AND TARGET pbi-robot)
   pbi_test(interpret_process_test SOURCES interpret_process_test.cpp
     DEPS pbi_test_support pbi::bus pbi::store LABELS integration TIMEOUT 240)
-  add_dependencies(interpret_process_test pbi-interpret pbi-arbiter pbi-robot)
+  add_dependencies(interpret_process_test pbi-interpret pbi-arbiter pbi-robot pbi)
   target_compile_definitions(interpret_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -441,6 +441,48 @@ TEST_F(InterpretProcess, ProgramCommandsChangeTheFileAndTheLibraryTopic)
     EXPECT_TRUE(store::ProgramLibrary::read(dir_ / "programs.pb").empty());
 }
 
+// `pbi program list|show|delete|rename` against the running pbi-interpret.
+TEST_F(InterpretProcess, PbiProgramVerbs)
+{
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    for (const std::string name : {"one", "two"}) {
+        msg::ProgramCommand c;
+        c.command_id("save-" + name);
+        c.action(msg::PROGRAM_SAVE);
+        c.source("test");
+        msg::Program p;
+        p.name(name);
+        p.robot_kind("mobile-vacuum");
+        p.primitives({msg::primitive_call("Goto", {msg::point_parameter("position", 1.5, -0.25)}),
+                      msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})});
+        c.target(p);
+        ASSERT_TRUE(commands_->write(c));
+        ASSERT_TRUE(interpretations_.wait([&](const msg::Interpretation& i) { return i.command_id() == "save-" + name; }));
+    }
+    auto run = [&](const std::string& args) {
+        Process p({"/bin/sh", "-c", bin_dir() + "/pbi program " + args + " 2>&1"}, env_);
+        std::vector<std::string> lines;
+        while (auto l = p.read_line(20s)) {
+            lines.push_back(*l);
+        }
+        const auto code = p.wait(20s);
+        lines.push_back("exit " + (code ? std::to_string(*code) : std::string("?")));
+        return lines;
+    };
+    using V = std::vector<std::string>;
+    EXPECT_EQ(run("list"), (V{"one rev 1 primitives 2 kind mobile-vacuum author test",
+                              "two rev 1 primitives 2 kind mobile-vacuum author test", "exit 0"}));
+    EXPECT_EQ(run("show one"), (V{"one rev 1 kind mobile-vacuum author test", "  1. Goto (1.50, -0.25)", "  2. Vacuum on", "exit 0"}));
+    EXPECT_EQ(run("show nine"), (V{"pbi program show: no program 'nine' (the library has: one, two)", "exit 1"}));
+    EXPECT_EQ(run("rename one kitchen"), (V{"renamed program one to kitchen rev 2", "exit 0"}));
+    EXPECT_EQ(run("rename two kitchen"), (V{"pbi program rename two: rename 'two': a program 'kitchen' exists", "exit 1"}));
+    EXPECT_EQ(run("delete nine"), (V{"pbi program delete nine: no program 'nine'", "exit 1"}));
+    EXPECT_EQ(run("delete two"), (V{"deleted program two", "exit 0"}));
+    EXPECT_EQ(run("list --file " + (dir_ / "programs.pb").string()),
+              (V{"kitchen rev 2 primitives 2 kind mobile-vacuum author test", "exit 0"}));
+    EXPECT_EQ(run("list"), (V{"kitchen rev 2 primitives 2 kind mobile-vacuum author test", "exit 0"}));
+}
+
 TEST_F(InterpretProcess, YesAnswersTheSuggestion)
 {
     ASSERT_NO_FATAL_FAILURE(start_interpret());
