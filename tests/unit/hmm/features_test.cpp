@@ -6,7 +6,7 @@
 namespace pbi::hmm {
 namespace {
 
-TEST(Features, DeltasFollowHtksRegressionFormulaWithRepeatedEdges) {
+TEST(HmmFeatures, DeltasFollowHtksRegressionFormulaWithRepeatedEdges) {
   Eigen::MatrixXd x(1, 5);
   x << 0, 1, 4, 9, 16;
   // window 1: d_t = (x_{t+1} - x_{t-1}) / 2, edges repeated.
@@ -20,7 +20,7 @@ TEST(Features, DeltasFollowHtksRegressionFormulaWithRepeatedEdges) {
   EXPECT_NEAR(deltas(x, 2)(0, 0), 0.9, 1e-12);
 }
 
-TEST(Features, NormalisationAndRelativePoints) {
+TEST(HmmFeatures, NormalisationAndRelativePoints) {
   // Two 3-D points over 2 frames.
   Eigen::MatrixXd x(6, 2);
   x << 1, 3,   // p0.x
@@ -50,7 +50,7 @@ TEST(Features, NormalisationAndRelativePoints) {
   EXPECT_NEAR(g(17, 0), -2.0, 1e-12);     // p1.z - p0.z is 1, -3: d = (-3 - 1) / 2
 }
 
-TEST(Features, SpecsRoundTripAndBadSpecsAreNamed) {
+TEST(HmmFeatures, SpecsRoundTripAndBadSpecsAreNamed) {
   for (const char* s : {"pos,norm=none", "pos+d1,norm=centre,w=2", "pos+rel+d1+d2,norm=z,w=3", "d1,norm=none,w=2",
                         "rel+d1,norm=centre,w=2,ds=0.5"}) {
     auto o = parse_features(s);

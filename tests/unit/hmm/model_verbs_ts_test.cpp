@@ -98,6 +98,14 @@ TEST(ModelVerbsTs, TrainAndEvaluateFromTsFiles) {
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(run({"model", "train", "--ts", tr, "--data", d.string(), "--out", m}), 1);
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "pbi model train: --ts replaces --data, --manifest and --dict\n");
+  // A manifest corpus: each file must hold one labelled example.
+  const std::string g = (d / "gen").string();
+  ASSERT_EQ(run({"model", "generate", "--out", g, "--sentences", "3", "--dim", "2", "--seed", "1"}), 0);
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(run({"model", "evaluate", "--model", m, "--data", g, "--manifest", g + "/manifest.txt"}), 1);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("isolated evaluation needs one label per file, found"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   fs::remove_all(d);
 }
 
