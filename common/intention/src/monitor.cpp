@@ -148,6 +148,15 @@ void Monitor::user_activity()
     episode_program_.clear();
 }
 
+void Monitor::reset_recognition()
+{
+    network_->reset();
+    best_program_ = -2;
+    run_length_ = 0;
+    episode_program_.clear();
+    clear_suppression();
+}
+
 const ProgramModel* Monitor::model(const std::string& name) const
 {
     auto it = programs_.find(name);
@@ -221,7 +230,7 @@ std::optional<Tick> Monitor::observe(const Observation& o)
     const auto& entry = programs_.at(name);
     const uint32_t k = net.index_in_program(best);
     const std::size_t n = entry.primitives.size();
-    if (k < 1 || k > n || entry.running || name == declined_ || run_length_ < config_.min_steps) {
+    if (k < 1 + config_.min_state || k > n || entry.running || name == declined_ || run_length_ < config_.min_steps) {
         return out;
     }
     double confidence = 0;

@@ -2,7 +2,9 @@
 //   BENCH intention_step_<P> N ms            one observation through lambda_net of P programs
 //                                             (10 states each: 8 Gotos + start + end), one core
 //   BENCH intention_step_per_state N ns       slope of step time against states (linear fit)
-//   BENCH intention_step_linearity N          largest / smallest time per state, sizes >= 100
+//   BENCH intention_step_linearity N          largest / smallest time per state, sizes >= 1000
+// The quality figures are for the Monitor's default rule (min_state 1: the first primitive
+// done); the table shows min_state 0 too.
 //   BENCH intention_first_suggestion_p50 N obs  5 Hz observations from the start of a hand
 //                                             drive of a stored program to its first suggestion
 //   BENCH intention_suggested N %             hand drives of a stored program that got it suggested
@@ -16,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <random>
 
@@ -124,7 +127,8 @@ struct Quality {
     int random_suggestions = 0;
 };
 
-void quality(const robot::World& world, int library, int drives, double random_minutes, uint64_t seed, Quality& q)
+void quality(const robot::World& world, int library, int drives, double random_minutes, uint64_t seed,
+             const MonitorConfig& config, Quality& q)
 {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> ux(world.room.min.x + 0.4, world.room.max.x - 0.4),
@@ -146,7 +150,7 @@ void quality(const robot::World& world, int library, int drives, double random_m
         }
         lib["prog" + std::to_string(p)] = calls;
     }
-    Monitor m;
+    Monitor m(config);
     m.set_library(lib);
     double clock = 0;
     uint64_t run_seed = seed * 1000;
@@ -186,7 +190,7 @@ void quality(const robot::World& world, int library, int drives, double random_m
         if (d++ >= drives) {
             break;
         }
-        m.user_activity();
+        m.reset_recognition();  // each drive is a new simulation starting at home
         RunOptions o;
         o.seed = ++run_seed;
         o.require_success = false;
@@ -210,6 +214,11 @@ void quality(const robot::World& world, int library, int drives, double random_m
                     q.first.push_back(ticks);
                 } else if (!first_seen) {
                     ++q.wrong_first;
+                    if (std::getenv("PBI_BENCH_VERBOSE")) {
+                        std::printf("  drive of %s: first suggestion %s state %u confidence %.2f at obs %d\n",
+                                    name.c_str(), t->suggestion->program.c_str(), t->suggestion->state,
+                                    t->suggestion->confidence, ticks);
+                    }
                 }
                 first_seen = true;
             }
@@ -219,7 +228,7 @@ void quality(const robot::World& world, int library, int drives, double random_m
     // Random driving from random places: every suggestion is false.
     const int segments = std::max(1, static_cast<int>(random_minutes));
     for (int s = 0; s < segments; ++s) {
-        m.user_activity();
+        m.reset_recognition();
         RunOptions o;
         o.seed = ++run_seed;
         const auto p = free_point();
@@ -268,8 +277,8 @@ int main(int argc, char** argv)
         std::printf("%10zu %10zu %14.4f %14.1f\n", r.programs, r.states, r.ms, 1e6 * r.ms / static_cast<double>(r.states));
     }
     // Least-squares slope of ms against states; linearity = the largest over the smallest
-    // time per state for the sizes >= 100 (at 10 programs fixed costs dominate): 1 is
-    // exactly linear.
+    // time per state for the sizes >= 1000: 1 is
+    // exactly linear. (Below 1,000 programs the per-step fixed costs still show.)
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (const auto& r : rs) {
         const double x = static_cast<double>(r.states);
@@ -282,7 +291,7 @@ int main(int argc, char** argv)
     const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
     double lo = INFINITY, hi = 0;
     for (const auto& r : rs) {
-        if (r.programs >= 100) {
+        if (r.programs >= 1000) {
             const double per = r.ms / static_cast<double>(r.states);
             lo = std::min(lo, per);
             hi = std::max(hi, per);
@@ -297,21 +306,27 @@ int main(int argc, char** argv)
     }
     Quality q;
     const std::vector<int> libraries = quick ? std::vector<int>{5} : std::vector<int>{5, 10, 20};
-    std::printf("\n%10s %8s %10s %12s %12s %14s\n", "library", "drives", "suggested", "first p50", "wrong first",
-                "false /min");
-    for (int lib : libraries) {
-        Quality one;
-        quality(*world, lib, quick ? 3 : lib, quick ? 1.0 : 5.0, seed + static_cast<uint64_t>(lib), one);
-        std::printf("%10d %8d %9.0f%% %8.0f obs %11.0f%% %14.2f\n", lib, one.drives,
-                    one.drives ? 100.0 * one.suggested / one.drives : 0.0, percentile(one.first, 0.5),
-                    one.drives ? 100.0 * one.wrong_first / one.drives : 0.0,
-                    one.random_minutes > 0 ? one.random_suggestions / one.random_minutes : 0.0);
-        q.first.insert(q.first.end(), one.first.begin(), one.first.end());
-        q.drives += one.drives;
-        q.suggested += one.suggested;
-        q.wrong_first += one.wrong_first;
-        q.random_minutes += one.random_minutes;
-        q.random_suggestions += one.random_suggestions;
+    std::printf("\n%10s %10s %8s %10s %12s %12s %14s\n", "min_state", "library", "drives", "suggested", "first p50",
+                "wrong first", "false /min");
+    Quality q0;
+    for (uint32_t min_state : {0u, 1u}) {
+        MonitorConfig config;
+        config.min_state = min_state;
+        for (int lib : libraries) {
+            Quality one;
+            quality(*world, lib, quick ? 3 : lib, quick ? 1.0 : 5.0, seed + static_cast<uint64_t>(lib), config, one);
+            std::printf("%10u %10d %8d %9.0f%% %8.0f obs %11.0f%% %14.2f\n", min_state, lib, one.drives,
+                        one.drives ? 100.0 * one.suggested / one.drives : 0.0, percentile(one.first, 0.5),
+                        one.drives ? 100.0 * one.wrong_first / one.drives : 0.0,
+                        one.random_minutes > 0 ? one.random_suggestions / one.random_minutes : 0.0);
+            Quality& acc = min_state == config.min_state && min_state == MonitorConfig{}.min_state ? q : q0;
+            acc.first.insert(acc.first.end(), one.first.begin(), one.first.end());
+            acc.drives += one.drives;
+            acc.suggested += one.suggested;
+            acc.wrong_first += one.wrong_first;
+            acc.random_minutes += one.random_minutes;
+            acc.random_suggestions += one.random_suggestions;
+        }
     }
     std::printf("\n");
     for (const auto& r : rs) {

@@ -16,7 +16,7 @@
 // log delta per state, best state) and, sometimes, a Suggestion.
 //
 // Suggestion rule: the best state lies in program P, on one of P's primitives (not its
-// start or end state); P is not running; P's share of the normalised tokens (the
+// start or end state) at index min_state or later; P is not running; P's share of the normalised tokens (the
 // confidence) is at least min_confidence; and P has held the best state for
 // min_steps consecutive ticks. A suggestion is issued once for such an episode and again
 // (same id) whenever the matched primitive advances; the episode ends when other states
@@ -50,6 +50,11 @@ struct MonitorConfig {
     double sample_period = 0.2;   // s: recognition runs at 5 Hz (thesis 6.2), whatever the pose rate
     int min_steps = 10;           // ticks a program must hold the best state before it is suggested
     double min_confidence = 0.5;  // 0..1, the program's share of the tokens
+    // The primitive (0-based) that must be under way before a program is suggested: 1 =
+    // the user has done the first one. Every program starts from home, so the first
+    // primitives look alike (pbi-bench-intention: with 0, most first suggestions name the
+    // wrong program).
+    uint32_t min_state = 1;
     ModelOptions model;           // floors of the densities
     NetworkOptions network;
 };
@@ -104,6 +109,9 @@ public:
     // until the episode ends (program_started usually follows).
     void accept(const std::string& suggestion_id);
     void user_activity();
+    // Tokens back to s00 and the suggestion episode forgotten, models kept: for a jump of
+    // the pose (a relocalisation, a new simulation) that no motion explains.
+    void reset_recognition();
 
     const ProgramModel* model(const std::string& name) const;
     const Network& network() const { return *network_; }
