@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "app/shutdown.hpp"
+#include "fixture_verbs.hpp"
 #include "bus/bus.hpp"
 #include "record/bus_bridge.hpp"
 #include "record/mcap.hpp"
@@ -45,6 +46,7 @@ struct Options {
     double start = 0;
     bool paused = false;
     bool stdin_control = false;
+    bool restamp = false;
     double wait_s = 3;
 };
 
@@ -271,6 +273,9 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
         }
     };
     record::BusReplaySink sink(bus, std::chrono::duration_cast<bus::Timeout>(std::chrono::duration<double>(o.wait_s)));
+    if (o.restamp) {
+        sink.restamp(o.fast ? 0 : o.rate);
+    }
     Reporting reporting(sink);
     record::SteadyReplayClock clock;
     record::ReplayOptions ro;
@@ -335,6 +340,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
 
 void add_record_verbs(CLI::App& pbi, bus::BusConfig& config, int& exit_code)
 {
+    add_fixture_verbs(pbi, exit_code);
     auto o = std::make_shared<Options>();
     auto* rec = pbi.add_subcommand("record", "Record topics into an MCAP file (Ctrl-C ends it, indexed)");
     rec->add_option("-o,--output", o->output, "File to write; split files get _001, _002, ...")->capture_default_str();
@@ -367,6 +373,8 @@ void add_record_verbs(CLI::App& pbi, bus::BusConfig& config, int& exit_code)
     rep->add_option("--start", o->start, "Skip this many seconds (state topics are still delivered)");
     rep->add_flag("--paused", o->paused, "Start paused (Enter resumes)");
     rep->add_flag("--stdin-control", o->stdin_control, "Enter on stdin pauses/resumes even when not a terminal");
+    rep->add_flag("--restamp", o->restamp,
+                  "Move the samples' time stamps to now (services that refuse stale samples)");
     rep->add_option("--wait", o->wait_s, "Seconds to wait for subscribers first")->capture_default_str();
     rep->callback([o, &config, &exit_code] { exit_code = replay_verb(config, *o); });
 }

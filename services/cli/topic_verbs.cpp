@@ -126,7 +126,7 @@ int echo(const bus::BusConfig& config, const TopicEntry& topic, long count, doub
 }
 
 int pub(const bus::BusConfig& config, const TopicEntry& topic, const std::string& fields, long count, double rate_hz,
-        double wait_s, bool keep)
+        double wait_s, long subscribers, bool keep)
 {
     nlohmann::ordered_json j;
     try {
@@ -149,9 +149,9 @@ int pub(const bus::BusConfig& config, const TopicEntry& topic, const std::string
     app::ShutdownSignal shutdown;
     bus::Participant bus(config);
     auto writer = bus.writer(topic.name.c_str(), topic.intent, *topic.ops);
-    if (!writer->wait_for_matched(1, seconds(wait_s))) {
-        std::fprintf(stderr, "pbi topic pub: %s: no subscriber within %.1f s; publishing anyway\n",
-                     topic.name.c_str(), wait_s);
+    if (!writer->wait_for_matched(static_cast<std::size_t>(subscribers), seconds(wait_s))) {
+        std::fprintf(stderr, "pbi topic pub: %s: fewer than %ld subscriber(s) within %.1f s; publishing anyway\n",
+                     topic.name.c_str(), subscribers, wait_s);
     }
     const auto period = seconds(rate_hz > 0 ? 1.0 / rate_hz : 0.0);
     auto next = bus::Clock::now();
@@ -196,6 +196,7 @@ void add_topic_verbs(CLI::App& pbi, bus::BusConfig& config, int& exit_code)
         long pub_count = 1;
         double pub_rate = 10;
         double pub_wait = 3;
+        long pub_subscribers = 1;
         bool pub_keep = false;
     };
     auto o = std::make_shared<Options>();
@@ -222,10 +223,14 @@ void add_topic_verbs(CLI::App& pbi, bus::BusConfig& config, int& exit_code)
     pub_cmd->add_option("-n,--count", o->pub_count, "How many times to publish it")->capture_default_str();
     pub_cmd->add_option("-r,--rate", o->pub_rate, "Samples per second when count > 1")->capture_default_str();
     pub_cmd->add_option("--wait", o->pub_wait, "Seconds to wait for a subscriber first")->capture_default_str();
+    pub_cmd->add_option("--subscribers", o->pub_subscribers,
+                        "Wait for this many subscribers (e.g. a service and a recorder)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1000));
     pub_cmd->add_flag("--keep", o->pub_keep, "Stay until Ctrl-C so late joiners get state topics");
     pub_cmd->callback([o, &config, &exit_code] {
         if (const TopicEntry* t = topic_or_error(o->topic, exit_code)) {
-            exit_code = pub(config, *t, o->fields, o->pub_count, o->pub_rate, o->pub_wait, o->pub_keep);
+            exit_code = pub(config, *t, o->fields, o->pub_count, o->pub_rate, o->pub_wait, o->pub_subscribers, o->pub_keep);
         }
     });
 }

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include <pbi_idl/pbi_reflect.hpp>
+
 namespace pbi::record {
 
 namespace {
@@ -20,7 +22,10 @@ const std::vector<BusTopic>& bus_topics()
     static const std::vector<BusTopic> all = [] {
         std::vector<BusTopic> t;
         bus::for_each_topic([&]<class T>(const bus::Topic<T>& topic) {
-            t.push_back(BusTopic{topic.name, topic.intent, &bus::type_ops<T>()});
+            t.push_back(BusTopic{topic.name, topic.intent, &bus::type_ops<T>(),
+                                 [](void* sample, const std::function<int64_t(int64_t)>& f) {
+                                     msg::map_times(*static_cast<T*>(sample), f);
+                                 }});
         });
         return t;
     }();
@@ -120,12 +125,26 @@ Status BusReplaySink::publish(const Channel& channel, const Message& message)
                              " at log time " + std::to_string(message.log_time) + ": not a valid " +
                              o.topic->ops->type_name + " (" + std::to_string(message.data.size()) + " bytes)");
     }
+    if (restamp_rate_) {
+        const auto log = static_cast<int64_t>(message.log_time);
+        if (first_wall_ns_ == 0) {
+            first_log_ns_ = log;
+            first_wall_ns_ = static_cast<int64_t>(wall_ns());
+        }
+        const double rate = *restamp_rate_ > 0 ? *restamp_rate_ : 1.0;
+        const int64_t log0 = first_log_ns_, wall0 = first_wall_ns_;
+        o.topic->map_times(o.sample->data, [=](int64_t t) {
+            return t == 0 ? 0 : wall0 + static_cast<int64_t>(static_cast<double>(t - log0) / rate);
+        });
+    }
     bus::Status st = o.writer->write(o.sample->data);
     if (!st) {
         return Status::error(channel.topic + ": " + st.message);
     }
     return {};
 }
+
+void BusReplaySink::restamp(double rate) { restamp_rate_ = rate; }
 
 std::string BusReplaySink::state_key(const Channel& channel, const Message& message)
 {

@@ -5,8 +5,10 @@
 // original writer put in them.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,8 @@ struct BusTopic {
     std::string name;
     bus::Intent intent;
     const bus::TypeOps* ops;
+    // msg::map_times for this topic's type: every TimeNs field t of `sample` becomes f(t).
+    void (*map_times)(void* sample, const std::function<int64_t(int64_t)>& f);
 };
 
 // Every PBI topic (bus::for_each_topic).
@@ -55,6 +59,17 @@ public:
     std::string state_key(const Channel& channel, const Message& message) override;
     // Waits for reliable writers' acknowledgements (before exiting); false at the timeout.
     bool wait_for_acknowledgments(bus::Timeout timeout);
+    // Moves every time stamp in the samples (TimeNs fields) to the replay's clock: the
+    // first message's log time becomes the wall time it is published at, later times
+    // follow at `rate` (0: as fast as possible, times keep their recorded spacing). For
+    // services that refuse stale samples or measure time from them. Call before run().
+    void restamp(double rate);
+    // After the first restamped message: its log time and the wall time it went out at.
+    std::optional<std::pair<int64_t, int64_t>> restamp_origin() const
+    {
+        if (first_wall_ns_ == 0) return std::nullopt;
+        return std::pair{first_log_ns_, first_wall_ns_};
+    }
 
 private:
     struct Out;
@@ -62,6 +77,9 @@ private:
     const bus::Timeout match_wait_;
     std::map<uint16_t, std::unique_ptr<Out>> out_;
     bool waited_ = false;
+    std::optional<double> restamp_rate_;
+    int64_t first_log_ns_ = 0;   // restamp: the first message's log time ...
+    int64_t first_wall_ns_ = 0;  // ... and the wall time it was published at
 };
 
 }  // namespace pbi::record
