@@ -166,6 +166,7 @@ void adapt(const AdaptArgs& a) {
   const std::string v = "adapt";
   const ModelSet base = need(v, load_models(a.model));
   auto corpus = need(v, load_corpus(a.data, a.manifest));
+  if (!base.front_end().empty()) corpus = make_features(corpus, need(v, parse_features(base.front_end())));
   MllrOptions o;
   o.max_classes = a.classes;
   o.min_occupancy = a.min_occupancy;
