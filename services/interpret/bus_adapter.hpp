@@ -4,6 +4,7 @@
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <variant>
 
@@ -43,6 +44,14 @@ public:
     void suggestion_response(const msg::SuggestionResponse& r) override;
     void program(const msg::Program& p) override;
     void program_removed(const std::string& name) override;
+    // The interpreter's kept adjustments go to the library keeper through this.
+    void save_program(const msg::Program& p) override
+    {
+        if (on_save) {
+            on_save(p);
+        }
+    }
+    std::function<void(const msg::Program&)> on_save;
     void flush(std::chrono::milliseconds timeout);
 
 private:

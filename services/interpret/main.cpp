@@ -69,6 +69,7 @@ void handle(Service& s, interpret_service::Inbound& item, int64_t now)
         s.keeper.on_command(*c, now);
         s.intention.on_library(s.keeper.library().programs());
     } else if (auto* a = std::get_if<msg::ArbitrationStatus>(&item)) {
+        s.interp.on_task_status(*a);
         s.intention.on_task_status(*a);
     } else {
         s.intention.on_robot_state(std::get<msg::RobotState>(item));
@@ -164,9 +165,20 @@ int main(int argc, char** argv)
         const std::size_t rules = semantics->rules().size();
         interpretation::Interpreter interp(std::move(*semantics), icfg, outputs);
         interpretation::LibraryKeeper keeper(*library, outputs, icfg.id_prefix + "c");
-        interp.set_program_lookup([&](const std::string& name) { return library->find(name) != nullptr; });
+        interp.set_program_lookup([&](const std::string& name) { return library->find(name); });
         auto intention = make_intention();
         Service service{interp, keeper, *intention};
+        uint64_t kept = 0;
+        outputs.on_save = [&](const msg::Program& p) {
+            msg::ProgramCommand c;
+            c.command_id(icfg.id_prefix + "keep-" + std::to_string(++kept));
+            c.stamp(now_ns());
+            c.action(msg::PROGRAM_SAVE);
+            c.target(p);
+            c.source("interpret");
+            keeper.on_command(c, now_ns());
+            intention->on_library(library->programs());
+        };
         keeper.publish_all();
         intention->on_library(library->programs());
         auto push = [&inbox](const auto& sample, const bus::SampleInfo& info) {

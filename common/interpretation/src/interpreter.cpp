@@ -295,6 +295,11 @@ void Interpreter::execute(const Rule& r, const std::string& robot, std::vector<m
     q.postcondition(r.postcondition);
     q.source(source);
     const std::string summary = describe(prims);
+    if (auto x = executions_.find(robot); x != executions_.end() && x->second.active && x->second.seen && r.task != "Stop") {
+        for (const auto& c : prims) {
+            x->second.adjustments.emplace_back(x->second.next, c);
+        }
+    }
     q.primitives(std::move(prims));
     out_.request(q);
     if (g) {
@@ -335,6 +340,9 @@ void Interpreter::programming(const Rule& r, const std::string& robot, const msg
         summary = "recording program " + name;
     } else if (r.action == Rule::Action::kFinishProgramming) {
         if (current.empty()) {
+            if (keep_adjustments(r, robot, s, name, now)) {
+                return;
+            }
             return refuse(robot, r.name, "'" + said + "' while no program is being recorded", &s, nullptr, now);
         }
         if (!name.empty() && name != current) {
@@ -349,7 +357,7 @@ void Interpreter::programming(const Rule& r, const std::string& robot, const msg
         if (name.empty()) {
             return refuse(robot, r.name, "'" + said + "' names no program", &s, nullptr, now);
         }
-        if (program_exists_ && !program_exists_(name)) {
+        if (find_program_ && !find_program_(name)) {
             return refuse(robot, r.name, "'" + said + "': no program '" + name + "' in the library", &s, nullptr, now);
         }
         q.action(msg::TASK_EXECUTE_PROGRAM);
@@ -358,12 +366,85 @@ void Interpreter::programming(const Rule& r, const std::string& robot, const msg
         summary = "execute program " + name;
     }
     q.request_id(next_id("r"));
+    if (q.action() == msg::TASK_EXECUTE_PROGRAM) {
+        Execution x;
+        x.program = name;
+        x.request_id = q.request_id();
+        executions_[robot] = std::move(x);
+    }
     out_.request(q);
     msg::Interpretation i = base(robot, r.name, &s, nullptr, now);
     i.understood(true);
     i.summary(summary);
     i.request_id(q.request_id());
     out_.interpretation(i);
+}
+
+bool Interpreter::keep_adjustments(const Rule& r, const std::string& robot, const msg::SpeechEvent& s,
+                                   const std::string& name, int64_t now)
+{
+    const auto it = executions_.find(robot);
+    if (it == executions_.end() || (!name.empty() && name != it->second.program)) {
+        return false;
+    }
+    const Execution& x = it->second;
+    const std::string said = utterance(s);
+    if (x.adjustments.empty()) {
+        refuse(robot, r.name, "'" + said + "': program " + x.program + " ran without adjustments, nothing to keep", &s,
+               nullptr, now);
+        return true;
+    }
+    const msg::Program* stored = find_program_ ? find_program_(x.program) : nullptr;
+    if (!stored) {
+        refuse(robot, r.name, "'" + said + "': program " + x.program + " is no longer in the library", &s, nullptr, now);
+        return true;
+    }
+    msg::Program p = *stored;
+    std::vector<msg::PrimitiveCall> prims;
+    const auto& old = stored->primitives();
+    for (std::size_t k = 0; k <= old.size(); ++k) {
+        for (const auto& [before, call] : x.adjustments) {
+            if (before == k || (k == old.size() && before > k)) {
+                prims.push_back(call);
+            }
+        }
+        if (k < old.size()) {
+            prims.push_back(old[k]);
+        }
+    }
+    p.primitives(prims);
+    p.author("voice");
+    msg::Interpretation i = base(robot, r.name, &s, nullptr, now);
+    i.understood(true);
+    i.summary("keeping " + std::to_string(x.adjustments.size()) + " adjustments of program " + x.program + ": " +
+              std::to_string(prims.size()) + " primitives");
+    out_.interpretation(i);
+    out_.save_program(p);  // the library answers "saved program one rev 2"
+    executions_.erase(it);
+    return true;
+}
+
+void Interpreter::on_task_status(const msg::ArbitrationStatus& s)
+{
+    const auto it = executions_.find(s.robot_id());
+    if (it == executions_.end() || !it->second.active) {
+        return;
+    }
+    Execution& x = it->second;
+    bool present = false;
+    for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
+        for (const msg::TaskSummary& t : *list) {
+            if (t.request_id() == x.request_id) {
+                present = true;
+                x.next = t.next_primitive();
+            }
+        }
+    }
+    if (present) {
+        x.seen = true;
+    } else if (x.seen) {
+        x.active = false;  // finished or dropped: later commands are not adjustments
+    }
 }
 
 void Interpreter::answer(const Rule& r, const std::string& robot, const msg::SpeechEvent& s, int64_t now)

@@ -3,7 +3,8 @@
 // bound parameters, robot), refusals are published with their reason, ProgramCommands
 // change the library file and topic, a malformed database exits 2 with one line. Then
 // thesis scenario 1's programming session with the real pbi-arbiter and pbi-robot:
-// "program one"; point + "go there" twice; "complete"; "execute program one".
+// "program one"; point + "go there" twice; "complete"; "execute program one"; a waive
+// during its execution kept as revision 2 by "complete program one".
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -150,11 +151,16 @@ protected:
         ASSERT_TRUE(library_sub_->wait_for_matched(1, 20s));
     }
 
+    std::string new_id(std::string prefix)
+    {
+        prefix += std::to_string(++seq_);
+        return prefix;
+    }
     // An utterance of `words` (0.3 s per word) that started `ago` seconds before now.
     msg::SpeechEvent say(const std::string& parse, const std::string& words, double ago = 0.6)
     {
         msg::SpeechEvent e;
-        e.event_id("speech-" + std::to_string(++seq_));
+        e.event_id(new_id("speech-"));
         e.source_id("test");
         e.parse(parse);
         e.accepted(true);
@@ -182,7 +188,7 @@ protected:
                               double ago = 0.8, double length = 0.6)
     {
         msg::GestureEvent g;
-        g.event_id("gesture-" + std::to_string(++seq_));
+        g.event_id(new_id("gesture-"));
         g.user_id("tester");
         g.symbol(symbol);
         g.start_time(now_ns() - static_cast<int64_t>(ago * 1e9));
@@ -610,6 +616,29 @@ TEST_F(ProgrammingSession, Scenario1ProgramOneGoThereTwiceCompleteExecute)
     ASSERT_EQ(started->running().size(), 1u);
     EXPECT_EQ(started->running()[0].program_name(), "one");
     EXPECT_EQ(started->running()[0].primitive_count(), 2u);
+    // On the second Goto the user waives the robot back (an adjustment: the Move preempts
+    // the program, which resumes and ends); "complete program one" keeps it, revision 2.
+    ASSERT_TRUE(statuses_.wait([](const msg::ArbitrationStatus& s) {
+        return !s.running().empty() && s.running()[0].program_name() == "one" && s.running()[0].next_primitive() == 1;
+    }));
+    gesture("WVB", "Waive", {msg::scalar_parameter("speed", 0.2)}, 0.7);
+    const auto waive = request();
+    ASSERT_EQ(waive.task(), "Move");
+    ASSERT_TRUE(decision(waive.request_id(), msg::ARBITRATION_PREEMPTION));
+    ASSERT_TRUE(decision(q.request_id(), msg::ARBITRATION_COMPLETE)) << "the program did not end";
+    say("complete", "complete program one");
+    const auto kept = interpretations_.wait([](const msg::Interpretation& i) { return i.summary().rfind("keeping", 0) == 0; });
+    ASSERT_TRUE(kept);
+    EXPECT_EQ(kept->summary(), "keeping 1 adjustments of program one: 3 primitives");
+    const auto rev2 = interpretations_.wait([](const msg::Interpretation& i) { return !i.command_id().empty(); });
+    ASSERT_TRUE(rev2);
+    EXPECT_EQ(rev2->summary(), "saved program one rev 2");
+    const msg::Program two = store::ProgramLibrary::read(dir_ / "programs.pb").at("one");
+    EXPECT_EQ(two.revision(), 2u);
+    ASSERT_EQ(two.primitives().size(), 3u);
+    EXPECT_EQ(two.primitives()[0], one.primitives()[0]);
+    EXPECT_EQ(two.primitives()[1], waive.primitives()[0]);
+    EXPECT_EQ(two.primitives()[2], one.primitives()[1]);
 }
 
 }  // namespace

@@ -22,15 +22,24 @@ struct Recorder : Outputs {
     void request(const msg::TaskRequest& r) override { requests.push_back(r); }
     void interpretation(const msg::Interpretation& i) override { interpretations.push_back(i); }
     void suggestion_response(const msg::SuggestionResponse& r) override { responses.push_back(r); }
+    std::vector<msg::Program> saved;
+    void save_program(const msg::Program& p) override { saved.push_back(p); }
 };
 
 int counter = 0;
+
+// prefix + a new number (spelled out: GCC 12 -Wrestrict false positive on "g" + std::to_string).
+std::string new_id(std::string prefix)
+{
+    prefix += std::to_string(++counter);
+    return prefix;
+}
 
 // An utterance starting at `start` s, 0.3 s per word.
 msg::SpeechEvent speech(const std::string& parse, const std::string& words, double start)
 {
     msg::SpeechEvent e;
-    e.event_id("s" + std::to_string(++counter));
+    e.event_id(new_id("s"));
     e.parse(parse);
     e.accepted(true);
     std::istringstream in(words);
@@ -57,7 +66,7 @@ msg::GestureEvent gesture(const std::string& symbol, const std::string& cls, dou
                           std::vector<msg::Parameter> params = {})
 {
     msg::GestureEvent g;
-    g.event_id("g" + std::to_string(++counter));
+    g.event_id(new_id("g"));
     g.symbol(symbol);
     g.start_time(at(start));
     g.end_time(at(end));
@@ -436,9 +445,73 @@ TEST_F(InterpreterTest, Rows9To11ProgramCompleteExecute)
 
 TEST_F(InterpreterTest, ExecutingAProgramTheLibraryLacksIsRefusedByName)
 {
-    interp_.set_program_lookup([](const std::string& n) { return n == "one"; });
+    static msg::Program one;
+    one.name("one");
+    interp_.set_program_lookup([](const std::string& n) { return n == "one" ? &one : nullptr; });
     interp_.on_speech(speech("execute_program", "execute program two", 0), at(1));
     EXPECT_EQ(last_reason(), "'execute program two': no program 'two' in the library");
+}
+
+TEST_F(InterpreterTest, AdjustmentsDuringAProgramAreKeptAsARevisionWhenTheUserSaysSo)
+{
+    msg::Program one;
+    one.name("one");
+    one.revision(1);
+    one.primitives({msg::primitive_call("Goto", {msg::point_parameter("position", 1, 0)}),
+                    msg::primitive_call("Goto", {msg::point_parameter("position", 4, 0)})});
+    interp_.set_program_lookup([&](const std::string& n) { return n == "one" ? &one : nullptr; });
+    interp_.on_speech(speech("execute_program", "execute program one", 0), at(1));
+    const std::string exec = out_.requests.back().request_id();
+    auto status = [&](std::size_t next, bool running) {
+        msg::ArbitrationStatus s;
+        s.robot_id("cye");
+        msg::TaskSummary t;
+        t.request_id(exec);
+        t.program_name("one");
+        t.next_primitive(static_cast<uint32_t>(next));
+        t.primitive_count(2);
+        if (running) {
+            s.running({t});
+        } else {
+            s.suspended({t});
+        }
+        interp_.on_task_status(s);
+    };
+    status(0, true);
+    status(1, true);  // on the second Goto the user waives around the obstacle
+    interp_.on_gesture(waive("WVB", 2, 3, 0.2), at(3.1));
+    status(1, false);  // suspended by the Move
+    interp_.on_speech(speech("stop", "stop", 4), at(4.5));  // a Stop is no adjustment
+    interp_.on_task_status(msg::ArbitrationStatus());        // another robot's: ignored
+    status(1, true);
+    msg::ArbitrationStatus idle;
+    idle.robot_id("cye");
+    interp_.on_task_status(idle);  // the program finished
+    interp_.on_speech(speech("move_direction", "go forward", 6), at(6.5));  // after it: not kept
+    out_.interpretations.clear();
+    interp_.on_speech(speech("complete", "complete program one", 7), at(8));
+    ASSERT_EQ(out_.saved.size(), 1u);
+    const auto& p = out_.saved[0].primitives();
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_DOUBLE_EQ(point_of(p[0], "position").x(), 1);
+    EXPECT_EQ(p[1].primitive(), "Move");
+    EXPECT_DOUBLE_EQ(scalar(p[1], "velocity"), -0.2);
+    EXPECT_DOUBLE_EQ(point_of(p[2], "position").x(), 4);
+    EXPECT_EQ(out_.interpretations.back().summary(), "keeping 1 adjustments of program one: 3 primitives");
+    // Once kept, saying it again has nothing to keep.
+    interp_.on_speech(speech("complete", "complete program one", 9), at(10));
+    EXPECT_EQ(last_reason(), "'complete program one' while no program is being recorded");
+}
+
+TEST_F(InterpreterTest, AProgramRunWithoutAdjustmentsHasNothingToKeep)
+{
+    msg::Program one;
+    one.name("one");
+    interp_.set_program_lookup([&](const std::string& n) { return n == "one" ? &one : nullptr; });
+    interp_.on_speech(speech("execute_program", "execute program one", 0), at(1));
+    interp_.on_speech(speech("complete", "complete", 2), at(3));
+    EXPECT_EQ(last_reason(), "'complete': program one ran without adjustments, nothing to keep");
+    EXPECT_TRUE(out_.saved.empty());
 }
 
 // ---- Addressing

@@ -28,6 +28,15 @@
 // recording, or when the name is another), "execute program one" TASK_EXECUTE_PROGRAM;
 // all at the rule's priority. The commands in between run and the arbiter records them.
 //
+// Adjustments (thesis 5.2's online modification). While a program this interpreter asked
+// to execute runs or is suspended (on_task_status), every command the user gives the
+// same robot, except Stop, is noted with the program primitive it came before (the one
+// running or next). "complete program one" when nothing is being recorded, after program
+// one ran with adjustments, keeps them: a revision of the stored program with the
+// adjusting primitives inserted before the primitives they interrupted goes out through
+// Outputs::save_program (the library makes it revision + 1). Saying nothing keeps the
+// program as it was; a new "execute program" starts over.
+//
 // Times are nanoseconds: the events' own stamps for binding, `now` for waiting. Not
 // thread-safe; one thread calls it.
 #pragma once
@@ -66,6 +75,8 @@ public:
     virtual void request(const msg::TaskRequest& r) = 0;
     virtual void interpretation(const msg::Interpretation& i) = 0;
     virtual void suggestion_response(const msg::SuggestionResponse& r) = 0;
+    // A new revision of a stored program (the user's adjustments kept): to the library.
+    virtual void save_program(const msg::Program& /*p*/) {}
 };
 
 class Interpreter {
@@ -76,9 +87,12 @@ public:
     void on_gesture(const msg::GestureEvent& e, int64_t now_ns);
     void on_suggestion(const msg::Suggestion& s);
     void tick(int64_t now_ns);
-    // "execute program x" is refused here when this says x is not in the library
-    // (unset: every name goes to the arbiter, which refuses unknown ones).
-    void set_program_lookup(std::function<bool(const std::string&)> exists) { program_exists_ = std::move(exists); }
+    // The library: "execute program x" is refused here when x is not in it (unset: every
+    // name goes to the arbiter, which refuses unknown ones), and adjustments are kept
+    // as a revision of what it holds.
+    void set_program_lookup(std::function<const msg::Program*(const std::string&)> find) { find_program_ = std::move(find); }
+    // The arbiter's status: which program runs (and at which primitive) for adjustments.
+    void on_task_status(const msg::ArbitrationStatus& s);
     // When tick() next has work (INT64_MAX: nothing waits).
     int64_t next_deadline() const;
 
@@ -126,7 +140,19 @@ private:
     std::string addressed_;
     std::map<std::string, std::string> recording_;       // robot -> program
     std::map<std::string, msg::Suggestion> suggestions_;  // robot -> newest open suggestion
-    std::function<bool(const std::string&)> program_exists_;
+    // A program this interpreter asked to execute, and the commands the user gave while it
+    // ran (each with the index of the program primitive it came before).
+    struct Execution {
+        std::string program, request_id;
+        bool seen = false;    // the arbiter reported it running or suspended
+        bool active = true;   // until it is neither (finished, dropped)
+        std::size_t next = 0;  // the program primitive running or next
+        std::vector<std::pair<std::size_t, msg::PrimitiveCall>> adjustments;
+    };
+    bool keep_adjustments(const Rule& r, const std::string& robot, const msg::SpeechEvent& s, const std::string& name,
+                          int64_t now);
+    std::function<const msg::Program*(const std::string&)> find_program_;
+    std::map<std::string, Execution> executions_;  // robot -> the last program it executed
     uint64_t seq_ = 0;
 };
 
