@@ -150,6 +150,49 @@ Expected<ProgramModel> ProgramModel::build(const std::string& name, std::vector<
     return m;
 }
 
+Expected<ProgramModel> ProgramModel::from_stats(const std::string& name, std::vector<msg::PrimitiveCall> primitives,
+                                                std::vector<StateStats> stats, std::size_t executions,
+                                                const ModelOptions& options)
+{
+    if (primitives.empty()) {
+        return Error{"program '" + name + "': no primitives to model"};
+    }
+    if (stats.size() != primitives.size() + 2) {
+        return Error{"program '" + name + "': " + std::to_string(stats.size()) + " states for " +
+                     std::to_string(primitives.size()) + " primitives (expected " +
+                     std::to_string(primitives.size() + 2) + ")"};
+    }
+    auto bad_arc = [](const ArcStats& a) {
+        const auto& p = a.position;
+        const auto& h = a.heading;
+        return !(p.n >= 0) || !p.mean.allFinite() || !p.cov.allFinite() || !(h.n >= 0) || !std::isfinite(h.mean_cos) ||
+               !std::isfinite(h.mean_sin) || std::hypot(h.mean_cos, h.mean_sin) > 1 + 1e-9;
+    };
+    for (std::size_t k = 0; k < stats.size(); ++k) {
+        const auto& st = stats[k];
+        const bool last = k + 1 == stats.size();
+        const std::string where = "program '" + name + "' state " + std::to_string(k) + ": ";
+        if (!(st.on >= 0) || !(st.off >= 0) || !std::isfinite(st.on) || !std::isfinite(st.off) ||
+            (!last && !(st.on + st.off > 0))) {
+            return Error{where + "counts on " + fmt(st.on) + ", off " + fmt(st.off) + " are not usable"};
+        }
+        if (bad_arc(st.self) || (!last && bad_arc(st.next))) {
+            return Error{where + "statistics are not finite or out of range"};
+        }
+        if (st.self.position.n < 1) {
+            return Error{where + "its recurrent arc has no samples (n " + fmt(st.self.position.n) + ")"};
+        }
+    }
+    ProgramModel m;
+    m.name_ = name;
+    m.options_ = options;
+    m.primitives_ = std::move(primitives);
+    m.stats_ = std::move(stats);
+    m.executions_ = executions;
+    m.make_densities();
+    return m;
+}
+
 Expected<bool> ProgramModel::update(const Execution& execution)
 {
     auto s = execution_stats(execution, primitives_.size(), executions_);

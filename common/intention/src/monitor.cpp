@@ -163,6 +163,33 @@ const ProgramModel* Monitor::model(const std::string& name) const
     return it == programs_.end() || !it->second.model ? nullptr : &*it->second.model;
 }
 
+std::vector<const ProgramModel*> Monitor::models() const
+{
+    std::vector<const ProgramModel*> out;
+    for (const auto& [name, e] : programs_) {
+        if (e.model) {
+            out.push_back(&*e.model);
+        }
+    }
+    return out;
+}
+
+Expected<bool> Monitor::restore_model(ProgramModel model)
+{
+    auto it = programs_.find(model.name());
+    if (it == programs_.end()) {
+        return Error{"model of program '" + model.name() + "': the program is not in the library"};
+    }
+    if (!same_calls(it->second.primitives, model.primitives())) {
+        return Error{"model of program '" + model.name() + "': the program's primitives have changed since (" +
+                     std::to_string(model.primitives().size()) + " modelled, " +
+                     std::to_string(it->second.primitives.size()) + " now)"};
+    }
+    it->second.model = std::move(model);
+    rebuild();
+    return true;
+}
+
 bool Monitor::running(const std::string& name) const
 {
     auto it = programs_.find(name);

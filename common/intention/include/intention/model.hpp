@@ -93,6 +93,12 @@ public:
     static Expected<ProgramModel> build(const std::string& name, std::vector<msg::PrimitiveCall> primitives,
                                         const std::vector<Execution>& executions, const ModelOptions& options = {});
 
+    // A model from stored statistics (store.hpp). Errors: a state count other than
+    // primitives + 2, a non-finite or negative count or statistic (naming the state).
+    static Expected<ProgramModel> from_stats(const std::string& name, std::vector<msg::PrimitiveCall> primitives,
+                                             std::vector<StateStats> stats, std::size_t executions,
+                                             const ModelOptions& options);
+
     // The online update of section 6.1.2: the statistics of `execution` are merged into
     // the model's with equations 11-13, n_old = n_new (older executions decay). On error
     // the model is unchanged.

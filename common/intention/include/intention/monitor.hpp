@@ -114,6 +114,11 @@ public:
     void reset_recognition();
 
     const ProgramModel* model(const std::string& name) const;
+    // Every model, in name order (to save them with store.hpp's save_models).
+    std::vector<const ProgramModel*> models() const;
+    // Puts back a model loaded from a file. Errors: its program is not in the library, or
+    // the library's primitives differ from the model's (the model is then not used).
+    Expected<bool> restore_model(ProgramModel model);
     const Network& network() const { return *network_; }
     bool running(const std::string& name) const;
 

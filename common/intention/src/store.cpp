@@ -1,0 +1,171 @@
+#include "intention/store.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <pbi_idl/pbi_reflect.hpp>
+
+#include "intention.pb.h"
+
+namespace pbi::intention {
+
+namespace {
+
+void put(const ArcStats& a, proto::Arc* p)
+{
+    p->set_n(a.position.n);
+    p->set_mean_x(a.position.mean.x());
+    p->set_mean_y(a.position.mean.y());
+    p->set_cov_xx(a.position.cov(0, 0));
+    p->set_cov_xy(a.position.cov(0, 1));
+    p->set_cov_yy(a.position.cov(1, 1));
+    p->set_heading_n(a.heading.n);
+    p->set_mean_cos(a.heading.mean_cos);
+    p->set_mean_sin(a.heading.mean_sin);
+}
+
+ArcStats get(const proto::Arc& p)
+{
+    ArcStats a;
+    a.position.n = p.n();
+    a.position.mean = {p.mean_x(), p.mean_y()};
+    a.position.cov << p.cov_xx(), p.cov_xy(), p.cov_xy(), p.cov_yy();
+    a.heading.n = p.heading_n();
+    a.heading.mean_cos = p.mean_cos();
+    a.heading.mean_sin = p.mean_sin();
+    return a;
+}
+
+std::string err(const std::string& path, const std::string& what) { return path + ": " + what + ": " + std::strerror(errno); }
+
+}  // namespace
+
+Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models)
+{
+    proto::ModelFile file;
+    file.set_version(kModelFileVersion);
+    for (const ProgramModel* m : models) {
+        auto* p = file.add_programs();
+        p->set_name(m->name());
+        for (const auto& c : m->primitives()) {
+            p->add_primitives_json(msg::to_json(c).dump());
+        }
+        p->set_executions(m->executions());
+        p->set_min_sigma(m->options().min_sigma);
+        p->set_min_sigma_theta(m->options().min_sigma_theta);
+        for (std::size_t k = 0; k < m->state_count(); ++k) {
+            const auto& st = m->stats(k);
+            auto* s = p->add_states();
+            put(st.self, s->mutable_self());
+            put(st.next, s->mutable_next());
+            s->set_on(st.on);
+            s->set_off(st.off);
+        }
+    }
+    std::string bytes;
+    if (!file.SerializeToString(&bytes)) {
+        return Error{path + ": cannot serialise the models"};
+    }
+    const std::string tmp = path + ".tmp";
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return Error{err(tmp, "cannot create")};
+    }
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (w < 0 && errno == EINTR) {
+            continue;
+        }
+        if (w <= 0) {
+            const std::string e = err(tmp, "cannot write");
+            ::close(fd);
+            ::unlink(tmp.c_str());
+            return Error{e};
+        }
+        done += static_cast<std::size_t>(w);
+    }
+    if (::fsync(fd) != 0) {
+        const std::string e = err(tmp, "cannot fsync");
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        return Error{e};
+    }
+    ::close(fd);
+    if (::rename(tmp.c_str(), path.c_str()) != 0) {
+        const std::string e = err(path, "cannot replace");
+        ::unlink(tmp.c_str());
+        return Error{e};
+    }
+    // Make the rename itself durable.
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+        ::fsync(dfd);
+        ::close(dfd);
+    }
+    return true;
+}
+
+Expected<std::vector<ProgramModel>> load_models(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        return Error{err(path, "cannot open")};
+    }
+    std::ostringstream os;
+    os << in.rdbuf();
+    proto::ModelFile file;
+    if (!file.ParseFromString(os.str())) {
+        return Error{path + ": not a program model file (protobuf parse failed)"};
+    }
+    if (file.version() == 0 || file.version() > kModelFileVersion) {
+        return Error{path + ": version " + std::to_string(file.version()) + " (this build reads 1.." +
+                     std::to_string(kModelFileVersion) + ")"};
+    }
+    std::vector<ProgramModel> out;
+    for (int i = 0; i < file.programs_size(); ++i) {
+        const auto& p = file.programs(i);
+        std::vector<msg::PrimitiveCall> calls;
+        for (int k = 0; k < p.primitives_json_size(); ++k) {
+            msg::PrimitiveCall c;
+            try {
+                msg::from_json(nlohmann::ordered_json::parse(p.primitives_json(k)), c, "primitive");
+            } catch (const std::exception& e) {
+                return Error{path + ": program '" + p.name() + "' primitive " + std::to_string(k) + ": " + e.what()};
+            }
+            calls.push_back(c);
+        }
+        std::vector<StateStats> states;
+        for (const auto& s : p.states()) {
+            StateStats st;
+            st.self = get(s.self());
+            st.next = get(s.next());
+            st.on = s.on();
+            st.off = s.off();
+            states.push_back(st);
+        }
+        ModelOptions o;
+        o.min_sigma = p.min_sigma();
+        o.min_sigma_theta = p.min_sigma_theta();
+        if (!(o.min_sigma > 0) || !(o.min_sigma_theta > 0)) {
+            return Error{path + ": program '" + p.name() + "': density floors " + std::to_string(o.min_sigma) + ", " +
+                         std::to_string(o.min_sigma_theta) + " must be > 0"};
+        }
+        auto m = ProgramModel::from_stats(p.name(), calls, states, p.executions(), o);
+        if (!m) {
+            return Error{path + ": " + m.error().message};
+        }
+        out.push_back(std::move(*m));
+    }
+    return out;
+}
+
+}  // namespace pbi::intention

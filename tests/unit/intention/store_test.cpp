@@ -1,0 +1,144 @@
+// Model files: a round trip keeps every statistic and so every score; bad files are
+// refused with their reason; a failed save leaves the old file.
+#include "intention/store.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <cmath>
+#include <fstream>
+
+#include <unistd.h>
+
+#include <pbi_idl/parameters.hpp>
+
+#include "intention/monitor.hpp"
+#include "intention/network.hpp"
+#include "intention/simulate.hpp"
+
+namespace pbi::intention {
+namespace {
+
+namespace fs = std::filesystem;
+
+ProgramModel sample_model(const std::string& name, double dx)
+{
+    Execution e;
+    for (int t = 0; t <= 20; ++t) {
+        e.poses.push_back({0.2 * t, dx + 0.1 * t, 0.05 * t * t / 20, 0.1 * t});
+    }
+    e.actions = {{0.2, 2.0}, {2.2, 3.8}};
+    std::vector<msg::PrimitiveCall> calls = {goto_call(dx + 2, 0.2),
+                                             msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})};
+    return *ProgramModel::build(name, calls, {e, e});
+}
+
+class StoreTest : public ::testing::Test {
+protected:
+    fs::path dir = fs::temp_directory_path() / ("pbi-intention-store-" + std::to_string(::getpid()));
+    void SetUp() override { fs::create_directories(dir); }
+    void TearDown() override { fs::remove_all(dir); }
+};
+
+TEST_F(StoreTest, RoundTripKeepsEveryScore)
+{
+    const ProgramModel a = sample_model("a", 0), b = sample_model("b", 5);
+    const std::string path = (dir / "models.pb").string();
+    auto w = save_models(path, {&a, &b});
+    ASSERT_TRUE(w) << w.error().message;
+    EXPECT_FALSE(fs::exists(path + ".tmp"));
+    auto loaded = load_models(path);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    ASSERT_EQ(loaded->size(), 2u);
+    const ProgramModel& a2 = (*loaded)[0];
+    EXPECT_EQ(a2.name(), "a");
+    EXPECT_EQ(a2.primitives(), a.primitives());
+    EXPECT_EQ(a2.executions(), 2u);
+    Network n1({&a, &b}), n2({&(*loaded)[0], &(*loaded)[1]});
+    for (int t = 0; t < 30; ++t) {
+        const Observation o{0, 0.15 * t, 0.01 * t, 0.1 * t};
+        n1.step(o);
+        n2.step(o);
+        for (std::size_t i = 0; i < n1.state_count(); ++i) {
+            EXPECT_EQ(n1.tokens()[i], n2.tokens()[i]);
+        }
+    }
+}
+
+TEST_F(StoreTest, BadFilesAreRefusedWithTheirReason)
+{
+    const std::string missing = (dir / "none.pb").string();
+    auto r = load_models(missing);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, missing + ": cannot open: No such file or directory");
+    const std::string junk = (dir / "junk.pb").string();
+    std::ofstream(junk) << "this is not protobuf \xff\xff\xff";
+    r = load_models(junk);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, junk + ": not a program model file (protobuf parse failed)");
+    const std::string empty = (dir / "empty.pb").string();
+    std::ofstream(empty).close();
+    r = load_models(empty);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, empty + ": version 0 (this build reads 1..1)");
+}
+
+TEST_F(StoreTest, FailedSaveLeavesTheOldFile)
+{
+    const ProgramModel a = sample_model("a", 0);
+    const std::string path = (dir / "models.pb").string();
+    ASSERT_TRUE(save_models(path, {&a}));
+    const auto size = fs::file_size(path);
+    // The temporary file cannot be made: a directory is in its place.
+    fs::create_directories(path + ".tmp");
+    auto w = save_models(path, {&a, &a});
+    ASSERT_FALSE(w);
+    EXPECT_EQ(w.error().message.rfind(path + ".tmp: cannot create: ", 0), 0u) << w.error().message;
+    EXPECT_EQ(fs::file_size(path), size);
+    EXPECT_TRUE(load_models(path));
+}
+
+TEST_F(StoreTest, MonitorRestoresModelsOfUnchangedPrograms)
+{
+    const ProgramModel a = sample_model("a", 0);
+    Monitor m;
+    m.set_program("a", a.primitives());
+    m.set_program("c", {goto_call(1, 1)});
+    ASSERT_TRUE(m.restore_model(a));
+    EXPECT_EQ(m.models().size(), 1u);
+    EXPECT_EQ(m.network().state_count(), 1u + 4);
+    auto r = m.restore_model(sample_model("b", 0));
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "model of program 'b': the program is not in the library");
+    ProgramModel changed = sample_model("c", 0);
+    r = m.restore_model(changed);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "model of program 'c': the program's primitives have changed since (2 modelled, 1 now)");
+}
+
+TEST(ProgramModelFromStats, RefusesInconsistentStatistics)
+{
+    const ProgramModel a = sample_model("a", 0);
+    std::vector<StateStats> st;
+    for (std::size_t k = 0; k < a.state_count(); ++k) {
+        st.push_back(a.stats(k));
+    }
+    auto short_list = st;
+    short_list.pop_back();
+    auto r = ProgramModel::from_stats("a", a.primitives(), short_list, 1, {});
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "program 'a': 3 states for 2 primitives (expected 4)");
+    auto nan = st;
+    nan[1].self.position.mean.x() = std::nan("");
+    r = ProgramModel::from_stats("a", a.primitives(), nan, 1, {});
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "program 'a' state 1: statistics are not finite or out of range");
+    auto neg = st;
+    neg[2].on = -1;
+    r = ProgramModel::from_stats("a", a.primitives(), neg, 1, {});
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "program 'a' state 2: counts on -1, off 6 are not usable");
+}
+
+}  // namespace
+}  // namespace pbi::intention
