@@ -38,7 +38,7 @@ Execution hand_execution(double dx = 0)
     return e;
 }
 
-TEST(ProgramModel, ObservationsGoToTheirArcsAndEquation10)
+TEST(IntentionProgramModel, ObservationsGoToTheirArcsAndEquation10)
 {
     auto m = ProgramModel::build("p", two_gotos(), {hand_execution()});
     ASSERT_TRUE(m) << m.error().message;
@@ -68,7 +68,7 @@ TEST(ProgramModel, ObservationsGoToTheirArcsAndEquation10)
     EXPECT_NEAR(m->self_arc(2).heading.mu(), 1.5707963, 1e-6);
 }
 
-TEST(ProgramModel, BuildPoolsExecutionsExactly)
+TEST(IntentionProgramModel, BuildPoolsExecutionsExactly)
 {
     auto one = ProgramModel::execution_stats(hand_execution(0), 2);
     auto two = ProgramModel::execution_stats(hand_execution(1), 2);
@@ -82,7 +82,7 @@ TEST(ProgramModel, BuildPoolsExecutionsExactly)
     EXPECT_EQ(m->executions(), 2u);
 }
 
-TEST(ProgramModel, UpdateMergesWithOldWeighingLikeNew)
+TEST(IntentionProgramModel, UpdateMergesWithOldWeighingLikeNew)
 {
     auto m = ProgramModel::build("p", two_gotos(), {hand_execution(0), hand_execution(0), hand_execution(0)});
     ASSERT_TRUE(m);
@@ -95,7 +95,7 @@ TEST(ProgramModel, UpdateMergesWithOldWeighingLikeNew)
     EXPECT_NEAR(m->self_arc(1).a, 4.0 / 6, 1e-12);
 }
 
-TEST(ProgramModel, ZeroLengthActionGetsTheNearestSample)
+TEST(IntentionProgramModel, ZeroLengthActionGetsTheNearestSample)
 {
     Execution e = hand_execution();
     std::vector<msg::PrimitiveCall> calls = two_gotos();
@@ -107,7 +107,7 @@ TEST(ProgramModel, ZeroLengthActionGetsTheNearestSample)
     EXPECT_DOUBLE_EQ(m->stats(2).self.position.mean.x(), 4);  // the sample at t = 5
 }
 
-TEST(ProgramModel, BadExecutionsAreRefusedWithTheirReason)
+TEST(IntentionProgramModel, BadExecutionsAreRefusedWithTheirReason)
 {
     auto expect_error = [](const Execution& e, const std::string& text) {
         auto m = ProgramModel::build("p", two_gotos(), {hand_execution(), e});

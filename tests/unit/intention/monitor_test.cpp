@@ -75,7 +75,7 @@ Feed feed(Monitor& m, const std::vector<Observation>& poses)
     return f;
 }
 
-class MonitorTest : public ::testing::Test {
+class IntentionMonitorTest : public ::testing::Test {
 protected:
     Monitor m;
     double clock = 0;
@@ -118,7 +118,7 @@ protected:
     }
 };
 
-TEST_F(MonitorTest, BuildsModelsFromExecutionsAndDownsamplesTo5Hz)
+TEST_F(IntentionMonitorTest, BuildsModelsFromExecutionsAndDownsamplesTo5Hz)
 {
     m.set_library({{"tour", tour()}, {"corner", corner()}});
     EXPECT_EQ(m.network().state_count(), 1u);
@@ -147,7 +147,7 @@ TEST_F(MonitorTest, BuildsModelsFromExecutionsAndDownsamplesTo5Hz)
     EXPECT_EQ(m.model("tour")->executions(), 2u);
 }
 
-TEST_F(MonitorTest, SuggestsTheProgramTheUserStartsByHand)
+TEST_F(IntentionMonitorTest, SuggestsTheProgramTheUserStartsByHand)
 {
     train();
     // Driving the first two Gotos of "tour" by hand.
@@ -188,7 +188,7 @@ TEST_F(MonitorTest, SuggestsTheProgramTheUserStartsByHand)
     }
 }
 
-TEST_F(MonitorTest, NoSuggestionOfTheProgramThatRuns)
+TEST_F(IntentionMonitorTest, NoSuggestionOfTheProgramThatRuns)
 {
     train();
     const Feed f = execute("tour", tour(), 5);
@@ -197,7 +197,7 @@ TEST_F(MonitorTest, NoSuggestionOfTheProgramThatRuns)
     }
 }
 
-TEST_F(MonitorTest, DeclineSuppressesUntilTheUserDoesSomethingElse)
+TEST_F(IntentionMonitorTest, DeclineSuppressesUntilTheUserDoesSomethingElse)
 {
     train();
     const Execution e = run50({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 78, clock);
@@ -224,7 +224,7 @@ TEST_F(MonitorTest, DeclineSuppressesUntilTheUserDoesSomethingElse)
     EXPECT_NE(f.suggestions.front().id, first->id);
 }
 
-TEST_F(MonitorTest, BadInputIsRefusedAndChangesNothing)
+TEST_F(IntentionMonitorTest, BadInputIsRefusedAndChangesNothing)
 {
     train();
     auto r = m.program_started("nope", 0);

@@ -114,13 +114,13 @@ struct Reference {
     }
 };
 
-class NetworkTest : public ::testing::Test {
+class IntentionNetworkTest : public ::testing::Test {
 protected:
     ProgramModel a = straight_program("a", {{0, 0}, {3, 0}, {3, 2}}, 3, 1);
     ProgramModel b = straight_program("b", {{0, 0}, {0, -3}, {-2, -3}}, 3, 2);
 };
 
-TEST_F(NetworkTest, LabelsAndLayout)
+TEST_F(IntentionNetworkTest, LabelsAndLayout)
 {
     Network net({&a, &b});
     ASSERT_EQ(net.state_count(), 1u + 4 + 4);
@@ -136,7 +136,7 @@ TEST_F(NetworkTest, LabelsAndLayout)
     EXPECT_EQ(net.tokens()[0], 1.0);
 }
 
-TEST_F(NetworkTest, AgreesWithALogDomainReimplementation)
+TEST_F(IntentionNetworkTest, AgreesWithALogDomainReimplementation)
 {
     Network net({&a, &b});
     Reference ref({&a, &b});
@@ -172,7 +172,7 @@ TEST_F(NetworkTest, AgreesWithALogDomainReimplementation)
     }
 }
 
-TEST_F(NetworkTest, FollowsProgramsAndFallsBackToGarbage)
+TEST_F(IntentionNetworkTest, FollowsProgramsAndFallsBackToGarbage)
 {
     Network net({&a, &b});
     auto program_after = [&](std::vector<Observation> obs) {
@@ -201,7 +201,7 @@ TEST_F(NetworkTest, FollowsProgramsAndFallsBackToGarbage)
     EXPECT_EQ(program_after(backwards), "s00");
 }
 
-TEST_F(NetworkTest, GarbageUsesThePsiOfTheNearestArc)
+TEST_F(IntentionNetworkTest, GarbageUsesThePsiOfTheNearestArc)
 {
     Network net({&a, &b});
     const Observation o{0, 3.0, 1.0, 1.57};
@@ -225,7 +225,7 @@ TEST_F(NetworkTest, GarbageUsesThePsiOfTheNearestArc)
     EXPECT_DOUBLE_EQ(net.tokens()[5], net.tokens()[0]);
 }
 
-TEST_F(NetworkTest, UnderflowBecomesEpsilon)
+TEST_F(IntentionNetworkTest, UnderflowBecomesEpsilon)
 {
     Network net({&a});
     for (double x = 0; x <= 2; x += 0.1) {
@@ -238,7 +238,7 @@ TEST_F(NetworkTest, UnderflowBecomesEpsilon)
     EXPECT_EQ(net.best(), 0u);
 }
 
-TEST(Network, EmptyNetworkIsAlwaysGarbage)
+TEST(IntentionNetwork, EmptyNetworkIsAlwaysGarbage)
 {
     Network net;
     net.step({0, 1, 2, 3});

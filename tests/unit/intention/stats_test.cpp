@@ -45,7 +45,7 @@ void one_pass(const std::vector<Eigen::Vector2d>& v, double m[2], double c[3])
     c[2] = (syy - n * m[1] * m[1]) / (n - 1);
 }
 
-TEST(PositionStats, HandComputedThreePoints)
+TEST(IntentionPositionStats, HandComputedThreePoints)
 {
     const std::vector<Eigen::Vector2d> v = {{0, 0}, {2, 0}, {1, 3}};
     const auto s = PositionStats::of(v);
@@ -58,7 +58,7 @@ TEST(PositionStats, HandComputedThreePoints)
     EXPECT_DOUBLE_EQ(s.cov(1, 1), 3);
 }
 
-TEST(PositionStats, MergingTwoHalvesEqualsTheWhole)
+TEST(IntentionPositionStats, MergingTwoHalvesEqualsTheWhole)
 {
     const auto v = random_points(101, 3);
     for (std::size_t split : {1u, 2u, 40u, 50u, 100u}) {
@@ -76,7 +76,7 @@ TEST(PositionStats, MergingTwoHalvesEqualsTheWhole)
     }
 }
 
-TEST(PositionStats, ManyMergesDoNotDrift)
+TEST(IntentionPositionStats, ManyMergesDoNotDrift)
 {
     // Merging 1-sample sets one by one (the worst case for a convention mismatch).
     const auto v = random_points(500, 9);
@@ -91,7 +91,7 @@ TEST(PositionStats, ManyMergesDoNotDrift)
     EXPECT_NEAR(acc.cov(1, 1), c[2], 1e-9);
 }
 
-TEST(ArcStats, DecayingMergeWeighsOldLikeNew)
+TEST(IntentionArcStats, DecayingMergeWeighsOldLikeNew)
 {
     ArcStats old, add;
     old.position = PositionStats::of(random_points(200, 1));
@@ -119,7 +119,7 @@ TEST(ArcStats, DecayingMergeWeighsOldLikeNew)
     EXPECT_NEAR(first.position.mean.x(), add.position.mean.x(), 1e-12);
 }
 
-TEST(HeadingStats, CircularMeanAndVarianceByHand)
+TEST(IntentionHeadingStats, CircularMeanAndVarianceByHand)
 {
     // Equation 6 with its squares: {0, pi/2}: R = sqrt(0.5^2 + 0.5^2) = 0.7071, S = 0.2929,
     // sigma^2 = -2 ln R = ln 2.
@@ -160,7 +160,7 @@ double wrapped_normal_exact(double theta, double mu, double s2)
     return s / std::sqrt(2 * kPi * s2);
 }
 
-TEST(WrappedNormal, BothBranchesIntegrateToOneOverATurn)
+TEST(IntentionWrappedNormal, BothBranchesIntegrateToOneOverATurn)
 {
     for (double s2 : {0.01, 0.2, 1.0, kPi - 1e-9, kPi + 1e-9, 4.0, 10.0, 100.0}) {
         const WrappedNormal wn(0.7, s2);
@@ -174,7 +174,7 @@ TEST(WrappedNormal, BothBranchesIntegrateToOneOverATurn)
     }
 }
 
-TEST(WrappedNormal, BranchesAgreeWhereTheyMeetAndMatchEquation8)
+TEST(IntentionWrappedNormal, BranchesAgreeWhereTheyMeetAndMatchEquation8)
 {
     const WrappedNormal at(2.5, kPi);
     for (double t = -kPi; t <= kPi; t += 0.01) {
@@ -195,7 +195,7 @@ TEST(WrappedNormal, BranchesAgreeWhereTheyMeetAndMatchEquation8)
     }
 }
 
-TEST(WrappedNormal, FromStatisticsWithAFloor)
+TEST(IntentionWrappedNormal, FromStatisticsWithAFloor)
 {
     const auto s = HeadingStats::of(std::vector<double>(10, 1.0));  // R = 1, sigma^2 = 0
     const WrappedNormal wn(s, 0.15);
@@ -206,7 +206,7 @@ TEST(WrappedNormal, FromStatisticsWithAFloor)
     EXPECT_NEAR(u.density(0.3), 1 / (2 * kPi), 1e-9);
 }
 
-TEST(Gaussian2, DensityAndPsiByHand)
+TEST(IntentionGaussian2, DensityAndPsiByHand)
 {
     PositionStats s;
     s.n = 10;
@@ -225,7 +225,7 @@ TEST(Gaussian2, DensityAndPsiByHand)
     EXPECT_NEAR(c.density(1, 2), 1 / (2 * kPi * std::sqrt(3.0)), 1e-12);
 }
 
-TEST(Gaussian2, VarianceFloorForTooFewSamples)
+TEST(IntentionGaussian2, VarianceFloorForTooFewSamples)
 {
     PositionStats one = PositionStats::of(std::vector<Eigen::Vector2d>{{1, 1}});
     const Gaussian2 g(one, 0.1);

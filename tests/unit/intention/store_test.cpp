@@ -33,14 +33,14 @@ ProgramModel sample_model(const std::string& name, double dx)
     return *ProgramModel::build(name, calls, {e, e});
 }
 
-class StoreTest : public ::testing::Test {
+class IntentionStoreTest : public ::testing::Test {
 protected:
     fs::path dir = fs::temp_directory_path() / ("pbi-intention-store-" + std::to_string(::getpid()));
     void SetUp() override { fs::create_directories(dir); }
     void TearDown() override { fs::remove_all(dir); }
 };
 
-TEST_F(StoreTest, RoundTripKeepsEveryScore)
+TEST_F(IntentionStoreTest, RoundTripKeepsEveryScore)
 {
     const ProgramModel a = sample_model("a", 0), b = sample_model("b", 5);
     const std::string path = (dir / "models.pb").string();
@@ -65,7 +65,7 @@ TEST_F(StoreTest, RoundTripKeepsEveryScore)
     }
 }
 
-TEST_F(StoreTest, BadFilesAreRefusedWithTheirReason)
+TEST_F(IntentionStoreTest, BadFilesAreRefusedWithTheirReason)
 {
     const std::string missing = (dir / "none.pb").string();
     auto r = load_models(missing);
@@ -83,7 +83,7 @@ TEST_F(StoreTest, BadFilesAreRefusedWithTheirReason)
     EXPECT_EQ(r.error().message, empty + ": version 0 (this build reads 1..1)");
 }
 
-TEST_F(StoreTest, FailedSaveLeavesTheOldFile)
+TEST_F(IntentionStoreTest, FailedSaveLeavesTheOldFile)
 {
     const ProgramModel a = sample_model("a", 0);
     const std::string path = (dir / "models.pb").string();
@@ -98,7 +98,7 @@ TEST_F(StoreTest, FailedSaveLeavesTheOldFile)
     EXPECT_TRUE(load_models(path));
 }
 
-TEST_F(StoreTest, MonitorRestoresModelsOfUnchangedPrograms)
+TEST_F(IntentionStoreTest, MonitorRestoresModelsOfUnchangedPrograms)
 {
     const ProgramModel a = sample_model("a", 0);
     Monitor m;
@@ -116,7 +116,7 @@ TEST_F(StoreTest, MonitorRestoresModelsOfUnchangedPrograms)
     EXPECT_EQ(r.error().message, "model of program 'c': the program's primitives have changed since (2 modelled, 1 now)");
 }
 
-TEST(ProgramModelFromStats, RefusesInconsistentStatistics)
+TEST(IntentionProgramModelFromStats, RefusesInconsistentStatistics)
 {
     const ProgramModel a = sample_model("a", 0);
     std::vector<StateStats> st;
