@@ -68,9 +68,61 @@ Expected<bool> Monitor::program_started(const std::string& name, double t)
     }
     it->second.running = true;
     it->second.started = t;
+    it->second.spans.clear();
     clear_suppression();
     episode_program_.clear();
     return true;
+}
+
+Expected<bool> Monitor::primitive_started(const std::string& name, std::size_t index, double t)
+{
+    auto it = programs_.find(name);
+    if (it == programs_.end() || !it->second.running) {
+        return Error{"primitive " + std::to_string(index) + " of program '" + name +
+                     "' started, but that program is not running"};
+    }
+    Entry& e = it->second;
+    if (index >= e.primitives.size()) {
+        return Error{"primitive " + std::to_string(index) + " of program '" + name + "' started, but it has " +
+                     std::to_string(e.primitives.size()) + " primitives"};
+    }
+    if (e.spans.size() <= index) {
+        e.spans.resize(index + 1, ActionSpan{t, t});
+    }
+    e.spans[index] = {t, t};
+    return true;
+}
+
+Expected<bool> Monitor::primitive_ended(const std::string& name, std::size_t index, double t)
+{
+    auto it = programs_.find(name);
+    if (it == programs_.end() || !it->second.running) {
+        return Error{"primitive " + std::to_string(index) + " of program '" + name +
+                     "' ended, but that program is not running"};
+    }
+    Entry& e = it->second;
+    if (index >= e.primitives.size()) {
+        return Error{"primitive " + std::to_string(index) + " of program '" + name + "' ended, but it has " +
+                     std::to_string(e.primitives.size()) + " primitives"};
+    }
+    if (e.spans.size() <= index) {
+        e.spans.resize(index + 1, ActionSpan{t, t});  // its start was not seen: a point
+    }
+    e.spans[index].end = t;
+    return true;
+}
+
+void Monitor::program_aborted(const std::string& name)
+{
+    auto it = programs_.find(name);
+    if (it != programs_.end()) {
+        it->second.running = false;
+        it->second.spans.clear();
+    }
+    clear_suppression();
+    if (std::none_of(programs_.begin(), programs_.end(), [](const auto& kv) { return kv.second.running; })) {
+        recent_.clear();
+    }
 }
 
 Expected<bool> Monitor::program_ended(const std::string& name, Execution execution)
@@ -83,6 +135,10 @@ Expected<bool> Monitor::program_ended(const std::string& name, Execution executi
     const bool was_running = e.running;
     e.running = false;
     clear_suppression();
+    if (execution.actions.empty()) {
+        execution.actions = e.spans;
+    }
+    e.spans.clear();
     if (execution.poses.empty() && was_running) {
         for (const auto& o : recent_) {
             if (o.t >= e.started) {

@@ -224,6 +224,55 @@ TEST_F(IntentionMonitorTest, DeclineSuppressesUntilTheUserDoesSomethingElse)
     EXPECT_NE(f.suggestions.front().id, first->id);
 }
 
+TEST_F(IntentionMonitorTest, SpansFromPrimitiveNotifications)
+{
+    m.set_library({{"tour", tour()}});
+    const Execution e = run50(tour(), 3, 0);
+    ASSERT_TRUE(m.program_started("tour", 0));
+    std::size_t next = 0;
+    bool on = false;
+    for (const auto& o : e.poses) {
+        // Tell the monitor what the arbiter's PrimitiveStatus would.
+        if (next < e.actions.size() && !on && o.t >= e.actions[next].start) {
+            ASSERT_TRUE(m.primitive_started("tour", next, o.t));
+            on = true;
+        }
+        if (next < e.actions.size() && on && o.t >= e.actions[next].end) {
+            ASSERT_TRUE(m.primitive_ended("tour", next, o.t));
+            on = false;
+            ++next;
+        }
+        m.observe(o);
+    }
+    ASSERT_TRUE(m.program_ended("tour", {}));
+    ASSERT_NE(m.model("tour"), nullptr);
+    // The same model as from the true spans, within a sample or so per primitive.
+    Monitor ref;
+    ref.set_library({{"tour", tour()}});
+    ref.program_started("tour", 0);
+    feed(ref, e.poses);
+    Execution spans;
+    spans.actions = e.actions;
+    ASSERT_TRUE(ref.program_ended("tour", spans));
+    for (std::size_t k = 1; k <= 3; ++k) {
+        EXPECT_NEAR(m.model("tour")->stats(k).on, ref.model("tour")->stats(k).on, 2) << k;
+        EXPECT_NEAR(m.model("tour")->self_arc(k).position.mean().x(), ref.model("tour")->self_arc(k).position.mean().x(),
+                    0.1);
+    }
+    // Notifications for a program that does not run, or a primitive it does not have.
+    auto r = m.primitive_started("tour", 0, 1);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "primitive 0 of program 'tour' started, but that program is not running");
+    m.program_started("tour", 100);
+    r = m.primitive_ended("tour", 7, 101);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message, "primitive 7 of program 'tour' ended, but it has 3 primitives");
+    // An aborted run teaches nothing.
+    m.program_aborted("tour");
+    EXPECT_FALSE(m.running("tour"));
+    EXPECT_EQ(m.model("tour")->executions(), 1u);
+}
+
 TEST_F(IntentionMonitorTest, BadInputIsRefusedAndChangesNothing)
 {
     train();

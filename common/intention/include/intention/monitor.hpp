@@ -94,8 +94,18 @@ public:
 
     // Errors: an unknown program.
     Expected<bool> program_started(const std::string& name, double t);
+    // Where the spans of an execution come from when the caller does not collect them:
+    // primitive `index` (0-based) of the running program started / ended at t (from the
+    // arbiter's PrimitiveStatus: first RUNNING, then SUCCEEDED or FAILED). program_ended
+    // with an execution without spans uses these. Errors: the program is not running, the
+    // index is out of range.
+    Expected<bool> primitive_started(const std::string& name, std::size_t index, double t);
+    Expected<bool> primitive_ended(const std::string& name, std::size_t index, double t);
+    // The program stopped before its end (preempted, cancelled): nothing is learnt.
+    void program_aborted(const std::string& name);
     // Builds or updates the program's model from `execution`; when its poses are empty
-    // the monitor uses the 5 Hz observations it saw since program_started. Errors (the
+    // the monitor uses the 5 Hz observations it saw since program_started, when its
+    // actions are empty the spans given to primitive_started/ended. Errors (the
     // model is unchanged, the program is no longer running): an unknown program, a bad
     // execution (see ProgramModel::build).
     Expected<bool> program_ended(const std::string& name, Execution execution);
@@ -128,6 +138,7 @@ private:
         std::optional<ProgramModel> model;
         bool running = false;
         double started = 0;
+        std::vector<ActionSpan> spans;  // from primitive_started / primitive_ended
     };
     void rebuild();
     void clear_suppression();
