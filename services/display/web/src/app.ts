@@ -202,7 +202,7 @@ function polyline(points: number[][], color: string, width: number, dash: number
 function drawMap(): void {
   const w = canvas.clientWidth, h = canvas.clientHeight;
   if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
-  ctx.fillStyle = "#777"; ctx.fillRect(0, 0, w, h);
+  ctx.fillStyle = "#3a3f44"; ctx.fillRect(0, 0, w, h);
   const m = maps.get(selected) || maps.values().next().value;
   if (m) {
     const [x0, y1] = toCanvas(m.origin.x, m.origin.y + m.height * m.resolution);
@@ -214,7 +214,16 @@ function drawMap(): void {
   const [hx, hy] = toCanvas(0, 0);
   ctx.strokeStyle = "#2e7d32"; ctx.lineWidth = 2; ctx.strokeRect(hx - 6, hy - 6, 12, 12);
   for (const [id, t] of state("robot/trail")) polyline(t.points, id === selected ? "#1976d2" : "#90a4ae", 2);
-  for (const [, p] of state("robot/path")) polyline((p.waypoints || []).map((q: Json) => [q.x, q.y]), "#ef6c00", 2, [6, 4]);
+  for (const [id, p] of state("robot/path")) {
+    const pts: number[][] = (p.waypoints || []).map((q: Json) => [q.x, q.y]);
+    if (!pts.length) continue;
+    const s = state("robot/state").get(id);
+    if (s) pts.unshift([s.pose.x, s.pose.y]);
+    polyline(pts, "#ef6c00", 2, [6, 4]);
+    const [gx, gy] = toCanvas(pts[pts.length - 1][0], pts[pts.length - 1][1]);
+    ctx.strokeStyle = "#ef6c00"; ctx.lineWidth = 2;
+    ctx.beginPath(); ctx.moveTo(gx - 6, gy - 6); ctx.lineTo(gx + 6, gy + 6); ctx.moveTo(gx + 6, gy - 6); ctx.lineTo(gx - 6, gy + 6); ctx.stroke();
+  }
   // the editor's program
   let last: number[] | null = null;
   editor.forEach((c, i) => {
@@ -229,16 +238,19 @@ function drawMap(): void {
     }
   });
   if (pendingCorner) { const [cx, cy] = toCanvas(pendingCorner.x, pendingCorner.y); ctx.strokeStyle = "#00897b"; ctx.strokeRect(cx - 5, cy - 5, 10, 10); }
-  // ghosts
+  for (const [id, s] of state("robot/state")) drawRobot(s.pose, id === selected ? "#1565c0" : "#546e7a");
+  // ghosts, over the robots: the suggested remainder as the simulation ran it, replayed
   for (const [, g] of state("intention/ghost") as Map<string, Ghost>) {
-    polyline(g.poses, "#7e57c2", 2, [2, 3]);
+    polyline(g.poses, "#b39ddb", 3, [4, 4]);
     if (g.poses.length) {
       const k = Math.floor((performance.now() - ghostStart) / 1000 / g.period) % (g.poses.length + 20);
       const p = g.poses[Math.min(k, g.poses.length - 1)];
-      drawRobot({ x: p[0], y: p[1], theta: p[2] }, "#7e57c2", 0.55);
+      drawRobot({ x: p[0], y: p[1], theta: p[2] }, "#9575cd", 0.6);
+      const e = g.poses[g.poses.length - 1];
+      const [ex, ey] = toCanvas(e[0], e[1]);
+      ctx.fillStyle = "#d1c4e9"; ctx.font = "12px sans-serif"; ctx.fillText("ghost: " + g.program_name, ex + 10, ey - 10);
     }
   }
-  for (const [id, s] of state("robot/state")) drawRobot(s.pose, id === selected ? "#1565c0" : "#546e7a");
 }
 
 function drawTrellis(): void {
