@@ -71,9 +71,10 @@ std::optional<std::map<std::string, msg::Program>> load(const bus::BusConfig& co
                   << " (is pbi-interpret running? --file reads the library file)\n";
         return std::nullopt;
     }
-    // The stored programs (and disposals, in any order) arrive right after matching;
-    // wait until nothing came for 300 ms.
+    // The stored programs (and disposals, in any order) arrive soon after matching: wait
+    // up to a second for the first, then until nothing came for 300 ms.
     std::unique_lock lock(v.m);
+    v.cv.wait_for(lock, 1s, [&] { return v.events > 0; });
     for (;;) {
         const long seen = v.events;
         if (!v.cv.wait_for(lock, 300ms, [&] { return v.events != seen; })) {
@@ -155,7 +156,8 @@ int change_verb(const bus::BusConfig& config, const Options& o, msg::ProgramActi
         }
     });
     auto out = bus.publisher(bus::topics::kProgramCommand);
-    if (!out.wait_for_matched(1, timeout) || !answers.wait_for_matched(1, timeout)) {
+    // Matched with pbi-interpret's library writer too, so the change is seen here live.
+    if (!out.wait_for_matched(1, timeout) || !answers.wait_for_matched(1, timeout) || !lib.wait_for_matched(1, timeout)) {
         std::cerr << "pbi program " << verb << " " << o.name << ": no pbi-interpret on " << bus::topics::kProgramCommand.name
                   << " (is it running?)\n";
         return 1;
