@@ -5,6 +5,7 @@
 // working directory) and prints their paths.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -138,7 +139,14 @@ Result recognise(const std::vector<Observation>& obs, const std::string& tag)
             l.push_back(v > 0 ? std::log(v) : std::log(1e-300));
         }
         r.log_delta.push_back(l);
-        r.delta.push_back(net.tokens());
+        // delta_t(i) / max_i delta_t(i): the best state of each step is white (s00 shares
+        // its token with every start state, so its own delta is 1 / (P + 1) in garbage).
+        std::vector<double> rel = net.tokens();
+        const double mx = *std::max_element(rel.begin(), rel.end());
+        for (auto& v : rel) {
+            v /= mx;
+        }
+        r.delta.push_back(rel);
     }
     std::vector<std::size_t> rows;
     for (std::size_t p = 0; p < net.program_count(); ++p) {

@@ -12,7 +12,9 @@
 // positive but whose product underflows -- falls below epsilon, so that no subnormal
 // number is ever computed -- becomes epsilon; one token per state
 // (the best); all tokens normalised to sum 1 after every observation; the best state
-// reported. Tokens of states never reached stay exactly 0.
+// reported. Tokens of states never reached stay exactly 0. s00 passes the same value to
+// itself and to every start state, so while garbage wins they tie; the tie goes to s00
+// (the lowest index).
 //
 // The network copies what it needs from the models at construction (they may be
 // destroyed afterwards). Not thread-safe; one step is O(number of states).
