@@ -1,0 +1,58 @@
+// What a simulated person does in a scenario: hand steps (hand/script.hpp), speech, and
+// waiting for what the robot does, one step a line:
+//
+//   right PTI at 2.0 1.5 hold 1.5 saying "go there" [after 0.4]
+//   say "program one"
+//   wait until idle | moving | bumper | running PROGRAM | suggestion | near X Y [R]  [timeout S]
+//   pause 1.0
+//
+// A hand step may say something while it is performed (`after` seconds from its start,
+// default 0.3); `say` speaks with both hands at rest; `wait until` rests the hands until
+// the condition holds (or fails the scenario after `timeout`, default 60 s).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hand/script.hpp"
+#include "hmm/status.hpp"
+
+namespace pbi::user {
+
+struct Condition {
+    enum class Kind { kIdle, kMoving, kBumper, kRunning, kSuggestion, kNear };
+    Kind kind = Kind::kIdle;
+    std::string program;  // kRunning
+    double x = 0, y = 0, radius = 0.3;  // kNear, m
+    double timeout = 60;  // s
+};
+
+struct ScenarioStep {
+    enum class Kind { kHands, kSay, kWait };
+    Kind kind = Kind::kHands;
+    hand::ScriptStep hands;  // kHands
+    std::string speech;      // kHands (optional) and kSay
+    double speech_after = 0.3;  // s after the step starts
+    Condition condition;     // kWait
+    std::string text;        // as written
+};
+
+// One step; the error quotes it and says what was expected.
+hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text);
+// Every step; the error names the step's number (1-based).
+hmm::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::string>& steps);
+
+// What the person sees of the system, for `wait until`.
+struct Observation {
+    bool robot_known = false;   // a RobotState has arrived
+    double x = 0, y = 0;        // robot position, m
+    bool bumper = false;
+    bool task_running = false;  // the arbiter runs a task for the robot
+    std::string running_program;  // the program it runs, if any
+    long suggestions = 0;       // suggestions seen so far
+};
+
+// True when `c` holds; `suggestions_at_start` is Observation::suggestions when the wait began.
+bool holds(const Condition& c, const Observation& o, long suggestions_at_start);
+
+}  // namespace pbi::user

@@ -1,0 +1,132 @@
+#include "user/scenario.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace pbi::user {
+
+namespace {
+
+hmm::Error bad(const std::string& text, const std::string& what)
+{
+    return hmm::Error("scenario step '" + text + "': " + what);
+}
+
+// The quoted text at `pos` (which must be a '"'); npos in `end` if unterminated.
+std::string quoted(const std::string& s, std::size_t pos, std::size_t& end)
+{
+    end = s.find('"', pos + 1);
+    return end == std::string::npos ? std::string() : s.substr(pos + 1, end - pos - 1);
+}
+
+bool number(std::istringstream& in, double& v) { return static_cast<bool>(in >> v) && std::isfinite(v); }
+
+}  // namespace
+
+hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text)
+{
+    ScenarioStep step;
+    step.text = text;
+    std::istringstream in(text);
+    std::string first;
+    in >> first;
+    if (first == "say") {
+        step.kind = ScenarioStep::Kind::kSay;
+        const std::size_t q = text.find('"');
+        std::size_t end = 0;
+        step.speech = q == std::string::npos ? std::string() : quoted(text, q, end);
+        if (q == std::string::npos || end == std::string::npos || step.speech.empty()) {
+            return bad(text, "expected say \"words\"");
+        }
+        if (text.find_first_not_of(' ', end + 1) != std::string::npos) {
+            return bad(text, "unexpected '" + text.substr(end + 1) + "' after the words");
+        }
+        return step;
+    }
+    if (first == "wait") {
+        step.kind = ScenarioStep::Kind::kWait;
+        std::string until, what;
+        if (!(in >> until) || until != "until" || !(in >> what)) {
+            return bad(text, "expected wait until idle|moving|bumper|running PROGRAM|suggestion|near X Y [R]");
+        }
+        Condition& c = step.condition;
+        if (what == "idle") {
+            c.kind = Condition::Kind::kIdle;
+        } else if (what == "moving") {
+            c.kind = Condition::Kind::kMoving;
+        } else if (what == "bumper") {
+            c.kind = Condition::Kind::kBumper;
+        } else if (what == "suggestion") {
+            c.kind = Condition::Kind::kSuggestion;
+        } else if (what == "running") {
+            c.kind = Condition::Kind::kRunning;
+            if (!(in >> c.program) || c.program == "timeout") return bad(text, "expected running PROGRAM");
+        } else if (what == "near") {
+            c.kind = Condition::Kind::kNear;
+            if (!number(in, c.x) || !number(in, c.y)) return bad(text, "expected near X Y [R] (metres)");
+            in >> std::ws;
+            if (in.peek() != EOF && in.peek() != 't') {
+                if (!number(in, c.radius) || c.radius <= 0) return bad(text, "expected a radius > 0 after near X Y");
+            }
+        } else {
+            return bad(text, "unknown condition '" + what + "' (idle, moving, bumper, running, suggestion, near)");
+        }
+        std::string word;
+        if (in >> word) {
+            if (word != "timeout" || !number(in, c.timeout) || c.timeout <= 0) {
+                return bad(text, "expected timeout S (seconds > 0), got '" + word + "'");
+            }
+            if (in >> word) return bad(text, "unexpected '" + word + "' at the end");
+        }
+        return step;
+    }
+    // A hand step, perhaps saying something.
+    std::string hands = text;
+    if (const std::size_t at = text.find(" saying "); at != std::string::npos) {
+        hands = text.substr(0, at);
+        const std::size_t q = text.find('"', at);
+        std::size_t end = 0;
+        step.speech = q == std::string::npos ? std::string() : quoted(text, q, end);
+        if (q == std::string::npos || end == std::string::npos || step.speech.empty()) {
+            return bad(text, "expected saying \"words\" [after S]");
+        }
+        std::istringstream rest(text.substr(end + 1));
+        std::string word;
+        if (rest >> word) {
+            if (word != "after" || !number(rest, step.speech_after) || step.speech_after < 0) {
+                return bad(text, "expected after S (seconds >= 0) behind the words, got '" + word + "'");
+            }
+            if (rest >> word) return bad(text, "unexpected '" + word + "' at the end");
+        }
+    }
+    auto parsed = hand::parse_step(hands);
+    if (!parsed) return bad(text, parsed.error().message());
+    step.hands = *parsed;
+    return step;
+}
+
+hmm::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::string>& steps)
+{
+    std::vector<ScenarioStep> out;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+        auto s = parse_scenario_step(steps[i]);
+        if (!s) return hmm::Error("step " + std::to_string(i + 1) + ": " + s.error().message());
+        out.push_back(std::move(*s));
+    }
+    return out;
+}
+
+bool holds(const Condition& c, const Observation& o, long suggestions_at_start)
+{
+    switch (c.kind) {
+    case Condition::Kind::kIdle: return o.robot_known && !o.task_running;
+    case Condition::Kind::kMoving: return o.task_running;
+    case Condition::Kind::kBumper: return o.bumper;
+    case Condition::Kind::kRunning: return o.running_program == c.program;
+    case Condition::Kind::kSuggestion: return o.suggestions > suggestions_at_start;
+    case Condition::Kind::kNear: return o.robot_known && std::hypot(o.x - c.x, o.y - c.y) <= c.radius;
+    }
+    return false;
+}
+
+}  // namespace pbi::user

@@ -1,0 +1,22 @@
+# Thesis scenario 1 (Figure 25), as the main job's simulated person performs it: teach
+# program one by pointing and speaking, execute it, take over with a waive when the robot
+# meets an obstacle, and let the program resume.
+steps:
+  - wait until idle timeout 60
+  - pause 1.0
+  - say "program one"
+  - right PTI at 1.5 -0.5 hold 1.5 saying "go there" after 0.6
+  - wait until moving timeout 10
+  - wait until idle timeout 60
+  - right PTI at 3.2 0.2 hold 1.5 saying "go there" after 0.6
+  - wait until moving timeout 10
+  - wait until idle timeout 60
+  - say "complete"
+  - pause 1.0
+  - say "go home"
+  - wait until moving timeout 10
+  - wait until idle timeout 60
+  - say "execute program one"
+  - wait until running one timeout 15
+  - wait until idle timeout 120
+  - pause 2.0
