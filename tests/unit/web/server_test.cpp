@@ -83,7 +83,7 @@ std::pair<int, std::string> get(uint16_t port, const std::string& target)
     return {static_cast<int>(res.result_int()), res.body()};
 }
 
-struct Fixture : ::testing::Test {
+struct WebServer : ::testing::Test {
     Hub hub;
     std::unique_ptr<Server> server;
     std::vector<std::pair<std::string, std::string>> messages;
@@ -104,14 +104,14 @@ struct Fixture : ::testing::Test {
     }
 };
 
-TEST_F(Fixture, ServesAssetsAndRefusesUnknownPaths)
+TEST_F(WebServer, ServesAssetsAndRefusesUnknownPaths)
 {
     EXPECT_EQ(get(server->port(), "/"), (std::pair<int, std::string>{200, "<p>hi</p>"}));
     EXPECT_EQ(get(server->port(), "/index.html?x=1").first, 200);
     EXPECT_EQ(get(server->port(), "/secret").first, 404);
 }
 
-TEST_F(Fixture, TwoClientsSeeEveryUpdateAndALateOneTheSnapshot)
+TEST_F(WebServer, TwoClientsSeeEveryUpdateAndALateOneTheSnapshot)
 {
     Client a(server->port()), b(server->port());
     auto ha = a.read(5s), hb = b.read(5s);
@@ -132,7 +132,7 @@ TEST_F(Fixture, TwoClientsSeeEveryUpdateAndALateOneTheSnapshot)
     EXPECT_EQ(server->clients(), 3u);
 }
 
-TEST_F(Fixture, MessagesReachTheHandlerAndTheReplyOnlyTheSender)
+TEST_F(WebServer, MessagesReachTheHandlerAndTheReplyOnlyTheSender)
 {
     Client a(server->port()), b(server->port());
     const std::string ida = (*a.read(5s))["data"]["client"];
@@ -150,7 +150,7 @@ TEST_F(Fixture, MessagesReachTheHandlerAndTheReplyOnlyTheSender)
 
 // A browser that never reads does not hold anyone up: producers never wait, and the
 // reading client gets the newest state even while the other's socket is full.
-TEST_F(Fixture, AStalledClientDoesNotDelayTheOthers)
+TEST_F(WebServer, AStalledClientDoesNotDelayTheOthers)
 {
     Client stalled(server->port(), 4096);
     Client live(server->port());
