@@ -85,6 +85,7 @@ hmm::Expected<hmm::ModelSet> train_models(const std::vector<hmm::Sentence>& corp
     hmm::ModelSet ms = make_models(plan.shape);
     hmm::TrainOptions opt;
     opt.threads = plan.threads;
+    opt.var_floor_fraction = plan.var_floor;
     auto stats = hmm::global_stats(corpus);
     if (!stats) return stats.error();
     hmm::flat_start(ms, *stats, opt);

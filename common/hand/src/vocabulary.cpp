@@ -64,10 +64,10 @@ hmm::ModelSet make_models(const ModelShape& shape)
             if (ms.find_unit(u) >= 0) {
                 continue;
             }
-            hmm::Topology t{.num_states = 3, .self_loop = shape.self_loop, .num_mixtures = shape.mixtures};
+            hmm::Topology t{.num_states = shape.static_states, .self_loop = shape.self_loop, .num_mixtures = shape.mixtures};
             const bool dynamic = g.cls == GestureClass::kWaive || g.cls == GestureClass::kTurn;
             // A stroke or a half circle passes through many distinct postures quickly.
-            const int stroke_states = 5;
+            const int stroke_states = shape.stroke_states;
             if (dynamic && u == g.units[0]) {
                 // A preparation state that the entry may skip, then the first stroke.
                 ms.add_unit(u, hmm::Topology{.num_states = stroke_states + 1, .self_loop = shape.self_loop,

@@ -13,6 +13,10 @@
 //   BENCH gesture_spotting_delay_p99 <ms>
 //   BENCH gesture_cpu_two_hands <%>            share of one core for two hands at 60 Hz
 // Accuracy counts gestures only: garbage is not a word a person means.
+//
+// --validation scores five other held-out users (other seeds, other sentences) instead of
+// the test users: training choices (variance floor, states, mixtures) are made on those, so
+// the test users' figures stay an honest estimate (README.md, "Choosing the defaults").
 #include <time.h>
 
 #include <algorithm>
@@ -158,6 +162,13 @@ int main(int argc, char** argv)
     TrainPlan plan;
     app.add_option("--iterations", plan.iterations, "BW iterations per stage");
     app.add_option("--mixtures", plan.final_mixtures, "Final mixtures");
+    app.add_option("--var-floor", plan.var_floor, "Variance floor, fraction of the global variance");
+    app.add_option("--static-states", plan.shape.static_states, "Emitting states of a posture unit");
+    app.add_option("--stroke-states", plan.shape.stroke_states, "Emitting states of a stroke (waive, turn)");
+    app.add_option("--garbage-mixtures", plan.shape.garbage_mixtures, "Gaussians per garbage state");
+    app.add_option("--threads", plan.threads, "Training threads");
+    bool validation = false;
+    app.add_flag("--validation", validation, "Score held-out validation users, not the test users");
     CorpusOptions co;
     app.add_option("--bootstrap", co.bootstrap, "Isolated-gesture sentences first");
     CLI11_PARSE(app, argc, argv);
@@ -197,11 +208,16 @@ int main(int argc, char** argv)
     }
 
     Figures before, after;
+    // Test users 5000 + 31 u; validation users 6000 + 37 u, and other sentence seeds.
+    const std::uint64_t vs = validation ? 1 : 0;
     for (int u = 0; u < 5; ++u) {
-        const UserProfile user = UserProfile::random(hmm::numbered("test", u + 1), 5000 + static_cast<std::uint64_t>(u) * 31);
+        const UserProfile user =
+            validation ? UserProfile::random(hmm::numbered("val", u + 1), 6000 + static_cast<std::uint64_t>(u) * 37)
+                       : UserProfile::random(hmm::numbered("test", u + 1), 5000 + static_cast<std::uint64_t>(u) * 31);
         std::vector<hmm::Sentence> adapt;
         for (int i = 0; i < 10; ++i) {
-            adapt.push_back(to_sentence(simulate_sentence(user, i % 2 ? Side::kLeft : Side::kRight, {}, 900000 + u * 100 + i),
+            adapt.push_back(to_sentence(simulate_sentence(user, i % 2 ? Side::kLeft : Side::kRight, {},
+                                                          900000 + vs * 50000 + static_cast<std::uint64_t>(u * 100 + i)),
                                         "adapt"));
         }
         DiagonalAdaptOptions dop;
@@ -218,11 +234,13 @@ int main(int argc, char** argv)
         }
         for (int i = 0; i < test_sentences; ++i) {
             const SimulatedSentence s =
-                simulate_sentence(user, i % 2 ? Side::kLeft : Side::kRight, {}, 700000 + static_cast<std::uint64_t>(u) * 10000 + i);
+                simulate_sentence(user, i % 2 ? Side::kLeft : Side::kRight, {},
+                                  700000 + vs * 3000000 + static_cast<std::uint64_t>(u) * 10000 + static_cast<std::uint64_t>(i));
             run_sentence(models, so, s, user.id, before);
             run_sentence(*adapted, so, s, user.id, after);
         }
-        const SimulatedSentence g = simulate_garbage(user, u % 2 ? Side::kLeft : Side::kRight, garbage_seconds, 800000 + u);
+        const SimulatedSentence g = simulate_garbage(user, u % 2 ? Side::kLeft : Side::kRight, garbage_seconds,
+                                                  800000 + vs * 40000 + static_cast<std::uint64_t>(u));
         run_garbage(*adapted, so, g, after);
         std::fprintf(stderr, "%s: accuracy so far %.2f%% before, %.2f%% after; %ld false in %.1f min\n", user.id.c_str(),
                      before.scorer.result().percent_accuracy(), after.scorer.result().percent_accuracy(), after.false_alarms,

@@ -42,6 +42,8 @@ struct TrainPlan {
     int threads = 2;
     int bootstrap = 0;        // leading sentences of the corpus that are isolated recordings
     int bootstrap_iterations = 4;
+    // Variance floor as a fraction of the global variance of each channel (HTK's HCompV -f).
+    double var_floor = 0.01;
 };
 using Progress = std::function<void(const std::string& line)>;
 // Flat start, uniform segmentation, embedded Baum-Welch; mixtures split in stages. The

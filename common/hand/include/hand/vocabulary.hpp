@@ -52,6 +52,8 @@ struct ModelShape {
     int mixtures = 1;      // Gaussians per state of the gesture units
     int garbage_mixtures = 4;  // Gaussians per state of gbg (many kinds of motion)
     double self_loop = 0.7;
+    int static_states = 3;     // emitting states of a posture unit (pointing, grasps, open)
+    int stroke_states = 5;     // of a stroke or half circle of a waive or turn
 };
 // An untrained model set with every unit and word of the vocabulary (means 0, variances 1).
 hmm::ModelSet make_models(const ModelShape& shape = {});
