@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <filesystem>
 #include <fstream>
@@ -520,6 +521,49 @@ TEST_F(InterpretProcess, AMalformedDatabaseExitsTwoWithOneLine)
                          ":5: rule 'go': parameter 'position' binds from the gesture, but the rule has no <gesture> (put it first)");
     EXPECT_FALSE(p.read_line(2s));
     EXPECT_EQ(p.wait(10s), std::optional<int>(2));
+}
+
+TEST_F(InterpretProcess, ADamagedLibraryOrABadConfigExitsTwoNamingIt)
+{
+    std::ofstream(dir_ / "programs.pb") << "not a library \xff\xfe";
+    Process p({"/bin/sh", "-c", bin_dir() + "/pbi-interpret --config " + (dir_ / "interpret.yaml").string() + " 2>&1"}, env_);
+    auto line = p.read_line(20s);
+    ASSERT_TRUE(line);
+    EXPECT_EQ(line->rfind("pbi-interpret: " + (dir_ / "programs.pb").string() + ": not a program library", 0), 0u) << *line;
+    EXPECT_EQ(p.wait(10s), std::optional<int>(2));
+    EXPECT_EQ(fs::file_size(dir_ / "programs.pb"), 16u);  // left as it was
+    std::ofstream(dir_ / "typo.yaml") << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\nbinding_windw: 2\n";
+    Process q({"/bin/sh", "-c", bin_dir() + "/pbi-interpret --config " + (dir_ / "typo.yaml").string() + " 2>&1"}, env_);
+    line = q.read_line(20s);
+    ASSERT_TRUE(line);
+    EXPECT_NE(line->find("typo.yaml:2"), std::string::npos) << *line;
+    EXPECT_NE(line->find("binding_windw"), std::string::npos) << *line;
+    EXPECT_EQ(q.wait(10s), std::optional<int>(2));
+}
+
+TEST_F(InterpretProcess, MalformedSamplesAreRefusedAndTheServiceGoesOn)
+{
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    auto refused = [&](const std::string& reason) {
+        return interpretations_.wait([&](const msg::Interpretation& i) { return !i.understood() && i.reason() == reason; });
+    };
+    msg::SpeechEvent empty;  // no words, no times
+    empty.event_id("empty");
+    empty.accepted(true);
+    empty.parse("goto_deictic");
+    ASSERT_TRUE(speech_->write(empty));
+    gesture("PTI", "Point", {msg::point_parameter("target", std::nan(""), 1.0)}, 0.9);
+    say("goto_deictic", "go there", 0.4);
+    EXPECT_TRUE(refused("'go there': the gesture's 'target' is not a finite point"));
+    msg::Parameter corners;  // a two-hand point without its corners
+    corners.name("corners");
+    corners.kind(msg::PARAMETER_POINTS);
+    gesture("PT2", "Point", {corners}, 0.8);
+    say("cover_area", "cover area", 0.3);
+    EXPECT_TRUE(refused("'cover area': the gesture has no 'corners'"));
+    EXPECT_TRUE(refused("'' without a pointing gesture"));
+    say("stop", "stop");  // still serving
+    EXPECT_EQ(request().task(), "Stop");
 }
 
 // ---- Scenario 1's programming session, with pbi-arbiter and pbi-robot.
