@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "intention/simulate.hpp"
@@ -77,7 +78,15 @@ Feed feed(Monitor& m, const std::vector<Observation>& poses)
 
 class IntentionMonitorTest : public ::testing::Test {
 protected:
-    Monitor m;
+    MonitorConfig config;  // set before the first use of mon()
+    std::unique_ptr<Monitor> owned;
+    Monitor& mon()
+    {
+        if (!owned) {
+            owned = std::make_unique<Monitor>(config);
+        }
+        return *owned;
+    }
     double clock = 0;
 
     // The user runs `name` as a program: start, poses, end with the spans only (the
@@ -85,11 +94,11 @@ protected:
     Feed execute(const std::string& name, const std::vector<msg::PrimitiveCall>& calls, uint64_t seed)
     {
         const Execution e = run50(calls, seed, clock);
-        EXPECT_TRUE(m.program_started(name, clock));
-        Feed f = feed(m, e.poses);
+        EXPECT_TRUE(mon().program_started(name, clock));
+        Feed f = feed(mon(), e.poses);
         Execution spans;
         spans.actions = e.actions;
-        auto r = m.program_ended(name, spans);
+        auto r = mon().program_ended(name, spans);
         EXPECT_TRUE(r) << (r ? "" : r.error().message);
         clock = e.poses.back().t + 1;
         return f;
@@ -97,7 +106,7 @@ protected:
 
     void train()
     {
-        m.set_library({{"tour", tour()}, {"corner", corner()}});
+        mon().set_library({{"tour", tour()}, {"corner", corner()}});
         for (uint64_t s = 1; s <= 2; ++s) {
             for (const auto& x : execute("tour", tour(), s).suggestions) {
                 std::printf("while tour ran: %s state %u confidence %.2f\n", x.program.c_str(), x.state, x.confidence);
@@ -112,7 +121,7 @@ protected:
     Feed drive(const std::vector<msg::PrimitiveCall>& calls, uint64_t seed)
     {
         const Execution e = run50(calls, seed, clock);
-        Feed f = feed(m, e.poses);
+        Feed f = feed(mon(), e.poses);
         clock = e.poses.back().t + 1;
         return f;
     }
@@ -120,31 +129,31 @@ protected:
 
 TEST_F(IntentionMonitorTest, BuildsModelsFromExecutionsAndDownsamplesTo5Hz)
 {
-    m.set_library({{"tour", tour()}, {"corner", corner()}});
-    EXPECT_EQ(m.network().state_count(), 1u);
+    mon().set_library({{"tour", tour()}, {"corner", corner()}});
+    EXPECT_EQ(mon().network().state_count(), 1u);
     const Execution e = run50(tour(), 1, 0);
-    ASSERT_TRUE(m.program_started("tour", 0));
-    EXPECT_TRUE(m.running("tour"));
-    const Feed f = feed(m, e.poses);
+    ASSERT_TRUE(mon().program_started("tour", 0));
+    EXPECT_TRUE(mon().running("tour"));
+    const Feed f = feed(mon(), e.poses);
     const double seconds = e.poses.back().t - e.poses.front().t;
     EXPECT_NEAR(static_cast<double>(f.ticks), seconds * 5, 2);
     EXPECT_TRUE(f.suggestions.empty());
     Execution spans;
     spans.actions = e.actions;
-    ASSERT_TRUE(m.program_ended("tour", spans));
-    EXPECT_FALSE(m.running("tour"));
-    ASSERT_NE(m.model("tour"), nullptr);
-    EXPECT_EQ(m.model("tour")->state_count(), 5u);
-    EXPECT_EQ(m.model("corner"), nullptr);
-    EXPECT_EQ(m.network().labels(),
+    ASSERT_TRUE(mon().program_ended("tour", spans));
+    EXPECT_FALSE(mon().running("tour"));
+    ASSERT_NE(mon().model("tour"), nullptr);
+    EXPECT_EQ(mon().model("tour")->state_count(), 5u);
+    EXPECT_EQ(mon().model("corner"), nullptr);
+    EXPECT_EQ(mon().network().labels(),
               (std::vector<std::string>{"s00", "tour/0", "tour/1", "tour/2", "tour/3", "tour/4"}));
     // Its Goto(T1) arc holds about the 5 Hz samples of that primitive, not the 50 Hz ones.
-    const double on = m.model("tour")->stats(1).on;
+    const double on = mon().model("tour")->stats(1).on;
     EXPECT_NEAR(on, (e.actions[0].end - e.actions[0].start) * 5, 3);
     // A second execution updates the model.
-    m.program_started("tour", 1000);
-    m.program_ended("tour", run50(tour(), 2, 1000));
-    EXPECT_EQ(m.model("tour")->executions(), 2u);
+    mon().program_started("tour", 1000);
+    mon().program_ended("tour", run50(tour(), 2, 1000));
+    EXPECT_EQ(mon().model("tour")->executions(), 2u);
 }
 
 TEST_F(IntentionMonitorTest, SuggestsTheProgramTheUserStartsByHand)
@@ -156,6 +165,7 @@ TEST_F(IntentionMonitorTest, SuggestsTheProgramTheUserStartsByHand)
     const Suggestion& s = f.suggestions.front();
     EXPECT_EQ(s.program, "tour");
     EXPECT_EQ(s.id.rfind("tour#", 0), 0u);
+    EXPECT_GE(s.state, 1u);  // min_state: not before the first primitive is done
     EXPECT_GE(s.confidence, 0.5);
     EXPECT_LE(s.confidence, 1.0);
     ASSERT_EQ(s.remaining.size(), 3u - s.state);
@@ -188,6 +198,23 @@ TEST_F(IntentionMonitorTest, SuggestsTheProgramTheUserStartsByHand)
     }
 }
 
+TEST_F(IntentionMonitorTest, MinStateZeroSuggestsEarlierAndResetForgets)
+{
+    config.min_state = 0;
+    train();
+    Feed f = drive({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 77);
+    ASSERT_FALSE(f.suggestions.empty());
+    EXPECT_EQ(f.suggestions.front().program, "tour");
+    EXPECT_EQ(f.suggestions.front().state, 0u);
+    EXPECT_EQ(f.suggestions.front().remaining.size(), 3u);
+    // After reset_recognition the tokens are back at s00.
+    mon().reset_recognition();
+    auto t = mon().observe({clock + 1, 0, 0, 0});
+    ASSERT_TRUE(t);
+    EXPECT_FALSE(t->suggestion);
+    EXPECT_EQ(mon().network().steps(), 1u);
+}
+
 TEST_F(IntentionMonitorTest, NoSuggestionOfTheProgramThatRuns)
 {
     train();
@@ -204,19 +231,19 @@ TEST_F(IntentionMonitorTest, DeclineSuppressesUntilTheUserDoesSomethingElse)
     std::size_t i = 0;
     std::optional<Suggestion> first;
     for (; i < e.poses.size() && !first; ++i) {
-        if (auto t = m.observe(e.poses[i])) {
+        if (auto t = mon().observe(e.poses[i])) {
             first = t->suggestion;
         }
     }
     ASSERT_TRUE(first);
-    m.decline(first->id);
+    mon().decline(first->id);
     // The rest of the drive: no suggestion of "tour" although it stays the most likely.
     std::vector<Observation> rest(e.poses.begin() + static_cast<long>(i), e.poses.end());
-    Feed f = feed(m, rest);
+    Feed f = feed(mon(), rest);
     EXPECT_TRUE(f.suggestions.empty());
     EXPECT_EQ(f.best.back().rfind("tour/", 0), 0u);
     // The user does something else: the next drive along it is suggested again, new id.
-    m.user_activity();
+    mon().user_activity();
     clock = e.poses.back().t + 1;
     f = drive({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 79);
     ASSERT_FALSE(f.suggestions.empty());
@@ -226,26 +253,26 @@ TEST_F(IntentionMonitorTest, DeclineSuppressesUntilTheUserDoesSomethingElse)
 
 TEST_F(IntentionMonitorTest, SpansFromPrimitiveNotifications)
 {
-    m.set_library({{"tour", tour()}});
+    mon().set_library({{"tour", tour()}});
     const Execution e = run50(tour(), 3, 0);
-    ASSERT_TRUE(m.program_started("tour", 0));
+    ASSERT_TRUE(mon().program_started("tour", 0));
     std::size_t next = 0;
     bool on = false;
     for (const auto& o : e.poses) {
         // Tell the monitor what the arbiter's PrimitiveStatus would.
         if (next < e.actions.size() && !on && o.t >= e.actions[next].start) {
-            ASSERT_TRUE(m.primitive_started("tour", next, o.t));
+            ASSERT_TRUE(mon().primitive_started("tour", next, o.t));
             on = true;
         }
         if (next < e.actions.size() && on && o.t >= e.actions[next].end) {
-            ASSERT_TRUE(m.primitive_ended("tour", next, o.t));
+            ASSERT_TRUE(mon().primitive_ended("tour", next, o.t));
             on = false;
             ++next;
         }
-        m.observe(o);
+        mon().observe(o);
     }
-    ASSERT_TRUE(m.program_ended("tour", {}));
-    ASSERT_NE(m.model("tour"), nullptr);
+    ASSERT_TRUE(mon().program_ended("tour", {}));
+    ASSERT_NE(mon().model("tour"), nullptr);
     // The same model as from the true spans, within a sample or so per primitive.
     Monitor ref;
     ref.set_library({{"tour", tour()}});
@@ -255,49 +282,49 @@ TEST_F(IntentionMonitorTest, SpansFromPrimitiveNotifications)
     spans.actions = e.actions;
     ASSERT_TRUE(ref.program_ended("tour", spans));
     for (std::size_t k = 1; k <= 3; ++k) {
-        EXPECT_NEAR(m.model("tour")->stats(k).on, ref.model("tour")->stats(k).on, 2) << k;
-        EXPECT_NEAR(m.model("tour")->self_arc(k).position.mean().x(), ref.model("tour")->self_arc(k).position.mean().x(),
+        EXPECT_NEAR(mon().model("tour")->stats(k).on, ref.model("tour")->stats(k).on, 2) << k;
+        EXPECT_NEAR(mon().model("tour")->self_arc(k).position.mean().x(), ref.model("tour")->self_arc(k).position.mean().x(),
                     0.1);
     }
     // Notifications for a program that does not run, or a primitive it does not have.
-    auto r = m.primitive_started("tour", 0, 1);
+    auto r = mon().primitive_started("tour", 0, 1);
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().message, "primitive 0 of program 'tour' started, but that program is not running");
-    m.program_started("tour", 100);
-    r = m.primitive_ended("tour", 7, 101);
+    mon().program_started("tour", 100);
+    r = mon().primitive_ended("tour", 7, 101);
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().message, "primitive 7 of program 'tour' ended, but it has 3 primitives");
     // An aborted run teaches nothing.
-    m.program_aborted("tour");
-    EXPECT_FALSE(m.running("tour"));
-    EXPECT_EQ(m.model("tour")->executions(), 1u);
+    mon().program_aborted("tour");
+    EXPECT_FALSE(mon().running("tour"));
+    EXPECT_EQ(mon().model("tour")->executions(), 1u);
 }
 
 TEST_F(IntentionMonitorTest, BadInputIsRefusedAndChangesNothing)
 {
     train();
-    auto r = m.program_started("nope", 0);
+    auto r = mon().program_started("nope", 0);
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().message, "program 'nope' started, but it is not in the library");
-    const std::size_t before = m.model("tour")->executions();
+    const std::size_t before = mon().model("tour")->executions();
     Execution bad;
     bad.poses = {{clock, 0, 0, 0}};
     bad.actions = {{clock, clock + 1}};  // one span for three primitives
-    m.program_started("tour", clock);
-    r = m.program_ended("tour", bad);
+    mon().program_started("tour", clock);
+    r = mon().program_ended("tour", bad);
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().message, "program 'tour': execution 2: 1 action spans for a program of 3 primitives");
-    EXPECT_EQ(m.model("tour")->executions(), before);
-    EXPECT_FALSE(m.running("tour"));
+    EXPECT_EQ(mon().model("tour")->executions(), before);
+    EXPECT_FALSE(mon().running("tour"));
     // Non-finite and backwards poses are ignored.
-    EXPECT_FALSE(m.observe({std::nan(""), 0, 0, 0}));
-    EXPECT_TRUE(m.observe({clock + 10, 0, 0, 0}));
-    EXPECT_FALSE(m.observe({clock + 5, 0, 0, 0}));
+    EXPECT_FALSE(mon().observe({std::nan(""), 0, 0, 0}));
+    EXPECT_TRUE(mon().observe({clock + 10, 0, 0, 0}));
+    EXPECT_FALSE(mon().observe({clock + 5, 0, 0, 0}));
     // A changed program drops its model; a removed one leaves the network.
-    m.set_program("tour", corner());
-    EXPECT_EQ(m.model("tour"), nullptr);
-    m.remove_program("corner");
-    EXPECT_EQ(m.network().state_count(), 1u);
+    mon().set_program("tour", corner());
+    EXPECT_EQ(mon().model("tour"), nullptr);
+    mon().remove_program("corner");
+    EXPECT_EQ(mon().network().state_count(), 1u);
 }
 
 }  // namespace

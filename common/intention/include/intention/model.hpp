@@ -10,12 +10,14 @@
 //   before the first primitive starts            arc (0, 0)         (the start pose)
 //   while primitive k runs                         arc (k, k)         (ON of action k)
 //   after primitive k ends, before k + 1 starts    arc (k, k + 1)     (OFF of action k)
-//   after the last primitive ends                  arc (N + 1, N + 1) and (N, N + 1)
+//   after the last primitive ends                  arc (N, N + 1) and the end state's
+//                                                  arc (N + 1, N + 1) (the last pose
+//                                                  when there is no such sample)
 // A primitive that ran between two samples (Vacuum) gets the sample nearest its start,
 // so every action has at least one observation per execution. A transition arc with
-// fewer than two OFF samples takes the statistics of the observations around the
-// transition instead: the ON samples of the next action (of the last action for
-// (N, N + 1)) -- the robot is where the next action starts.
+// fewer than two OFF samples takes the statistics of the next state's recurrent arc
+// instead (the ON samples of the next action; for (N, N + 1) the end state's, the final
+// pose) -- the robot is where the next action starts.
 // Equation 10 with one pseudo-count: a_kk = |ON| / (|ON| + |OFF| + e), a_k,k+1 the rest,
 // e = number of executions (each execution passes the transition once, even when no
 // sample fell between the two primitives).
