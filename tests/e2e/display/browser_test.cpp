@@ -254,8 +254,10 @@ TEST_F(Browser, TheIconicEditorSavesAProgram)
     const fs::path interpret_cfg = fs::path(PBI_SOURCE_DIR) / "deploy" / "interpret.yaml";
     std::unique_ptr<Process> interp;
     if (fs::exists(interpret) && fs::exists(interpret_cfg)) {
-        interp = std::make_unique<Process>(std::vector<std::string>{interpret.string(), "--config", interpret_cfg.string()},
-                                           std::vector<std::string>{env_[0], "PBI_STORE_DIR=" + dir_.string()});
+        interp = std::make_unique<Process>(std::vector<std::string>{interpret.string(), "--config", interpret_cfg.string(),
+                                                                    "--library", (dir_ / "programs.pb").string(),
+                                                                    "--log-level", "warn"},
+                                           env_);
     }
     start_node("editor");
     expect("SAVED");
@@ -276,7 +278,10 @@ TEST_F(Browser, TheIconicEditorSavesAProgram)
     expect("READY library");
     if (interp) {
         node_->write("check-library\n");
-        expect("LISTED");
+        expect("LISTED");  // both browsers show it in the library
+        Process list({bin_dir() + "/pbi", "program", "list"}, env_);
+        EXPECT_TRUE(list.wait_for_line("gui-test", 20s)) << "pbi program list does not name gui-test";
+        EXPECT_EQ(list.wait(20s), 0);
     } else {
         std::cout << "pbi-interpret not built: the library check is left out" << std::endl;
         node_->write("skip\n");
