@@ -59,6 +59,9 @@ BusOutputs::BusOutputs(bus::Participant& p)
 void BusOutputs::request(const msg::TaskRequest& r)
 {
     check(requests_.write(r), bus::topics::kTaskRequest.name);
+    if (on_request) {
+        on_request(r);
+    }
 }
 
 void BusOutputs::interpretation(const msg::Interpretation& i)

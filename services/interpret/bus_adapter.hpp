@@ -15,7 +15,7 @@
 namespace pbi::interpret_service {
 
 using Inbound = std::variant<msg::SpeechEvent, msg::GestureEvent, msg::Suggestion, msg::ProgramCommand,
-                             msg::ArbitrationStatus, msg::RobotState>;
+                             msg::ArbitrationStatus, msg::RobotState, msg::PrimitiveStatus>;
 
 class Inbox {
 public:
@@ -52,6 +52,8 @@ public:
         }
     }
     std::function<void(const msg::Program&)> on_save;
+    // Each TaskRequest sent, after it is written (for the intention seam).
+    std::function<void(const msg::TaskRequest&)> on_request;
     void flush(std::chrono::milliseconds timeout);
 
 private:

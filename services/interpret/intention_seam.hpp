@@ -27,6 +27,13 @@ public:
     // service subscribes only then).
     virtual bool wants_robot_state() const { return false; }
     virtual void on_robot_state(const msg::RobotState& /*state*/) {}
+    // The robots' primitive statuses (RUNNING / SUCCEEDED / FAILED: the spans of a
+    // program's primitives), when wants_primitive_status().
+    virtual bool wants_primitive_status() const { return false; }
+    virtual void on_primitive_status(const msg::PrimitiveStatus& /*status*/) {}
+    // Every TaskRequest this service sent for the user's words and gestures (user
+    // activity: a command the user gives while a suggestion is open).
+    virtual void on_user_request(const msg::TaskRequest& /*request*/) {}
     // Called from the service loop at least every 100 ms.
     virtual void tick(int64_t /*now_ns*/) {}
 };

@@ -71,8 +71,10 @@ void handle(Service& s, interpret_service::Inbound& item, int64_t now)
     } else if (auto* a = std::get_if<msg::ArbitrationStatus>(&item)) {
         s.interp.on_task_status(*a);
         s.intention.on_task_status(*a);
+    } else if (auto* r = std::get_if<msg::RobotState>(&item)) {
+        s.intention.on_robot_state(*r);
     } else {
-        s.intention.on_robot_state(std::get<msg::RobotState>(item));
+        s.intention.on_primitive_status(std::get<msg::PrimitiveStatus>(item));
     }
 }
 
@@ -168,6 +170,7 @@ int main(int argc, char** argv)
         interp.set_program_lookup([&](const std::string& name) { return library->find(name); });
         auto intention = make_intention();
         Service service{interp, keeper, *intention};
+        outputs.on_request = [&](const msg::TaskRequest& r) { intention->on_user_request(r); };
         uint64_t kept = 0;
         outputs.on_save = [&](const msg::Program& p) {
             msg::ProgramCommand c;
@@ -200,6 +203,11 @@ int main(int argc, char** argv)
         if (intention->wants_robot_state()) {
             states.emplace(participant.subscriber(bus::topics::kRobotState,
                                                   [&](const msg::RobotState& s, const bus::SampleInfo& i) { push(s, i); }));
+        }
+        std::optional<bus::Subscriber<msg::PrimitiveStatus>> primitive_statuses;
+        if (intention->wants_primitive_status()) {
+            primitive_statuses.emplace(participant.subscriber(
+                bus::topics::kPrimitiveStatus, [&](const msg::PrimitiveStatus& s, const bus::SampleInfo& i) { push(s, i); }));
         }
         spdlog::info("active semantics={} rules={} library={} programs={} robots={} addressed={}", semantics_file, rules,
                      library->file().string(), library->programs().size(), icfg.robots.size(), interp.addressed());
