@@ -154,7 +154,7 @@ std::shared_ptr<void> subscribe(bus::Participant& p, const bus::Topic<T>& topic,
 
 }  // namespace
 
-BusInputs::BusInputs(bus::Participant& p, display::DisplayCore& core, Worker& worker)
+BusInputs::BusInputs(bus::Participant& p, display::DisplayCore& core, Worker& worker, Worker& ghosts)
 {
     using C = display::DisplayCore;
     namespace t = bus::topics;
@@ -170,7 +170,7 @@ BusInputs::BusInputs(bus::Participant& p, display::DisplayCore& core, Worker& wo
     subs_.push_back(subscribe(p, t::kGesture, worker, core, &C::on_gesture, nullptr));
     subs_.push_back(subscribe(p, t::kInterpretation, worker, core, &C::on_interpretation, nullptr));
     subs_.push_back(subscribe(p, t::kProgramLibrary, worker, core, &C::on_program, nullptr));
-    subs_.push_back(subscribe(p, t::kSuggestion, worker, core, &C::on_suggestion, nullptr));
+    subs_.push_back(subscribe(p, t::kSuggestion, ghosts, core, &C::on_suggestion, by_robot));
     subs_.push_back(subscribe(p, t::kSuggestionResponse, worker, core, &C::on_response, nullptr));
 }
 

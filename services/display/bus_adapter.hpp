@@ -1,6 +1,7 @@
 // pbi-display's transport: the DDS side of DisplayCore. Subscription callbacks only
 // queue the sample (a sensor stream keeps just the newest per robot, so the queue stays
-// short whatever the rate) and return; one worker thread feeds the core, which
+// short whatever the rate) and return; one worker thread feeds the core (a second one
+// simulates suggestions' ghosts), which
 // serialises and fans out to the browsers. Nothing a browser does can block a callback.
 // The GUI's commands go straight to the publishers (thread-safe writes).
 #pragma once
@@ -56,10 +57,12 @@ private:
     bus::Publisher<msg::SuggestionResponse> response_;
 };
 
-// Every subscription of the display, feeding `core` through `worker`.
+// Every subscription of the display, feeding `core` through `worker`; suggestions go
+// through `ghosts` (their ghost takes ~0.1 s to simulate, which must not hold up the
+// robot states), a newer suggestion for a robot replacing one still waiting.
 class BusInputs {
 public:
-    BusInputs(bus::Participant& p, display::DisplayCore& core, Worker& worker);
+    BusInputs(bus::Participant& p, display::DisplayCore& core, Worker& worker, Worker& ghosts);
 
 private:
     std::vector<std::shared_ptr<void>> subs_;  // the bus::Subscriber<T>s, type-erased

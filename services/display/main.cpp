@@ -116,8 +116,8 @@ int main(int argc, char** argv)
             return 2;
         }
         {
-            display_service::Worker worker;
-            display_service::BusInputs inputs(participant, core, worker);
+            display_service::Worker worker, ghosts(64);
+            display_service::BusInputs inputs(participant, core, worker, ghosts);
             server->start();
             const std::string shown = cfg.server.address == "0.0.0.0" || cfg.server.address == "::" ? "localhost" : cfg.server.address;
             std::cout << "pbi-display: open http://" << shown << ":" << server->port() << "/" << std::endl;

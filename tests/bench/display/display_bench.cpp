@@ -8,6 +8,8 @@
 //                                         them; distinct states each client receives per s
 //                                         (the rest are coalesced: drop-to-latest)
 //   BENCH display_delay_p99_20_flood N ms   the delay under that flood
+//   BENCH display_ghost_coverage_ms N ms    a suggestion's ghost: Goto + a 2 m x 2 m
+//                                           AreaCoverage + GoHome simulated (empty map)
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -22,6 +24,8 @@
 #include <nlohmann/json.hpp>
 
 #include "display.hpp"
+#include "ghost.hpp"
+#include <pbi_idl/parameters.hpp>
 #include "web/server.hpp"
 
 namespace beast = boost::beast;
@@ -148,6 +152,19 @@ int main(int argc, char** argv)
     CLI11_PARSE(cli, argc, argv);
     const double seconds = quick ? 1.5 : 8;
 
+    // The ghost of a typical program remainder, on the worker thread in pbi-display.
+    const auto g0 = std::chrono::steady_clock::now();
+    msg::Pose2 start;
+    const auto ghost = display::simulate_ghost(
+        nullptr, start,
+        {msg::primitive_call("Goto", {msg::point_parameter("position", 1.0, 1.0)}),
+         msg::primitive_call("AreaCoverage", {msg::point_parameter("p0", 1.0, 1.0), msg::point_parameter("p1", 3.0, 3.0)}),
+         msg::primitive_call("GoHome")},
+        {.max_time = 600});
+    const double ghost_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - g0).count();
+    std::printf("ghost: %zu steps, %.0f s simulated, complete %d, %.1f ms\n", ghost.steps.size(), ghost.duration,
+                ghost.complete ? 1 : 0, ghost_ms);
+
     web::Hub hub;
     NoOutputs out;
     display::DisplayConfig cfg;
@@ -185,5 +202,6 @@ int main(int argc, char** argv)
     std::printf("BENCH display_delay_p99%s %.3f ms\n", suffix.c_str(), percentile(robot.delays, 0.99));
     std::printf("BENCH display_update_rate%s %.0f Hz\n", suffix.c_str(), flood.rate_hz);
     std::printf("BENCH display_delay_p99%s_flood %.3f ms\n", suffix.c_str(), percentile(flood.delays, 0.99));
+    std::printf("BENCH display_ghost_coverage_ms %.1f ms\n", ghost_ms);
     return 0;
 }
