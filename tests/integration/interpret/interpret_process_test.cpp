@@ -685,5 +685,53 @@ TEST_F(ProgrammingSession, Scenario1ProgramOneGoThereTwiceCompleteExecute)
     EXPECT_EQ(two.primitives()[2], one.primitives()[1]);
 }
 
+// Every primitive call the shipped database makes fits what the real robot advertises:
+// the arbiter (checking against pbi-robot's RobotCapabilities) rejects none of them.
+TEST_F(ProgrammingSession, EveryRowsCallIsAcceptedByTheRealRobot)
+{
+    ASSERT_NO_FATAL_FAILURE(start_all());
+    auto accepted = [&](const std::string& what) {
+        const msg::TaskRequest q = request();
+        const auto s = statuses_.wait([&](const msg::ArbitrationStatus& x) { return x.last_request_id() == q.request_id(); });
+        ASSERT_TRUE(s) << what << ": no decision";
+        EXPECT_NE(s->last_outcome(), msg::ARBITRATION_REJECT) << what << ": " << s->last_reason();
+    };
+    say("stop", "stop");
+    accepted("stop");
+    gesture("GP2", "Grasp", {});
+    accepted("two fists");
+    point(1.0, 0.5, 0.9);
+    say("goto_deictic", "go there", 0.5);
+    accepted("go there");
+    point(1.5, 0.0, 0.9);
+    say("move_deictic", "go this way", 0.5);
+    accepted("go this way");
+    for (const std::string d : {"forward", "back", "backward", "right", "left"}) {
+        say("move_direction", "go " + d);
+        accepted("go " + d);
+    }
+    gesture("WVF", "Waive", {msg::scalar_parameter("speed", 0.3)});
+    accepted("waive forward");
+    gesture("WVB", "Waive", {msg::scalar_parameter("speed", 0.3)}, 2.8);
+    accepted("waive backward");
+    gesture("TNI", "Turn", {msg::scalar_parameter("rate", 0.9)}, 2.8);
+    accepted("turn gesture");
+    say("go_home", "go home");
+    accepted("go home");
+    say("vacuum", "vacuum on");
+    accepted("vacuum on");
+    say("vacuum", "vacuum off");
+    accepted("vacuum off");
+    say("turn", "turn");
+    accepted("turn");
+    say("turn", "turn right");
+    accepted("turn right");
+    two_hands(0.5, -1.0, 2.0, 1.0);
+    say("cover_area", "cover this area", 0.5);
+    accepted("cover this area");
+    say("stop", "stop");
+    accepted("stop at the end");
+}
+
 }  // namespace
 }  // namespace pbi::testing

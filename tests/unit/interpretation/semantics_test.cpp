@@ -1,5 +1,9 @@
 // The shipped semantics database has every row of thesis Table 5 with its priority, and
 // a malformed database is one line naming the file, the line and the rule.
+#include <fstream>
+#include <regex>
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "interpretation/semantics.hpp"
@@ -38,6 +42,32 @@ TEST(Semantics, ShippedFileHasEveryTable5RowWithItsPriority)
     EXPECT_EQ(s.find("execute_program")->action, Rule::Action::kExecuteProgram);
     EXPECT_EQ(s.find("stop_fists")->gesture->symbol, "GP2");
     EXPECT_EQ(s.find("cover_area")->gesture->symbol, "PT2");
+}
+
+// The database and the speech grammar agree: every <speech parse> is a public rule of
+// deploy/speech/commands.gram, and every spoken command of the grammar has a rule.
+TEST(Semantics, EveryParseIsARuleOfTheSpeechGrammar)
+{
+    std::ifstream in(std::string(PBI_SOURCE_DIR) + "/deploy/speech/commands.gram");
+    ASSERT_TRUE(in);
+    std::set<std::string> grammar;
+    const std::regex rule(R"(^public <(\w+)>)");
+    for (std::string line; std::getline(in, line);) {
+        std::smatch m;
+        if (std::regex_search(line, m, rule) && m[1] != "command") {
+            grammar.insert(m[1]);
+        }
+    }
+    ASSERT_GE(grammar.size(), 14u);
+    const Semantics s = Semantics::load(kShipped);
+    std::set<std::string> parses;
+    for (const Rule& r : s.rules()) {
+        if (r.parse) {
+            EXPECT_TRUE(grammar.count(*r.parse)) << r.name << ": parse '" << *r.parse << "' is not in the grammar";
+            parses.insert(*r.parse);
+        }
+    }
+    EXPECT_EQ(parses, grammar);
 }
 
 std::string error_of(const std::string& xml)
