@@ -12,7 +12,7 @@
 
 namespace pbi::robot_service {
 
-using Inbound = std::variant<msg::PrimitiveCommand, msg::ArbitrationStatus>;
+using Inbound = std::variant<msg::PrimitiveCommand, msg::ArbitrationStatus, msg::SimObstacle>;
 
 // Filled from middleware threads, drained by the service loop.
 class Inbox {

@@ -81,6 +81,8 @@ int run(app::ShutdownSignal& stop, robot::RobotNode& node, robot_service::Inbox&
             for (auto& item : inbox.drain()) {
                 if (auto* c = std::get_if<msg::PrimitiveCommand>(&item)) {
                     node.on_command(*c);
+                } else if (auto* o = std::get_if<msg::SimObstacle>(&item)) {
+                    if (const std::string what = node.on_obstacle(*o); !what.empty()) spdlog::info("{}", what);
                 } else {
                     node.on_heartbeat(std::get<msg::ArbitrationStatus>(item));
                 }
@@ -164,6 +166,12 @@ int main(int argc, char** argv)
                                                          inbox.push(s);
                                                      }
                                                  });
+        auto obstacles = participant.subscriber(bus::topics::kSimObstacle,
+                                                [&](const msg::SimObstacle& o, const bus::SampleInfo& info) {
+                                                    if (info.valid_data) {
+                                                        inbox.push(o);
+                                                    }
+                                                });
         try {
             const int sig = run(stop, node, inbox, outputs);
             node.deactivate("shutdown: pbi-robot received signal " + std::to_string(sig));

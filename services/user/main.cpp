@@ -3,6 +3,7 @@
 //
 // Writes pbi/glove (GloveSample, 60 Hz per hand) and pbi/audio (AudioChunk, 16 kHz mono,
 // room noise between utterances; pbi-speech with `input: topic` decodes it).
+// Writes pbi/sim/obstacle for `place box` / `remove box` (what the person puts in the room).
 // Reads pbi/robot/state, pbi/task/status and pbi/intention/suggestion for `wait until`.
 // Before the first sample: the scenario is parsed and every utterance rendered (flite).
 // Exits 0 at the scenario's end (or keeps resting with --stay), 1 if a wait timed out,
@@ -179,6 +180,18 @@ int main(int argc, char** argv)
                 const std::int64_t d = t - wall_ns();
                 return shutdown.wait_for(std::chrono::nanoseconds(std::max<std::int64_t>(d, 0))) == 0;
             });
+        auto obstacles = participant.publisher(bus::topics::kSimObstacle);
+        person.on_obstacle = [&](const user::ScenarioStep& s) {
+            msg::SimObstacle o;
+            o.obstacle_id(s.obstacle_id);
+            o.stamp(wall_ns());
+            o.present(s.present);
+            o.x_min(s.box[0]);
+            o.y_min(s.box[1]);
+            o.x_max(s.box[2]);
+            o.y_max(s.box[3]);
+            if (auto st = obstacles.write(o); !st) spdlog::warn("pbi/sim/obstacle: {}", st.message);
+        };
         person.on_step = [](std::size_t n, const std::string& text) {
             spdlog::info("step {}: {}", n, text);
             std::printf("STEP %zu %s\n", n, text.c_str());

@@ -1,5 +1,7 @@
 #include "robot/mobile_executor.hpp"
 
+#include "robot/sim.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -679,6 +681,12 @@ std::unique_ptr<Executor> make_mobile_vacuum_executor(app::ConfigFile& f, const 
     f.read("executor.max_duration", p.max_duration, {.min = 0, .max = 3600});
     f.read("executor.progress_period", p.progress_period, {.min = 0.01});
     return make_simulated_executor(std::move(*world), sim, p);
+}
+
+World* MobileExecutor::simulated_world()
+{
+    auto* sim = dynamic_cast<SimulatedRobot*>(base_.get());
+    return sim != nullptr ? &sim->world() : nullptr;
 }
 
 }  // namespace pbi::robot

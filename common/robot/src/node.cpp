@@ -1,5 +1,7 @@
 #include "robot/node.hpp"
 
+#include "robot/world.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -78,6 +80,35 @@ bool RobotNode::on_heartbeat(const msg::ArbitrationStatus& s)
     }
     last_contact_ = wall_now_();
     return true;
+}
+
+std::string RobotNode::on_obstacle(const msg::SimObstacle& o)
+{
+    if (!o.robot_id().empty() && o.robot_id() != config_.robot_id) {
+        return {};
+    }
+    World* world = executor_->simulated_world();
+    if (world == nullptr) {
+        return "obstacle " + o.obstacle_id() + " ignored: this robot is not simulated";
+    }
+    if (!o.present()) {
+        return world->placed.erase(o.obstacle_id()) > 0 ? "obstacle " + o.obstacle_id() + " removed" : std::string();
+    }
+    const Box b{{std::min(o.x_min(), o.x_max()), std::min(o.y_min(), o.y_max())},
+                {std::max(o.x_min(), o.x_max()), std::max(o.y_min(), o.y_max())}};
+    std::ostringstream where;
+    where << "obstacle " << o.obstacle_id() << " [" << b.min.x << ", " << b.min.y << "] .. [" << b.max.x << ", "
+          << b.max.y << "]";
+    if (!std::isfinite(b.min.x) || !std::isfinite(b.min.y) || !std::isfinite(b.max.x) || !std::isfinite(b.max.y)) {
+        return where.str() + " refused: not a finite box";
+    }
+    msg::RobotState state;
+    executor_->fill_state(state);
+    if (b.distance_to({state.pose().x(), state.pose().y()}) < 0.25) {
+        return where.str() + " refused: it would land on the robot";
+    }
+    world->placed[o.obstacle_id()] = b;
+    return where.str() + " placed";
 }
 
 void RobotNode::tick()

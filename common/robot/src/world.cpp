@@ -16,12 +16,15 @@ bool World::collides(Vec2 c, double r) const
 double World::clearance(Vec2 c) const
 {
     double d = std::min({c.x - room.min.x, room.max.x - c.x, c.y - room.min.y, room.max.y - c.y});
-    for (const Box& b : obstacles) {
+    auto consider = [&](const Box& b) {
         if (b.contains(c)) {
-            return -std::min({c.x - b.min.x, b.max.x - c.x, c.y - b.min.y, b.max.y - c.y});
+            d = std::min(d, -std::min({c.x - b.min.x, b.max.x - c.x, c.y - b.min.y, b.max.y - c.y}));
+        } else {
+            d = std::min(d, b.distance_to(c));
         }
-        d = std::min(d, b.distance_to(c));
-    }
+    };
+    for (const Box& b : obstacles) consider(b);
+    for (const auto& [id, b] : placed) consider(b);
     return d;
 }
 

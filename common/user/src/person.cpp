@@ -103,6 +103,10 @@ std::string Person::run(const std::vector<ScenarioStep>& steps)
             if (!stream(rest(seconds), speech, step.speech_after)) return "stopped";
             break;
         }
+        case ScenarioStep::Kind::kObstacle:
+            if (!on_obstacle) return where + ": this person cannot reach a simulated room";
+            on_obstacle(step);
+            break;
         case ScenarioStep::Kind::kWait: {
             const long suggestions = observe_().suggestions;
             const std::int64_t deadline = now_() + static_cast<std::int64_t>(step.condition.timeout * 1e9);

@@ -43,6 +43,29 @@ hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text)
         }
         return step;
     }
+    if (first == "place" || first == "remove") {
+        step.kind = ScenarioStep::Kind::kObstacle;
+        step.present = first == "place";
+        std::string what;
+        if (!(in >> what) || what != "box") return bad(text, "expected " + first + " box ...");
+        if (step.present) {
+            for (double& v : step.box) {
+                if (!number(in, v)) return bad(text, "expected place box XMIN YMIN XMAX YMAX [as ID] (metres)");
+            }
+            if (!(step.box[0] < step.box[2] && step.box[1] < step.box[3])) {
+                return bad(text, "expected XMIN < XMAX and YMIN < YMAX");
+            }
+            std::string as;
+            if (in >> as) {
+                if (as != "as" || !(in >> step.obstacle_id)) return bad(text, "expected as ID after the box");
+            }
+        } else if (!(in >> step.obstacle_id)) {
+            return bad(text, "expected remove box ID");
+        }
+        std::string extra;
+        if (in >> extra) return bad(text, "unexpected '" + extra + "' at the end");
+        return step;
+    }
     if (first == "wait") {
         step.kind = ScenarioStep::Kind::kWait;
         std::string until, what;

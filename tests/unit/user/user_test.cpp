@@ -11,9 +11,16 @@ TEST(Scenario, ParsesEveryKindOfStep)
 {
     auto s = parse_scenario({"say \"program one\"", "right PTI at 2.0 1.5 hold 1.5 saying \"go there\" after 0.6",
                              "both GPW hold 0.8", "wait until near 1.5 -0.5 0.4 timeout 30", "wait until running one",
-                             "wait until suggestion", "pause 1"});
+                             "wait until suggestion", "pause 1", "place box 2 -0.2 2.3 0.4 as crate", "remove box crate"});
     ASSERT_TRUE(s) << s.error().message();
-    ASSERT_EQ(s->size(), 7u);
+    ASSERT_EQ(s->size(), 9u);
+    EXPECT_EQ((*s)[7].kind, ScenarioStep::Kind::kObstacle);
+    EXPECT_EQ((*s)[7].obstacle_id, "crate");
+    EXPECT_TRUE((*s)[7].present);
+    EXPECT_DOUBLE_EQ((*s)[7].box[1], -0.2);
+    EXPECT_DOUBLE_EQ((*s)[7].box[2], 2.3);
+    EXPECT_FALSE((*s)[8].present);
+    EXPECT_EQ((*s)[8].obstacle_id, "crate");
     EXPECT_EQ((*s)[0].kind, ScenarioStep::Kind::kSay);
     EXPECT_EQ((*s)[0].speech, "program one");
     EXPECT_EQ((*s)[1].kind, ScenarioStep::Kind::kHands);
@@ -43,6 +50,9 @@ TEST(Scenario, RefusalsQuoteTheStepAndNameItsNumber)
         {"right PTI at 2 1 saying go", "expected saying \"words\""},
         {"right PTI at 2 1 saying \"go there\" later", "expected after S"},
         {"right XYZ", "XYZ"},
+        {"place box 1 2 3", "expected place box XMIN YMIN XMAX YMAX"},
+        {"place box 3 0 1 1", "expected XMIN < XMAX"},
+        {"remove box", "expected remove box ID"},
     };
     for (const auto& [step, what] : bad) {
         auto s = parse_scenario({"pause 1", step});

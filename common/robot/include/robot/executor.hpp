@@ -21,6 +21,8 @@
 
 namespace pbi::robot {
 
+struct World;
+
 // One change in a command's life: ACCEPTED, RUNNING (with progress), SUCCEEDED,
 // FAILED, PREEMPTED or REJECTED, with the reason in words for the last three.
 struct StatusUpdate {
@@ -68,6 +70,9 @@ public:
     virtual PlannedPath planned_path() const { return {}; }
     // Changes whenever planned_path() does.
     virtual uint64_t path_revision() const { return 0; }
+    // The hidden world of the simulation this executor drives, for obstacles a person
+    // places (pbi/sim/obstacle); nullptr for a real robot.
+    virtual World* simulated_world() { return nullptr; }
 };
 
 // ---------------------------------------------------------------- parameters

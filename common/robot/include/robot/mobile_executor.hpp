@@ -65,6 +65,7 @@ public:
 
     const ProbabilityGrid& map() const { return map_; }
     Base& base() { return *base_; }
+    World* simulated_world() override;
     const MobileParams& params() const { return params_; }
     // The primitive definitions with the optional parameters, for validation.
     const std::vector<PrimitiveDef>& definitions() const { return defs_; }

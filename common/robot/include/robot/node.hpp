@@ -64,6 +64,10 @@ public:
     // A command sample; others' robot_id are ignored. Returns false for those.
     bool on_command(const msg::PrimitiveCommand& command);
     bool on_heartbeat(const msg::ArbitrationStatus& status);
+    // An obstacle placed into or removed from the simulated room (others' robot_id are
+    // ignored). Returns what was done or why not, for the log: a real robot, or a box
+    // placed on top of the robot, is refused.
+    std::string on_obstacle(const msg::SimObstacle& obstacle);
     // One control period: the deadman check, the executor's step, the state sample.
     void tick();
     // Brakes, ends the running primitives as PREEMPTED with `reason`, publishes the

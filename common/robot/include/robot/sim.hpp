@@ -66,6 +66,7 @@ public:
     // Ground truth, for tests and the display of a simulation; never for the executor.
     const Pose& true_pose() const { return pose_; }
     const World& world() const { return world_; }
+    World& world() { return world_; }  // a person may place obstacles while it runs
     double collected_mass() const { return collected_ * kPelletMassKg; }  // kg
     std::size_t pellets_left() const;
     double motor_current() const { return current_; }  // A, the larger wheel's

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ inline constexpr double kPelletMassKg = 0.0002;  // 0.2 g, thesis Appendix A
 struct World {
     Box room{{-1, -1}, {1, 1}};
     std::vector<Box> obstacles;
+    // Obstacles a person placed while the simulation runs (pbi/sim/obstacle), by id.
+    std::map<std::string, Box> placed;
     std::vector<Vec2> pellets;
     std::string source = "<memory>";  // file it came from, for messages
 

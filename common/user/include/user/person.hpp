@@ -40,6 +40,8 @@ public:
     // Performs the steps in order. Returns "" at the end, "stopped" on a signal, or why the
     // scenario failed ("step 7 'wait until bumper': not within 60 s").
     std::string run(const std::vector<ScenarioStep>& steps);
+    // Where `place box` / `remove box` steps go (the simulated room); unset: refused.
+    std::function<void(const ScenarioStep&)> on_obstacle;
     // Called before each step with its number (1-based) and text.
     std::function<void(std::size_t, const std::string&)> on_step;
 

@@ -5,6 +5,8 @@
 //   say "program one"
 //   wait until idle | moving | bumper | running PROGRAM | suggestion | near X Y [R]  [timeout S]
 //   pause 1.0
+//   place box XMIN YMIN XMAX YMAX [as ID]      (into the simulated room; ID default "box")
+//   remove box ID
 //
 // A hand step may say something while it is performed (`after` seconds from its start,
 // default 0.3); `say` speaks with both hands at rest; `wait until` rests the hands until
@@ -28,12 +30,15 @@ struct Condition {
 };
 
 struct ScenarioStep {
-    enum class Kind { kHands, kSay, kWait };
+    enum class Kind { kHands, kSay, kWait, kObstacle };
     Kind kind = Kind::kHands;
     hand::ScriptStep hands;  // kHands
     std::string speech;      // kHands (optional) and kSay
     double speech_after = 0.3;  // s after the step starts
     Condition condition;     // kWait
+    std::string obstacle_id = "box";     // kObstacle
+    bool present = true;                 // kObstacle: place (true) or remove
+    double box[4] = {0, 0, 0, 0};        // kObstacle: x_min y_min x_max y_max, m
     std::string text;        // as written
 };
 
