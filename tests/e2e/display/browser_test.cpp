@@ -1,7 +1,7 @@
 // Issue 11, done when: in real headless chromium (two browser contexts, each its own
 // WebSocket client) against pbi-display, pbi-robot and pbi-arbiter running as processes:
 // both show the robot moving and arriving after one clicks Goto; a suggestion published
-// here appears with its ghost in both, Decline in one clears it in both, Accept answers
+// here appears with its ghost in both (and a trellis as its plot), Decline in one clears it in both, Accept answers
 // it and runs the remainder; the iconic editor's Save sends the ProgramCommand (and, once
 // pbi-interpret is built, the program appears in the library). The node script
 // (js/browser.js) waits on page conditions; this side checks what went out on the bus.
@@ -71,6 +71,7 @@ protected:
             cv_.notify_all();
         }));
         suggestion_.emplace(participant_->publisher(bus::topics::kSuggestion));
+        trellis_.emplace(participant_->publisher(bus::topics::kTrellis));
 
         robot_ = std::make_unique<Process>(std::vector<std::string>{bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string()}, env_);
         arbiter_ = std::make_unique<Process>(std::vector<std::string>{bin_dir() + "/pbi-arbiter", "--log-level", "warn"}, env_);
@@ -93,6 +94,7 @@ protected:
         responses_.reset();
         states_.reset();
         suggestion_.reset();
+        trellis_.reset();
         participant_.reset();
     }
 
@@ -175,6 +177,7 @@ protected:
     std::optional<bus::Subscriber<msg::SuggestionResponse>> responses_;
     std::optional<bus::Subscriber<msg::RobotState>> states_;
     std::optional<bus::Publisher<msg::Suggestion>> suggestion_;
+    std::optional<bus::Publisher<msg::IntentionTrellis>> trellis_;
     std::unique_ptr<Process> robot_, arbiter_, display_, node_;
     std::mutex m_;
     std::condition_variable cv_;
@@ -192,7 +195,9 @@ TEST_F(Browser, TwoBrowsersSeeTheRobotMoveAndArriveAfterAGotoClick)
     start_node("move");
     expect("CLIENT a");
     expect("CLIENT b");
-    expect("PATH");
+    const std::string path = expect("PATH");
+    EXPECT_GT(std::atoi(path.substr(std::min<std::size_t>(5, path.size())).c_str()), 0)
+        << "the page drew no planned path (pbi/robot/path from pbi-robot)";
     auto go = wait_for(requests_log_, [](const msg::TaskRequest& q) { return q.task() == "Goto"; });
     ASSERT_TRUE(go) << "no Goto TaskRequest from the click";
     EXPECT_EQ(go->source(), "gui");
@@ -220,9 +225,19 @@ TEST_F(Browser, ASuggestionShowsItsGhostDeclineClearsItEverywhereAcceptRunsIt)
 {
     start_node("suggestion");
     expect("READY suggestion-1");
+    for (unsigned f = 0; f < 10; ++f) {  // a sensor stream: several frames, any one will do
+        msg::IntentionTrellis t;
+        t.robot_id("cye");
+        t.frame(f);
+        t.state_labels({"s00", "one/0", "one/1", "two/0"});
+        t.scores({-5.0, -3.0, -1.0 + 0.1 * f, -9.0});
+        t.best_state("one/1");
+        ASSERT_TRUE(trellis_->write(t));
+    }
     publish_suggestion("s1", 1.0, 1.0);
     node_->write("s1\n");
     expect("SHOWN s1");
+    expect("TRELLIS");
     expect("CLEARED s1");
     auto declined = wait_for(response_log_, [](const msg::SuggestionResponse& r) { return r.suggestion_id() == "s1"; });
     ASSERT_TRUE(declined);

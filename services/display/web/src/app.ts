@@ -72,6 +72,7 @@ function onFrame(f: Json): void {
     $("client").textContent = client;
     document.body.dataset.client = client;
     states.clear();
+    trellisHistory.length = 0;
     maps.clear();
     $("feed").innerHTML = "";
     programsDirty = true;
@@ -90,6 +91,7 @@ function onFrame(f: Json): void {
   if (f.ch === "robot/map" && f.data) buildMap(f.key, f.data);
   if (f.ch === "intention/ghost") ghostStart = performance.now();
   if (f.ch === "program") programsDirty = true;
+  if (f.ch === "intention/trellis" && f.data) noteTrellis(f.data);
   render();
 }
 
@@ -253,22 +255,44 @@ function drawMap(): void {
   }
 }
 
+// The trellis as a live plot: one column per IntentionTrellis frame (newest at the right),
+// one row per state, brighter for a higher log score relative to the frame's best; the
+// best state of each frame is marked.
+const trellisHistory: { frame: number; labels: string[]; scores: number[]; best: string }[] = [];
+function noteTrellis(t: Json): void {
+  if (!t || !t.scores) return;
+  const last = trellisHistory[trellisHistory.length - 1];
+  if (last && last.frame === t.frame) return;
+  trellisHistory.push({ frame: t.frame, labels: t.state_labels, scores: t.scores, best: t.best_state });
+  while (trellisHistory.length > 120) trellisHistory.shift();
+}
+
 function drawTrellis(): void {
   const c = $<HTMLCanvasElement>("trellis");
   const g = c.getContext("2d") as CanvasRenderingContext2D;
   g.fillStyle = "#fafafa"; g.fillRect(0, 0, c.width, c.height);
   const t = state("intention/trellis").get(selected) || state("intention/trellis").values().next().value;
   if (!t || !t.scores || !t.scores.length) { $("trellis-best").textContent = "no trellis yet"; return; }
-  const scores: number[] = t.scores;
-  const max = Math.max(...scores), min = Math.max(Math.min(...scores), max - 50);
-  const bw = c.width / scores.length;
-  scores.forEach((s, i) => {
-    const hgt = ((Math.max(s, min) - min) / (max - min || 1)) * (c.height - 14);
-    g.fillStyle = t.state_labels[i] === t.best_state ? "#7e57c2" : t.state_labels[i] === "s00" ? "#bdbdbd" : "#64b5f6";
-    g.fillRect(i * bw + 1, c.height - hgt, Math.max(1, bw - 2), hgt);
+  const labels: string[] = t.state_labels;
+  const rows = labels.length;
+  const rh = c.height / rows;
+  const cw = c.width / 120;
+  trellisHistory.forEach((f, k) => {
+    const max = Math.max(...f.scores);
+    f.labels.forEach((label, i) => {
+      const row = labels.indexOf(label);
+      if (row < 0) return;
+      const rel = Math.max(0, 1 + (f.scores[i] - max) / 20); // 20 nats below the best is dark
+      g.fillStyle = label === f.best ? "#7e57c2" : `rgba(25, 118, 210, ${rel.toFixed(3)})`;
+      g.fillRect((120 - trellisHistory.length + k) * cw, row * rh, Math.ceil(cw), Math.max(1, rh - (rh > 4 ? 1 : 0)));
+    });
   });
-  g.fillStyle = "#333"; g.font = "10px sans-serif"; g.fillText(`frame ${t.frame}`, 4, 10);
-  $("trellis-best").textContent = `best: ${t.best_state}`;
+  if (rh >= 9) {
+    g.fillStyle = "#333"; g.font = `${Math.min(11, rh - 1)}px sans-serif`;
+    labels.forEach((l, i) => g.fillText(l, 2, i * rh + rh - 2));
+  }
+  $("trellis-best").textContent = `frame ${t.frame}, best: ${t.best_state}`;
+  $("trellis-best").dataset.best = t.best_state;
 }
 
 // ------------------------------------------------------------------ panels

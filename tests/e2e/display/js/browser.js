@@ -102,6 +102,10 @@ async function suggestionScenario(a, b) {
     }, id1, { timeout: T });
   }
   say('SHOWN ' + id1);
+  for (const p of [a, b]) {
+    await p.waitForFunction(() => document.getElementById('trellis-best').dataset.best === 'one/1', null, { timeout: T });
+  }
+  say('TRELLIS');
   await shot(a, 'suggestion-a-ghost');
   await b.click('#decline');
   for (const p of [a, b]) {
