@@ -3,3 +3,9 @@
 if(TARGET pbi_display_core)
   pbi_executable(pbi-bench-display SOURCES display_bench.cpp DEPS pbi_display_core CLI11::CLI11)
 endif()
+# Smoke: the quick run ends with its last figure.
+if(TARGET pbi-bench-display AND PBI_BUILD_TESTS)
+  add_test(NAME DisplayBenchQuick COMMAND pbi-bench-display --quick)
+  set_tests_properties(DisplayBenchQuick PROPERTIES TIMEOUT 120 LABELS bench
+                       PASS_REGULAR_EXPRESSION "BENCH display_ghost_coverage_ms [0-9.]+ ms")
+endif()

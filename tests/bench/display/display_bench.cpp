@@ -184,7 +184,15 @@ int main(int argc, char** argv)
     }
     auto guard = net::make_work_guard(io);
     std::thread client_thread([&] { io.run(); });
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (hub.clients() < static_cast<std::size_t>(n)) {
+        if (std::chrono::steady_clock::now() > deadline) {
+            std::fprintf(stderr, "pbi-bench-display: only %zu of %d clients attached after 20 s\n", hub.clients(), n);
+            guard.reset();
+            io.stop();
+            client_thread.join();
+            return 1;
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     std::printf("pbi-bench-display: %d WebSocket clients, %s\n", n, quick ? "quick" : "full");
