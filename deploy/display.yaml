@@ -5,7 +5,7 @@ address: 0.0.0.0           # listen on every interface, so that other hosts can 
 port: 8080                 # HTTP and WebSocket (/ws); 0 picks a free port
 event_limit: 256           # events waiting per browser before its oldest one drops
 event_history: 200         # events (speech, gestures, ...) a late-joining browser gets
-max_state_rate_hz: 25      # robot states and trellis to browsers at most this often
+max_state_rate_hz: 25      # robot states to browsers at most this often, per robot (0: all)
 max_move_duration: 10      # s, the longest Move the GUI may send
 priority:                  # TaskRequest priorities (thesis Table 5; Figure 11's numbers)
   high: 10                 # Stop

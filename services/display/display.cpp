@@ -168,7 +168,7 @@ void DisplayCore::on_program(const msg::Program& p) { hub_.set_state("program", 
 
 void DisplayCore::on_trellis(const msg::IntentionTrellis& t)
 {
-    // Throttled with the robot states' budget, per robot (the slot is coalesced anyway).
+    // Every frame (intention publishes ~5 Hz); a slow browser's outbox keeps the newest.
     hub_.set_state("intention/trellis", t.robot_id(), dump(to_json(t)));
 }
 

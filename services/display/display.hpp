@@ -57,7 +57,7 @@ struct DisplayConfig {
     long priority_high = 10;         // Stop (Table 5: High)
     long priority_medium = 5;        // single primitives: Goto, Move (Table 5: Medium)
     long priority_low = 3;           // programs (Table 5: Low)
-    double max_state_rate_hz = 25;   // robot/state and trellis to browsers at most; 0: every sample
+    double max_state_rate_hz = 25;   // robot/state to browsers at most (per robot); 0: every sample
     double trail_spacing = 0.05;     // m between trail points
     std::size_t trail_length = 2000; // points kept per robot
     double trail_period = 0.5;       // s between trail updates to browsers, at most

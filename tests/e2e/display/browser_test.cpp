@@ -301,6 +301,7 @@ TEST_F(Browser, TheIconicEditorSavesAProgram)
         std::cout << "pbi-interpret not built: the library check is left out" << std::endl;
         node_->write("skip\n");
     }
+    expect("LATE");  // a third browser, opened now, shows the robot, its map (and the program)
     expect("DONE");
 }
 

@@ -128,7 +128,7 @@ async function suggestionScenario(a, b) {
   await shot(b, 'suggestion-b-accepted-ran');
 }
 
-async function editorScenario(a, b) {
+async function editorScenario(a, b, browser) {
   await a.waitForFunction(() => document.querySelector('#robots .robot[data-x]'), null, { timeout: T });
   await a.click('#palette button[data-tool="Goto"]');
   await clickWorld(a, 1.0, 1.0);
@@ -141,13 +141,21 @@ async function editorScenario(a, b) {
   await a.waitForFunction(() => [...document.querySelectorAll('#feed li')].some((l) => l.textContent.includes('save_program sent')), null, { timeout: T });
   say('SAVED');
   say('READY library');
-  if ((await nextLine()) === 'check-library') {
+  const libraryChecked = (await nextLine()) === 'check-library';
+  if (libraryChecked) {
     for (const p of [a, b]) {
       await p.waitForFunction(() => document.querySelector('#programs .program[data-program="gui-test"]'), null, { timeout: T });
     }
     say('LISTED');
     await shot(b, 'editor-b-library');
   }
+  // A browser that joins now gets the whole current state at once: robot, map, library.
+  const c = await open(browser, 'c');
+  await c.waitForFunction((listed) => document.querySelector('#robots .robot[data-x]') &&
+    window.pbiView.states.get('robot/map') && window.pbiView.states.get('robot/map').size > 0 &&
+    (!listed || document.querySelector('#programs .program[data-program="gui-test"]')), libraryChecked, { timeout: T });
+  say('LATE');
+  await shot(c, 'editor-c-late-joiner');
 }
 
 (async () => {
@@ -161,7 +169,7 @@ async function editorScenario(a, b) {
     const b = await open(browser, 'b');
     if (scenario === 'move') await moveScenario(a, b);
     else if (scenario === 'suggestion') await suggestionScenario(a, b);
-    else if (scenario === 'editor') await editorScenario(a, b);
+    else if (scenario === 'editor') await editorScenario(a, b, browser);
     else throw new Error('unknown scenario ' + scenario);
     say('DONE');
   } catch (e) {
