@@ -79,6 +79,8 @@ private:
     std::size_t seen_ = 0;
 };
 
+// gesture_latency is generous (2 s) so that a loaded machine, delivering pbi/speech before
+// pbi/gesture, still binds: the order of two topics' samples is not guaranteed.
 class InterpretProcess : public ::testing::Test {
 protected:
     void SetUp() override
@@ -89,7 +91,7 @@ protected:
         fs::create_directories(dir_);
         std::ofstream(dir_ / "interpret.yaml")
             << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\nlibrary: programs.pb\nlog_level: warn\n"
-            << "binding_window: 1.5\ngesture_latency: 0.5\nrobots: [cye, yellow]\nnames:\n  cye: [cye]\n  yellow: [yellow]\n";
+            << "binding_window: 1.5\ngesture_latency: 2.0\nrobots: [cye, yellow]\nnames:\n  cye: [cye]\n  yellow: [yellow]\n";
         const std::string part = unique_partition();
         env_ = {part};
         ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
