@@ -90,6 +90,11 @@ void BusOutputs::program(const msg::Program& p)
     c.target(p);
     c.source("arbiter");
     spdlog::info("program recorded name={} primitives={} command_id={}", p.name(), p.primitives().size(), c.command_id());
+    if (program_.matched() == 0) {
+        spdlog::warn("program not stored name={} reason=\"no pbi-interpret reads {}: the program runs from the "
+                     "arbiter's copy until it exits\"",
+                     p.name(), bus::topics::kProgramCommand.name);
+    }
     check(program_.write(c), bus::topics::kProgramCommand.name);
 }
 void BusOutputs::decision(const std::string& robot_id, msg::ArbitrationOutcome outcome, const std::string& request_id,
