@@ -81,6 +81,10 @@ protected:
         ASSERT_TRUE(line) << "pbi-display printed no URL";
         url_ = line->substr(line->find("http://"));
         std::cout << "pbi-display at " << url_ << std::endl;
+        // The robot is on the bus before any browser looks for it (a failure after this
+        // point is the display's or the page's).
+        std::unique_lock lock(m_);
+        ASSERT_TRUE(cv_.wait_for(lock, 60s, [&] { return state_.stamp() != 0; })) << "no RobotState from pbi-robot";
     }
 
     void TearDown() override
