@@ -2,7 +2,7 @@
 set(hand_test_sources
   kinematics_test.cpp calibration_test.cpp features_test.cpp vocabulary_test.cpp sample_test.cpp
   script_test.cpp simulator_test.cpp msg_test.cpp serial_test.cpp adapt_test.cpp decoder_test.cpp
-  online_test.cpp spotter_test.cpp)
+  online_test.cpp spotter_test.cpp training_test.cpp)
 set(hand_test_deps pbi::hand)
 # The service cores, when their folders are part of the build (PBI_SKIP may leave them out).
 if(TARGET pbi_glove_service AND TARGET pbi_gesture_service)

@@ -43,7 +43,9 @@ struct TrainPlan {
     int bootstrap = 0;        // leading sentences of the corpus that are isolated recordings
     int bootstrap_iterations = 4;
     // Variance floor as a fraction of the global variance of each channel (HTK's HCompV -f).
-    double var_floor = 0.01;
+    // 0.1, chosen on held-out simulated users (tests/bench/gesture/README.md); it was 0.01,
+    // which fits the training users' postures too tightly for new users.
+    double var_floor = 0.1;
 };
 using Progress = std::function<void(const std::string& line)>;
 // Flat start, uniform segmentation, embedded Baum-Welch; mixtures split in stages. The
