@@ -10,4 +10,5 @@ noise_rms: 30              # room noise between utterances, 16-bit units
 transmitter: [-0.5, -1.5, 0.9, 0.0]
 transmitter_error: [0.01, -0.005, 0.0]
 scenario: scenarios/scenario1.yaml   # relative to this file
+listen_timeout: 30         # s for pbi-gesture and pbi-speech to subscribe before the first step (0: none)
 log_level: info

@@ -18,5 +18,12 @@ steps:
   - wait until idle timeout 60
   - say "execute program one"
   - wait until running one timeout 15
+  # On its way to the second point the robot meets a box its map does not know ...
+  - wait until near 1.5 -0.5 0.5 timeout 60
+  - place box 2.25 -0.45 2.55 0.2 as crate
+  - wait until bumper timeout 60
+  # ... the person waves it back (a Move, medium priority, preempts the program) ...
+  - right WVB for 2.5
+  # ... and when the waving stops the program resumes and drives around the box.
   - wait until idle timeout 120
   - pause 2.0

@@ -40,6 +40,7 @@ struct UserConfig {
     std::vector<double> transmitter_error = {0.01, -0.005, 0.0};
     std::string scenario;                 // a file with `steps:`, relative to this config
     std::vector<std::string> steps;       // read from the scenario file
+    double listen_timeout = 30;           // s to wait for pbi-gesture and pbi-speech to listen
     std::string log_level = "info";
 };
 
@@ -61,6 +62,7 @@ UserConfig load(const std::string& path, const std::string& scenario_override)
     } else {
         f.read("scenario", c.scenario);
     }
+    f.read("listen_timeout", c.listen_timeout, {.min = 0, .max = 3600});
     f.read("log_level", c.log_level);
     f.reject_unknown();
     if (c.transmitter.size() != 4) throw app::ConfigError(f.where("transmitter") + "expected [x, y, z, yaw]");
@@ -139,6 +141,7 @@ int main(int argc, char** argv)
             seen.robot_known = true;
             seen.x = s.pose().x();
             seen.y = s.pose().y();
+            if (s.bumper() && !seen.bumper) ++seen.bumps;
             seen.bumper = s.bumper();
         });
         auto status = participant.subscriber(bus::topics::kTaskStatus, [&](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
@@ -180,6 +183,13 @@ int main(int argc, char** argv)
                 const std::int64_t d = t - wall_ns();
                 return shutdown.wait_for(std::chrono::nanoseconds(std::max<std::int64_t>(d, 0))) == 0;
             });
+        // Nobody hears a person before the recognisers listen: wait for a reader of each stream.
+        const auto listen = std::chrono::duration_cast<bus::Timeout>(std::chrono::duration<double>(config.listen_timeout));
+        if (config.listen_timeout > 0 && (!glove.wait_for_matched(1, listen) || !audio.wait_for_matched(1, listen))) {
+            std::cerr << "pbi-user: nobody listens on pbi/glove and pbi/audio within " << config.listen_timeout
+                      << " s (are pbi-gesture and pbi-speech running?)\n";
+            return 1;
+        }
         auto obstacles = participant.publisher(bus::topics::kSimObstacle);
         person.on_obstacle = [&](const user::ScenarioStep& s) {
             msg::SimObstacle o;

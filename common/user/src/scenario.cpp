@@ -139,14 +139,14 @@ hmm::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::s
     return out;
 }
 
-bool holds(const Condition& c, const Observation& o, long suggestions_at_start)
+bool holds(const Condition& c, const Observation& o, const Observation& start)
 {
     switch (c.kind) {
     case Condition::Kind::kIdle: return o.robot_known && !o.task_running;
     case Condition::Kind::kMoving: return o.task_running;
-    case Condition::Kind::kBumper: return o.bumper;
+    case Condition::Kind::kBumper: return o.bumps > start.bumps;
     case Condition::Kind::kRunning: return o.running_program == c.program;
-    case Condition::Kind::kSuggestion: return o.suggestions > suggestions_at_start;
+    case Condition::Kind::kSuggestion: return o.suggestions > start.suggestions;
     case Condition::Kind::kNear: return o.robot_known && std::hypot(o.x - c.x, o.y - c.y) <= c.radius;
     }
     return false;

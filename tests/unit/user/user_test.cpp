@@ -65,18 +65,18 @@ TEST(Scenario, RefusalsQuoteTheStepAndNameItsNumber)
 
 TEST(Scenario, Conditions)
 {
-    Observation o;
+    Observation o, start;
     Condition idle;
-    EXPECT_FALSE(holds(idle, o, 0)) << "no robot seen yet";
+    EXPECT_FALSE(holds(idle, o, start)) << "no robot seen yet";
     o.robot_known = true;
-    EXPECT_TRUE(holds(idle, o, 0));
+    EXPECT_TRUE(holds(idle, o, start));
     o.task_running = true;
     o.running_program = "one";
-    EXPECT_FALSE(holds(idle, o, 0));
+    EXPECT_FALSE(holds(idle, o, start));
     Condition running;
     running.kind = Condition::Kind::kRunning;
     running.program = "one";
-    EXPECT_TRUE(holds(running, o, 0));
+    EXPECT_TRUE(holds(running, o, start));
     Condition near;
     near.kind = Condition::Kind::kNear;
     near.x = 3;
@@ -84,14 +84,25 @@ TEST(Scenario, Conditions)
     near.radius = 0.5;
     o.x = 3.3;
     o.y = 4.3;  // 0.42 m away
-    EXPECT_TRUE(holds(near, o, 0));
+    EXPECT_TRUE(holds(near, o, start));
     o.y = 4.5;  // 0.58 m
-    EXPECT_FALSE(holds(near, o, 0));
+    EXPECT_FALSE(holds(near, o, start));
     Condition suggestion;
     suggestion.kind = Condition::Kind::kSuggestion;
     o.suggestions = 2;
-    EXPECT_FALSE(holds(suggestion, o, 2)) << "only a suggestion after the wait began counts";
-    EXPECT_TRUE(holds(suggestion, o, 1));
+    start.suggestions = 2;
+    EXPECT_FALSE(holds(suggestion, o, start)) << "only a suggestion after the wait began counts";
+    start.suggestions = 1;
+    EXPECT_TRUE(holds(suggestion, o, start));
+    Condition bump;
+    bump.kind = Condition::Kind::kBumper;
+    o.bumps = 1;
+    o.bumper = false;  // the contact is over by the time the person looks
+    start.bumps = 0;
+    EXPECT_TRUE(holds(bump, o, start));
+    start.bumps = 1;
+    o.bumper = true;  // still touching from before the wait
+    EXPECT_FALSE(holds(bump, o, start));
 }
 
 // A fake clock: waiting advances it.

@@ -51,13 +51,15 @@ hmm::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::s
 struct Observation {
     bool robot_known = false;   // a RobotState has arrived
     double x = 0, y = 0;        // robot position, m
-    bool bumper = false;
+    bool bumper = false;        // in contact now
+    long bumps = 0;             // contacts begun so far (a bump lasts a few tens of ms)
     bool task_running = false;  // the arbiter runs a task for the robot
     std::string running_program;  // the program it runs, if any
     long suggestions = 0;       // suggestions seen so far
 };
 
-// True when `c` holds; `suggestions_at_start` is Observation::suggestions when the wait began.
-bool holds(const Condition& c, const Observation& o, long suggestions_at_start);
+// True when `c` holds now; `start` is what was seen when the wait began (a bump or a
+// suggestion counts only if it came after).
+bool holds(const Condition& c, const Observation& now, const Observation& start);
 
 }  // namespace pbi::user
