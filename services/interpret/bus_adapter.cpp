@@ -79,6 +79,9 @@ void BusOutputs::interpretation(const msg::Interpretation& i)
 void BusOutputs::suggestion_response(const msg::SuggestionResponse& r)
 {
     check(responses_.write(r), bus::topics::kSuggestionResponse.name);
+    if (on_response) {
+        on_response(r);
+    }
 }
 
 void BusOutputs::program(const msg::Program& p)
@@ -106,6 +109,29 @@ void BusOutputs::flush(std::chrono::milliseconds timeout)
     if (library_.matched() > 0) {
         library_.wait_for_acknowledgments(timeout);
     }
+}
+
+IntentionBus::IntentionBus(bus::Participant& p, BusOutputs& lines)
+    : lines_(lines), trellis_(p.publisher(bus::topics::kTrellis)), suggestions_(p.publisher(bus::topics::kSuggestion)),
+      requests_(p.publisher(bus::topics::kTaskRequest))
+{
+}
+
+void IntentionBus::trellis(const msg::IntentionTrellis& t) { check(trellis_.write(t), bus::topics::kTrellis.name); }
+
+void IntentionBus::suggestion(const msg::Suggestion& s)
+{
+    check(suggestions_.write(s), bus::topics::kSuggestion.name);
+    if (on_suggestion) {
+        on_suggestion(s);
+    }
+}
+
+void IntentionBus::request(const msg::TaskRequest& r)
+{
+    spdlog::info("suggestion request robot_id={} request_id={} primitives={}", r.robot_id(), r.request_id(),
+                 r.primitives().size());
+    check(requests_.write(r), bus::topics::kTaskRequest.name);
 }
 
 }  // namespace pbi::interpret_service

@@ -11,11 +11,12 @@
 #include "bus/bus.hpp"
 #include "interpretation/interpreter.hpp"
 #include "interpretation/library_keeper.hpp"
+#include "monitor_seam.hpp"
 
 namespace pbi::interpret_service {
 
 using Inbound = std::variant<msg::SpeechEvent, msg::GestureEvent, msg::Suggestion, msg::ProgramCommand,
-                             msg::ArbitrationStatus, msg::RobotState, msg::PrimitiveStatus>;
+                             msg::ArbitrationStatus, msg::RobotState, msg::PrimitiveStatus, msg::SuggestionResponse>;
 
 class Inbox {
 public:
@@ -54,6 +55,8 @@ public:
     std::function<void(const msg::Program&)> on_save;
     // Each TaskRequest sent, after it is written (for the intention seam).
     std::function<void(const msg::TaskRequest&)> on_request;
+    // Each SuggestionResponse sent (for the intention seam).
+    std::function<void(const msg::SuggestionResponse&)> on_response;
     void flush(std::chrono::milliseconds timeout);
 
 private:
@@ -61,6 +64,26 @@ private:
     bus::Publisher<msg::Interpretation> interpretations_;
     bus::Publisher<msg::SuggestionResponse> responses_;
     bus::Publisher<msg::Program> library_;
+};
+
+// What intention recognition publishes: the trellis, suggestions, the accepted remainder
+// (its own TaskRequest writer: not a user request) and the feed's lines (through
+// BusOutputs, which logs them). `on_suggestion` also gets each suggestion at once (the
+// interpreter's "yes"/"no" answer the newest).
+class IntentionBus : public IntentionOutputs {
+public:
+    IntentionBus(bus::Participant& p, BusOutputs& lines);
+    void trellis(const msg::IntentionTrellis& t) override;
+    void suggestion(const msg::Suggestion& s) override;
+    void request(const msg::TaskRequest& r) override;
+    void interpretation(const msg::Interpretation& i) override { lines_.interpretation(i); }
+    std::function<void(const msg::Suggestion&)> on_suggestion;
+
+private:
+    BusOutputs& lines_;
+    bus::Publisher<msg::IntentionTrellis> trellis_;
+    bus::Publisher<msg::Suggestion> suggestions_;
+    bus::Publisher<msg::TaskRequest> requests_;
 };
 
 }  // namespace pbi::interpret_service

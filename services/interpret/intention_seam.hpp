@@ -34,6 +34,9 @@ public:
     // Every TaskRequest this service sent for the user's words and gestures (user
     // activity: a command the user gives while a suggestion is open).
     virtual void on_user_request(const msg::TaskRequest& /*request*/) {}
+    // An answer to a suggestion (pbi/intention/response: the GUI's, and this service's own
+    // for "yes"/"no", which may arrive twice: once directly, once over the bus).
+    virtual void on_response(const msg::SuggestionResponse& /*response*/) {}
     // Called from the service loop at least every 100 ms.
     virtual void tick(int64_t /*now_ns*/) {}
 };

@@ -19,6 +19,7 @@
 #include "bus/bus.hpp"
 #include "bus_adapter.hpp"
 #include "intention_seam.hpp"
+#include "monitor_seam.hpp"
 #include "interpretation/interpreter.hpp"
 #include "interpretation/library_keeper.hpp"
 #include "store/library.hpp"
@@ -43,10 +44,15 @@ fs::path default_library()
     return fs::path(home && *home ? home : ".") / ".local" / "share" / "pbi" / "programs.pb";
 }
 
-// Intention recognition plugs in here (intention_seam.hpp).
-std::unique_ptr<interpret_service::IntentionSeam> make_intention()
+// Intention recognition plugs in here (intention_seam.hpp): common/intention's Monitor
+// (monitor_seam.hpp), or nothing when `intention.enable` is false.
+std::unique_ptr<interpret_service::IntentionSeam> make_intention(const interpret_service::IntentionConfig& config,
+                                                                 interpret_service::IntentionOutputs& out)
 {
-    return std::make_unique<interpret_service::IntentionSeam>();
+    if (!config.enable) {
+        return std::make_unique<interpret_service::IntentionSeam>();
+    }
+    return std::make_unique<interpret_service::MonitorSeam>(config, out);
 }
 
 struct Service {
@@ -73,6 +79,8 @@ void handle(Service& s, interpret_service::Inbound& item, int64_t now)
         s.intention.on_task_status(*a);
     } else if (auto* r = std::get_if<msg::RobotState>(&item)) {
         s.intention.on_robot_state(*r);
+    } else if (auto* answer = std::get_if<msg::SuggestionResponse>(&item)) {
+        s.intention.on_response(*answer);
     } else {
         s.intention.on_primitive_status(std::get<msg::PrimitiveStatus>(item));
     }
@@ -123,6 +131,7 @@ int main(int argc, char** argv)
     std::string level = "info", semantics_file = "semantics.xml", library_file;
     std::optional<interpretation::Semantics> semantics;
     std::unique_ptr<store::ProgramLibrary> library;
+    interpret_service::IntentionConfig intention_cfg;
     try {
         app::ConfigFile file = config_path.empty() ? app::ConfigFile() : app::ConfigFile(config_path);
         const fs::path dir = config_path.empty() ? fs::path(PBI_DEPLOY_DIR) : fs::absolute(config_path).parent_path();
@@ -144,13 +153,14 @@ int main(int argc, char** argv)
             icfg.robots.push_back({id, names});
         }
         file.read("address_words", icfg.address_words);
+        const fs::path lib = library_flag.empty() ? (library_file.empty() ? default_library() : dir / library_file)
+                                                  : fs::path(library_flag);
+        intention_cfg = interpret_service::read_intention_config(file, dir.string(), lib.string());
         file.reject_unknown();
         if (!log_level.empty()) {
             level = log_level;
         }
         semantics = interpretation::Semantics::load((dir / semantics_file).string());
-        fs::path lib = library_flag.empty() ? (library_file.empty() ? default_library() : dir / library_file)
-                                            : fs::path(library_flag);
         library = std::make_unique<store::ProgramLibrary>(lib);
         app::init_logging("pbi-interpret", level);
     } catch (const std::exception& e) {
@@ -158,6 +168,10 @@ int main(int argc, char** argv)
         return 2;
     }
     icfg.id_prefix = "interpret-" + std::to_string(::getpid()) + "-" + std::to_string(now_ns() / 1'000'000 % 100000000) + "-";
+    for (const auto& r : icfg.robots) {
+        intention_cfg.robots.push_back(r.id);
+    }
+    intention_cfg.id_prefix = icfg.id_prefix + "g";
 
     int code = 0;
     try {
@@ -168,9 +182,12 @@ int main(int argc, char** argv)
         interpretation::Interpreter interp(std::move(*semantics), icfg, outputs);
         interpretation::LibraryKeeper keeper(*library, outputs, icfg.id_prefix + "c");
         interp.set_program_lookup([&](const std::string& name) { return library->find(name); });
-        auto intention = make_intention();
+        interpret_service::IntentionBus intention_out(participant, outputs);
+        intention_out.on_suggestion = [&](const msg::Suggestion& g) { interp.on_suggestion(g); };
+        auto intention = make_intention(intention_cfg, intention_out);
         Service service{interp, keeper, *intention};
         outputs.on_request = [&](const msg::TaskRequest& r) { intention->on_user_request(r); };
+        outputs.on_response = [&](const msg::SuggestionResponse& r) { intention->on_response(r); };
         uint64_t kept = 0;
         outputs.on_save = [&](const msg::Program& p) {
             msg::ProgramCommand c;
@@ -184,6 +201,9 @@ int main(int argc, char** argv)
         };
         keeper.publish_all();
         intention->on_library(library->programs());
+        if (auto* m = dynamic_cast<interpret_service::MonitorSeam*>(intention.get())) {
+            m->restore();
+        }
         auto push = [&inbox](const auto& sample, const bus::SampleInfo& info) {
             if (info.valid_data) {
                 inbox.push(sample);
@@ -199,6 +219,8 @@ int main(int argc, char** argv)
                                                [&](const msg::ProgramCommand& s, const bus::SampleInfo& i) { push(s, i); });
         auto statuses = participant.subscriber(bus::topics::kTaskStatus,
                                                [&](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) { push(s, i); });
+        auto responses = participant.subscriber(
+            bus::topics::kSuggestionResponse, [&](const msg::SuggestionResponse& s, const bus::SampleInfo& i) { push(s, i); });
         std::optional<bus::Subscriber<msg::RobotState>> states;
         if (intention->wants_robot_state()) {
             states.emplace(participant.subscriber(bus::topics::kRobotState,
