@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -28,13 +30,19 @@ namespace fs = std::filesystem;
 struct Service {
     std::string line;  // as written in the launch file, for messages
     std::vector<std::string> argv;
+    bool restart = false;  // started again when it dies, else its end stops everything
+    int restarts = 0;
     pid_t pid = -1;
     int pidfd = -1;
 };
 
-// Reads "<executable> [args...]" lines; '#' starts a comment. Relative arguments stay
-// relative to the directory `pbi up` runs in.
-std::vector<Service> read_launch(const fs::path& file, const fs::path& bin, int& exit_code)
+constexpr int kMaxRestarts = 10;
+
+// Reads "[restart] <executable> [args...]" lines; '#' starts a comment. Relative
+// arguments stay relative to the directory `pbi up` runs in. Lines whose executable is in
+// `without` are left out.
+std::vector<Service> read_launch(const fs::path& file, const fs::path& bin, const std::vector<std::string>& without,
+                                 int& exit_code)
 {
     std::ifstream in(file);
     if (!in) {
@@ -52,10 +60,18 @@ std::vector<Service> read_launch(const fs::path& file, const fs::path& bin, int&
         for (std::string w; words >> w;) {
             s.argv.push_back(w);
         }
+        if (!s.argv.empty() && s.argv[0] == "restart") {
+            s.restart = true;
+            s.argv.erase(s.argv.begin());
+        }
         if (s.argv.empty()) {
             continue;
         }
         s.line = file.filename().string() + ":" + std::to_string(number);
+        if (std::find(without.begin(), without.end(), s.argv[0]) != without.end()) {
+            std::cerr << "pbi up: " << s.line << ": " << s.argv[0] << " left out (--without)\n";
+            continue;
+        }
         const fs::path exe = bin / s.argv[0];
         if (s.argv[0].find('/') != std::string::npos || !fs::exists(exe)) {
             std::cerr << "pbi up: " << s.line << ": '" << s.argv[0] << "' is not built in " << bin.string()
@@ -117,14 +133,18 @@ void stop_all(std::vector<Service>& services)
     }
 }
 
-int up(const fs::path& file)
+int up(const fs::path& file, const std::vector<std::string>& without)
 {
     app::ShutdownSignal shutdown;
     const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
     int exit_code = 0;
-    std::vector<Service> services = read_launch(file, bin, exit_code);
+    std::vector<Service> services = read_launch(file, bin, without, exit_code);
     if (exit_code != 0) {
         return exit_code;
+    }
+    if (services.empty()) {
+        std::cerr << "pbi up: " << file.string() << ": nothing to start\n";
+        return 1;
     }
     for (auto& s : services) {
         if (!start(s)) {
@@ -132,25 +152,46 @@ int up(const fs::path& file)
             return 1;
         }
     }
-    if (services.empty()) {
-        std::cerr << "pbi up: no service of " << file.string() << " is built yet; waiting for Ctrl-C\n";
-    }
-    std::vector<pollfd> fds{{shutdown.fd(), POLLIN, 0}};
-    for (const auto& s : services) {
-        fds.push_back({s.pidfd, POLLIN, 0});
-    }
-    while (poll(fds.data(), fds.size(), -1) < 0 && errno == EINTR) {
-    }
-    int rc = 0;
-    for (std::size_t i = 1; i < fds.size(); ++i) {
-        if (fds[i].revents != 0) {
+
+    // Until a signal, or a service without `restart` ends (its exit code is ours then).
+    int rc = -1;
+    while (rc < 0) {
+        std::vector<pollfd> fds{{shutdown.fd(), POLLIN, 0}};
+        for (const auto& s : services) {
+            fds.push_back({s.pidfd, POLLIN, 0});
+        }
+        if (poll(fds.data(), fds.size(), -1) < 0) {
+            if (errno == EINTR) continue;
+            rc = 1;
+            break;
+        }
+        if (fds[0].revents != 0) {
+            rc = 0;
+            break;
+        }
+        for (std::size_t i = 1; i < fds.size() && rc < 0; ++i) {
+            if (fds[i].revents == 0) continue;
             Service& s = services[i - 1];
             int status = 0;
             waitpid(s.pid, &status, 0);
-            std::cerr << "pbi up: " << s.line << ": " << fs::path(s.argv[0]).filename().string() << " exited with "
-                      << (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) << "; stopping the rest\n";
-            s.pid = -1;
-            rc = 1;
+            close(s.pidfd);
+            s.pid = s.pidfd = -1;
+            const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+            const std::string name = fs::path(s.argv[0]).filename().string();
+            if (s.restart && s.restarts < kMaxRestarts) {
+                ++s.restarts;
+                std::cerr << "pbi up: " << s.line << ": " << name << " exited with " << code << "; restarting it ("
+                          << s.restarts << " of " << kMaxRestarts << ")\n";
+                if (shutdown.wait_for(std::chrono::milliseconds(500)) != 0) {
+                    rc = 0;
+                } else if (!start(s)) {
+                    rc = 1;
+                }
+                continue;
+            }
+            std::cerr << "pbi up: " << s.line << ": " << name << " exited with " << code
+                      << (s.restart ? " (restarted too often)" : "") << "; stopping the rest\n";
+            rc = code == 0 && !s.restart ? 0 : 1;
         }
     }
     stop_all(services);
@@ -162,9 +203,12 @@ int up(const fs::path& file)
 void add_up_verb(CLI::App& pbi, int& exit_code)
 {
     auto file = std::make_shared<std::string>();
-    auto* cmd = pbi.add_subcommand("up", "Start the services of a launch file until Ctrl-C");
+    auto without = std::make_shared<std::vector<std::string>>();
+    auto* cmd = pbi.add_subcommand("up", "Start the services of a launch file until Ctrl-C; "
+                                         "lines starting with 'restart' are restarted when they die");
     cmd->add_option("LAUNCHFILE", *file, "e.g. deploy/embedded.launch")->required();
-    cmd->callback([file, &exit_code] { exit_code = up(*file); });
+    cmd->add_option("--without", *without, "Leave out this executable's lines (repeat), e.g. pbi-user");
+    cmd->callback([file, without, &exit_code] { exit_code = up(*file, *without); });
 }
 
 }  // namespace pbi::cli

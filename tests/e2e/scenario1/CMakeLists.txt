@@ -1,0 +1,8 @@
+# Issue 13: thesis scenario 1 end to end, every service its own process under `pbi up`,
+# the simulated person (pbi-user) speaking through pbi-speech and gesturing through
+# pbi-gesture.
+if(TARGET pbi_store)
+  pbi_test(scenario1_test SOURCES scenario1_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 420)
+  target_compile_definitions(scenario1_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(scenario1_test pbi pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
+endif()
