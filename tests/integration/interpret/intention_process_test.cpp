@@ -1,0 +1,400 @@
+// Issue 10, "in the running system": pbi-interpret's intention recognition as its own
+// process, with the real pbi-arbiter and pbi-robot (time_scale 4). A program of three
+// Gotos is stored (ProgramCommand SAVE) and executed once (TaskRequest EXECUTE_PROGRAM),
+// which builds its model; the robot goes home; then the first part of the program is
+// driven by plain Goto TaskRequests, as a user pointing would. The right Suggestion must
+// arrive (program, state, the remaining primitives), the trellis is published, ACCEPT
+// makes the robot run the rest to the program's last point, DECLINE suppresses it, and
+// the model survives a restart of pbi-interpret (saved next to the library).
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include <pbi_idl/parameters.hpp>
+
+#include "bus/bus.hpp"
+#include "process.hpp"
+
+namespace pbi::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+int64_t now_ns()
+{
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Thread-safe log of one topic's samples, with waiting.
+template <class T>
+class Log {
+public:
+    void add(const T& s)
+    {
+        std::lock_guard lock(m_);
+        items_.push_back(s);
+        cv_.notify_all();
+    }
+    // The first sample from the read position on satisfying pred (the position moves past it).
+    std::optional<T> wait(std::function<bool(const T&)> pred, std::chrono::milliseconds timeout = 30s)
+    {
+        std::unique_lock lock(m_);
+        std::optional<T> found;
+        cv_.wait_for(lock, timeout, [&] {
+            for (; seen_ < items_.size(); ++seen_) {
+                if (pred(items_[seen_])) {
+                    found = items_[seen_++];
+                    return true;
+                }
+            }
+            return false;
+        });
+        return found;
+    }
+    std::size_t size()
+    {
+        std::lock_guard lock(m_);
+        return items_.size();
+    }
+    std::optional<T> last()
+    {
+        std::lock_guard lock(m_);
+        return items_.empty() ? std::nullopt : std::optional<T>(items_.back());
+    }
+    void skip_all()
+    {
+        std::lock_guard lock(m_);
+        seen_ = items_.size();
+    }
+
+private:
+    std::mutex m_;
+    std::condition_variable cv_;
+    std::vector<T> items_;
+    std::size_t seen_ = 0;
+};
+
+// The program: three Gotos around the room (home is 0 0).
+const std::vector<std::pair<double, double>> kPoints = {{1.6, 1.3}, {3.6, -1.2}, {5.2, 1.0}};
+
+msg::PrimitiveCall go(std::pair<double, double> p) { return msg::primitive_call("Goto", {msg::point_parameter("position", p.first, p.second)}); }
+
+msg::Point3 target(const msg::PrimitiveCall& c)
+{
+    for (const auto& p : c.parameters()) {
+        if (p.name() == "position" && !p.points().empty()) {
+            return p.points()[0];
+        }
+    }
+    return {};
+}
+
+class IntentionProcess : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() / ("pbi-intention-test-" + std::to_string(::getpid()) + "-" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        std::ofstream(dir_ / "interpret.yaml") << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\n"
+                                               << "library: programs.pb\nlog_level: info\nrobots: [cye]\n"
+                                               << "intention:\n  enable: true\n  min_steps: 10\n";
+        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\n";
+        std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
+        std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
+                                             << "heartbeat_period: 0.1\nlog_level: warn\n";
+        const std::string part = unique_partition();
+        env_ = {part};
+        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("intention-process-test"));
+        commands_.emplace(participant_->publisher(bus::topics::kProgramCommand));
+        requests_.emplace(participant_->publisher(bus::topics::kTaskRequest));
+        responses_.emplace(participant_->publisher(bus::topics::kSuggestionResponse));
+        auto keep = [](auto& log) {
+            return [&log](const auto& s, const bus::SampleInfo& i) {
+                if (i.valid_data) {
+                    log.add(s);
+                }
+            };
+        };
+        suggestion_sub_.emplace(participant_->subscriber(bus::topics::kSuggestion, keep(suggestions_)));
+        trellis_sub_.emplace(participant_->subscriber(bus::topics::kTrellis, keep(trellis_)));
+        interp_sub_.emplace(participant_->subscriber(bus::topics::kInterpretation, keep(interpretations_)));
+        request_sub_.emplace(participant_->subscriber(bus::topics::kTaskRequest, keep(sent_)));
+        status_sub_.emplace(participant_->subscriber(bus::topics::kTaskStatus, keep(statuses_)));
+        state_sub_.emplace(participant_->subscriber(bus::topics::kRobotState,
+                                                    [this](const msg::RobotState& s, const bus::SampleInfo& i) {
+                                                        if (i.valid_data) {
+                                                            std::lock_guard lock(pose_m_);
+                                                            pose_ = s.pose();
+                                                        }
+                                                    }));
+    }
+    void TearDown() override
+    {
+        for (auto* p : {&interpret_, &arbiter_, &robot_}) {
+            if (*p) {
+                (*p)->signal(SIGTERM);
+                EXPECT_EQ((*p)->wait(10s), std::optional<int>(0));
+                p->reset();
+            }
+        }
+        commands_.reset();
+        requests_.reset();
+        responses_.reset();
+        suggestion_sub_.reset();
+        trellis_sub_.reset();
+        interp_sub_.reset();
+        request_sub_.reset();
+        status_sub_.reset();
+        state_sub_.reset();
+        participant_.reset();
+        std::error_code ec;
+        fs::remove_all(dir_, ec);
+    }
+
+    void start_interpret()
+    {
+        interpret_ = std::make_unique<Process>(
+            std::vector<std::string>{bin_dir() + "/pbi-interpret", "--config", (dir_ / "interpret.yaml").string()}, env_);
+        ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(responses_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(suggestion_sub_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(trellis_sub_->wait_for_matched(1, 20s));
+        // pbi-interpret hears the robot and the arbiter.
+        ASSERT_TRUE(participant_->wait_for_endpoints(
+            [](const std::vector<bus::EndpointInfo>& eps) {
+                int n = 0;
+                for (const auto& e : eps) {
+                    n += e.participant.rfind("pbi-interpret", 0) == 0 && e.kind == bus::EndpointInfo::Kind::kSubscriber &&
+                         (e.topic == bus::topics::kRobotState.name || e.topic == bus::topics::kTaskStatus.name ||
+                          e.topic == bus::topics::kPrimitiveStatus.name);
+                }
+                return n >= 3;
+            },
+            20s));
+        std::this_thread::sleep_for(500ms);  // the publishers' side of the match
+    }
+    void start_all()
+    {
+        robot_ = std::make_unique<Process>(
+            std::vector<std::string>{bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string()}, env_);
+        arbiter_ = std::make_unique<Process>(
+            std::vector<std::string>{bin_dir() + "/pbi-arbiter", "--config", (dir_ / "arbiter.yaml").string()}, env_);
+        ASSERT_NO_FATAL_FAILURE(start_interpret());
+        ASSERT_TRUE(statuses_.wait([](const msg::ArbitrationStatus& s) { return s.robot_id() == "cye"; }, 30s))
+            << "no ArbitrationStatus: the arbiter does not know the robot";
+        ASSERT_TRUE(participant_->wait_for_endpoints(
+            [](const std::vector<bus::EndpointInfo>& eps) {
+                for (const auto& e : eps) {
+                    if (e.topic == bus::topics::kTaskRequest.name && e.participant.rfind("pbi-arbiter", 0) == 0 &&
+                        e.kind == bus::EndpointInfo::Kind::kSubscriber) {
+                        return true;
+                    }
+                }
+                return false;
+            },
+            20s));
+    }
+
+    msg::TaskRequest send(msg::TaskAction action, const std::string& task, std::vector<msg::PrimitiveCall> prims,
+                          const std::string& program = "", int priority = 5)
+    {
+        msg::TaskRequest q;
+        q.robot_id("cye");
+        q.request_id("test-" + std::to_string(++seq_));
+        q.stamp(now_ns());
+        q.action(action);
+        q.task(task);
+        q.priority(priority);
+        q.primitives(prims);
+        q.program_name(program);
+        q.source("test");
+        EXPECT_TRUE(requests_->write(q));
+        return q;
+    }
+    bool completes(const std::string& id, std::chrono::milliseconds timeout = 60s)
+    {
+        return statuses_
+            .wait([&](const msg::ArbitrationStatus& s) {
+                return s.last_request_id() == id && s.last_outcome() == msg::ARBITRATION_COMPLETE;
+            }, timeout)
+            .has_value();
+    }
+    msg::Pose2 pose()
+    {
+        std::lock_guard lock(pose_m_);
+        return pose_;
+    }
+
+    // Stores the program and runs it once; its model is then saved next to the library.
+    void teach()
+    {
+        msg::ProgramCommand c;
+        c.command_id("save-tour");
+        c.action(msg::PROGRAM_SAVE);
+        c.source("test");
+        msg::Program p;
+        p.name("tour");
+        p.robot_kind("mobile-vacuum");
+        p.primitives({go(kPoints[0]), go(kPoints[1]), go(kPoints[2])});
+        c.target(p);
+        ASSERT_TRUE(commands_->write(c));
+        ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }));
+        std::this_thread::sleep_for(500ms);  // the arbiter reads the library topic
+        const auto run = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
+        ASSERT_TRUE(completes(run.request_id())) << "the program did not run";
+        const fs::path models = dir_ / "programs.models.pb";
+        for (int i = 0; i < 100 && !fs::exists(models); ++i) {
+            std::this_thread::sleep_for(100ms);
+        }
+        ASSERT_TRUE(fs::exists(models)) << "no model saved next to the library";
+        // No suggestion while the program itself runs.
+        EXPECT_EQ(suggestions_.size(), 0u);
+    }
+    // Home, then the first Goto of the program and the start of the second, by hand.
+    msg::Suggestion drive_first_part()
+    {
+        const auto home = send(msg::TASK_EXECUTE, "GoHome", {msg::primitive_call("GoHome", {})});
+        EXPECT_TRUE(completes(home.request_id())) << "GoHome";
+        suggestions_.skip_all();
+        const auto first = send(msg::TASK_EXECUTE, "Goto", {go(kPoints[0])});
+        EXPECT_TRUE(completes(first.request_id())) << "Goto 1";
+        send(msg::TASK_EXECUTE, "Goto", {go(kPoints[1])});
+        const auto s = suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 40s);
+        EXPECT_TRUE(s) << "no suggestion of program tour";
+        return s ? *s : msg::Suggestion();
+    }
+    void check_suggestion(const msg::Suggestion& s)
+    {
+        EXPECT_EQ(s.robot_id(), "cye");
+        EXPECT_EQ(s.program_name(), "tour");
+        EXPECT_EQ(s.state(), 1u);  // the second Goto is under way
+        EXPECT_GE(s.confidence(), 0.5);
+        EXPECT_LE(s.confidence(), 1.0);
+        ASSERT_EQ(s.remaining().size(), 2u);
+        for (std::size_t k = 0; k < 2; ++k) {
+            EXPECT_EQ(s.remaining()[k].primitive(), "Goto");
+            EXPECT_DOUBLE_EQ(target(s.remaining()[k]).x(), kPoints[k + 1].first);
+            EXPECT_DOUBLE_EQ(target(s.remaining()[k]).y(), kPoints[k + 1].second);
+        }
+        const auto line = interpretations_.wait(
+            [](const msg::Interpretation& i) { return i.rule() == "suggestion" && i.summary().rfind("suggesting", 0) == 0; },
+            5s);
+        ASSERT_TRUE(line) << "no Interpretation for the suggestion";
+        EXPECT_EQ(line->summary().rfind("suggesting the rest of program tour: 2 primitives from step 2", 0), 0u)
+            << line->summary();
+    }
+    void answer(const msg::Suggestion& s, msg::SuggestionAnswer a)
+    {
+        msg::SuggestionResponse r;
+        r.robot_id("cye");
+        r.suggestion_id(s.suggestion_id());
+        r.stamp(now_ns());
+        r.answer(a);
+        r.responder("gui");
+        ASSERT_TRUE(responses_->write(r));
+    }
+
+    fs::path dir_;
+    std::vector<std::string> env_;
+    int seq_ = 0;
+    std::unique_ptr<bus::Participant> participant_;
+    std::optional<bus::Publisher<msg::ProgramCommand>> commands_;
+    std::optional<bus::Publisher<msg::TaskRequest>> requests_;
+    std::optional<bus::Publisher<msg::SuggestionResponse>> responses_;
+    Log<msg::Suggestion> suggestions_;
+    Log<msg::IntentionTrellis> trellis_;
+    Log<msg::Interpretation> interpretations_;
+    Log<msg::TaskRequest> sent_;
+    Log<msg::ArbitrationStatus> statuses_;
+    std::optional<bus::Subscriber<msg::Suggestion>> suggestion_sub_;
+    std::optional<bus::Subscriber<msg::IntentionTrellis>> trellis_sub_;
+    std::optional<bus::Subscriber<msg::Interpretation>> interp_sub_;
+    std::optional<bus::Subscriber<msg::TaskRequest>> request_sub_;
+    std::optional<bus::Subscriber<msg::ArbitrationStatus>> status_sub_;
+    std::optional<bus::Subscriber<msg::RobotState>> state_sub_;
+    std::mutex pose_m_;
+    msg::Pose2 pose_;
+    std::unique_ptr<Process> interpret_, arbiter_, robot_;
+};
+
+TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
+{
+    ASSERT_NO_FATAL_FAILURE(start_all());
+    ASSERT_NO_FATAL_FAILURE(teach());
+    // The trellis: s00 and the program's states 0..4, at 5 Hz of robot time.
+    const auto t = trellis_.wait([](const msg::IntentionTrellis& x) { return x.state_labels().size() == 6; }, 10s);
+    ASSERT_TRUE(t);
+    EXPECT_EQ(t->robot_id(), "cye");
+    EXPECT_EQ(t->state_labels(), (std::vector<std::string>{"s00", "tour/0", "tour/1", "tour/2", "tour/3", "tour/4"}));
+    EXPECT_EQ(t->scores().size(), 6u);
+    const auto s = drive_first_part();
+    ASSERT_FALSE(s.suggestion_id().empty());
+    ASSERT_NO_FATAL_FAILURE(check_suggestion(s));
+    // Trellis frames follow each other, and the best state is the program's second Goto.
+    const auto b = trellis_.wait([](const msg::IntentionTrellis& x) { return x.best_state() == "tour/2"; }, 5s);
+    EXPECT_TRUE(b) << "the trellis never names tour/2 best";
+    // ACCEPT: the rest as a low-priority task from "suggestion"; the robot ends at the last point.
+    answer(s, msg::SUGGESTION_ACCEPT);
+    const auto q = sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 10s);
+    ASSERT_TRUE(q) << "no TaskRequest for the accepted suggestion";
+    EXPECT_EQ(q->action(), msg::TASK_EXECUTE);
+    EXPECT_EQ(q->robot_id(), "cye");
+    EXPECT_EQ(q->priority(), 3);
+    EXPECT_EQ(q->primitives(), s.remaining());
+    const auto line = interpretations_.wait([&](const msg::Interpretation& i) { return i.request_id() == q->request_id(); }, 5s);
+    ASSERT_TRUE(line);
+    EXPECT_EQ(line->summary().rfind("running the rest of program tour", 0), 0u) << line->summary();
+    ASSERT_TRUE(completes(q->request_id(), 90s)) << "the accepted rest did not run";
+    std::this_thread::sleep_for(300ms);
+    const msg::Pose2 end = pose();
+    EXPECT_NEAR(end.x(), kPoints[2].first, 0.25);
+    EXPECT_NEAR(end.y(), kPoints[2].second, 0.25);
+    // Accepted: not suggested again while it runs (nor after, at the program's end state).
+    EXPECT_FALSE(suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s));
+}
+
+TEST_F(IntentionProcess, ModelsSurviveARestartAndDeclineSuppresses)
+{
+    ASSERT_NO_FATAL_FAILURE(start_all());
+    ASSERT_NO_FATAL_FAILURE(teach());
+    // A new pbi-interpret: the model comes from the file, with no new execution.
+    interpret_->signal(SIGTERM);
+    ASSERT_EQ(interpret_->wait(10s), std::optional<int>(0));
+    interpret_.reset();
+    trellis_.skip_all();
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    const auto t = trellis_.wait([](const msg::IntentionTrellis& x) { return x.state_labels().size() == 6; }, 10s);
+    ASSERT_TRUE(t) << "the restarted pbi-interpret has no model of tour";
+    const auto s = drive_first_part();
+    ASSERT_FALSE(s.suggestion_id().empty());
+    ASSERT_NO_FATAL_FAILURE(check_suggestion(s));
+    // DECLINE: a line for the feed, and no suggestion of tour while the user goes on with it.
+    answer(s, msg::SUGGESTION_DECLINE);
+    const auto line = interpretations_.wait(
+        [](const msg::Interpretation& i) { return i.summary().rfind("declined suggestion", 0) == 0; }, 5s);
+    ASSERT_TRUE(line);
+    EXPECT_NE(line->summary().find("program tour"), std::string::npos) << line->summary();
+    suggestions_.skip_all();
+    const auto third = send(msg::TASK_EXECUTE, "Goto", {go(kPoints[2])});
+    ASSERT_TRUE(completes(third.request_id()));
+    EXPECT_FALSE(suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s))
+        << "suggested again after the decline";
+    EXPECT_FALSE(sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 100ms));
+}
+
+}  // namespace
+}  // namespace pbi::testing
