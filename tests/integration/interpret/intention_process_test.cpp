@@ -272,7 +272,7 @@ protected:
         suggestions_.skip_all();
         const auto first = send(msg::TASK_EXECUTE, "Goto", {go(kPoints[0])});
         EXPECT_TRUE(completes(first.request_id())) << "Goto 1";
-        send(msg::TASK_EXECUTE, "Goto", {go(kPoints[1])});
+        second_ = send(msg::TASK_EXECUTE, "Goto", {go(kPoints[1])}).request_id();
         const auto s = suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 40s);
         EXPECT_TRUE(s) << "no suggestion of program tour";
         return s ? *s : msg::Suggestion();
@@ -311,6 +311,7 @@ protected:
     fs::path dir_;
     std::vector<std::string> env_;
     int seq_ = 0;
+    std::string second_;  // request id of the hand-driven second Goto
     std::unique_ptr<bus::Participant> participant_;
     std::optional<bus::Publisher<msg::ProgramCommand>> commands_;
     std::optional<bus::Publisher<msg::TaskRequest>> requests_;
@@ -388,6 +389,7 @@ TEST_F(IntentionProcess, ModelsSurviveARestartAndDeclineSuppresses)
         [](const msg::Interpretation& i) { return i.summary().rfind("declined suggestion", 0) == 0; }, 5s);
     ASSERT_TRUE(line);
     EXPECT_NE(line->summary().find("program tour"), std::string::npos) << line->summary();
+    ASSERT_TRUE(completes(second_));
     suggestions_.skip_all();
     const auto third = send(msg::TASK_EXECUTE, "Goto", {go(kPoints[2])});
     ASSERT_TRUE(completes(third.request_id()));
