@@ -178,6 +178,9 @@ int main(int argc, char** argv)
         bus::Participant participant(bus::BusConfig::from_env("pbi-interpret"));
         interpret_service::BusOutputs outputs(participant);
         interpret_service::Inbox inbox;
+        // The interpreter's own answers ("yes"/"no") reach the seam through the inbox, after
+        // the interpreter's line for them (and maybe a second time over the bus).
+        outputs.on_response = [&](const msg::SuggestionResponse& r) { inbox.push(r); };
         const std::size_t rules = semantics->rules().size();
         interpretation::Interpreter interp(std::move(*semantics), icfg, outputs);
         interpretation::LibraryKeeper keeper(*library, outputs, icfg.id_prefix + "c");
@@ -187,7 +190,6 @@ int main(int argc, char** argv)
         auto intention = make_intention(intention_cfg, intention_out);
         Service service{interp, keeper, *intention};
         outputs.on_request = [&](const msg::TaskRequest& r) { intention->on_user_request(r); };
-        outputs.on_response = [&](const msg::SuggestionResponse& r) { intention->on_response(r); };
         uint64_t kept = 0;
         outputs.on_save = [&](const msg::Program& p) {
             msg::ProgramCommand c;

@@ -4,7 +4,8 @@
 // which builds its model; the robot goes home; then the first part of the program is
 // driven by plain Goto TaskRequests, as a user pointing would. The right Suggestion must
 // arrive (program, state, the remaining primitives), the trellis is published, ACCEPT
-// makes the robot run the rest to the program's last point, DECLINE suppresses it, and
+// (the words "yes") makes the robot run the rest to the program's last point, DECLINE
+// (from a GUI) suppresses it, and
 // the model survives a restart of pbi-interpret (saved next to the library).
 #include <stdlib.h>
 #include <unistd.h>
@@ -122,6 +123,7 @@ protected:
         commands_.emplace(participant_->publisher(bus::topics::kProgramCommand));
         requests_.emplace(participant_->publisher(bus::topics::kTaskRequest));
         responses_.emplace(participant_->publisher(bus::topics::kSuggestionResponse));
+        speech_.emplace(participant_->publisher(bus::topics::kSpeech));
         auto keep = [](auto& log) {
             return [&log](const auto& s, const bus::SampleInfo& i) {
                 if (i.valid_data) {
@@ -154,6 +156,7 @@ protected:
         commands_.reset();
         requests_.reset();
         responses_.reset();
+        speech_.reset();
         suggestion_sub_.reset();
         trellis_sub_.reset();
         interp_sub_.reset();
@@ -171,6 +174,7 @@ protected:
             std::vector<std::string>{bin_dir() + "/pbi-interpret", "--config", (dir_ / "interpret.yaml").string()}, env_);
         ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
         ASSERT_TRUE(responses_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(speech_->wait_for_matched(1, 20s));
         ASSERT_TRUE(suggestion_sub_->wait_for_matched(1, 20s));
         ASSERT_TRUE(trellis_sub_->wait_for_matched(1, 20s));
         // pbi-interpret hears the robot and the arbiter.
@@ -297,6 +301,25 @@ protected:
         EXPECT_EQ(line->summary().rfind("suggesting the rest of program tour: 2 primitives from step 2", 0), 0u)
             << line->summary();
     }
+    // The user says "yes": pbi-interpret's interpreter answers its own newest suggestion.
+    void say_yes()
+    {
+        msg::SpeechEvent e;
+        e.event_id("speech-yes");
+        e.source_id("test");
+        e.parse("accept");
+        e.accepted(true);
+        msg::RecognizedWord w;
+        w.text("yes");
+        w.start_time(now_ns() - 400'000'000);
+        w.end_time(now_ns() - 100'000'000);
+        w.confidence(0.9);
+        e.words({w});
+        e.start_time(w.start_time());
+        e.end_time(w.end_time());
+        e.confidence(0.9);
+        ASSERT_TRUE(speech_->write(e));
+    }
     void answer(const msg::Suggestion& s, msg::SuggestionAnswer a)
     {
         msg::SuggestionResponse r;
@@ -316,6 +339,7 @@ protected:
     std::optional<bus::Publisher<msg::ProgramCommand>> commands_;
     std::optional<bus::Publisher<msg::TaskRequest>> requests_;
     std::optional<bus::Publisher<msg::SuggestionResponse>> responses_;
+    std::optional<bus::Publisher<msg::SpeechEvent>> speech_;
     Log<msg::Suggestion> suggestions_;
     Log<msg::IntentionTrellis> trellis_;
     Log<msg::Interpretation> interpretations_;
@@ -348,8 +372,13 @@ TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
     // Trellis frames follow each other, and the best state is the program's second Goto.
     const auto b = trellis_.wait([](const msg::IntentionTrellis& x) { return x.best_state() == "tour/2"; }, 5s);
     EXPECT_TRUE(b) << "the trellis never names tour/2 best";
-    // ACCEPT: the rest as a low-priority task from "suggestion"; the robot ends at the last point.
-    answer(s, msg::SUGGESTION_ACCEPT);
+    // ACCEPT by saying "yes": the rest as a low-priority task from "suggestion"; the robot
+    // ends at the program's last point.
+    ASSERT_NO_FATAL_FAILURE(say_yes());
+    const auto yes = interpretations_.wait([&](const msg::Interpretation& i) { return i.rule() == "accept"; }, 10s);
+    ASSERT_TRUE(yes) << "'yes' was not understood";
+    EXPECT_TRUE(yes->understood()) << yes->reason();
+    EXPECT_EQ(yes->summary(), "accepted suggestion " + s.suggestion_id() + " (program tour)");
     const auto q = sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 10s);
     ASSERT_TRUE(q) << "no TaskRequest for the accepted suggestion";
     EXPECT_EQ(q->action(), msg::TASK_EXECUTE);
@@ -359,6 +388,7 @@ TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
     const auto line = interpretations_.wait([&](const msg::Interpretation& i) { return i.request_id() == q->request_id(); }, 5s);
     ASSERT_TRUE(line);
     EXPECT_EQ(line->summary().rfind("running the rest of program tour", 0), 0u) << line->summary();
+    EXPECT_NE(line->summary().find("accepted by voice"), std::string::npos) << line->summary();
     ASSERT_TRUE(completes(q->request_id(), 90s)) << "the accepted rest did not run";
     std::this_thread::sleep_for(300ms);
     const msg::Pose2 end = pose();
@@ -366,6 +396,8 @@ TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
     EXPECT_NEAR(end.y(), kPoints[2].second, 0.25);
     // Accepted: not suggested again while it runs (nor after, at the program's end state).
     EXPECT_FALSE(suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s));
+    // One request for the answer, though it reached the seam twice (directly and over the bus).
+    EXPECT_FALSE(sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 100ms));
 }
 
 TEST_F(IntentionProcess, ModelsSurviveARestartAndDeclineSuppresses)
