@@ -430,5 +430,40 @@ TEST_F(IntentionProcess, ModelsSurviveARestartAndDeclineSuppresses)
     EXPECT_FALSE(sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 100ms));
 }
 
+// A damaged models file is not used and not lost: moved aside, the service serves on.
+TEST_F(IntentionProcess, ADamagedModelsFileIsMovedAsideAndTheServiceStarts)
+{
+    std::ofstream(dir_ / "programs.models.pb") << "not a model file \xff\xfe";
+    ASSERT_NO_FATAL_FAILURE(start_interpret());
+    EXPECT_FALSE(fs::exists(dir_ / "programs.models.pb"));
+    ASSERT_TRUE(fs::exists(dir_ / "programs.models.pb.damaged"));
+    EXPECT_EQ(fs::file_size(dir_ / "programs.models.pb.damaged"), 19u);
+    // Still serving: a program command is answered.
+    msg::ProgramCommand c;
+    c.command_id("save-after");
+    c.action(msg::PROGRAM_SAVE);
+    c.source("test");
+    msg::Program p;
+    p.name("after");
+    p.primitives({go(kPoints[0])});
+    c.target(p);
+    ASSERT_TRUE(commands_->write(c));
+    const auto i = interpretations_.wait([](const msg::Interpretation& x) { return x.command_id() == "save-after"; }, 10s);
+    ASSERT_TRUE(i);
+    EXPECT_TRUE(i->understood()) << i->reason();
+}
+
+TEST_F(IntentionProcess, ABadIntentionKeyExitsTwoNamingIt)
+{
+    std::ofstream(dir_ / "bad.yaml") << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\nlibrary: programs.pb\n"
+                                     << "intention:\n  enable: true\n  min_confidence: 1.5\n";
+    Process p({"/bin/sh", "-c", bin_dir() + "/pbi-interpret --config " + (dir_ / "bad.yaml").string() + " 2>&1"}, env_);
+    const auto line = p.read_line(20s);
+    ASSERT_TRUE(line);
+    EXPECT_NE(line->find("bad.yaml:5"), std::string::npos) << *line;
+    EXPECT_NE(line->find("min_confidence"), std::string::npos) << *line;
+    EXPECT_EQ(p.wait(10s), std::optional<int>(2));
+}
+
 }  // namespace
 }  // namespace pbi::testing
