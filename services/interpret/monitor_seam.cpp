@@ -261,7 +261,7 @@ void MonitorSeam::on_primitive_status(const msg::PrimitiveStatus& p)
     if (!index || *index >= r->run->count) {
         return;
     }
-    const double t = static_cast<double>(p.stamp()) * 1e-9;  // the robot's clock, as its poses
+    const double t = static_cast<double>(p.stamp()) * 1e-9 + r->offset;  // the robot's clock, as its poses
     auto start = [&] {
         if (r->run->started.insert(*index).second) {
             if (auto ok = r->monitor.primitive_started(r->run->program, *index, t); !ok) {
@@ -300,10 +300,19 @@ void MonitorSeam::on_robot_state(const msg::RobotState& s)
     if (!r) {
         return;
     }
-    const intention::Observation o{static_cast<double>(s.stamp()) * 1e-9, s.pose().x(), s.pose().y(), s.pose().theta()};
+    const double raw = static_cast<double>(s.stamp()) * 1e-9;
+    if (r->have_pose && raw < r->raw_last - 0.5) {
+        // The robot's clock went back (pbi-robot restarted): the Monitor takes only newer
+        // poses, so this robot's times continue from where they were.
+        r->offset += r->raw_last - raw + config_.monitor.sample_period;
+        spdlog::info("intention robot clock went back robot_id={} by_s={}", s.robot_id(), fixed(r->raw_last - raw, 3));
+        r->monitor.reset_recognition();
+    }
+    const intention::Observation o{raw + r->offset, s.pose().x(), s.pose().y(), s.pose().theta()};
     if (!std::isfinite(o.t) || !std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.theta)) {
         return;
     }
+    r->raw_last = raw;
     if (r->have_pose && o.t - r->last.t < 0.5 && std::hypot(o.x - r->last.x, o.y - r->last.y) > config_.jump) {
         spdlog::info("intention recognition restarts robot_id={} jump_m={}", s.robot_id(),
                      fixed(std::hypot(o.x - r->last.x, o.y - r->last.y), 2));

@@ -94,7 +94,9 @@ private:
         std::optional<Run> run;
         std::set<std::string> finished;  // request ids of program runs already ended
         bool have_pose = false;
-        intention::Observation last;
+        intention::Observation last;  // on the Monitor's clock (the robot's + offset)
+        double raw_last = 0;           // the robot's clock of the last pose
+        double offset = 0;             // s added to the robot's clock since it went back
         bool busy = false;                       // running a program or an accepted suggestion
         std::set<std::string> suggestion_tasks;  // request ids of accepted suggestions
         std::map<std::string, msg::Suggestion> issued;  // published id -> newest Suggestion
