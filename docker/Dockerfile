@@ -1,16 +1,35 @@
-# One image for every PBI service: Debian 12 with PBI's packages and a Release build.
-# A container runs one service, e.g. `pbi-robot --config deploy/robot.yaml`; they find
-# each other over DDS (same PBI_DOMAIN and PBI_PARTITION).
-#   podman build --pull=never -t pbi -f docker/Dockerfile .     (see RECIPES: no registry here)
-FROM debian:bookworm
+# PBI's images: one build stage (Debian 12 with PBI's build packages, a Release build of
+# the services and the pbi tool) and one small runtime image holding them with only the
+# shared libraries they link and the data they read (speech model, flite, sox). A
+# container runs one service, e.g. `pbi-robot --config deploy/robot.yaml`; they find each
+# other over DDS (same PBI_DOMAIN and PBI_PARTITION). deploy/compose.yaml runs them.
+#   podman build --pull=never -t pbi -f docker/Dockerfile .     (RECIPES: no registry here)
+#   docker build -t pbi -f docker/Dockerfile .                  (a lab with Docker)
+FROM debian:bookworm AS build
 ENV DEBIAN_FRONTEND=noninteractive
-WORKDIR /opt/pbi
+WORKDIR /src
 # Packages first, so that the layer is reused while only the sources change.
 COPY deploy/debian-packages.txt deploy/install-deps.sh deploy/
 RUN deploy/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN rm -rf build build-* && deploy/build.sh && \
-    install -m 755 build/bin/pbi* /usr/local/bin/ && \
-    rm -rf build/*/CMakeFiles
+# npm ci for the GUI's front end (the install script finds its package-lock.json), then the
+# services without tests or benchmarks.
+RUN deploy/install-deps.sh && \
+    cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPBI_BUILD_TESTS=OFF >/dev/null && \
+    cmake --build /build -j "$(nproc)" && \
+    docker/runtime-packages.sh /build/bin > /build/runtime-packages.txt
+
+FROM debian:bookworm AS runtime
+ENV DEBIAN_FRONTEND=noninteractive
+COPY --from=build /build/runtime-packages.txt /tmp/
+# The libraries the binaries link, plus what they read or run: the speech model
+# (pbi-speech), flite and sox (pbi-user's voice).
+RUN apt-get update -qq && \
+    apt-get install -y -qq --no-install-recommends $(cat /tmp/runtime-packages.txt) \
+        pocketsphinx-en-us flite sox >/dev/null && \
+    rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
+COPY --from=build /build/bin/ /usr/local/bin/
+COPY deploy/ /opt/pbi/deploy/
+WORKDIR /opt/pbi
 ENV PBI_DOMAIN=0 PBI_PARTITION=pbi
 CMD ["pbi", "up", "deploy/embedded.launch"]

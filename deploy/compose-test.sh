@@ -1,0 +1,48 @@
+#!/bin/sh
+# Scenario 1 with every service in its own container (deploy/compose.yaml) under podman
+# and podman-compose: builds the image, starts the services, runs the simulated person
+# until the scenario ends, then checks the stored program and where the robot ended.
+# Not part of deploy/test.sh (the image build alone takes longer than CI allows); run as
+# root on Debian 12:  deploy/compose-test.sh
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+project=pbi-compose-test
+compose() { podman-compose -p "$project" -f deploy/compose.yaml "$@"; }
+
+# podman, and a debian:bookworm base image made locally (no registry is reachable here).
+command -v podman-compose >/dev/null 2>&1 || {
+  apt-get install -y -qq podman podman-compose runc debootstrap >/dev/null
+  mkdir -p /etc/containers
+  printf '[containers]\ndefault_ulimits = ["nofile=4096:4096", "nproc=4096:4096"]\n[engine]\nruntime = "runc"\n' \
+    > /etc/containers/containers.conf
+}
+if ! podman image exists docker.io/library/debian:bookworm; then
+  mirror=$(awk '/^URIs:/{print $2; exit}' /etc/apt/sources.list.d/debian.sources)
+  rootfs=$(mktemp -d)
+  debootstrap --variant=minbase bookworm "$rootfs" "$mirror" >/dev/null
+  tar -C "$rootfs" -c . | podman import - docker.io/library/debian:bookworm >/dev/null
+  rm -rf "$rootfs"
+fi
+echo "== building the image" >&2
+podman build --pull=never -t pbi -f docker/Dockerfile .
+
+trap 'compose down -v >/dev/null 2>&1 || true' EXIT
+echo "== starting the services" >&2
+compose up -d robot gesture speech interpret arbiter display
+echo "== the simulated person performs scenario 1" >&2
+compose run --rm user pbi-user --config deploy/user.yaml
+echo "== checking" >&2
+programs=$(compose run --rm interpret pbi program list --file /var/lib/pbi/programs.pb)
+echo "$programs"
+echo "$programs" | grep -q '^one ' || { echo "compose-test: no program 'one' stored" >&2; exit 1; }
+state=$(compose run --rm robot pbi topic echo pbi/robot/state -n 1 --timeout 20)
+python3 - "$state" <<'PY'
+import json, math, sys
+s = json.loads(sys.argv[1].strip().splitlines()[-1])
+x, y = s["pose"]["x"], s["pose"]["y"]
+d = math.hypot(x - 3.2, y - 0.2)
+print(f"robot at {x:.2f} {y:.2f}, {d:.2f} m from the program's second point")
+sys.exit(0 if d < 0.35 else 1)
+PY
+echo "compose-test: scenario 1 passed in containers" >&2
