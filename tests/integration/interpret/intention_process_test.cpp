@@ -430,6 +430,37 @@ TEST_F(IntentionProcess, ModelsSurviveARestartAndDeclineSuppresses)
     EXPECT_FALSE(sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 100ms));
 }
 
+// A run the user stops teaches nothing (no model, no file); a complete one then does.
+TEST_F(IntentionProcess, AStoppedRunTeachesNothing)
+{
+    ASSERT_NO_FATAL_FAILURE(start_all());
+    msg::ProgramCommand c;
+    c.command_id("save-tour");
+    c.action(msg::PROGRAM_SAVE);
+    c.source("test");
+    msg::Program p;
+    p.name("tour");
+    p.primitives({go(kPoints[0]), go(kPoints[1]), go(kPoints[2])});
+    c.target(p);
+    ASSERT_TRUE(commands_->write(c));
+    ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }));
+    std::this_thread::sleep_for(500ms);
+    const auto run = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
+    ASSERT_TRUE(statuses_.wait([&](const msg::ArbitrationStatus& s) {
+        return !s.running().empty() && s.running()[0].request_id() == run.request_id() && s.running()[0].next_primitive() == 1;
+    }));
+    const auto stop = send(msg::TASK_EXECUTE, "Stop", {msg::primitive_call("Stop", {})}, "", 10);
+    ASSERT_TRUE(completes(stop.request_id()));
+    std::this_thread::sleep_for(2s);  // longer than the seam waits for late primitive statuses
+    EXPECT_FALSE(fs::exists(dir_ / "programs.models.pb"));
+    const auto again = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
+    ASSERT_TRUE(completes(again.request_id()));
+    for (int i = 0; i < 50 && !fs::exists(dir_ / "programs.models.pb"); ++i) {
+        std::this_thread::sleep_for(100ms);
+    }
+    EXPECT_TRUE(fs::exists(dir_ / "programs.models.pb"));
+}
+
 // A damaged models file is not used and not lost: moved aside, the service serves on.
 TEST_F(IntentionProcess, ADamagedModelsFileIsMovedAsideAndTheServiceStarts)
 {
