@@ -116,6 +116,10 @@ public:
         auto* factory = fdds::DomainParticipantFactory::get_instance();
         // Entities are enabled as created; a vendor XML profile (FASTRTPS_DEFAULT_PROFILES_FILE)
         // still applies to everything PBI does not set.
+        // Loads FASTRTPS_DEFAULT_PROFILES_FILE (or ./DEFAULT_FASTRTPS_PROFILES.xml) into the
+        // factory's defaults now: create_participant would load it too, but only after this
+        // copy of the defaults was taken, and the profile would not apply.
+        factory->load_profiles();
         fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
         qos.name(config.participant_name);
         const fdds::StatusMask mask = fdds::StatusMask::none();  // discovery callbacks need no mask
