@@ -8,9 +8,11 @@
 #include <sched.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -55,6 +57,19 @@ public:
     Hosts& operator=(const Hosts&) = delete;
 
     bool ok() const { return up_ && joined_; }
+    // Bytes host n has sent onto the LAN (received by its port on the bridge).
+    long long sent(int n) const
+    {
+        const std::string cmd = "ip netns exec pbi-" + tag_ + "-lan cat /sys/class/net/h" + std::to_string(n) +
+                                "/statistics/rx_bytes";
+        FILE* p = ::popen(cmd.c_str(), "r");
+        long long bytes = -1;
+        if (p != nullptr) {
+            if (std::fscanf(p, "%lld", &bytes) != 1) bytes = -1;
+            ::pclose(p);
+        }
+        return bytes;
+    }
     std::string ns(int n) const { return "pbi-" + tag_ + "-h" + std::to_string(n); }
 
 private:
@@ -104,13 +119,6 @@ void run_scenario1(Discovery discovery)
     Hosts hosts(tag);
     ASSERT_TRUE(hosts.ok()) << kScript << " up " << tag << " failed, or joining " << hosts.ns(1) << " did";
 
-    std::optional<Process> server;
-    if (discovery == Discovery::kServer) {
-        server.emplace(std::vector<std::string>{"/bin/sh", "-c",
-                                                "exec ip netns exec " + hosts.ns(1) +
-                                                    " fast-discovery-server -i 0 -l 10.77.0.1 -p 11811 > " +
-                                                    (dir / "server.log").string() + " 2>&1"});
-    }
     auto up = [&](int n, bool to_file) {
         std::string host = "h";
         host += std::to_string(n);
@@ -126,6 +134,18 @@ void run_scenario1(Discovery discovery)
     bus::Participant participant(bus::BusConfig::from_env("multihost-test"));
     scenario1::Observer observer(participant);
     auto h1 = up(1, true);
+    std::optional<Process> server;
+    if (discovery == Discovery::kServer) {
+        // The clients find each other through the server only: without it the robot on h1
+        // stays unseen by the test's participant on the same host.
+        std::this_thread::sleep_for(4s);
+        ASSERT_FALSE(observer.robot_seen()) << "discovered without the discovery server: "
+                                            << "deploy/dds/fastdds-discovery-client.xml did not take effect";
+        server.emplace(std::vector<std::string>{"/bin/sh", "-c",
+                                                "exec ip netns exec " + hosts.ns(1) +
+                                                    " fast-discovery-server -i 0 -l 10.77.0.1 -p 11811 > " +
+                                                    (dir / "server.log").string() + " 2>&1"});
+    }
     auto h2 = up(2, true);
     auto h3 = up(3, false);
 
@@ -135,6 +155,7 @@ void run_scenario1(Discovery discovery)
         if (line->rfind("STEP ", 0) == 0) steps += *line + "\n";
     }
     const auto code = h3->wait(30s);
+    const long long person_sent = hosts.sent(3);
     h1->signal(SIGINT);
     h2->signal(SIGINT);
     EXPECT_TRUE(h1->wait(20s).has_value()) << "pbi up on h1 did not stop on SIGINT";
@@ -147,6 +168,9 @@ void run_scenario1(Discovery discovery)
     ASSERT_NE(steps.find("STEP 22 pause 2.0"), std::string::npos) << steps;
     ASSERT_TRUE(observer.robot_seen()) << "the test on h1 never saw the robot";
     observer.expect_scenario1(library);
+    // The person's microphone alone is 16 kHz x 2 bytes for the whole run (about a minute),
+    // all of it over the veth link, none through shared memory.
+    EXPECT_GT(person_sent, 1'000'000) << "bytes h3 sent onto the LAN";
     if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
