@@ -127,6 +127,16 @@ void IntentionBus::suggestion(const msg::Suggestion& s)
     }
 }
 
+void IntentionBus::flush(std::chrono::milliseconds timeout)
+{
+    if (requests_.matched() > 0) {
+        requests_.wait_for_acknowledgments(timeout);
+    }
+    if (suggestions_.matched() > 0) {
+        suggestions_.wait_for_acknowledgments(timeout);
+    }
+}
+
 void IntentionBus::request(const msg::TaskRequest& r)
 {
     spdlog::info("suggestion request robot_id={} request_id={} primitives={}", r.robot_id(), r.request_id(),

@@ -78,6 +78,7 @@ public:
     void request(const msg::TaskRequest& r) override;
     void interpretation(const msg::Interpretation& i) override { lines_.interpretation(i); }
     std::function<void(const msg::Suggestion&)> on_suggestion;
+    void flush(std::chrono::milliseconds timeout);
 
 private:
     BusOutputs& lines_;

@@ -243,6 +243,7 @@ int main(int argc, char** argv)
             code = 1;
         }
         outputs.flush(std::chrono::milliseconds(1000));
+        intention_out.flush(std::chrono::milliseconds(500));
     } catch (const bus::ConfigError& e) {
         std::cerr << "pbi-interpret: " << e.what() << '\n';
         return 2;
