@@ -1,8 +1,15 @@
 # Issue 13: thesis scenario 1 end to end, every service its own process under `pbi up`,
 # the simulated person (pbi-user) speaking through pbi-speech and gesturing through
 # pbi-gesture.
-if(TARGET pbi_store)
+set(scenario1_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
+set(have_all ON)
+foreach(t pbi pbi_store ${scenario1_services})
+  if(NOT TARGET ${t})
+    set(have_all OFF)
+  endif()
+endforeach()
+if(have_all)
   pbi_test(scenario1_test SOURCES scenario1_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 420)
   target_compile_definitions(scenario1_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(scenario1_test pbi pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
+  add_dependencies(scenario1_test pbi ${scenario1_services})
 endif()
