@@ -2,7 +2,8 @@
 # Several PBI hosts on one machine: network namespaces joined by veth links to a bridge.
 #
 #   hosts.sh up TAG [OWNER_PID]   create pbi-TAG-lan (the bridge) and pbi-TAG-h1..h3
-#   hosts.sh down TAG             remove them (also safe when half of them exist)
+#   hosts.sh down TAG             end the processes still on them and remove them (also
+#                                 safe when half of them exist)
 #   hosts.sh check                exit 0 when namespaces can be created here (root, CAP_NET_ADMIN)
 #
 # Each host namespace has lo and eth0 (10.77.0.N/24, N = 1..3, multicast routed on eth0);
@@ -17,6 +18,16 @@ HOSTS="1 2 3"
 
 down() {
     tag=$1
+    # Processes still running on the hosts (a test killed before it stopped them) end too.
+    pids=""
+    for n in $HOSTS; do
+        pids="$pids $(ip netns pids "pbi-$tag-h$n" 2>/dev/null || true)"
+    done
+    if [ -n "$(echo $pids)" ]; then
+        kill -TERM $pids 2>/dev/null || true
+        sleep 2
+        kill -KILL $pids 2>/dev/null || true
+    fi
     for n in $HOSTS; do
         ip netns del "pbi-$tag-h$n" 2>/dev/null || true
     done
