@@ -1,8 +1,16 @@
 # Issue 13, several hosts: thesis scenario 1 with the services split across network
 # namespaces (hosts.sh), DDS over UDP with multicast discovery and with a Fast DDS
-# discovery server (deploy/dds/). Needs root (CAP_NET_ADMIN); skips otherwise.
-if(TARGET pbi_store)
+# discovery server (deploy/dds/). Needs root (CAP_NET_ADMIN); skips otherwise. Only when
+# every service it runs is in the build (PBI_SKIP).
+set(multihost_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
+set(multihost_have_all ON)
+foreach(t pbi pbi_store ${multihost_services})
+  if(NOT TARGET ${t})
+    set(multihost_have_all OFF)
+  endif()
+endforeach()
+if(multihost_have_all)
   pbi_test(multihost_test SOURCES multihost_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 600)
   target_compile_definitions(multihost_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBI_MULTIHOST_DDS="${PBI_DDS}")
-  add_dependencies(multihost_test pbi pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
+  add_dependencies(multihost_test pbi ${multihost_services})
 endif()
