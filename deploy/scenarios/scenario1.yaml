@@ -1,6 +1,7 @@
 # Thesis scenario 1 (Figure 25), as the main job's simulated person performs it: teach
 # program one by pointing and speaking, execute it, take over with a waive when the robot
-# meets an obstacle, and let the program resume.
+# meets an obstacle, and let the program resume; then start it again by hand, and accept
+# the system's suggestion to finish it (thesis 6.2).
 steps:
   - wait until idle timeout 60
   - pause 1.0
@@ -26,4 +27,19 @@ steps:
   - right WVB for 2.5
   # ... and when the waving stops the program resumes and drives around the box.
   - wait until idle timeout 120
+  - pause 2.0
+  # Later the person starts program one again by hand: the system recognises it from the
+  # robot's path (a model of the execution above) and offers the rest; "yes" runs it.
+  - say "go home"
+  - wait until moving timeout 10
+  - wait until idle timeout 60
+  - right PTI at 1.5 -0.5 hold 1.5 saying "go there" after 0.6
+  - wait until moving timeout 10
+  - wait until idle timeout 60
+  - right PTI at 2.0 0.45 hold 1.5 saying "go there" after 0.6
+  - wait until suggestion timeout 40
+  - pause 1.0
+  - say "yes"
+  - wait until moving timeout 15
+  - wait until idle timeout 60
   - pause 2.0

@@ -3,9 +3,11 @@
 // and says "go there" twice, "complete", sends the robot home and says "execute program
 // one"; a box appears between the two points, the robot bumps into it, the person waves it
 // back (a Move preempts the program) and when the waving stops the program resumes and
-// arrives at the second point. Checked: the stored program (two Gotos at the pointed
-// targets), the arbiter's decisions (a preemption of the program, its resumption and
-// completion), the bump and where the robot ends.
+// arrives at the second point. Then the person drives the start of the program by hand,
+// pbi-interpret suggests the rest and "yes" runs it. Checked: the stored program (two
+// Gotos at the pointed targets), the arbiter's decisions (a preemption of the program,
+// its resumption and completion; the accepted suggestion's task completed), the bump and
+// where the robot ends.
 #include <unistd.h>
 
 #include <cmath>
@@ -27,7 +29,7 @@ namespace fs = std::filesystem;
 
 constexpr double kP1x = 1.5, kP1y = -0.5, kP2x = 3.2, kP2y = 0.2;  // deploy/scenarios/scenario1.yaml
 
-TEST(Scenario1, TeachExecuteObstacleWaiveResumeArrive)
+TEST(Scenario1, TeachExecuteObstacleWaiveResumeArriveThenSuggestion)
 {
     const fs::path dir = fs::temp_directory_path() / ("pbi-scenario1-" + std::to_string(::getpid()));
     fs::create_directories(dir);
@@ -74,7 +76,7 @@ TEST(Scenario1, TeachExecuteObstacleWaiveResumeArrive)
     }
     const auto code = up.wait(30s);
     ASSERT_EQ(code, std::optional<int>(0)) << "pbi up (pbi-user's exit ends it):\n" << steps << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
-    ASSERT_NE(steps.find("STEP 22 pause 2.0"), std::string::npos) << steps;
+    ASSERT_NE(log.find("\nDONE\n"), std::string::npos) << steps;
 
     // The stored program: two Gotos at the pointed targets (the glove's pointing is
     // accurate to a few cm at 2-3 m).
@@ -96,13 +98,16 @@ TEST(Scenario1, TeachExecuteObstacleWaiveResumeArrive)
     // The arbiter: the program's task started, was preempted (the waive's Move, higher
     // priority), resumed and completed.
     std::string program_request, trace;
-    bool preempted = false, resumed = false, completed = false;
+    bool preempted = false, resumed = false, completed = false, suggestion_ran = false;
     for (const auto& d : decisions) {
         trace += std::to_string(d.last_outcome()) + " " + d.last_request_id() + " " + d.last_reason() + "\n";
         if (!d.running().empty() && d.running()[0].program_name() == "one") program_request = d.running()[0].request_id();
         if (d.last_outcome() == msg::ARBITRATION_PREEMPTION && !d.suspended().empty() &&
             d.suspended()[0].program_name() == "one") {
             preempted = true;
+        }
+        if (d.last_outcome() == msg::ARBITRATION_COMPLETE && d.last_reason().find("'Suggestion' completed") != std::string::npos) {
+            suggestion_ran = true;
         }
         if (!program_request.empty() && d.last_request_id() == program_request) {
             resumed |= d.last_outcome() == msg::ARBITRATION_RESUME;
@@ -112,6 +117,7 @@ TEST(Scenario1, TeachExecuteObstacleWaiveResumeArrive)
     EXPECT_TRUE(preempted) << trace;
     EXPECT_TRUE(resumed) << trace;
     EXPECT_TRUE(completed) << trace;
+    EXPECT_TRUE(suggestion_ran) << "the accepted suggestion's task did not complete\n" << trace;
     EXPECT_GE(bumps, 1) << "the robot never touched the box";
     EXPECT_LT(std::hypot(last.pose().x() - kP2x, last.pose().y() - kP2y), 0.35)
         << "the robot ended at " << last.pose().x() << ", " << last.pose().y();
