@@ -5,6 +5,8 @@
 // file readable up to its last chunk; `pbi record info` on a file that is not MCAP.
 #include <signal.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -101,9 +103,12 @@ TEST_F(RecordProcesses, RecordThenReplayIsByteExact)
         ASSERT_EQ(got["pbi/task/request"][i], bytes_of<msg::TaskRequest>(i)) << "request " << i;
         ASSERT_EQ(got["pbi/primitive/status"][i], bytes_of<msg::PrimitiveStatus>(i)) << "status " << i;
     }
-    // A state topic keeps the newest per key: the last sample always arrives.
-    ASSERT_FALSE(got["pbi/robot/map"].empty());
-    EXPECT_EQ(got["pbi/robot/map"].back(), bytes_of<msg::GridMap>(kCount - 1));
+    // A state topic keeps the newest per key: the last sample always arrives (each sample
+    // is its own instance here, and a reader may take several instances in key order, so
+    // not necessarily last).
+    const auto& maps = got["pbi/robot/map"];
+    ASSERT_FALSE(maps.empty());
+    EXPECT_NE(std::find(maps.begin(), maps.end(), bytes_of<msg::GridMap>(kCount - 1)), maps.end());
 
     {
         Process rec(record_args(b), env_);
@@ -116,8 +121,12 @@ TEST_F(RecordProcesses, RecordThenReplayIsByteExact)
     auto again = read_topics(b, true);
     EXPECT_EQ(again["pbi/task/request"], got["pbi/task/request"]);
     EXPECT_EQ(again["pbi/primitive/status"], got["pbi/primitive/status"]);
-    ASSERT_FALSE(again["pbi/robot/map"].empty());
-    EXPECT_EQ(again["pbi/robot/map"].back(), got["pbi/robot/map"].back());
+    const auto& replayed = again["pbi/robot/map"];
+    ASSERT_FALSE(replayed.empty());
+    EXPECT_NE(std::find(replayed.begin(), replayed.end(), bytes_of<msg::GridMap>(kCount - 1)), replayed.end());
+    for (const auto& m : replayed) {
+        EXPECT_NE(std::find(maps.begin(), maps.end(), m), maps.end()) << "a replayed map that was not recorded";
+    }
 }
 
 TEST_F(RecordProcesses, KilledRecorderLeavesEveryWrittenChunk)
