@@ -25,7 +25,8 @@ if ! podman image exists docker.io/library/debian:bookworm; then
   rm -rf "$rootfs"
 fi
 echo "== building the image" >&2
-podman build --pull=never -t pbi -f docker/Dockerfile .
+# The host's CA bundle, for npm behind a TLS-inspecting proxy (docker/Dockerfile).
+podman build --pull=never -v /etc/ssl/certs:/etc/ssl/host-certs:ro -t pbi -f docker/Dockerfile .
 
 trap 'compose down -v >/dev/null 2>&1 || true' EXIT
 echo "== starting the services" >&2

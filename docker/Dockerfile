@@ -13,8 +13,11 @@ COPY deploy/debian-packages.txt deploy/install-deps.sh deploy/
 RUN deploy/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 # npm ci for the GUI's front end (the install script finds its package-lock.json), then the
-# services without tests or benchmarks.
-RUN deploy/install-deps.sh && \
+# services without tests or benchmarks. Behind a TLS-inspecting proxy, mount the host's CA
+# bundle for the build: `podman build -v /etc/ssl/certs:/etc/ssl/host-certs:ro ...`.
+RUN if [ -f /etc/ssl/host-certs/ca-certificates.crt ]; then \
+      export NODE_EXTRA_CA_CERTS=/etc/ssl/host-certs/ca-certificates.crt; fi && \
+    deploy/install-deps.sh && \
     cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPBI_BUILD_TESTS=OFF >/dev/null && \
     cmake --build /build -j "$(nproc)" && \
     docker/runtime-packages.sh /build/bin > /build/runtime-packages.txt
