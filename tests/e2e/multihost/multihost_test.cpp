@@ -3,7 +3,7 @@
 // (deploy/dds/). h1 runs the robot and the arbiter (and the test's observer, and the
 // discovery server), h2 the interpretation and the recognisers, h3 the simulated person.
 // Once with multicast discovery, once with a Fast DDS discovery server (skipped on
-// Cyclone DDS, which has none). The checks are scenario1_test's (scenario1_checks.hpp).
+// Cyclone DDS, which has none). The checks are scenario1_test's (tests/e2e/scenario1/scenario1_checks.hpp).
 #include <fcntl.h>
 #include <sched.h>
 #include <unistd.h>

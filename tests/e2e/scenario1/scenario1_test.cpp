@@ -10,24 +10,19 @@
 // where the robot ends.
 #include <unistd.h>
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 
 #include <gtest/gtest.h>
 
-#include "bus/bus.hpp"
 #include "process.hpp"
-#include "store/library.hpp"
+#include "scenario1_checks.hpp"
 
 namespace pbi::testing {
 namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
-
-constexpr double kP1x = 1.5, kP1y = -0.5, kP2x = 3.2, kP2y = 0.2;  // deploy/scenarios/scenario1.yaml
 
 TEST(Scenario1, TeachExecuteObstacleWaiveResumeArriveThenSuggestion)
 {
@@ -45,25 +40,7 @@ TEST(Scenario1, TeachExecuteObstacleWaiveResumeArriveThenSuggestion)
     ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
 
     bus::Participant participant(bus::BusConfig::from_env("scenario1-test"));
-    std::mutex m;
-    std::vector<msg::ArbitrationStatus> decisions;
-    msg::RobotState last;
-    int bumps = 0;
-    bool touching = false;
-    auto status = participant.subscriber(bus::topics::kTaskStatus, [&](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
-        std::lock_guard lock(m);
-        if (i.valid_data && (decisions.empty() || decisions.back().last_outcome() != s.last_outcome() ||
-                             decisions.back().last_request_id() != s.last_request_id())) {
-            decisions.push_back(s);
-        }
-    });
-    auto states = participant.subscriber(bus::topics::kRobotState, [&](const msg::RobotState& s, const bus::SampleInfo& i) {
-        std::lock_guard lock(m);
-        if (!i.valid_data) return;
-        last = s;
-        bumps += s.bumper() && !touching;
-        touching = s.bumper();
-    });
+    scenario1::Observer observer(participant);
 
     Process up({"/bin/sh", "-c",
                 std::string("cd ") + PBI_SOURCE_DIR + " && exec " + bin_dir() + "/pbi up " + (dir / "scenario1.launch").string() +
@@ -78,49 +55,7 @@ TEST(Scenario1, TeachExecuteObstacleWaiveResumeArriveThenSuggestion)
     ASSERT_EQ(code, std::optional<int>(0)) << "pbi up (pbi-user's exit ends it):\n" << steps << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
     ASSERT_NE(log.find("\nDONE\n"), std::string::npos) << steps;
 
-    // The stored program: two Gotos at the pointed targets (the glove's pointing is
-    // accurate to a few cm at 2-3 m).
-    const auto programs = store::ProgramLibrary::read(library);
-    ASSERT_EQ(programs.count("one"), 1u) << "no program 'one' in " << library;
-    const msg::Program& one = programs.at("one");
-    ASSERT_EQ(one.primitives().size(), 2u);
-    const double targets[2][2] = {{kP1x, kP1y}, {kP2x, kP2y}};
-    for (int k = 0; k < 2; ++k) {
-        const auto& call = one.primitives()[static_cast<std::size_t>(k)];
-        EXPECT_EQ(call.primitive(), "Goto");
-        ASSERT_FALSE(call.parameters().empty());
-        ASSERT_FALSE(call.parameters()[0].points().empty());
-        const auto& p = call.parameters()[0].points()[0];
-        EXPECT_LT(std::hypot(p.x() - targets[k][0], p.y() - targets[k][1]), 0.25) << "Goto " << k << " at " << p.x() << ", " << p.y();
-    }
-
-    std::lock_guard lock(m);
-    // The arbiter: the program's task started, was preempted (the waive's Move, higher
-    // priority), resumed and completed.
-    std::string program_request, trace;
-    bool preempted = false, resumed = false, completed = false, suggestion_ran = false;
-    for (const auto& d : decisions) {
-        trace += std::to_string(d.last_outcome()) + " " + d.last_request_id() + " " + d.last_reason() + "\n";
-        if (!d.running().empty() && d.running()[0].program_name() == "one") program_request = d.running()[0].request_id();
-        if (d.last_outcome() == msg::ARBITRATION_PREEMPTION && !d.suspended().empty() &&
-            d.suspended()[0].program_name() == "one") {
-            preempted = true;
-        }
-        if (d.last_outcome() == msg::ARBITRATION_COMPLETE && d.last_reason().find("'Suggestion' completed") != std::string::npos) {
-            suggestion_ran = true;
-        }
-        if (!program_request.empty() && d.last_request_id() == program_request) {
-            resumed |= d.last_outcome() == msg::ARBITRATION_RESUME;
-            completed |= d.last_outcome() == msg::ARBITRATION_COMPLETE && resumed;
-        }
-    }
-    EXPECT_TRUE(preempted) << trace;
-    EXPECT_TRUE(resumed) << trace;
-    EXPECT_TRUE(completed) << trace;
-    EXPECT_TRUE(suggestion_ran) << "the accepted suggestion's task did not complete\n" << trace;
-    EXPECT_GE(bumps, 1) << "the robot never touched the box";
-    EXPECT_LT(std::hypot(last.pose().x() - kP2x, last.pose().y() - kP2y), 0.35)
-        << "the robot ended at " << last.pose().x() << ", " << last.pose().y();
+    observer.expect_scenario1(library);
     fs::remove_all(dir);
 }
 

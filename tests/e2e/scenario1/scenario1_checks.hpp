@@ -1,8 +1,9 @@
-// What thesis scenario 1 (Figure 25) must leave behind, the checks of
-// tests/e2e/scenario1/scenario1_test.cpp for tests that run it another way: the stored
-// program (two Gotos at the pointed targets), the arbiter's decisions (the program
-// preempted by the waive's Move, resumed and completed), a bump into the box and the
-// robot's final pose near the second point.
+// What thesis scenario 1 (Figure 25, deploy/scenarios/scenario1.yaml) must leave behind,
+// for every test that runs it (here under one `pbi up`, in tests/e2e/multihost across
+// hosts): the stored program (two Gotos at the pointed targets), the arbiter's decisions
+// (the program preempted by the waive's Move, resumed and completed; the accepted
+// suggestion's task completed), a bump into the box and the robot's final pose near the
+// second point.
 #pragma once
 
 #include <cmath>
@@ -70,13 +71,17 @@ public:
 
         std::lock_guard lock(m_);
         std::string program_request, trace;
-        bool preempted = false, resumed = false, completed = false;
+        bool preempted = false, resumed = false, completed = false, suggestion_ran = false;
         for (const auto& d : decisions_) {
             trace += std::to_string(d.last_outcome()) + " " + d.last_request_id() + " " + d.last_reason() + "\n";
             if (!d.running().empty() && d.running()[0].program_name() == "one") program_request = d.running()[0].request_id();
             if (d.last_outcome() == msg::ARBITRATION_PREEMPTION && !d.suspended().empty() &&
                 d.suspended()[0].program_name() == "one") {
                 preempted = true;
+            }
+            if (d.last_outcome() == msg::ARBITRATION_COMPLETE &&
+                d.last_reason().find("'Suggestion' completed") != std::string::npos) {
+                suggestion_ran = true;
             }
             if (!program_request.empty() && d.last_request_id() == program_request) {
                 resumed |= d.last_outcome() == msg::ARBITRATION_RESUME;
@@ -86,6 +91,7 @@ public:
         EXPECT_TRUE(preempted) << trace;
         EXPECT_TRUE(resumed) << trace;
         EXPECT_TRUE(completed) << trace;
+        EXPECT_TRUE(suggestion_ran) << "the accepted suggestion's task did not complete\n" << trace;
         EXPECT_GE(bumps_, 1) << "the robot never touched the box";
         EXPECT_LT(std::hypot(last_.pose().x() - kP2x, last_.pose().y() - kP2y), 0.35)
             << "the robot ended at " << last_.pose().x() << ", " << last_.pose().y();
