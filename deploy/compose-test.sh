@@ -29,10 +29,20 @@ echo "== building the image" >&2
 podman build --pull=never -v /etc/ssl/certs:/etc/ssl/host-certs:ro -t pbi -f docker/Dockerfile .
 
 trap 'compose down -v >/dev/null 2>&1 || true' EXIT
-echo "== starting the services" >&2
-compose up -d robot gesture speech interpret arbiter display
-echo "== the simulated person performs scenario 1" >&2
-compose run --rm user pbi-user --config deploy/user.yaml
+echo "== starting the services and the simulated person" >&2
+compose up -d
+# The person (pbi-user --stay) prints DONE when scenario 1 is over, or why it failed.
+user=$(podman ps --filter "label=io.podman.compose.project=$project" --format '{{.Names}}' | grep '_user_' | head -n 1)
+[ -n "$user" ] || { echo "compose-test: no user container" >&2; exit 1; }
+deadline=$(( $(date +%s) + 600 ))
+until podman logs "$user" 2>&1 | grep -q '^DONE$'; do
+  if podman logs "$user" 2>&1 | grep -q '^pbi-user: '; then
+    podman logs "$user" 2>&1 | grep '^pbi-user: ' >&2
+    exit 1
+  fi
+  [ "$(date +%s)" -lt "$deadline" ] || { echo "compose-test: scenario 1 not done within 600 s" >&2; exit 1; }
+  sleep 5
+done
 echo "== checking" >&2
 programs=$(compose run --rm interpret pbi program list --file /var/lib/pbi/programs.pb)
 echo "$programs"

@@ -6,7 +6,8 @@
 // Writes pbi/sim/obstacle for `place box` / `remove box` (what the person puts in the room).
 // Reads pbi/robot/state, pbi/task/status and pbi/intention/suggestion for `wait until`.
 // Before the first sample: the scenario is parsed and every utterance rendered (flite).
-// Exits 0 at the scenario's end (or keeps resting with --stay), 1 if a wait timed out,
+// Prints DONE at the scenario's end and exits 0 (with --stay it rests on until a signal);
+// 1 if a wait timed out,
 // 2 on a bad configuration or scenario (one line naming file, line, step).
 #include <cstdio>
 #include <filesystem>
@@ -208,6 +209,10 @@ int main(int argc, char** argv)
             std::fflush(stdout);
         };
         std::string why = person.run(steps);
+        if (why.empty()) {  // the scenario is over (with --stay the person stays on)
+            std::printf("DONE\n");
+            std::fflush(stdout);
+        }
         if (why.empty() && stay) {
             std::vector<user::ScenarioStep> rest(1);
             rest[0].kind = user::ScenarioStep::Kind::kWait;
@@ -221,9 +226,6 @@ int main(int argc, char** argv)
         if (!why.empty()) {
             std::cerr << "pbi-user: " << why << "\n";
             code = 1;
-        } else {
-            std::printf("DONE\n");
-            std::fflush(stdout);
         }
     }
     std::error_code ec;
