@@ -50,7 +50,8 @@ echo "$programs" | grep -q '^one ' || { echo "compose-test: no program 'one' sto
 state=$(compose run --rm robot pbi topic echo pbi/robot/state -n 1 --timeout 20)
 python3 - "$state" <<'PY'
 import json, math, sys
-s = json.loads(sys.argv[1].strip().splitlines()[-1])
+# podman-compose prints its own lines around the sample: take the JSON one.
+s = json.loads([l for l in sys.argv[1].splitlines() if l.startswith("{")][-1])
 x, y = s["pose"]["x"], s["pose"]["y"]
 d = math.hypot(x - 3.2, y - 0.2)
 print(f"robot at {x:.2f} {y:.2f}, {d:.2f} m from the program's second point")
