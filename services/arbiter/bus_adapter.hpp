@@ -4,34 +4,17 @@
 // publishers (thread-safe writes).
 #pragma once
 
-#include <deque>
-#include <mutex>
 #include <variant>
 
 #include "arbitration/arbiter.hpp"
+#include "app/inbox.hpp"
 #include "bus/bus.hpp"
 
 namespace pbi::arbiter_service {
 
 using Inbound = std::variant<msg::TaskRequest, msg::PrimitiveStatus, msg::RobotCapabilities, msg::Program>;
 
-class Inbox {
-public:
-    Inbox();  // throws std::system_error if the eventfd cannot be made
-    ~Inbox();
-    Inbox(const Inbox&) = delete;
-    Inbox& operator=(const Inbox&) = delete;
-
-    void push(Inbound item);
-    // Up to `limit` of the oldest items; the fd stays readable while more remain.
-    std::deque<Inbound> drain(std::size_t limit);
-    int fd() const { return fd_; }
-
-private:
-    int fd_ = -1;
-    std::mutex mutex_;
-    std::deque<Inbound> items_;  // guarded by mutex_
-};
+using Inbox = app::Inbox<Inbound>;
 
 // The Arbiter's outputs on the bus; each decision is logged (debug). A finished program
 // goes to pbi-interpret, the library's one writer, as a ProgramCommand PROGRAM_SAVE

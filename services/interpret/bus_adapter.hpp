@@ -3,11 +3,10 @@
 // the library keeper. Outputs go straight to the publishers (thread-safe writes).
 #pragma once
 
-#include <deque>
 #include <functional>
-#include <mutex>
 #include <variant>
 
+#include "app/inbox.hpp"
 #include "bus/bus.hpp"
 #include "interpretation/interpreter.hpp"
 #include "interpretation/library_keeper.hpp"
@@ -18,22 +17,7 @@ namespace pbi::interpret_service {
 using Inbound = std::variant<msg::SpeechEvent, msg::GestureEvent, msg::Suggestion, msg::ProgramCommand,
                              msg::ArbitrationStatus, msg::RobotState, msg::PrimitiveStatus, msg::SuggestionResponse>;
 
-class Inbox {
-public:
-    Inbox();  // throws std::system_error if the eventfd cannot be made
-    ~Inbox();
-    Inbox(const Inbox&) = delete;
-    Inbox& operator=(const Inbox&) = delete;
-
-    void push(Inbound item);
-    std::deque<Inbound> drain();
-    int fd() const { return fd_; }
-
-private:
-    int fd_ = -1;
-    std::mutex mutex_;
-    std::deque<Inbound> items_;  // guarded by mutex_
-};
+using Inbox = app::Inbox<Inbound>;
 
 // Everything the interpreter and the keeper publish; each logged (info: what was
 // understood or not, the library's changes).

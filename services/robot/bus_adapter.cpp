@@ -1,44 +1,8 @@
 #include "bus_adapter.hpp"
 
-#include <sys/eventfd.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <system_error>
-
 #include <spdlog/spdlog.h>
 
 namespace pbi::robot_service {
-
-Inbox::Inbox() : fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC))
-{
-    if (fd_ < 0) {
-        throw std::system_error(errno, std::generic_category(), "eventfd");
-    }
-}
-
-Inbox::~Inbox()
-{
-    ::close(fd_);
-}
-
-void Inbox::push(Inbound item)
-{
-    {
-        std::lock_guard lock(mutex_);
-        items_.push_back(std::move(item));
-    }
-    const uint64_t one = 1;
-    [[maybe_unused]] const auto n = ::write(fd_, &one, sizeof one);
-}
-
-std::deque<Inbound> Inbox::drain()
-{
-    uint64_t count = 0;
-    [[maybe_unused]] const auto n = ::read(fd_, &count, sizeof count);
-    std::lock_guard lock(mutex_);
-    return std::exchange(items_, {});
-}
 
 BusOutputs::BusOutputs(bus::Participant& p)
     : caps_(p.publisher(bus::topics::kRobotCapabilities)), state_(p.publisher(bus::topics::kRobotState)),

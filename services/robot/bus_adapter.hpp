@@ -3,10 +3,9 @@
 // alone calls the node. Outputs go straight to the publishers (thread-safe writes).
 #pragma once
 
-#include <deque>
-#include <mutex>
 #include <variant>
 
+#include "app/inbox.hpp"
 #include "bus/bus.hpp"
 #include "robot/node.hpp"
 
@@ -15,24 +14,7 @@ namespace pbi::robot_service {
 using Inbound = std::variant<msg::PrimitiveCommand, msg::ArbitrationStatus, msg::SimObstacle>;
 
 // Filled from middleware threads, drained by the service loop.
-class Inbox {
-public:
-    Inbox();  // throws std::system_error if the eventfd cannot be made
-    ~Inbox();
-    Inbox(const Inbox&) = delete;
-    Inbox& operator=(const Inbox&) = delete;
-
-    void push(Inbound item);
-    // Everything queued so far, oldest first; clears the wake-up.
-    std::deque<Inbound> drain();
-    // Readable while something is queued.
-    int fd() const { return fd_; }
-
-private:
-    int fd_ = -1;
-    std::mutex mutex_;
-    std::deque<Inbound> items_;  // guarded by mutex_
-};
+using Inbox = app::Inbox<Inbound>;
 
 // RobotNode's outputs on the bus.
 class BusOutputs : public robot::Outputs {

@@ -3,7 +3,6 @@
 #include <poll.h>
 
 #include <cerrno>
-#include <system_error>
 #include <utility>
 
 namespace pbi::speech_service {
@@ -38,33 +37,6 @@ FdStreambuf::int_type FdStreambuf::underflow()
         setg(buf_, buf_, buf_ + n);
         return traits_type::to_int_type(*gptr());
     }
-}
-
-AudioInbox::AudioInbox() : fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC))
-{
-    if (fd_ < 0) {
-        throw std::system_error(errno, std::generic_category(), "eventfd");
-    }
-}
-
-AudioInbox::~AudioInbox() { ::close(fd_); }
-
-void AudioInbox::push(const msg::AudioChunk& c)
-{
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        queue_.push_back(c);
-    }
-    const uint64_t one = 1;
-    [[maybe_unused]] const ssize_t n = ::write(fd_, &one, sizeof one);
-}
-
-std::deque<msg::AudioChunk> AudioInbox::drain()
-{
-    uint64_t count = 0;
-    [[maybe_unused]] const ssize_t n = ::read(fd_, &count, sizeof count);
-    std::lock_guard<std::mutex> lock(mutex_);
-    return std::exchange(queue_, {});
 }
 
 bool chunk_samples(const msg::AudioChunk& c, std::vector<int16_t>& out, std::string& error)

@@ -5,17 +5,16 @@
 //     the main loop (pollable fd).
 #pragma once
 
-#include <sys/eventfd.h>
 #include <unistd.h>
 
-#include <deque>
 #include <istream>
-#include <mutex>
 #include <streambuf>
 #include <string>
 #include <vector>
 
 #include <pbi_idl/pbi.h>
+
+#include "app/inbox.hpp"
 
 #include "speech/stream.hpp"
 
@@ -39,21 +38,7 @@ private:
 };
 
 // Thread-safe queue of AudioChunks with a pollable eventfd.
-class AudioInbox {
-public:
-    AudioInbox();
-    ~AudioInbox();
-    AudioInbox(const AudioInbox&) = delete;
-    AudioInbox& operator=(const AudioInbox&) = delete;
-    void push(const msg::AudioChunk& c);
-    std::deque<msg::AudioChunk> drain();
-    int fd() const { return fd_; }
-
-private:
-    int fd_;
-    std::mutex mutex_;
-    std::deque<msg::AudioChunk> queue_;  // guarded by mutex_
-};
+using AudioInbox = app::Inbox<msg::AudioChunk>;
 
 // Mono 16 kHz samples of a chunk, or an error naming the source and the rate/channels.
 bool chunk_samples(const msg::AudioChunk& c, std::vector<int16_t>& out, std::string& error);

@@ -25,6 +25,7 @@
 
 #include "bus/bus.hpp"
 #include "process.hpp"
+#include "sample_log.hpp"
 
 namespace pbi::testing {
 namespace {
@@ -37,54 +38,8 @@ int64_t now_ns()
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// Thread-safe log of one topic's samples, with waiting.
 template <class T>
-class Log {
-public:
-    void add(const T& s)
-    {
-        std::lock_guard lock(m_);
-        items_.push_back(s);
-        cv_.notify_all();
-    }
-    // The first sample from the read position on satisfying pred (the position moves past it).
-    std::optional<T> wait(std::function<bool(const T&)> pred, std::chrono::milliseconds timeout = 30s)
-    {
-        std::unique_lock lock(m_);
-        std::optional<T> found;
-        cv_.wait_for(lock, timeout, [&] {
-            for (; seen_ < items_.size(); ++seen_) {
-                if (pred(items_[seen_])) {
-                    found = items_[seen_++];
-                    return true;
-                }
-            }
-            return false;
-        });
-        return found;
-    }
-    std::size_t size()
-    {
-        std::lock_guard lock(m_);
-        return items_.size();
-    }
-    std::optional<T> last()
-    {
-        std::lock_guard lock(m_);
-        return items_.empty() ? std::nullopt : std::optional<T>(items_.back());
-    }
-    void skip_all()
-    {
-        std::lock_guard lock(m_);
-        seen_ = items_.size();
-    }
-
-private:
-    std::mutex m_;
-    std::condition_variable cv_;
-    std::vector<T> items_;
-    std::size_t seen_ = 0;
-};
+using Log = SampleLog<T, 30>;  // waits up to 30 s by default
 
 // The program: three Gotos around the room (home is 0 0).
 const std::vector<std::pair<double, double>> kPoints = {{1.6, 1.3}, {3.6, -1.2}, {5.2, 1.0}};

@@ -23,6 +23,7 @@
 
 #include "bus/bus.hpp"
 #include "process.hpp"
+#include "sample_log.hpp"
 #include "store/library.hpp"
 
 namespace pbi::testing {
@@ -36,48 +37,8 @@ int64_t now_ns()
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// Thread-safe log of one topic's samples, with waiting.
 template <class T>
-class Log {
-public:
-    void add(const T& s)
-    {
-        std::lock_guard lock(m_);
-        items_.push_back(s);
-        cv_.notify_all();
-    }
-    // The first sample from the read position on satisfying pred (the position moves past it).
-    std::optional<T> wait(std::function<bool(const T&)> pred, std::chrono::milliseconds timeout = 20s)
-    {
-        std::unique_lock lock(m_);
-        std::optional<T> found;
-        cv_.wait_for(lock, timeout, [&] {
-            for (; seen_ < items_.size(); ++seen_) {
-                if (pred(items_[seen_])) {
-                    found = items_[seen_++];
-                    return true;
-                }
-            }
-            return false;
-        });
-        return found;
-    }
-    std::optional<T> next(std::chrono::milliseconds timeout = 20s)
-    {
-        return wait([](const T&) { return true; }, timeout);
-    }
-    std::size_t size()
-    {
-        std::lock_guard lock(m_);
-        return items_.size();
-    }
-
-private:
-    std::mutex m_;
-    std::condition_variable cv_;
-    std::vector<T> items_;
-    std::size_t seen_ = 0;
-};
+using Log = SampleLog<T, 20>;  // waits up to 20 s by default
 
 // gesture_latency is generous (2 s) so that a loaded machine, delivering pbi/speech before
 // pbi/gesture, still binds: the order of two topics' samples is not guaranteed.

@@ -1,1 +1,2 @@
 pbi_test(app_test SOURCES config_test.cpp DEPS pbi::app)
+pbi_test(app_inbox_test SOURCES inbox_test.cpp DEPS pbi::app)
