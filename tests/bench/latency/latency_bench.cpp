@@ -83,7 +83,7 @@ Figures ping(bus::Participant& p, std::size_t size, std::chrono::duration<double
     msg::LatencyProbe probe;
     probe.payload(std::vector<uint8_t>(size > kProbeOverhead ? size - kProbeOverhead : 0, 0xab));
     auto t0 = bus::Clock::now();
-    const auto start = t0;
+    auto start = t0;  // set again once matched: cross-vendor discovery can take longer than a quick run
     auto in = p.subscriber(kPong, [&](const msg::LatencyProbe& s, const bus::SampleInfo&) {
         const auto now = bus::Clock::now();
         std::lock_guard lock(m);
@@ -111,7 +111,7 @@ Figures ping(bus::Participant& p, std::size_t size, std::chrono::duration<double
     {
         std::lock_guard lock(m);
         probe.seq(1);
-        t0 = bus::Clock::now();
+        start = t0 = bus::Clock::now();
         out.write(probe);
     }
     std::unique_lock lock(m);
