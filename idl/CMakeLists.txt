@@ -32,3 +32,30 @@ target_include_directories(pbi_idl
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${gen_dir})
 target_link_libraries(pbi_idl PUBLIC fastcdr nlohmann_json::nlohmann_json)
 set_target_properties(pbi_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# pbi::ros2_idl: the ROS 2 messages the ROS 2 robot bridge speaks (idl/ros2/*.idl, written
+# from the ROS 2 .msg definitions with ROS 2's DDS names geometry_msgs::msg::dds_::Twist_),
+# C++ types by fastddsgen as for pbi.idl; both bus backends carry their Fast CDR bytes.
+set(ros2_idl_names builtin_interfaces std_msgs geometry_msgs nav_msgs)
+set(ros2_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen/ros2_idl)
+set(ros2_gen_types)
+set(ros2_idl_files)
+foreach(n ${ros2_idl_names})
+  list(APPEND ros2_idl_files ${CMAKE_CURRENT_SOURCE_DIR}/ros2/${n}.idl)
+endforeach()
+foreach(n ${ros2_idl_names})
+  add_custom_command(
+    OUTPUT ${ros2_gen_dir}/${n}.h ${ros2_gen_dir}/${n}.cxx
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${ros2_gen_dir}
+    COMMAND ${FASTDDSGEN} -replace -d ${ros2_gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR}/ros2
+            ${CMAKE_CURRENT_SOURCE_DIR}/ros2/${n}.idl > ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen-ros2-${n}.log
+    COMMAND ${CMAKE_COMMAND} -E remove ${ros2_gen_dir}/${n}PubSubTypes.h ${ros2_gen_dir}/${n}PubSubTypes.cxx
+    DEPENDS ${ros2_idl_files}
+    COMMENT "fastddsgen: ROS 2 message types from ros2/${n}.idl")
+  list(APPEND ros2_gen_types ${ros2_gen_dir}/${n}.h ${ros2_gen_dir}/${n}.cxx)
+endforeach()
+add_library(pbi_ros2_idl STATIC ${ros2_gen_types})
+add_library(pbi::ros2_idl ALIAS pbi_ros2_idl)
+target_include_directories(pbi_ros2_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen PRIVATE ${ros2_gen_dir})
+target_link_libraries(pbi_ros2_idl PUBLIC fastcdr)
+set_target_properties(pbi_ros2_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
