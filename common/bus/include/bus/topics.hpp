@@ -29,6 +29,7 @@ inline constexpr Topic<msg::RobotCapabilities> kRobotCapabilities{"pbi/robot/cap
 inline constexpr Topic<msg::GridMap> kRobotMap{"pbi/robot/map", Intent::kState};
 inline constexpr Topic<msg::RobotPath> kRobotPath{"pbi/robot/path", Intent::kState};
 inline constexpr Topic<msg::SimObstacle> kSimObstacle{"pbi/sim/obstacle", Intent::kState};
+inline constexpr Topic<msg::SimTruth> kSimTruth{"pbi/sim/truth", Intent::kSensorStream};
 inline constexpr Topic<msg::Program> kProgramLibrary{"pbi/program/library", Intent::kState};
 inline constexpr Topic<msg::ProgramCommand> kProgramCommand{"pbi/program/command", Intent::kCommand};
 inline constexpr Topic<msg::Interpretation> kInterpretation{"pbi/interpretation", Intent::kEvent};
@@ -44,8 +45,8 @@ void for_each_topic(F&& f)
     using namespace topics;
     f(kGlove), f(kAudio), f(kGesture), f(kSpeech), f(kTaskRequest), f(kTaskStatus);
     f(kPrimitiveCommand), f(kPrimitiveStatus), f(kRobotState), f(kRobotCapabilities);
-    f(kRobotMap), f(kRobotPath), f(kSimObstacle), f(kProgramLibrary), f(kProgramCommand), f(kInterpretation);
-    f(kSuggestion), f(kSuggestionResponse), f(kTrellis);
+    f(kRobotMap), f(kRobotPath), f(kSimObstacle), f(kSimTruth), f(kProgramLibrary), f(kProgramCommand);
+    f(kInterpretation), f(kSuggestion), f(kSuggestionResponse), f(kTrellis);
 }
 
 }  // namespace pbi::bus
