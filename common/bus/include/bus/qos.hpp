@@ -12,6 +12,9 @@ enum class Intent {
     kEvent,         // something happened: reliable, deep history, not kept for late joiners
     kCommand,       // must arrive: reliable, keep all, never dropped
     kState,         // the current value: reliable, the last one per key kept for late joiners
+    // ROS 2's own profiles, for speaking to ROS 2 nodes (bus/ros2.hpp), not PBI topics:
+    kRos2Default,     // rmw_qos_profile_default: reliable, volatile, keep last 10
+    kRos2SensorData,  // rmw_qos_profile_sensor_data: best effort, volatile, keep last 5
 };
 
 struct Qos {
@@ -29,6 +32,8 @@ constexpr Qos qos_for(Intent intent)
     case Intent::kEvent: return {.reliable = true, .transient_local = false, .keep_all = false, .depth = 256};
     case Intent::kCommand: return {.reliable = true, .transient_local = false, .keep_all = true, .depth = 0};
     case Intent::kState: return {.reliable = true, .transient_local = true, .keep_all = false, .depth = 1};
+    case Intent::kRos2Default: return {.reliable = true, .transient_local = false, .keep_all = false, .depth = 10};
+    case Intent::kRos2SensorData: return {.reliable = false, .transient_local = false, .keep_all = false, .depth = 5};
     }
     return {};
 }
@@ -40,6 +45,8 @@ constexpr std::string_view to_string(Intent intent)
     case Intent::kEvent: return "event";
     case Intent::kCommand: return "command";
     case Intent::kState: return "state";
+    case Intent::kRos2Default: return "ros2-default";
+    case Intent::kRos2SensorData: return "ros2-sensor-data";
     }
     return "?";
 }

@@ -1,0 +1,159 @@
+#include "bus/ros2.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cstdlib>
+
+namespace pbi::bus::ros2 {
+
+namespace {
+
+int64_t steady_ns()
+{
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+}
+
+// A ROS 2 name: tokens of letters, digits and '_' separated by '/', each non-empty and
+// not starting with a digit, no "__"; a leading '/' makes it absolute.
+void check_name(const std::string& what, const std::string& name, bool allow_empty)
+{
+    const auto bad = [&](const std::string& why) { throw ConfigError(what + " '" + name + "': " + why); };
+    if (name.empty() || name == "/") {
+        if (!allow_empty) {
+            bad("not a topic name");
+        }
+        return;
+    }
+    const std::string body = name[0] == '/' ? name.substr(1) : name;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t end = std::min(body.find('/', start), body.size());
+        const std::string token = body.substr(start, end - start);
+        if (token.empty()) {
+            bad("empty token (\"//\" or a trailing '/')");
+        }
+        if (std::isdigit(static_cast<unsigned char>(token[0]))) {
+            bad("token '" + token + "' starts with a digit");
+        }
+        for (char c : token) {
+            if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) {
+                bad(std::string("character '") + c + "' is not allowed (letters, digits, '_' and '/')");
+            }
+        }
+        if (token.find("__") != std::string::npos) {
+            bad("\"__\" is not allowed in a ROS 2 name");
+        }
+        if (end == body.size()) {
+            return;
+        }
+        start = end + 1;
+    }
+}
+
+}  // namespace
+
+std::string dds_topic_name(const std::string& ros_namespace, const std::string& topic)
+{
+    check_name("ROS 2 namespace", ros_namespace, true);
+    check_name("ROS 2 topic", topic, false);
+    if (topic[0] == '/') {
+        return "rt" + topic;
+    }
+    std::string ns = ros_namespace;
+    if (!ns.empty() && ns[0] != '/') {
+        ns = "/" + ns;
+    }
+    if (ns == "/") {
+        ns.clear();
+    }
+    return "rt" + ns + "/" + topic;
+}
+
+int domain_from_env(int fallback)
+{
+    const char* d = std::getenv("ROS_DOMAIN_ID");
+    if (d == nullptr || *d == '\0') {
+        return fallback;
+    }
+    const std::string_view s(d);
+    int value = -1;
+    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (ec != std::errc() || end != s.data() + s.size() || value < 0 || value > 232) {
+        throw ConfigError("ROS_DOMAIN_ID='" + std::string(s) + "': expected a DDS domain id, an integer 0..232");
+    }
+    return value;
+}
+
+BusConfig ros2_bus_config(int domain_id, const std::string& participant_name)
+{
+    BusConfig c;
+    c.domain_id = domain_id;
+    c.partition.clear();  // ROS 2 uses no partitions
+    c.participant_name = participant_name;
+    c.validate();
+    return c;
+}
+
+std::optional<Intent> qos_from_name(const std::string& name)
+{
+    if (name == "reliable") {
+        return Intent::kRos2Default;
+    }
+    if (name == "best_effort") {
+        return Intent::kRos2SensorData;
+    }
+    return std::nullopt;
+}
+
+Ros2Link::Ros2Link(const LinkConfig& config)
+    : config_(config),
+      cmd_vel_topic_(dds_topic_name(config.ros_namespace, config.cmd_vel)),
+      odom_topic_(dds_topic_name(config.ros_namespace, config.odom))
+{
+    participant_ = std::make_unique<Participant>(ros2_bus_config(config.domain_id, config.participant_name));
+    cmd_vel_.emplace(publisher<Twist>(*participant_, cmd_vel_topic_, config.cmd_vel_qos));
+    odom_.emplace(subscriber<Odometry>(*participant_, odom_topic_, config.odom_qos,
+                                       [this](const Odometry& o, const SampleInfo& info) {
+                                           if (!info.valid_data) {
+                                               return;
+                                           }
+                                           const uint64_t n = count_.load() + 1;
+                                           {
+                                               std::lock_guard lock(mutex_);
+                                               latest_ = OdometrySample{o, n, steady_ns()};
+                                           }
+                                           count_.store(n);
+                                       }));
+}
+
+Ros2Link::~Ros2Link()
+{
+    odom_.reset();  // waits for a callback in flight
+    cmd_vel_.reset();
+}
+
+Status Ros2Link::send_velocity(double v, double w)
+{
+    Twist t;
+    t.linear().x(v);
+    t.angular().z(w);
+    return send(t);
+}
+
+Status Ros2Link::send(const Twist& twist) { return cmd_vel_->write(twist); }
+
+std::optional<OdometrySample> Ros2Link::latest_odometry() const
+{
+    std::lock_guard lock(mutex_);
+    return latest_;
+}
+
+std::string Ros2Link::describe() const
+{
+    auto q = [](Intent i) { return qos_for(i).reliable ? "reliable" : "best effort"; };
+    return cmd_vel_topic_ + " (" + q(config_.cmd_vel_qos) + "), " + odom_topic_ + " (" + q(config_.odom_qos) +
+           "), ROS domain " + std::to_string(config_.domain_id);
+}
+
+}  // namespace pbi::bus::ros2

@@ -1,0 +1,160 @@
+// pbi-ros2-standin: a stand-in ROS 2 mobile robot, for trying and testing pbi-robot's
+// "ros2" kind without ROS. It behaves on the wire as a ROS 2 base driver does (e.g.
+// turtlebot3_node): subscribes geometry_msgs/msg/Twist on <ns>/cmd_vel and publishes
+// nav_msgs/msg/Odometry on <ns>/odom (frame "odom", child "base_footprint") at --rate Hz,
+// with ROS 2's DDS topic and type names and QoS, in ROS domain --domain, no partition.
+// The robot is a unicycle that integrates the newest cmd_vel (clamped to its limits)
+// exactly; it keeps the last command until a new one comes, as a TurtleBot3 does.
+//
+// stdout, for tests: "READY <odom topic> <cmd_vel topic>" once, "pose x=.. y=.. yaw=.. v=.. w=.."
+// twice a second, "final x=.. y=.. yaw=.." at exit (SIGINT / SIGTERM, exit 0).
+#include <poll.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+
+#include <CLI/CLI.hpp>
+
+#include "app/shutdown.hpp"
+#include "bus/ros2.hpp"
+
+using namespace pbi;
+
+namespace {
+
+int64_t system_ns()
+{
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+struct Unicycle {
+    double x = 0, y = 0, yaw = 0;
+    // Exact integration of constant (v, w) over dt: an arc, or a line when w is ~0.
+    void advance(double v, double w, double dt)
+    {
+        if (std::abs(w) < 1e-9) {
+            x += v * std::cos(yaw) * dt;
+            y += v * std::sin(yaw) * dt;
+        } else {
+            const double yaw1 = yaw + w * dt;
+            x += v / w * (std::sin(yaw1) - std::sin(yaw));
+            y -= v / w * (std::cos(yaw1) - std::cos(yaw));
+            yaw = yaw1;
+        }
+        yaw = std::remainder(yaw, 2 * M_PI);
+    }
+};
+
+bus::ros2::Odometry odometry(const Unicycle& u, double v, double w, int64_t stamp_ns)
+{
+    bus::ros2::Odometry o;
+    o.header().stamp().sec(static_cast<int32_t>(stamp_ns / 1'000'000'000));
+    o.header().stamp().nanosec(static_cast<uint32_t>(stamp_ns % 1'000'000'000));
+    o.header().frame_id("odom");
+    o.child_frame_id("base_footprint");
+    o.pose().pose().position().x(u.x);
+    o.pose().pose().position().y(u.y);
+    o.pose().pose().orientation().z(std::sin(u.yaw / 2));
+    o.pose().pose().orientation().w(std::cos(u.yaw / 2));
+    std::array<double, 36> cov{};
+    for (int i = 0; i < 6; ++i) {
+        cov[static_cast<std::size_t>(i * 7)] = i < 2 || i == 5 ? 1e-3 : 1e6;  // x, y, yaw known; z, roll, pitch not
+    }
+    o.pose().covariance(cov);
+    o.twist().twist().linear().x(v);
+    o.twist().twist().angular().z(w);
+    o.twist().covariance(cov);
+    return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    app::ShutdownSignal stop;
+    CLI::App cli{"pbi-ros2-standin: a stand-in ROS 2 mobile robot (unicycle on cmd_vel, publishes odom)"};
+    int domain = -1;
+    std::string ns, odom_qos = "reliable", cmd_qos = "reliable";
+    double rate = 30, max_linear = 0.22, max_angular = 2.84;
+    cli.add_option("--domain", domain, "ROS domain id (default ROS_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
+    cli.add_option("--namespace", ns, "ROS namespace, e.g. /tb3_0 (default none)");
+    cli.add_option("--rate", rate, "odometry rate, Hz")->check(CLI::Range(1.0, 1000.0));
+    cli.add_option("--odom-qos", odom_qos, "odom writer: reliable (as turtlebot3_node) or best_effort (sensor data)")
+        ->check(CLI::IsMember({"reliable", "best_effort"}));
+    cli.add_option("--cmd-vel-qos", cmd_qos, "cmd_vel reader: reliable or best_effort")
+        ->check(CLI::IsMember({"reliable", "best_effort"}));
+    cli.add_option("--max-linear", max_linear, "m/s, |linear.x| limit")->check(CLI::PositiveNumber);
+    cli.add_option("--max-angular", max_angular, "rad/s, |angular.z| limit")->check(CLI::PositiveNumber);
+    CLI11_PARSE(cli, argc, argv);
+
+    try {
+        if (domain < 0) {
+            domain = bus::ros2::domain_from_env(0);
+        }
+        const std::string odom_topic = bus::ros2::dds_topic_name(ns, "odom");
+        const std::string cmd_topic = bus::ros2::dds_topic_name(ns, "cmd_vel");
+        bus::Participant participant(bus::ros2::ros2_bus_config(domain, "pbi-ros2-standin"));
+        std::mutex mutex;
+        double v = 0, w = 0;  // guarded by mutex
+        auto odom = bus::ros2::publisher<bus::ros2::Odometry>(participant, odom_topic, *bus::ros2::qos_from_name(odom_qos));
+        auto cmd = bus::ros2::subscriber<bus::ros2::Twist>(
+            participant, cmd_topic, *bus::ros2::qos_from_name(cmd_qos),
+            [&](const bus::ros2::Twist& t, const bus::SampleInfo& info) {
+                if (!info.valid_data || !std::isfinite(t.linear().x()) || !std::isfinite(t.angular().z())) {
+                    return;  // a base driver ignores what it cannot execute
+                }
+                std::lock_guard lock(mutex);
+                v = std::clamp(t.linear().x(), -max_linear, max_linear);
+                w = std::clamp(t.angular().z(), -max_angular, max_angular);
+            });
+        std::cout << "READY " << odom_topic << ' ' << cmd_topic << " domain=" << domain << ' '
+                  << bus::Participant::vendor() << std::endl;
+
+        Unicycle u;
+        const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate));
+        auto last = std::chrono::steady_clock::now();
+        auto next = last + period;
+        auto next_print = last;
+        for (;;) {
+            if (const int sig = stop.wait_for(std::max(next - std::chrono::steady_clock::now(),
+                                                       std::chrono::steady_clock::duration::zero()));
+                sig != 0) {
+                break;
+            }
+            const auto now = std::chrono::steady_clock::now();
+            double cv = 0, cw = 0;
+            {
+                std::lock_guard lock(mutex);
+                cv = v;
+                cw = w;
+            }
+            u.advance(cv, cw, std::chrono::duration<double>(now - last).count());
+            last = now;
+            next += period;
+            if (next < now) {
+                next = now + period;
+            }
+            if (auto st = odom.write(odometry(u, cv, cw, system_ns())); !st) {
+                std::cerr << "pbi-ros2-standin: " << st.message << '\n';
+            }
+            if (now >= next_print) {
+                next_print = now + std::chrono::milliseconds(500);
+                std::printf("pose x=%.4f y=%.4f yaw=%.4f v=%.3f w=%.3f\n", u.x, u.y, u.yaw, cv, cw);
+                std::fflush(stdout);
+            }
+        }
+        std::printf("final x=%.4f y=%.4f yaw=%.4f\n", u.x, u.y, u.yaw);
+        std::fflush(stdout);
+    } catch (const bus::ConfigError& e) {
+        std::cerr << "pbi-ros2-standin: " << e.what() << '\n';
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "pbi-ros2-standin: " << e.what() << '\n';
+        return 1;
+    }
+    return 0;
+}
