@@ -1,0 +1,4 @@
+# The ROS 2 bridge (issue 14): the executor against a fake robot (no DDS), the ROS 2
+# messages' CDR bytes against a hand encoding, and pbi-robot kind ros2 with
+# pbi-ros2-standin in separate processes, on this build's vendor and across vendors.
+pbi_test(ros2_executor_test SOURCES ros2_executor_test.cpp DEPS pbi::robot)
