@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "robot/arm_executor.hpp"
 #include "robot/mobile_executor.hpp"
 
 namespace pbi::robot {
@@ -208,7 +209,10 @@ Registry& registry()
 {
     static Registry r;
     static std::once_flag builtins;
-    std::call_once(builtins, [] { r.factories["mobile-vacuum"] = make_mobile_vacuum_executor; });
+    std::call_once(builtins, [] {
+        r.factories["mobile-vacuum"] = make_mobile_vacuum_executor;
+        r.factories["arm"] = make_arm_executor;
+    });
     return r;
 }
 }  // namespace
