@@ -271,6 +271,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
         {
             return inner.state_key(c, m);
         }
+        void ready() override { inner.ready(); }
     };
     record::BusReplaySink sink(bus, std::chrono::duration_cast<bus::Timeout>(std::chrono::duration<double>(o.wait_s)));
     if (o.restamp) {

@@ -108,17 +108,7 @@ Status BusReplaySink::publish(const Channel& channel, const Message& message)
         return Status::error("channel " + std::to_string(channel.id) + " was not prepared");
     }
     Out& o = *it->second;
-    if (!waited_) {
-        // Before the first message, give every writer's readers the same deadline to
-        // match; publish anyway after it (a recorder may join later).
-        waited_ = true;
-        const auto deadline = bus::Clock::now() + match_wait_;
-        for (auto& [id, w] : out_) {
-            const auto left = std::max(bus::Timeout::zero(),
-                                       std::chrono::duration_cast<bus::Timeout>(deadline - bus::Clock::now()));
-            (void)w->writer->wait_for_matched(1, left);
-        }
-    }
+    ready();
     if (!bus::decode(*o.topic->ops, o.sample->data, reinterpret_cast<const char*>(message.data.data()),
                      message.data.size())) {
         return Status::error("channel '" + channel.topic + "' message " + std::to_string(message.sequence) +
@@ -142,6 +132,18 @@ Status BusReplaySink::publish(const Channel& channel, const Message& message)
         return Status::error(channel.topic + ": " + st.message);
     }
     return {};
+}
+
+void BusReplaySink::ready()
+{
+    if (waited_) return;
+    waited_ = true;
+    const auto deadline = bus::Clock::now() + match_wait_;
+    for (auto& [id, w] : out_) {
+        const auto left =
+            std::max(bus::Timeout::zero(), std::chrono::duration_cast<bus::Timeout>(deadline - bus::Clock::now()));
+        (void)w->writer->wait_for_matched(1, left);
+    }
 }
 
 void BusReplaySink::restamp(double rate) { restamp_rate_ = rate; }

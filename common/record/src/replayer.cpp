@@ -120,6 +120,7 @@ Status Replayer::run()
         const Schema schema = sc != fs.schemas.end() ? sc->second : Schema{};
         prepared_[id] = static_cast<bool>(sink_.prepare(ch, schema));
     }
+    sink_.ready();
     auto usable = [&](uint16_t id) {
         const auto it = prepared_.find(id);
         return it != prepared_.end() && it->second;

@@ -56,6 +56,9 @@ public:
     ~BusReplaySink() override;
     Status prepare(const Channel& channel, const Schema& schema) override;
     Status publish(const Channel& channel, const Message& message) override;
+    // Gives every writer's readers the same deadline to match; publishing goes on after
+    // it anyway (a recorder may join later).
+    void ready() override;
     std::string state_key(const Channel& channel, const Message& message) override;
     // Waits for reliable writers' acknowledgements (before exiting); false at the timeout.
     bool wait_for_acknowledgments(bus::Timeout timeout);

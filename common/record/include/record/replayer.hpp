@@ -27,6 +27,9 @@ public:
     // message says why, the replay goes on).
     virtual Status prepare(const Channel& channel, const Schema& schema) = 0;
     virtual Status publish(const Channel& channel, const Message& message) = 0;
+    // Called once after every channel is prepared and before the replay's clock starts,
+    // so that a wait here (for readers to match) does not shift the schedule.
+    virtual void ready() {}
     // The instance a state message belongs to (its DDS key); "" when there is one only.
     virtual std::string state_key(const Channel&, const Message&) { return {}; }
 };
