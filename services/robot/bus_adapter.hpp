@@ -24,6 +24,7 @@ public:
     void state(const msg::RobotState& state) override;
     void map(const msg::GridMap& map) override;
     void status(const msg::PrimitiveStatus& status) override;
+    void truth(const msg::SimTruth& truth) override;
     // The planned path of the running primitive (pbi/robot/path), for displays.
     void path(const msg::RobotPath& path);
     // Waits (bounded) until the reliable statuses written so far are acknowledged.
@@ -35,6 +36,7 @@ private:
     bus::Publisher<msg::GridMap> map_;
     bus::Publisher<msg::PrimitiveStatus> status_;
     bus::Publisher<msg::RobotPath> path_;
+    bus::Publisher<msg::SimTruth> truth_;
 };
 
 }  // namespace pbi::robot_service

@@ -683,6 +683,24 @@ std::unique_ptr<Executor> make_mobile_vacuum_executor(app::ConfigFile& f, const 
     return make_simulated_executor(std::move(*world), sim, p);
 }
 
+bool MobileExecutor::fill_truth(msg::SimTruth& truth) const
+{
+    const auto* sim = dynamic_cast<const SimulatedRobot*>(base_.get());
+    if (sim == nullptr) {
+        return false;
+    }
+    const Pose& p = sim->true_pose();
+    truth.pose().x(p.x);
+    truth.pose().y(p.y);
+    truth.pose().theta(p.theta);
+    truth.vacuum_on(sim->sense().vacuum_on);
+    const double mass = sim->collected_mass();
+    truth.collected_mass(mass);
+    truth.pellets_collected(static_cast<uint32_t>(std::llround(mass / kPelletMassKg)));
+    truth.pellets_left(static_cast<uint32_t>(sim->pellets_left()));
+    return true;
+}
+
 World* MobileExecutor::simulated_world()
 {
     auto* sim = dynamic_cast<SimulatedRobot*>(base_.get());

@@ -167,6 +167,12 @@ void RobotNode::publish_state()
     s.robot_id(config_.robot_id);
     s.stamp(stamp());
     out_.state(s);
+    msg::SimTruth t;
+    if (executor_->fill_truth(t)) {
+        t.robot_id(config_.robot_id);
+        t.stamp(s.stamp());
+        out_.truth(t);
+    }
 }
 
 void RobotNode::publish_map(bool force)

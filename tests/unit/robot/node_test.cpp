@@ -1,4 +1,6 @@
 // RobotNode without a bus: a recording Outputs and a hand-driven wall clock.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "robot/node.hpp"
@@ -10,16 +12,19 @@ namespace {
 using test::call;
 using test::point;
 using test::scalar;
+using test::word;
 
 struct Recorder : Outputs {
     std::vector<msg::RobotCapabilities> caps;
     std::vector<msg::RobotState> states;
     std::vector<msg::GridMap> maps;
     std::vector<msg::PrimitiveStatus> statuses;
+    std::vector<msg::SimTruth> truths;
     void capabilities(const msg::RobotCapabilities& c) override { caps.push_back(c); }
     void state(const msg::RobotState& s) override { states.push_back(s); }
     void map(const msg::GridMap& m) override { maps.push_back(m); }
     void status(const msg::PrimitiveStatus& s) override { statuses.push_back(s); }
+    void truth(const msg::SimTruth& t) override { truths.push_back(t); }
     std::optional<msg::PrimitiveStatus> last(const std::string& id) const
     {
         std::optional<msg::PrimitiveStatus> f;
@@ -193,6 +198,67 @@ TEST_F(Node, MapIsPublishedWhenItChangesAtMostEveryPeriod)
     // 1 at activation, then one per second of wall time while the map changes.
     EXPECT_GE(out_.maps.size(), 3u);
     EXPECT_LE(out_.maps.size(), 4u);
+}
+
+
+// The simulation's ground truth goes out with every state sample: the true pose (which the
+// odometry's drifts from) and the pellets the vacuum took, counted against the world file.
+TEST(NodeTruth, EveryStateHasItsTruthWithTheTruePoseAndThePelletsTaken)
+{
+    // Two pellets on the way to (2, 0), one far off it.
+    auto w = parse_world("room -1 -3 7 3\npellet 1.0 0.0\npellet 1.5 0.02\npellet 1.0 2.0\n", "t.world");
+    ASSERT_TRUE(w);
+    MobileParams p;
+    p.map = {.resolution = 0.05, .origin = {-1, -3}, .width = 160, .height = 120};
+    SimParams sim;
+    sim.odometry.scale_error_left = 0.03;  // a drifting odometry: believed and true poses part
+    sim.odometry.scale_error_right = -0.03;
+    NodeConfig config;
+    config.robot_id = "green";
+    config.time_scale = 2.0;
+    Recorder out;
+    int64_t now = 5'000'000'000;
+    RobotNode node(config, make_simulated_executor(*w, sim, p), out, [&] { return now; }, 1'000'000'000'000);
+    node.activate();
+    ASSERT_EQ(out.truths.size(), 1u);
+    EXPECT_EQ(out.truths[0].pellets_collected(), 0u);
+    EXPECT_EQ(out.truths[0].pellets_left(), 3u);
+    EXPECT_FALSE(out.truths[0].vacuum_on());
+
+    auto command = [](const std::string& id, msg::PrimitiveCall c) {
+        msg::PrimitiveCommand m;
+        m.robot_id("green");
+        m.command_id(id);
+        m.call(std::move(c));
+        return m;
+    };
+    node.on_command(command("v", call("Vacuum", {word("state", "on")})));
+    node.on_command(command("g", call("Goto", {point("position", 2.0, 0.0)})));
+    for (int i = 0; i < 3000 && out.last("g")->state() != msg::PRIMITIVE_SUCCEEDED; ++i) {
+        now += node.tick_period_wall_ns();
+        if (i % 20 == 0) {
+            msg::ArbitrationStatus beat;
+            beat.robot_id("green");
+            node.on_heartbeat(beat);
+        }
+        node.tick();
+    }
+    ASSERT_EQ(out.last("g")->state(), msg::PRIMITIVE_SUCCEEDED);
+
+    ASSERT_EQ(out.truths.size(), out.states.size());  // one with every state
+    const msg::SimTruth& t = out.truths.back();
+    const msg::RobotState& s = out.states.back();
+    EXPECT_EQ(t.robot_id(), "green");
+    EXPECT_EQ(t.stamp(), s.stamp());
+    EXPECT_TRUE(t.vacuum_on());
+    EXPECT_EQ(t.pellets_collected(), 2u);
+    EXPECT_EQ(t.pellets_left(), 1u);
+    EXPECT_DOUBLE_EQ(t.collected_mass(), 2 * 0.0002);
+    // The robot believes it reached the goal; the truth is off by the odometry's drift.
+    EXPECT_LT(std::hypot(s.pose().x() - 2.0, s.pose().y()), 0.06);
+    const double apart = std::hypot(t.pose().x() - s.pose().x(), t.pose().y() - s.pose().y());
+    EXPECT_GT(apart, 0.01) << "true and believed poses should differ with a 3 % wheel scale error";
+    EXPECT_LT(apart, 0.5);
 }
 
 }  // namespace

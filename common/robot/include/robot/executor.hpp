@@ -73,6 +73,10 @@ public:
     // The hidden world of the simulation this executor drives, for obstacles a person
     // places (pbi/sim/obstacle); nullptr for a real robot.
     virtual World* simulated_world() { return nullptr; }
+    // The simulation's ground truth (true pose, pellets collected; robot_id and stamp are
+    // the caller's), for tests and displays, never for the executor's own decisions;
+    // false for a real robot, which has none.
+    virtual bool fill_truth(msg::SimTruth& /*truth*/) const { return false; }
 };
 
 // ---------------------------------------------------------------- parameters

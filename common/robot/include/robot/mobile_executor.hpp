@@ -66,6 +66,7 @@ public:
     const ProbabilityGrid& map() const { return map_; }
     Base& base() { return *base_; }
     World* simulated_world() override;
+    bool fill_truth(msg::SimTruth& truth) const override;
     const MobileParams& params() const { return params_; }
     // The primitive definitions with the optional parameters, for validation.
     const std::vector<PrimitiveDef>& definitions() const { return defs_; }

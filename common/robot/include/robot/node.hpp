@@ -7,6 +7,8 @@
 //           pbi/robot/state         every control tick (50 Hz of simulated time)
 //           pbi/robot/map           when it changed, at most every map_period s (wall)
 //           pbi/primitive/status    every status change of every command
+//           pbi/sim/truth           with every state sample, when the executor is
+//                                   simulated: the true pose and the pellets collected
 //
 // Deadman: while the robot is active (a primitive runs or it moves), if neither a
 // PrimitiveCommand nor an ArbitrationStatus for this robot has arrived for
@@ -41,6 +43,9 @@ public:
     virtual void state(const msg::RobotState& state) = 0;
     virtual void map(const msg::GridMap& map) = 0;
     virtual void status(const msg::PrimitiveStatus& status) = 0;
+    // The simulation's ground truth, stamped as the state of the same tick; only for a
+    // simulated executor. Outputs that do not want it keep this default.
+    virtual void truth(const msg::SimTruth& /*truth*/) {}
 };
 
 struct NodeConfig {
