@@ -4,7 +4,8 @@
 // Writes pbi/glove (GloveSample, 60 Hz per hand) and pbi/audio (AudioChunk, 16 kHz mono,
 // room noise between utterances; pbi-speech with `input: topic` decodes it).
 // Writes pbi/sim/obstacle for `place box` / `remove box` (what the person puts in the room).
-// Reads pbi/robot/state, pbi/task/status and pbi/intention/suggestion for `wait until`.
+// Reads pbi/robot/state, pbi/task/status and pbi/intention/suggestion for `wait until`
+// (of the config's robot_id, or of the robot a `wait on ROBOT until` names).
 // Before the first sample: the scenario is parsed and every utterance rendered (flite).
 // Prints DONE at the scenario's end and exits 0 (with --stay it rests on until a signal);
 // 1 if a wait timed out,
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -135,26 +137,29 @@ int main(int argc, char** argv)
         auto glove = participant.publisher(bus::topics::kGlove);
         auto audio = participant.publisher(bus::topics::kAudio);
         std::mutex m;
-        user::Observation seen;
+        std::map<std::string, user::Observation> seen;  // by robot_id, guarded by m
         auto states = participant.subscriber(bus::topics::kRobotState, [&](const msg::RobotState& s, const bus::SampleInfo& i) {
-            if (!i.valid_data || s.robot_id() != config.robot_id) return;
+            if (!i.valid_data) return;
             std::lock_guard lock(m);
-            seen.robot_known = true;
-            seen.x = s.pose().x();
-            seen.y = s.pose().y();
-            if (s.bumper() && !seen.bumper) ++seen.bumps;
-            seen.bumper = s.bumper();
+            user::Observation& o = seen[s.robot_id()];
+            o.robot_known = true;
+            o.x = s.pose().x();
+            o.y = s.pose().y();
+            if (s.bumper() && !o.bumper) ++o.bumps;
+            o.bumper = s.bumper();
+            o.vacuum_on = s.vacuum_on();
         });
         auto status = participant.subscriber(bus::topics::kTaskStatus, [&](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
-            if (!i.valid_data || s.robot_id() != config.robot_id) return;
+            if (!i.valid_data) return;
             std::lock_guard lock(m);
-            seen.task_running = !s.running().empty();
-            seen.running_program = s.running().empty() ? std::string() : s.running()[0].program_name();
+            user::Observation& o = seen[s.robot_id()];
+            o.task_running = !s.running().empty();
+            o.running_program = s.running().empty() ? std::string() : s.running()[0].program_name();
         });
         auto suggestions = participant.subscriber(bus::topics::kSuggestion, [&](const msg::Suggestion& s, const bus::SampleInfo& i) {
-            if (!i.valid_data || s.robot_id() != config.robot_id) return;
+            if (!i.valid_data) return;
             std::lock_guard lock(m);
-            ++seen.suggestions;
+            ++seen[s.robot_id()].suggestions;
         });
         std::uint32_t audio_seq = 0;
         std::int64_t audio_time = 0;
@@ -175,9 +180,9 @@ int main(int argc, char** argv)
                 c.samples(samples);
                 if (auto st = audio.write(c); !st) spdlog::warn("pbi/audio: {}", st.message);
             },
-            [&] {
+            [&](const std::string& robot) {
                 std::lock_guard lock(m);
-                return seen;
+                return seen[robot.empty() ? config.robot_id : robot];
             },
             wall_ns,
             [&](std::int64_t t) {

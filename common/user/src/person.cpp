@@ -108,9 +108,9 @@ std::string Person::run(const std::vector<ScenarioStep>& steps)
             on_obstacle(step);
             break;
         case ScenarioStep::Kind::kWait: {
-            const Observation start = observe_();
+            const Observation start = observe_(step.condition.robot);
             const std::int64_t deadline = now_() + static_cast<std::int64_t>(step.condition.timeout * 1e9);
-            while (!holds(step.condition, observe_(), start)) {
+            while (!holds(step.condition, observe_(step.condition.robot), start)) {
                 if (now_() > deadline) {
                     return where + ": not within " + std::to_string(static_cast<int>(step.condition.timeout)) + " s";
                 }

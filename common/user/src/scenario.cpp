@@ -68,11 +68,17 @@ hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text)
     }
     if (first == "wait") {
         step.kind = ScenarioStep::Kind::kWait;
-        std::string until, what;
-        if (!(in >> until) || until != "until" || !(in >> what)) {
-            return bad(text, "expected wait until idle|moving|bumper|running PROGRAM|suggestion|near X Y [R]");
-        }
         Condition& c = step.condition;
+        std::string until, what;
+        in >> until;
+        if (until == "on") {
+            if (!(in >> c.robot) || c.robot == "until") return bad(text, "expected wait on ROBOT until ...");
+            in >> until;
+        }
+        if (until != "until" || !(in >> what)) {
+            return bad(text, "expected wait [on ROBOT] until idle|moving|bumper|running PROGRAM|suggestion|near X Y "
+                             "[R]|vacuum on|off");
+        }
         if (what == "idle") {
             c.kind = Condition::Kind::kIdle;
         } else if (what == "moving") {
@@ -91,8 +97,14 @@ hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text)
             if (in.peek() != EOF && in.peek() != 't') {
                 if (!number(in, c.radius) || c.radius <= 0) return bad(text, "expected a radius > 0 after near X Y");
             }
+        } else if (what == "vacuum") {
+            c.kind = Condition::Kind::kVacuum;
+            std::string state;
+            if (!(in >> state) || (state != "on" && state != "off")) return bad(text, "expected vacuum on|off");
+            c.vacuum_on = state == "on";
         } else {
-            return bad(text, "unknown condition '" + what + "' (idle, moving, bumper, running, suggestion, near)");
+            return bad(text,
+                       "unknown condition '" + what + "' (idle, moving, bumper, running, suggestion, near, vacuum)");
         }
         std::string word;
         if (in >> word) {
@@ -148,6 +160,7 @@ bool holds(const Condition& c, const Observation& o, const Observation& start)
     case Condition::Kind::kRunning: return o.running_program == c.program;
     case Condition::Kind::kSuggestion: return o.suggestions > start.suggestions;
     case Condition::Kind::kNear: return o.robot_known && std::hypot(o.x - c.x, o.y - c.y) <= c.radius;
+    case Condition::Kind::kVacuum: return o.robot_known && o.vacuum_on == c.vacuum_on;
     }
     return false;
 }

@@ -39,6 +39,42 @@ TEST(Scenario, ParsesEveryKindOfStep)
     EXPECT_EQ((*s)[6].hands.kind, hand::ScriptStep::Kind::kPause);
 }
 
+TEST(Scenario, WaitsOnAnotherRobotAndOnTheVacuum)
+{
+    auto s = parse_scenario({"wait on green until idle timeout 20", "wait until vacuum on", "wait on yellow until vacuum off",
+                             "wait on yellow until near 1 -2 0.3 timeout 9", "both PTI at 2.0 0.7 and 3.6 0.0 hold 1.5 "
+                                                                            "saying \"cover this area\" after 0.6"});
+    ASSERT_TRUE(s) << s.error().message();
+    EXPECT_EQ((*s)[0].condition.robot, "green");
+    EXPECT_EQ((*s)[0].condition.kind, Condition::Kind::kIdle);
+    EXPECT_DOUBLE_EQ((*s)[0].condition.timeout, 20);
+    EXPECT_EQ((*s)[1].condition.robot, "");
+    EXPECT_EQ((*s)[1].condition.kind, Condition::Kind::kVacuum);
+    EXPECT_TRUE((*s)[1].condition.vacuum_on);
+    EXPECT_FALSE((*s)[2].condition.vacuum_on);
+    EXPECT_EQ((*s)[2].condition.robot, "yellow");
+    EXPECT_DOUBLE_EQ((*s)[3].condition.radius, 0.3);
+    EXPECT_DOUBLE_EQ((*s)[3].condition.timeout, 9);
+    // Two hands pointing: the left at the first corner, the right at the second.
+    const auto& area = (*s)[4];
+    EXPECT_TRUE(area.hands.left && area.hands.right);
+    ASSERT_EQ(area.hands.targets.size(), 2u);
+    EXPECT_DOUBLE_EQ(area.hands.targets[0].x(), 2.0);
+    EXPECT_DOUBLE_EQ(area.hands.targets[1].y(), 0.0);
+    EXPECT_EQ(area.speech, "cover this area");
+
+    Observation o, start;
+    Condition vac;
+    vac.kind = Condition::Kind::kVacuum;
+    EXPECT_FALSE(holds(vac, o, start)) << "no robot seen yet";
+    o.robot_known = true;
+    EXPECT_FALSE(holds(vac, o, start));
+    o.vacuum_on = true;
+    EXPECT_TRUE(holds(vac, o, start));
+    vac.vacuum_on = false;
+    EXPECT_FALSE(holds(vac, o, start));
+}
+
 TEST(Scenario, RefusalsQuoteTheStepAndNameItsNumber)
 {
     const std::pair<const char*, const char*> bad[] = {
@@ -53,6 +89,10 @@ TEST(Scenario, RefusalsQuoteTheStepAndNameItsNumber)
         {"place box 1 2 3", "expected place box XMIN YMIN XMAX YMAX"},
         {"place box 3 0 1 1", "expected XMIN < XMAX"},
         {"remove box", "expected remove box ID"},
+        {"wait on until idle", "expected wait on ROBOT until"},
+        {"wait on green idle", "expected wait [on ROBOT] until"},
+        {"wait until vacuum", "expected vacuum on|off"},
+        {"wait until vacuum up", "expected vacuum on|off"},
     };
     for (const auto& [step, what] : bad) {
         auto s = parse_scenario({"pause 1", step});
@@ -123,7 +163,7 @@ TEST(Person, StreamsBothHandsAt60HzAndTheMicrophoneAt16kHzWithTheSpeechInside)
     Person person(
         options, voice, [&](const hand::HandSample& s) { samples.push_back(s); },
         [&](const std::vector<std::int16_t>& a) { audio.insert(audio.end(), a.begin(), a.end()); },
-        [] { return Observation{}; }, [&] { return clock.t; },
+        [](const std::string&) { return Observation{}; }, [&] { return clock.t; },
         [&](std::int64_t t) {
             clock.t = std::max(clock.t, t);
             return true;
@@ -149,13 +189,41 @@ TEST(Person, StreamsBothHandsAt60HzAndTheMicrophoneAt16kHzWithTheSpeechInside)
     for (std::size_t i = 0; i < said->size(); ++i) ASSERT_EQ(audio[start + i], (*said)[i]) << i;
 }
 
+TEST(Person, AWaitOnAnotherRobotAsksTheObserverForThatRobot)
+{
+    FakeTime clock;
+    Voice voice("slt", ::testing::TempDir() + "/pbi-user-test");
+    std::vector<std::string> asked;
+    Person person(
+        {}, voice, [](const hand::HandSample&) {}, [](const std::vector<std::int16_t>&) {},
+        [&](const std::string& robot) {
+            asked.push_back(robot);
+            Observation o;
+            o.robot_known = true;
+            o.task_running = robot != "green";  // only green is idle
+            return o;
+        },
+        [&] { return clock.t; },
+        [&](std::int64_t t) {
+            clock.t = std::max(clock.t, t);
+            return true;
+        });
+    auto steps = parse_scenario({"wait on green until idle timeout 2", "wait until idle timeout 2"});
+    ASSERT_TRUE(steps);
+    EXPECT_EQ(person.run(*steps), "step 2 'wait until idle timeout 2': not within 2 s");
+    ASSERT_GE(asked.size(), 3u);
+    EXPECT_EQ(asked[0], "green");
+    EXPECT_EQ(asked[1], "green");
+    EXPECT_EQ(asked[2], "");
+}
+
 TEST(Person, AWaitThatNeverHoldsFailsTheScenarioNamingTheStep)
 {
     FakeTime clock;
     Voice voice("slt", ::testing::TempDir() + "/pbi-user-test");
     Person person(
         {}, voice, [](const hand::HandSample&) {}, [](const std::vector<std::int16_t>&) {},
-        [] { return Observation{}; }, [&] { return clock.t; },
+        [](const std::string&) { return Observation{}; }, [&] { return clock.t; },
         [&](std::int64_t t) {
             clock.t = std::max(clock.t, t);
             return true;

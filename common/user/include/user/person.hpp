@@ -30,7 +30,8 @@ class Person {
 public:
     using GloveSink = std::function<void(const hand::HandSample&)>;
     using AudioSink = std::function<void(const std::vector<std::int16_t>&)>;
-    using Observer = std::function<Observation()>;
+    // What the person sees of a robot: "" is the person's own robot, else a robot_id.
+    using Observer = std::function<Observation(const std::string& robot)>;
     using Now = std::function<std::int64_t()>;  // ns since the Unix epoch
     // Sleeps until the given time; false when the person must stop (a signal).
     using WaitUntil = std::function<bool(std::int64_t)>;

@@ -3,14 +3,17 @@
 //
 //   right PTI at 2.0 1.5 hold 1.5 saying "go there" [after 0.4]
 //   say "program one"
-//   wait until idle | moving | bumper | running PROGRAM | suggestion | near X Y [R]  [timeout S]
+//   wait [on ROBOT] until idle | moving | bumper | running PROGRAM | suggestion
+//                         | near X Y [R] | vacuum on|off   [timeout S]
 //   pause 1.0
 //   place box XMIN YMIN XMAX YMAX [as ID]      (into the simulated room; ID default "box")
 //   remove box ID
 //
 // A hand step may say something while it is performed (`after` seconds from its start,
 // default 0.3); `say` speaks with both hands at rest; `wait until` rests the hands until
-// the condition holds (or fails the scenario after `timeout`, default 60 s).
+// the condition holds (or fails the scenario after `timeout`, default 60 s). `on ROBOT`
+// watches that robot (its robot_id) instead of the person's own (pbi-user's robot_id):
+// "wait on green until idle" when two robots share the room.
 #pragma once
 
 #include <string>
@@ -22,9 +25,11 @@
 namespace pbi::user {
 
 struct Condition {
-    enum class Kind { kIdle, kMoving, kBumper, kRunning, kSuggestion, kNear };
+    enum class Kind { kIdle, kMoving, kBumper, kRunning, kSuggestion, kNear, kVacuum };
     Kind kind = Kind::kIdle;
+    std::string robot;    // whose state; empty: the person's robot
     std::string program;  // kRunning
+    bool vacuum_on = true;  // kVacuum
     double x = 0, y = 0, radius = 0.3;  // kNear, m
     double timeout = 60;  // s
 };
@@ -47,11 +52,12 @@ hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text);
 // Every step; the error names the step's number (1-based).
 hmm::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::string>& steps);
 
-// What the person sees of the system, for `wait until`.
+// What the person sees of the system (of one robot), for `wait until`.
 struct Observation {
     bool robot_known = false;   // a RobotState has arrived
     double x = 0, y = 0;        // robot position, m
     bool bumper = false;        // in contact now
+    bool vacuum_on = false;     // the robot's vacuum
     long bumps = 0;             // contacts begun so far (a bump lasts a few tens of ms)
     bool task_running = false;  // the arbiter runs a task for the robot
     std::string running_program;  // the program it runs, if any
