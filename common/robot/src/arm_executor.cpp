@@ -549,6 +549,19 @@ void ArmExecutor::fill_state(msg::RobotState& state) const
     state.tool_pose(tool_pose);
 }
 
+bool ArmExecutor::fill_truth(msg::SimTruth& truth) const
+{
+    const Pose t = tool();
+    truth.pose().x(t.x);
+    truth.pose().y(t.y);
+    truth.pose().theta(t.theta);
+    truth.vacuum_on(false);
+    truth.pellets_collected(0);
+    truth.pellets_left(0);
+    truth.collected_mass(0);
+    return true;
+}
+
 // ---------------------------------------------------------------- construction
 
 std::unique_ptr<Executor> make_arm_executor(app::ConfigFile& f, const std::string& config_dir)

@@ -90,6 +90,10 @@ TEST(ArmExecutor, GotoReachesThePointWithinTheJointLimits)
     EXPECT_NEAR(s.tool_pose().position().x(), 1.1, 1e-6);
     EXPECT_NEAR(s.tool_pose().qw() * s.tool_pose().qw() + s.tool_pose().qz() * s.tool_pose().qz(), 1, 1e-12);
     EXPECT_TRUE(s.active_primitive().empty());
+    msg::SimTruth truth;
+    ASSERT_TRUE(ex.fill_truth(truth));
+    EXPECT_NEAR(truth.pose().x(), 1.1, 1e-6);
+    EXPECT_NEAR(truth.pose().y(), -0.4, 1e-6);
 }
 
 TEST(ArmExecutor, RefusesUnreachableAndOffTableTargetsWithoutMoving)

@@ -23,7 +23,8 @@
 //
 // RobotState: pose = the tool (x, y, tool angle), velocity = the tool's in its own frame,
 // joint_positions = [q1, q2, q3 (rad), gripper opening (m)], tool_pose = the tool at the
-// table's height, rotated by the tool angle about z. Not thread-safe.
+// table's height, rotated by the tool angle about z. pbi/sim/truth: the tool's pose.
+// Not thread-safe.
 #pragma once
 
 #include <memory>
@@ -88,6 +89,9 @@ public:
     // Goto / GoHome: the tool's path along the planned trajectory, sampled.
     PlannedPath planned_path() const override;
     uint64_t path_revision() const override { return path_revision_; }
+    // The simulation's truth: the tool's pose (the arm knows its joints exactly), no
+    // vacuum, no pellets.
+    bool fill_truth(msg::SimTruth& truth) const override;
 
     const Joints& joints() const { return q_; }
     const Joints& joint_velocities() const { return qd_; }
