@@ -70,13 +70,26 @@ std::unique_ptr<robot::Executor> make_ros2_executor(app::ConfigFile& file, const
     link.cmd_vel_qos = read_qos(file, "ros2.cmd_vel_qos", link.cmd_vel_qos);
     link.odom_qos = read_qos(file, "ros2.odom_qos", link.odom_qos);
     robot::Ros2Params params = robot::read_ros2_params(file);
+    double time_scale = 1.0;
+    file.read("time_scale", time_scale);
+    if (time_scale != 1.0) {
+        throw app::ConfigError(file.where("time_scale") + "kind ros2 drives a real robot in real time: time_scale must be 1");
+    }
+    // Names and the domain are checked before the middleware starts, each naming its key.
+    auto check = [&](const std::string& key, auto&& f) {
+        try {
+            f();
+        } catch (const bus::ConfigError& e) {
+            throw app::ConfigError(file.where(key) + e.what());
+        }
+    };
+    check("ros2.namespace", [&] { (void)bus::ros2::dds_topic_name(link.ros_namespace, "odom"); });
+    check("ros2.cmd_vel_topic", [&] { (void)bus::ros2::dds_topic_name(link.ros_namespace, link.cmd_vel); });
+    check("ros2.odom_topic", [&] { (void)bus::ros2::dds_topic_name(link.ros_namespace, link.odom); });
     try {
         link.domain_id = domain >= 0 ? domain : bus::ros2::domain_from_env(0);
-        // Names are checked before the middleware starts.
-        (void)bus::ros2::dds_topic_name(link.ros_namespace, link.cmd_vel);
-        (void)bus::ros2::dds_topic_name(link.ros_namespace, link.odom);
     } catch (const bus::ConfigError& e) {
-        throw app::ConfigError(file.path() + ": ros2: " + e.what());
+        throw app::ConfigError(file.path() + ": ros2.domain_id -1: " + e.what());
     }
     auto port = std::make_unique<LinkPort>(link);
     spdlog::info("ros2 link {}", port->describe());

@@ -20,6 +20,7 @@
 #include <pbi_idl/parameters.hpp>
 
 #include "bus/bus.hpp"
+#include "bus/ros2.hpp"
 #include "process.hpp"
 
 namespace pbi::testing {
@@ -338,6 +339,29 @@ TEST_F(Ros2Bridge, OdometrySilenceHaltsTheBridge)
     // The zero Twist sent on halt is reliable: the stand-in gets it once it runs again.
     EXPECT_TRUE(standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
         << "the stand-in kept driving after the halt";
+}
+
+// A robot whose odometry is garbage (NaN pose) is treated as one without odometry: motion
+// is refused with the reason, and pbi-robot goes on running.
+TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)
+{
+    start_robot();
+    bus::Participant fake(bus::ros2::ros2_bus_config(0, "ros2-bridge-test-fake-robot"));
+    auto odom = bus::ros2::publisher<bus::ros2::Odometry>(fake, bus::ros2::dds_topic_name(ns_, "odom"),
+                                                          bus::Intent::kRos2Default);
+    ASSERT_TRUE(odom.wait_for_matched(1, 20s));
+    bus::ros2::Odometry o;
+    o.pose().pose().position().x(std::nan(""));
+    o.pose().pose().orientation().w(1);
+    for (int i = 0; i < 10; ++i) {
+        ASSERT_TRUE(odom.write(o));
+        std::this_thread::sleep_for(20ms);
+    }
+    send("g3", "Goto", {msg::point_parameter("position", 1, 0)});
+    const auto end = wait_end("g3", 20s);
+    EXPECT_EQ(end.state(), msg::PRIMITIVE_REJECTED);
+    EXPECT_NE(end.message().find("no odometry"), std::string::npos) << end.message();
+    EXPECT_FALSE(robot_->wait(200ms)) << "pbi-robot exited";
 }
 
 #ifdef PBI_ROS2_CROSS_VENDOR
