@@ -32,7 +32,7 @@ services:
     command: [pbi-arbiter, --config, deploy/arbiter.yaml]
   display:
     <<: *pbi
-    command: [pbi-display, --config, deploy/display.yaml]
+    command: [pbi-display, --config, deploy/display.yaml, --address, 0.0.0.0]
     ports:
       - "8080:8080"
   user:

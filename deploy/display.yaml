@@ -1,7 +1,8 @@
 # pbi-display: the web GUI. Every key is optional; units SI.
 # `pbi-display --config deploy/display.yaml [--port N] [--address A]`; it prints its URL.
 log_level: info
-address: 0.0.0.0           # listen on every interface, so that other hosts can open it
+address: 127.0.0.1         # loopback only; 0.0.0.0 lets other hosts open it (then set
+                           # access_token_file: anyone who can reach the port may watch)
 port: 8080                 # HTTP and WebSocket (/ws); 0 picks a free port
 event_limit: 256           # events waiting per browser before its oldest one drops
 event_history: 200         # events (speech, gestures, ...) a late-joining browser gets
@@ -15,6 +16,15 @@ trail:
   spacing: 0.05            # m between trail points
   length: 2000             # points kept per robot
   period: 0.5              # s between trail updates to browsers, at most
+# access_token_file: /etc/pbi/display.token   # first line, >= 16 characters (openssl rand
+                           # -hex 16); then only browsers opened as /?token=<it> may command
+                           # (Stop, Goto, Move, run, Accept/Decline, editor save), the others
+                           # watch. PBI_DISPLAY_TOKEN in the environment overrides it.
+limits:                    # browser messages outside these are refused (and counted)
+  max_text: 200            # characters of a robot id, program name, suggestion id
+  max_primitives: 200      # primitives in a program saved from the editor
+  max_coordinate: 1000     # m, |x| |y| of a Goto click and of editor points
+  max_velocity: 5          # m/s, |velocity| of a Move drag
 run_accepted: false        # Accept also sends the remainder as a TaskRequest (source
                            # "suggestion"); off: pbi-interpret acts on the SuggestionResponse
 ghost:

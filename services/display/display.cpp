@@ -39,13 +39,70 @@ double number(const json& j, const char* name)
     }
     return v.get<double>();
 }
-std::string text(const json& j, const char* name)
+std::string text(const json& j, const char* name, std::size_t max)
 {
     const json& v = field(j, name);
     if (!v.is_string() || v.get<std::string>().empty()) {
-        throw std::invalid_argument(std::string("field '") + name + "' must be a non-empty string, got " + v.dump());
+        throw std::invalid_argument(std::string("field '") + name + "' must be a non-empty string, got " + dump(v).substr(0, 60));
     }
-    return v.get<std::string>();
+    const std::string s = v.get<std::string>();
+    if (s.size() > max) {
+        throw std::invalid_argument(std::string("field '") + name + "' is longer than " + std::to_string(max) +
+                                    " characters (" + std::to_string(s.size()) + ")");
+    }
+    return s;
+}
+double bounded(double v, const char* name, double limit)
+{
+    if (std::abs(v) > limit) {
+        throw std::invalid_argument(std::string("field '") + name + "' must be within +-" + std::to_string(limit) +
+                                    ", got " + std::to_string(v));
+    }
+    return v;
+}
+// Constant time in the length of the expected token.
+bool same_token(const std::string& expected, const std::string& given)
+{
+    unsigned diff = expected.size() == given.size() ? 0 : 1;
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+        diff |= static_cast<unsigned char>(expected[i]) ^ static_cast<unsigned char>(i < given.size() ? given[i] : 0);
+    }
+    return diff == 0;
+}
+struct Unauthorised : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
+};
+// Every number of an editor primitive finite and within `limit`; names within max_text.
+void check_call(const msg::PrimitiveCall& c, const std::string& where, double limit, std::size_t max_text)
+{
+    if (c.primitive().empty() || c.primitive().size() > max_text) {
+        throw std::invalid_argument(where + ".primitive must be a name of 1 to " + std::to_string(max_text) + " characters");
+    }
+    if (c.parameters().size() > 16) {
+        throw std::invalid_argument(where + ": more than 16 parameters");
+    }
+    for (std::size_t k = 0; k < c.parameters().size(); ++k) {
+        const auto& p = c.parameters()[k];
+        const std::string at = where + ".parameters[" + std::to_string(k) + "]";
+        if (p.name().size() > max_text || p.word().size() > max_text || p.values().size() > 64 || p.points().size() > 64) {
+            throw std::invalid_argument(at + ": too long (names and words at most " + std::to_string(max_text) +
+                                        " characters, at most 64 values or points)");
+        }
+        for (double v : p.values()) {
+            if (!std::isfinite(v) || std::abs(v) > limit) {
+                throw std::invalid_argument(at + ".values: " + std::to_string(v) + " is not a finite number within +-" +
+                                            std::to_string(limit));
+            }
+        }
+        for (const auto& pt : p.points()) {
+            for (double v : {pt.x(), pt.y(), pt.z()}) {
+                if (!std::isfinite(v) || std::abs(v) > limit) {
+                    throw std::invalid_argument(at + ".points: " + std::to_string(v) +
+                                                " is not a finite coordinate within +-" + std::to_string(limit) + " m");
+                }
+            }
+        }
+    }
 }
 
 }  // namespace
@@ -262,17 +319,39 @@ std::string DisplayCore::on_client_message(const std::string& client_id, const s
         if (!j.is_object()) {
             throw std::invalid_argument("expected a JSON object");
         }
-        const std::string op = text(j, "op");
+        const std::string op = text(j, "op", 32);
         reply["op"] = op;
         if (j.contains("tag")) {
-            reply["tag"] = j["tag"];
+            const json& tag = j["tag"];
+            if (!(tag.is_number() || (tag.is_string() && tag.get<std::string>().size() <= config_.max_text))) {
+                throw std::invalid_argument("field 'tag' must be a number or a string of at most " +
+                                            std::to_string(config_.max_text) + " characters");
+            }
+            reply["tag"] = tag;
         }
-        if (op == "goto" || op == "move" || op == "stop" || op == "run_program") {
-            const std::string robot = text(j, "robot");
+        const bool control = op == "goto" || op == "move" || op == "stop" || op == "run_program" || op == "save_program" ||
+                             op == "respond";
+        const bool authorised = config_.access_token.empty() ||
+                                (j.contains("token") && j["token"].is_string() &&
+                                 same_token(config_.access_token, j["token"].get<std::string>()));
+        if (op == "auth") {
+            reply["control"] = authorised;
+            if (!authorised) {
+                throw Unauthorised("wrong access token: this browser may watch but not command");
+            }
+        } else if (control && !authorised) {
+            throw Unauthorised(std::string(j.contains("token") ? "wrong access token" : "no access token") +
+                               ": this browser may watch but not command (open the page as /?token=<the display's "
+                               "access token>)");
+        }
+        if (op == "auth") {
+        } else if (op == "goto" || op == "move" || op == "stop" || op == "run_program") {
+            const std::string robot = text(j, "robot", config_.max_text);
             msg::TaskRequest q;
             if (op == "goto") {
                 q = request(client_id, robot, "Goto", config_.priority_medium,
-                            {msg::primitive_call("Goto", {msg::point_parameter("position", number(j, "x"), number(j, "y"))})});
+                            {msg::primitive_call("Goto", {msg::point_parameter("position", bounded(number(j, "x"), "x", config_.max_coordinate),
+                                                                   bounded(number(j, "y"), "y", config_.max_coordinate))})});
             } else if (op == "move") {
                 const double d = number(j, "duration");
                 if (d <= 0 || d > config_.max_move_duration) {
@@ -280,14 +359,14 @@ std::string DisplayCore::on_client_message(const std::string& client_id, const s
                                                 "] s, got " + std::to_string(d));
                 }
                 q = request(client_id, robot, "Move", config_.priority_medium,
-                            {msg::primitive_call("Move", {msg::scalar_parameter("velocity", number(j, "velocity")),
+                            {msg::primitive_call("Move", {msg::scalar_parameter("velocity", bounded(number(j, "velocity"), "velocity", config_.max_velocity)),
                                                           msg::scalar_parameter("duration", d)})});
             } else if (op == "stop") {
                 q = request(client_id, robot, "Stop", config_.priority_high, {msg::primitive_call("Stop")});
             } else {
                 q = request(client_id, robot, "ExecuteProgram", config_.priority_low, {});
                 q.action(msg::TASK_EXECUTE_PROGRAM);
-                q.program_name(text(j, "name"));
+                q.program_name(text(j, "name", config_.max_text));
             }
             out_.task(q);
             reply["id"] = q.request_id();
@@ -299,15 +378,17 @@ std::string DisplayCore::on_client_message(const std::string& client_id, const s
             c.action(msg::PROGRAM_SAVE);
             c.source("gui");
             msg::Program p;
-            p.name(text(j, "name"));
+            p.name(text(j, "name", config_.max_text));
             const json& prims = field(j, "primitives");
-            if (!prims.is_array() || prims.empty()) {
-                throw std::invalid_argument("field 'primitives' must be a non-empty array");
+            if (!prims.is_array() || prims.empty() || prims.size() > config_.max_primitives) {
+                throw std::invalid_argument("field 'primitives' must be a non-empty array of at most " +
+                                            std::to_string(config_.max_primitives) + " primitives");
             }
             std::vector<msg::PrimitiveCall> calls;
             for (std::size_t i = 0; i < prims.size(); ++i) {
                 msg::PrimitiveCall call;
                 from_json(prims[i], call, "primitives[" + std::to_string(i) + "]");
+                check_call(call, "primitives[" + std::to_string(i) + "]", config_.max_coordinate, config_.max_text);
                 calls.push_back(std::move(call));
             }
             p.primitives(std::move(calls));
@@ -325,14 +406,14 @@ std::string DisplayCore::on_client_message(const std::string& client_id, const s
             reply["id"] = c.command_id();
             hub_.event("gui", dump(json{{"client", client_id}, {"op", op}, {"command", to_json(c)}}));
         } else if (op == "respond") {
-            const std::string robot = text(j, "robot");
-            const std::string answer = text(j, "answer");
+            const std::string robot = text(j, "robot", config_.max_text);
+            const std::string answer = text(j, "answer", config_.max_text);
             if (answer != "accept" && answer != "decline") {
                 throw std::invalid_argument("field 'answer' must be \"accept\" or \"decline\", got \"" + answer + "\"");
             }
             msg::SuggestionResponse r;
             r.robot_id(robot);
-            r.suggestion_id(text(j, "suggestion_id"));
+            r.suggestion_id(text(j, "suggestion_id", config_.max_text));
             r.stamp(now_());
             r.answer(answer == "accept" ? msg::SUGGESTION_ACCEPT : msg::SUGGESTION_DECLINE);
             r.responder(client_id);
@@ -356,13 +437,29 @@ std::string DisplayCore::on_client_message(const std::string& client_id, const s
             clear_suggestion(r);  // at once here; other displays clear on the bus sample
         } else {
             throw std::invalid_argument("unknown op \"" + op +
-                                        "\" (goto, move, stop, run_program, save_program, respond)");
+                                        "\" (auth, goto, move, stop, run_program, save_program, respond)");
         }
+    } catch (const Unauthorised& e) {
+        ++refused_;
+        ++unauthorised_;
+        reply["ok"] = false;
+        reply["error"] = e.what();
     } catch (const std::exception& e) {
+        ++refused_;
         reply["ok"] = false;
         reply["error"] = e.what();
     }
     return "{\"ch\":\"reply\",\"data\":" + dump(reply) + "}";
+}
+
+uint64_t DisplayCore::refused() const
+{
+    return refused_.load();
+}
+
+uint64_t DisplayCore::refused_unauthorised() const
+{
+    return unauthorised_.load();
 }
 
 }  // namespace pbi::display

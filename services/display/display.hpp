@@ -32,12 +32,20 @@
 //   {"op":"run_program","robot":"cye","name":"one"}
 //   {"op":"save_program","name":"one","primitives":[<PrimitiveCall as JSON>...]}
 //   {"op":"respond","robot":"cye","suggestion_id":"...","answer":"accept"|"decline"}
-// A malformed message changes nothing and is answered with ok=false and the reason.
+//   {"op":"auth","token":"..."}   answered with "control": whether this token may command
+// With an access token configured, each of the control messages above carries
+// "token":"..." too (the page takes it from its URL, /?token=...); without it, or with a
+// wrong one, the message is refused and counted. Every message is validated: a JSON
+// object under the server's size limit, known op, fields of the right type, strings at
+// most max_text characters, numbers finite and within the limits above, strict
+// PrimitiveCall JSON for the editor. A malformed message changes nothing and is answered
+// with ok=false and the reason.
 //
 // Thread-safe: on_* (bus side) and on_client_message (server side) may run on different
 // threads; one mutex guards the little state the core keeps.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -64,6 +72,14 @@ struct DisplayConfig {
     double max_move_duration = 10;   // s, a Move from the GUI
     bool run_accepted = false;       // on Accept, also send the remainder as a TaskRequest
                                      // (source "suggestion"); off when pbi-interpret runs it
+    // Non-empty: every control message (goto, move, stop, run_program, save_program,
+    // respond) must carry it as "token"; a browser without it may only watch.
+    std::string access_token;
+    // Limits on what a browser sends (a message outside them is refused, nothing sent on).
+    std::size_t max_text = 200;         // characters of a robot id, name, suggestion id or tag
+    std::size_t max_primitives = 200;   // primitives in a program saved from the editor
+    double max_coordinate = 1000;       // m, |x| and |y| of a Goto and of editor points
+    double max_velocity = 5;            // m/s, |velocity| of a Move
     GhostParams ghost;
 };
 
@@ -102,6 +118,10 @@ public:
     // One browser message; returns the reply frame for that browser.
     std::string on_client_message(const std::string& client_id, const std::string& text);
 
+    // Browser messages refused so far (malformed, out of range, or without the token).
+    uint64_t refused() const;
+    uint64_t refused_unauthorised() const;
+
     // The map as the browser gets it: occupancy 0..255 per cell, base64.
     static std::string encode_map(const msg::GridMap& m);
 
@@ -131,6 +151,7 @@ private:
     std::mutex mutex_;
     std::map<std::string, RobotView> robots_;  // guarded by mutex_
     uint64_t counter_ = 0;                     // guarded by mutex_
+    std::atomic<uint64_t> refused_{0}, unauthorised_{0};
 };
 
 }  // namespace pbi::display

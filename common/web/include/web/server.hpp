@@ -28,7 +28,7 @@ struct Asset {
 using Assets = std::map<std::string, Asset>;  // by URL path, e.g. "/app.js"
 
 struct ServerConfig {
-    std::string address = "0.0.0.0";   // interface to listen on; 0.0.0.0 every one
+    std::string address = "127.0.0.1"; // interface to listen on: loopback only; 0.0.0.0 every one
     uint16_t port = 8080;              // 0: any free port (see Server::port)
     std::string ws_path = "/ws";
     std::size_t event_limit = 256;     // events waiting per client before the oldest drops

@@ -61,9 +61,13 @@ function connect(): void {
   };
 }
 
+// The display's access token, when the page was opened as /?token=...: sent with every
+// command (without it, a display that has a token lets this browser only watch).
+const accessToken: string | null = new URLSearchParams(location.search).get("token");
+
 function send(msg: Json): void {
   if (!ws || ws.readyState !== WebSocket.OPEN) { feed("gui", "not connected: not sent", true); return; }
-  ws.send(JSON.stringify(msg));
+  ws.send(JSON.stringify(accessToken ? { ...msg, token: accessToken } : msg));
 }
 
 function onFrame(f: Json): void {
