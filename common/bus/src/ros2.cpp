@@ -130,6 +130,8 @@ Ros2Link::Ros2Link(const LinkConfig& config)
 Ros2Link::~Ros2Link()
 {
     odom_.reset();  // waits for a callback in flight
+    // The last Twist (the zero of a halt) reaches the robot before the writer goes.
+    cmd_vel_->wait_for_acknowledgments(std::chrono::milliseconds(500));
     cmd_vel_.reset();
 }
 

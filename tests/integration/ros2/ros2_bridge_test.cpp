@@ -341,6 +341,33 @@ TEST_F(Ros2Bridge, OdometrySilenceHaltsTheBridge)
         << "the stand-in kept driving after the halt";
 }
 
+// The PBI deadman (no arbiter heartbeat) and pbi-robot's own exit both end in a zero Twist.
+TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
+{
+    start_standin();
+    start_robot();
+    const std::string m1 =
+        send_motion("m1", "Move", {msg::scalar_parameter("velocity", 0.1), msg::scalar_parameter("duration", 30.0)});
+    ASSERT_TRUE(wait_running(m1));
+    ASSERT_TRUE(standin_pose([](const StandinPose& p) { return p.v > 0.09; }, 5s)) << "the stand-in never moved";
+    stop_heartbeats();
+    const auto end = wait_end(m1, 10s);
+    EXPECT_EQ(end.state(), msg::PRIMITIVE_FAILED);
+    EXPECT_NE(end.message().find("deadman"), std::string::npos) << end.message();
+    EXPECT_TRUE(standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
+        << "the stand-in kept driving after the deadman";
+
+    start_heartbeats();
+    const std::string t1 =
+        send_motion("t1", "Turn", {msg::scalar_parameter("angular_velocity", 0.5), msg::scalar_parameter("duration", 30.0)});
+    ASSERT_TRUE(wait_running(t1));
+    ASSERT_TRUE(standin_pose([](const StandinPose& p) { return p.w > 0.4; }, 5s)) << "the stand-in never turned";
+    robot_->signal(SIGTERM);
+    EXPECT_EQ(robot_->wait(20s), 0);
+    EXPECT_TRUE(standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
+        << "the stand-in kept turning after pbi-robot exited";
+}
+
 // A robot whose odometry is garbage (NaN pose) is treated as one without odometry: motion
 // is refused with the reason, and pbi-robot goes on running.
 TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)

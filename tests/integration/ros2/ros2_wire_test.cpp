@@ -301,5 +301,27 @@ TEST(Ros2Link, SendsTwistAndKeepsTheNewestOdometryOnRos2Topics)
     EXPECT_TRUE(seen);
 }
 
+// The QoS really is what the config says: a reliable odom reader never matches a robot
+// that publishes odom best-effort, while the default best-effort reader does.
+TEST(Ros2Link, QosDecidesWhatMatches)
+{
+    const std::string ns = "/pbi_qos_" + std::to_string(::getpid());
+    Participant robot(ros2_bus_config(0, "ros2-wire-test-robot"));
+    auto odom = publisher<Odometry>(robot, dds_topic_name(ns, "odom"), Intent::kRos2SensorData);
+    auto cmd = subscriber<Twist>(robot, dds_topic_name(ns, "cmd_vel"), Intent::kRos2SensorData,
+                                 [](const Twist&, const SampleInfo&) {});
+    LinkConfig strict;
+    strict.ros_namespace = ns;
+    strict.odom_qos = Intent::kRos2Default;
+    Ros2Link reliable_reader(strict);
+    Ros2Link default_reader(LinkConfig{.ros_namespace = ns});
+    ASSERT_TRUE(odom.wait_for_matched(1, 20s));
+    ASSERT_TRUE(cmd.wait_for_matched(2, 20s));  // reliable writers meet a best-effort reader
+    std::this_thread::sleep_for(1s);            // time for a wrong match to happen
+    EXPECT_EQ(default_reader.odom_publishers(), 1u);
+    EXPECT_EQ(reliable_reader.odom_publishers(), 0u);
+    EXPECT_EQ(odom.matched(), 1u);
+}
+
 }  // namespace
 }  // namespace pbi::bus::ros2
