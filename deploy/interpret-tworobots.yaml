@@ -1,0 +1,24 @@
+# pbi-interpret for two robots (deploy/tworobots.launch): yellow and green, each addressed
+# by its colour ("yellow robot go there", "green robot go home"); otherwise as
+# deploy/interpret.yaml. `pbi-interpret --config deploy/interpret-tworobots.yaml`.
+log_level: info
+semantics: semantics.xml     # the semantics database (Table 5), relative to this file
+# library: programs.pb       # the program library file, relative to this file; default
+                             # $XDG_DATA_HOME/pbi/programs.pb, else ~/.local/share/pbi/programs.pb
+binding_window: 1.5          # s: a deictic word binds the nearest pointing gesture this close, before or after
+gesture_latency: 0.6         # s more to wait for the gesture event (the spotter decides ~150-300 ms late)
+gesture_history: 20          # s of gestures kept for binding
+robots: [yellow, green]      # robot ids (pbi-robot --robot-id); the first is addressed at start
+names:
+  yellow: [yellow]           # words that address it ("yellow robot go there")
+  green: [green]
+address_words: [yellow, green, black]   # colours: one that names no robot is refused
+intention:                   # intention recognition (thesis 6): suggests the rest of a stored program
+  enable: true
+  # models: programs.models.pb   # the program models, relative to this file; default next to
+                                 # the library (programs.pb -> programs.models.pb)
+  min_confidence: 0.5        # 0..1: the program's share of the recogniser's tokens
+  min_steps: 10              # 5 Hz ticks (2 s) the program must be the most likely before it is suggested
+  min_state: 1               # primitive (0-based) that must be under way: 1 = the user did the first one
+  priority: 3                # of the accepted remainder (programs run at 3)
+  reset_jump: 1.0            # m: a pose jump this large restarts recognition
