@@ -31,6 +31,10 @@ namespace fs = std::filesystem;
 
 constexpr const char* kRobot = "rosbot";
 
+// The ROS side of these tests: a domain away from PBI's (domain 0, busy with every other
+// test), spread by pid; the namespace keeps runs that share a domain apart.
+int ros_domain() { return 150 + static_cast<int>(::getpid() % 80); }
+
 bool terminal(msg::PrimitiveState s)
 {
     return s == msg::PRIMITIVE_SUCCEEDED || s == msg::PRIMITIVE_FAILED || s == msg::PRIMITIVE_PREEMPTED ||
@@ -61,7 +65,7 @@ protected:
         dir_ = fs::temp_directory_path() / ("pbi-ros2-test-" + std::to_string(::getpid()) + "-" + name);
         fs::create_directories(dir_);
         std::ofstream(dir_ / "robot.yaml") << "robot_id: other\nkind: ros2\nlog_level: warn\ndeadman_timeout: 1.0\n"
-                                              "ros2:\n  domain_id: 0\n  namespace: " << ns_ << "\n  odom_timeout: 0.5\n";
+                                              "ros2:\n  domain_id: " << ros_domain() << "\n  namespace: " << ns_ << "\n  odom_timeout: 0.5\n";
         const std::string part = unique_partition();
         env_ = {part};
         ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
@@ -79,7 +83,7 @@ protected:
     void start_standin(const std::string& program = "pbi-ros2-standin")
     {
         standin_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/" + program, "--namespace", ns_, "--domain", "0", "--rate", "30"});
+            std::vector<std::string>{bin_dir() + "/" + program, "--namespace", ns_, "--domain", std::to_string(ros_domain()), "--rate", "30"});
         const auto ready = standin_->wait_for_line("READY", 20s);
         ASSERT_TRUE(ready) << program << " did not start";
         EXPECT_NE(ready->find("rt" + ns_ + "/odom"), std::string::npos) << *ready;
@@ -373,7 +377,7 @@ TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
 TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)
 {
     start_robot();
-    bus::Participant fake(bus::ros2::ros2_bus_config(0, "ros2-bridge-test-fake-robot"));
+    bus::Participant fake(bus::ros2::ros2_bus_config(ros_domain(), "ros2-bridge-test-fake-robot"));
     auto odom = bus::ros2::publisher<bus::ros2::Odometry>(fake, bus::ros2::dds_topic_name(ns_, "odom"),
                                                           bus::Intent::kRos2Default);
     ASSERT_TRUE(odom.wait_for_matched(1, 20s));

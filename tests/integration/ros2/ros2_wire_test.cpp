@@ -21,6 +21,9 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// A ROS domain away from PBI's busy domain 0; the namespace keeps runs apart within it.
+int ros_domain() { return 150 + static_cast<int>(::getpid() % 80); }
+
 // A CDR writer by hand: nothing from Fast CDR.
 struct HandCdr {
     std::vector<unsigned char> bytes{0x00, 0x01, 0x00, 0x00};  // CDR_LE encapsulation, options 0
@@ -238,12 +241,13 @@ TEST(Ros2Link, SendsTwistAndKeepsTheNewestOdometryOnRos2Topics)
     const std::string ns = "/pbi_wire_" + std::to_string(::getpid());
     LinkConfig config;
     config.ros_namespace = ns;
+    config.domain_id = ros_domain();
     config.participant_name = "ros2-wire-test-bridge";
     Ros2Link link(config);
     EXPECT_EQ(link.cmd_vel_topic(), "rt" + ns + "/cmd_vel");
     EXPECT_EQ(link.odom_topic(), "rt" + ns + "/odom");
 
-    Participant robot(ros2_bus_config(0, "ros2-wire-test-robot"));
+    Participant robot(ros2_bus_config(ros_domain(), "ros2-wire-test-robot"));
     std::mutex m;
     std::condition_variable cv;
     std::vector<Twist> got;
@@ -306,15 +310,16 @@ TEST(Ros2Link, SendsTwistAndKeepsTheNewestOdometryOnRos2Topics)
 TEST(Ros2Link, QosDecidesWhatMatches)
 {
     const std::string ns = "/pbi_qos_" + std::to_string(::getpid());
-    Participant robot(ros2_bus_config(0, "ros2-wire-test-robot"));
+    Participant robot(ros2_bus_config(ros_domain(), "ros2-wire-test-robot"));
     auto odom = publisher<Odometry>(robot, dds_topic_name(ns, "odom"), Intent::kRos2SensorData);
     auto cmd = subscriber<Twist>(robot, dds_topic_name(ns, "cmd_vel"), Intent::kRos2SensorData,
                                  [](const Twist&, const SampleInfo&) {});
     LinkConfig strict;
     strict.ros_namespace = ns;
+    strict.domain_id = ros_domain();
     strict.odom_qos = Intent::kRos2Default;
     Ros2Link reliable_reader(strict);
-    Ros2Link default_reader(LinkConfig{.ros_namespace = ns});
+    Ros2Link default_reader(LinkConfig{.domain_id = ros_domain(), .ros_namespace = ns});
     ASSERT_TRUE(odom.wait_for_matched(1, 20s));
     ASSERT_TRUE(cmd.wait_for_matched(2, 20s));  // reliable writers meet a best-effort reader
     std::this_thread::sleep_for(1s);            // time for a wrong match to happen
