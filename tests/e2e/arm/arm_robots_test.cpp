@@ -1,7 +1,8 @@
 // Issue 14: two robots of different kinds under one pbi-arbiter, each its own pbi-robot
 // process: the simulated Cye (kind mobile-vacuum, id "cye") and the simulated arm (kind
 // arm, id "arm"). Each moves when addressed and only then; a primitive or a program the
-// addressed robot lacks is refused with the reason on pbi/task/status; a pick-and-place
+// addressed robot lacks is refused with the reason on pbi/task/status (by the arbiter, or
+// by the arm, which the arbiter reports when the task ends); a pick-and-place
 // program runs on the arm, its Grasp statuses saying what was picked up and where it
 // was put down.
 #include <stdlib.h>
@@ -262,6 +263,14 @@ TEST_F(ArmRobots, AProgramWithAPrimitiveTheArmLacksIsRefusedAPickAndPlaceRuns)
     auto refused = wait_primitive([](const msg::PrimitiveStatus& s) { return s.robot_id() == "arm" && s.state() == msg::PRIMITIVE_REJECTED; }, 30s);
     ASSERT_TRUE(refused);
     EXPECT_NE(refused->message().find("reaches at most 1.65 m"), std::string::npos) << refused->message();
+    // ... and the arbiter ends the task with that reason on pbi/task/status.
+    const auto ended = wait_status([&](const msg::ArbitrationStatus& s) {
+        return s.robot_id() == "arm" && s.last_request_id() == d->last_request_id() && s.last_outcome() == msg::ARBITRATION_COMPLETE;
+    }, 30s);
+    ASSERT_TRUE(ended);
+    EXPECT_NE(ended->last_reason().find("primitive 0 (Goto) was rejected: Goto: parameter 'position' unreachable"),
+              std::string::npos) << ended->last_reason();
+    EXPECT_NE(ended->last_reason().find("reaches at most 1.65 m"), std::string::npos) << ended->last_reason();
     // Pick the cup at (1.2, 0.6) and put it down at (0.5, -1.0).
     msg::Program pick;
     pick.name("pick");
