@@ -14,3 +14,8 @@ foreach(dir ${pbi_test_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+# tests/fuzz: the fuzz harnesses' regression test; with -DPBI_FUZZ=ON (clang) the
+# libFuzzer executables too (tests/fuzz/README.md).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt AND NOT fuzz IN_LIST PBI_SKIP)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,30 @@
+// The semantics database (common/interpretation): the XML users edit.
+#include "harness.hpp"
+
+#include "interpretation/semantics.hpp"
+
+namespace {
+
+int run(const std::uint8_t* data, std::size_t size) {
+    using pbi::interpretation::Semantics;
+    try {
+        const Semantics s = Semantics::parse(pbi::fuzz::text(data, size), "fuzz.xml");
+        for (const auto& r : s.rules()) {
+            (void)s.find(r.name);
+        }
+        for (const char* level : {"high", "medium", "low"}) {
+            try {
+                (void)s.priority(level);
+            } catch (const pbi::interpretation::SemanticsError&) {
+            }
+        }
+    } catch (const pbi::interpretation::SemanticsError&) {
+    }
+    return 0;
+}
+
+std::vector<std::string> seeds() { return {pbi::fuzz::repo_file("deploy/semantics.xml")}; }
+
+}  // namespace
+
+PBI_FUZZ_TARGET(semantics, run, seeds)
