@@ -3,7 +3,7 @@
 // hosts): the stored program (two Gotos at the pointed targets), the arbiter's decisions
 // (the program preempted by the waive's Move, resumed and completed; the accepted
 // suggestion's task completed), a bump into the box and the robot's final pose near the
-// second point.
+// second point: its true pose (pbi/sim/truth) and the one it believes (RobotState).
 #pragma once
 
 #include <cmath>
@@ -15,17 +15,18 @@
 #include <gtest/gtest.h>
 
 #include "bus/bus.hpp"
+#include "e2e_run.hpp"
 #include "store/library.hpp"
 
 namespace pbi::testing::scenario1 {
 
 constexpr double kP1x = 1.5, kP1y = -0.5, kP2x = 3.2, kP2y = 0.2;  // deploy/scenarios/scenario1.yaml
 
-// Records the arbiter's decisions and the robot's state on a participant.
+// Records the arbiter's decisions, the robot's state and its ground truth on a participant.
 class Observer {
 public:
     explicit Observer(bus::Participant& participant)
-        : status_(participant.subscriber(bus::topics::kTaskStatus,
+        : truth_(participant), status_(participant.subscriber(bus::topics::kTaskStatus,
                                          [this](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
                                              std::lock_guard lock(m_);
                                              if (i.valid_data && (decisions_.empty() ||
@@ -94,7 +95,14 @@ public:
         EXPECT_TRUE(suggestion_ran) << "the accepted suggestion's task did not complete\n" << trace;
         EXPECT_GE(bumps_, 1) << "the robot never touched the box";
         EXPECT_LT(std::hypot(last_.pose().x() - kP2x, last_.pose().y() - kP2y), 0.35)
-            << "the robot ended at " << last_.pose().x() << ", " << last_.pose().y();
+            << "the robot believes it ended at " << last_.pose().x() << ", " << last_.pose().y();
+        const auto truth = truth_.last(last_.robot_id());
+        ASSERT_TRUE(truth) << "no pbi/sim/truth from the simulated robot '" << last_.robot_id() << "'";
+        EXPECT_LT(std::hypot(truth->pose().x() - kP2x, truth->pose().y() - kP2y), 0.35)
+            << "the robot truly ended at " << truth->pose().x() << ", " << truth->pose().y();
+        EXPECT_LT(std::hypot(truth->pose().x() - last_.pose().x(), truth->pose().y() - last_.pose().y()), 0.3)
+            << "odometry drifted from the truth by more than 0.3 m";
+        EXPECT_FALSE(truth->vacuum_on()) << "scenario 1 never turns the vacuum on";
     }
 
 private:
@@ -104,6 +112,7 @@ private:
     bool seen_ = false;
     int bumps_ = 0;
     bool touching_ = false;
+    e2e::TruthObserver truth_;
     bus::Subscriber<msg::ArbitrationStatus> status_;
     bus::Subscriber<msg::RobotState> states_;
 };
