@@ -183,9 +183,10 @@ TEST(ArmExecutor, MoveStopsAtTheTableEdgeAndStopPreempts)
     const double angle = wrap_angle(-std::numbers::pi / 2 - t.theta);
     auto u = run_checked(ex, "2", call("Move", {scalar("velocity", 0.3), scalar("angle", angle), scalar("duration", 10)}));
     EXPECT_EQ(u.state, msg::PRIMITIVE_FAILED);
-    EXPECT_TRUE(u.message.find("table's edge") != std::string::npos || u.message.find("limit") != std::string::npos)
-        << u.message;
+    EXPECT_NE(u.message.find("the tool reached the table's edge at"), std::string::npos) << u.message;
     EXPECT_GE(ex.tool().y, -1.6);
+    EXPECT_LT(ex.tool().y, -1.6 + 0.3 * 0.02 + 1e-3);  // within one tick of the edge
+    EXPECT_NEAR(ex.tool().x, 0.2, 2e-3);
     // A Goto interrupted by Stop: PREEMPTED, nothing moves afterwards.
     ex.submit("3", call("Goto", {point("position", 0.6, 0.9)}));
     for (int i = 0; i < 20; ++i) ex.step(0.02);
@@ -198,6 +199,29 @@ TEST(ArmExecutor, MoveStopsAtTheTableEdgeAndStopPreempts)
     ex.step(0.02);
     EXPECT_EQ(ex.joints(), q);
     EXPECT_FALSE(ex.active());
+}
+
+TEST(ArmExecutor, MoveStopsAtAJointLimit)
+{
+    ArmParams p = params();
+    p.geometry.min = {-0.6, -2.6, -2.6};  // the shoulder turns only in [-0.6, -0.1] rad
+    p.geometry.max = {-0.1, 2.6, 2.6};
+    p.home = {-0.3, 1.0, 1.0};
+    ArmExecutor ex(table(), p);
+    // Nearly stretched out, the tool radial: the wrist 1.6125 - 0.25 m out along bearing
+    // -0.1244, cos q2 = (1.3625^2 - 0.8^2 - 0.6^2) / (2 0.8 0.6) = 0.892, q2 = 0.469,
+    // q1 = -0.1244 - atan2(0.6 sin q2, 0.8 + 0.6 cos q2) = -0.325 rad.
+    ASSERT_EQ(run_checked(ex, "1", call("Goto", {point("position", 1.6, -0.2)})).state, msg::PRIMITIVE_SUCCEEDED);
+    EXPECT_NEAR(ex.joints()[0], -0.325, 0.002);
+    EXPECT_NEAR(ex.joints()[1], 0.469, 0.002);
+    // Sweeping the tool to the left (world +y) turns the shoulder counter-clockwise.
+    const double angle = wrap_angle(std::numbers::pi / 2 - ex.tool().theta);
+    const auto u = run_checked(ex, "2", call("Move", {scalar("velocity", 0.2), scalar("angle", angle), scalar("duration", 20)}));
+    EXPECT_EQ(u.state, msg::PRIMITIVE_FAILED);
+    EXPECT_NE(u.message.find("joint 1 reached its limit -0.1 rad"), std::string::npos) << u.message;
+    EXPECT_TRUE(ex.params().geometry.within_limits(ex.joints()));
+    EXPECT_NEAR(ex.joints()[0], -0.1, 0.01);
+    EXPECT_GT(ex.tool().y, 0.0);
 }
 
 TEST(ArmExecutor, ANewGotoPreemptsTheRunningOne)
