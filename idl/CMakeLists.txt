@@ -8,7 +8,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(idl_src ${CMAKE_CURRENT_SOURCE_DIR}/pbi.idl)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen/pbi_idl)
 set(gen_types ${gen_dir}/pbi.h ${gen_dir}/pbi.cxx)
-set(gen_json ${gen_dir}/pbi_reflect.hpp ${gen_dir}/pbi_reflect.cpp)
+set(gen_json ${gen_dir}/pbi_reflect.hpp ${gen_dir}/pbi_reflect.cpp ${gen_dir}/pbi_finite.hpp ${gen_dir}/pbi_finite.cpp)
 
 add_custom_command(
   OUTPUT ${gen_types}
