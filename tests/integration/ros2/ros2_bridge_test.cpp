@@ -244,7 +244,9 @@ protected:
     void goto_reaches_its_point()
     {
         const std::string id = send_motion("g1", "Goto", {msg::point_parameter("position", 0.6, 0.3)});
+        const auto t0 = std::chrono::steady_clock::now();
         const auto end = wait_end(id, 40s);
+        const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ASSERT_EQ(end.state(), msg::PRIMITIVE_SUCCEEDED) << end.message();
         // The bridge's state comes from the stand-in's odometry.
         std::this_thread::sleep_for(200ms);
@@ -256,9 +258,13 @@ protected:
         ASSERT_TRUE(still) << "the stand-in never stopped";
         const auto fin = standin_final();
         ASSERT_TRUE(fin);
-        EXPECT_NEAR(fin->x, 0.6, 0.06);
-        EXPECT_NEAR(fin->y, 0.3, 0.06);
-        EXPECT_LE(std::hypot(fin->x - 0.6, fin->y - 0.3), 0.065);
+        // The bridge stops within goal_tolerance (0.05 m) on odometry, then the robot coasts
+        // at ~0.05 m/s until the zero Twist arrives: 3 cm allow 0.6 s of that on a loaded host.
+        EXPECT_LE(std::hypot(fin->x - 0.6, fin->y - 0.3), 0.08);
+        // 0.67 m at no more than 0.22 m/s, after turning 0.46 rad: at least 3 s.
+        EXPECT_GE(took, std::hypot(0.6, 0.3) / 0.22 - 0.1);
+        std::printf("ros2 Goto (0.6, 0.3) from the origin: %.2f s, the stand-in ends %.3f m from the goal\n", took,
+                    std::hypot(fin->x - 0.6, fin->y - 0.3));
     }
 
     static inline int counter_ = 0;
