@@ -1,16 +1,21 @@
 # The ROS 2 bridge (issue 14): the executor against a fake robot (no DDS), the ROS 2
 # messages' CDR bytes against a hand encoding, and pbi-robot kind ros2 with
 # pbi-ros2-standin in separate processes, on this build's vendor and across vendors.
-pbi_test(ros2_executor_test SOURCES ros2_executor_test.cpp DEPS pbi::robot)
+# Each part only when what it tests is in the build (PBI_SKIP).
+if(TARGET pbi_robot)
+  pbi_test(ros2_executor_test SOURCES ros2_executor_test.cpp DEPS pbi::robot)
+endif()
 pbi_test(ros2_wire_test SOURCES ros2_wire_test.cpp DEPS pbi::bus LABELS integration TIMEOUT 60)
-pbi_test(ros2_bridge_test SOURCES ros2_bridge_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
-add_dependencies(ros2_bridge_test pbi-robot pbi-ros2-standin)
-if(TARGET pbi_bus_fastdds AND TARGET pbi_bus_cyclonedds)
-  # The stand-in on each vendor, for the cross-vendor run (bridge on one, robot on the other).
-  foreach(v fastdds cyclonedds)
-    pbi_executable(pbi-ros2-standin-${v} SOURCES ${PROJECT_SOURCE_DIR}/services/robot/ros2_standin.cpp
-      DEPS pbi_bus_${v} pbi::app CLI11::CLI11)
-    add_dependencies(ros2_bridge_test pbi-ros2-standin-${v})
-  endforeach()
-  target_compile_definitions(ros2_bridge_test PRIVATE PBI_ROS2_CROSS_VENDOR=1)
+if(TARGET pbi-robot AND TARGET pbi-ros2-standin)
+  pbi_test(ros2_bridge_test SOURCES ros2_bridge_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
+  add_dependencies(ros2_bridge_test pbi-robot pbi-ros2-standin)
+  if(TARGET pbi_bus_fastdds AND TARGET pbi_bus_cyclonedds)
+    # The stand-in on each vendor, for the cross-vendor run (bridge on one, robot on the other).
+    foreach(v fastdds cyclonedds)
+      pbi_executable(pbi-ros2-standin-${v} SOURCES ${PROJECT_SOURCE_DIR}/services/robot/ros2_standin.cpp
+        DEPS pbi_bus_${v} pbi::app CLI11::CLI11)
+      add_dependencies(ros2_bridge_test pbi-ros2-standin-${v})
+    endforeach()
+    target_compile_definitions(ros2_bridge_test PRIVATE PBI_ROS2_CROSS_VENDOR=1)
+  endif()
 endif()
