@@ -1,2 +1,6 @@
 # pbi-speech: spoken commands to SpeechEvents on pbi/speech (logic in common/speech).
-pbi_executable(pbi-speech SOURCES main.cpp sources.cpp DEPS pbi::speech pbi::bus pbi::app CLI11::CLI11)
+# A live microphone through PulseAudio's simple API.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PULSE_SIMPLE REQUIRED IMPORTED_TARGET libpulse-simple)
+pbi_executable(pbi-speech SOURCES main.cpp sources.cpp pulse.cpp DEPS pbi::speech pbi::bus pbi::app CLI11::CLI11)
+target_link_libraries(pbi-speech PRIVATE PkgConfig::PULSE_SIMPLE)

@@ -1,8 +1,9 @@
 // pbi-speech: spoken commands (thesis 4.3) to SpeechEvents.
 //
 // Reads:  audio from one source (config `input`): a WAV/raw file path, "-" for standard
-//         input, or "topic" for pbi/audio (AudioChunk, 16 kHz; other rates are refused
-//         with a log line naming the rate). A live microphone is not implemented yet.
+//         input, "topic" for pbi/audio (AudioChunk), or "pulse[:DEVICE]" for a live
+//         PulseAudio microphone. Other rates than 16 kHz are resampled (`resample: true`)
+//         or refused with a message naming the rate.
 // Writes: pbi/speech (SpeechEvent) once per utterance, accepted or rejected (accepted is
 //         false for speech outside the grammar); words with system-clock times.
 // Before the first sample nothing is published. A file or stdin source exits 0 at its
@@ -27,6 +28,7 @@
 #include "app/log.hpp"
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
+#include "pulse.hpp"
 #include "sources.hpp"
 #include "speech/audio.hpp"
 #include "speech/recognizer.hpp"
@@ -39,8 +41,10 @@ namespace {
 struct ServiceConfig {
     speech::RecognizerConfig rec;
     speech::VadConfig vad;
-    std::string input = "topic";   // file path, "-" (stdin) or "topic" (pbi/audio)
+    std::string input = "topic";   // file path, "-" (stdin), "topic" (pbi/audio) or "pulse[:DEVICE]"
     std::string format = "auto";   // auto, wav, raw (file and stdin)
+    bool resample = true;          // other rates than 16 kHz: resample (true) or refuse
+    int raw_rate = 16000;          // Hz, of raw input (file or stdin)
     bool realtime = false;         // play a file at real time (stdin and topic are paced by their writer)
     std::string source_id;         // SpeechEvent.source_id; default: the file name, "stdin" or the chunk's
     int wait_subscribers = 0;      // wait for this many pbi/speech readers before reading a file
@@ -110,7 +114,11 @@ int run_stream(app::ShutdownSignal& stop, const ServiceConfig& cfg, speech::Reco
     }
     speech_service::FdStreambuf buf(fd, stop.fd());
     std::istream in(&buf);
-    speech::PcmReader reader(in, from_stdin ? "stdin" : cfg.input, speech::parse_audio_format(cfg.format));
+    speech::PcmReader reader(in, from_stdin ? "stdin" : cfg.input, speech::parse_audio_format(cfg.format),
+                             cfg.resample, cfg.raw_rate);
+    if (reader.input_rate() != speech::kSampleRate) {
+        spdlog::info("resampling input={} rate={} to=16000", cfg.input, reader.input_rate());
+    }
     const std::string source =
         !cfg.source_id.empty() ? cfg.source_id : from_stdin ? "stdin" : std::filesystem::path(cfg.input).filename().string();
     if (cfg.wait_subscribers > 0 &&
@@ -162,6 +170,7 @@ int run_topic(app::ShutdownSignal& stop, bus::Participant& participant, const Se
               speech::Recognizer& rec, Publisher& out)
 {
     speech_service::AudioInbox inbox;
+    speech_service::ChunkConverter converter(cfg.resample);
     auto sub = participant.subscriber(bus::topics::kAudio, [&](const msg::AudioChunk& c, const bus::SampleInfo& info) {
         if (info.valid_data) {
             inbox.push(c);
@@ -189,7 +198,8 @@ int run_topic(app::ShutdownSignal& stop, bus::Participant& participant, const Se
         if (fds[1].revents & POLLIN) {
             for (const auto& c : inbox.drain()) {
                 std::string error;
-                if (!speech_service::chunk_samples(c, samples, error)) {
+                int64_t stamp = 0;
+                if (!converter.convert(c, samples, stamp, error)) {
                     if (refused[c.source_id()] != error) {
                         spdlog::error("refused reason={}", app::quoted(error));
                         refused[c.source_id()] = error;
@@ -205,11 +215,37 @@ int run_topic(app::ShutdownSignal& stop, bus::Participant& participant, const Se
                     it = streams.emplace(c.source_id(), speech::StreamRecognizer(rec, cfg.vad)).first;
                     spdlog::info("audio source={} first_seq={}", c.source_id(), c.seq());
                 }
-                out.publish(it->second.push(samples.data(), samples.size(), c.stamp()),
+                out.publish(it->second.push(samples.data(), samples.size(), stamp),
                             cfg.source_id.empty() ? c.source_id() : cfg.source_id, system_ns());
             }
         }
     }
+}
+
+bool is_pulse(const std::string& input) { return input == "pulse" || input.rfind("pulse:", 0) == 0; }
+
+// A live PulseAudio microphone, read in 20 ms blocks until SIGINT/SIGTERM. The first
+// sample of a block was captured (latency + block length) before the read returned.
+int run_pulse(app::ShutdownSignal& stop, const ServiceConfig& cfg, speech::Recognizer& rec, Publisher& out)
+{
+    const std::string device = cfg.input.size() > 6 ? cfg.input.substr(6) : "";
+    speech_service::PulseSource mic(device, "pbi-speech commands");
+    const std::string source = !cfg.source_id.empty() ? cfg.source_id : device.empty() ? "pulse" : device;
+    spdlog::info("microphone pulse device={}", device.empty() ? "(default)" : device);
+    std::cout << "STREAM " << source << " start_ns=" << system_ns() << std::endl;
+    speech::StreamRecognizer stream(rec, cfg.vad);
+    constexpr size_t kBlock = 320;  // 20 ms
+    int16_t block[kBlock];
+    int sig = 0;
+    while ((sig = stop.wait_for(std::chrono::nanoseconds(0))) == 0) {
+        mic.read(block, kBlock);
+        const int64_t stamp = system_ns() - mic.latency_ns() - static_cast<int64_t>(kBlock) * 1'000'000'000 / speech::kSampleRate;
+        out.publish(stream.push(block, kBlock, stamp), source, system_ns());
+    }
+    out.publish(stream.finish(), source, system_ns());
+    out.flush();
+    spdlog::info("stopped signal={}", sig);
+    return 0;
 }
 
 }  // namespace
@@ -222,7 +258,11 @@ int main(int argc, char** argv)
     bool realtime = false;
     int wait_subscribers = -1;
     cli.add_option("--config", config_path, "YAML config file (e.g. deploy/speech.yaml)");
-    cli.add_option("--input", input, "audio: a WAV/raw file, '-' for stdin, or 'topic' for pbi/audio (overrides config)");
+    cli.add_option("--input", input,
+                   "audio: a WAV/raw file, '-' for stdin, 'topic' for pbi/audio, or 'pulse[:DEVICE]' for a PulseAudio "
+                   "microphone (overrides config)");
+    int raw_rate = 0;
+    cli.add_option("--rate", raw_rate, "sample rate of raw input, Hz (overrides config raw_rate)");
     cli.add_option("--format", format, "auto, wav or raw for a file or stdin (overrides config)");
     cli.add_flag("--realtime", realtime, "play a file at real time, as a microphone would deliver it");
     cli.add_option("--wait-subscribers", wait_subscribers, "wait for N pbi/speech readers before reading a file");
@@ -248,6 +288,11 @@ int main(int argc, char** argv)
         file.read("confidence.offset", r.confidence_offset, {.min = -100, .max = 100});
         file.read("confidence.scale", r.confidence_scale, {.min = 1e-6, .max = 100});
         file.read("confidence.threshold", r.confidence_threshold, {.min = 0, .max = 1});
+        file.read("confidence.weight_min_word", r.weight_min_word, {.min = -100, .max = 100});
+        file.read("confidence.weight_filler", r.weight_filler, {.min = -100, .max = 100});
+        file.read("confidence.weight_phones", r.weight_phones, {.min = -100, .max = 100});
+        file.read("confidence.word_offset", r.word_offset, {.min = -100, .max = 100});
+        file.read("confidence.word_scale", r.word_scale, {.min = 1e-6, .max = 100});
         auto& v = cfg.vad;
         file.read("vad.threshold_db", v.threshold_db, {.min = 0, .max = 60});
         file.read("vad.min_speech_db", v.min_speech_db, {.min = 0, .max = 90});
@@ -259,6 +304,8 @@ int main(int argc, char** argv)
         file.read("vad.partial_interval_s", v.partial_interval_s, {.min = 0, .max = 10});
         file.read("input", cfg.input);
         file.read("format", cfg.format);
+        file.read("resample", cfg.resample);
+        file.read("raw_rate", cfg.raw_rate, {.min = speech::kMinInputRate, .max = speech::kMaxInputRate});
         file.read("realtime", cfg.realtime);
         file.read("source_id", cfg.source_id);
         file.read("wait_subscribers", cfg.wait_subscribers, {.min = 0, .max = 1000});
@@ -273,6 +320,14 @@ int main(int argc, char** argv)
         if (!format.empty()) {
             cfg.format = format;
         }
+        if (raw_rate != 0) {
+            if (raw_rate < speech::kMinInputRate || raw_rate > speech::kMaxInputRate) {
+                throw app::ConfigError("--rate " + std::to_string(raw_rate) + ": outside " +
+                                       std::to_string(speech::kMinInputRate) + ".." +
+                                       std::to_string(speech::kMaxInputRate) + " Hz");
+            }
+            cfg.raw_rate = raw_rate;
+        }
         if (realtime) {
             cfg.realtime = true;
         }
@@ -284,8 +339,10 @@ int main(int argc, char** argv)
         }
         if (cfg.input == "mic") {
             throw app::ConfigError(file.where("input") +
-                                   "a live microphone is not supported yet; use a file, '-' (e.g. arecord -r 16000 "
-                                   "-f S16_LE -c 1 -t raw | pbi-speech --input - --format raw) or 'topic'");
+                                   "'mic': a live microphone is 'pulse' or 'pulse:DEVICE' (PulseAudio source name)");
+        }
+        if (cfg.input != "topic" && cfg.input != "-" && !is_pulse(cfg.input) && !std::filesystem::exists(cfg.input)) {
+            throw app::ConfigError("input '" + cfg.input + "': no such file (or '-', 'topic', 'pulse[:DEVICE]')");
         }
         speech::parse_audio_format(cfg.format);
         app::init_logging("pbi-speech", cfg.log_level);
@@ -302,6 +359,9 @@ int main(int argc, char** argv)
         Publisher out(participant, cfg.source_id);
         if (cfg.input == "topic") {
             return run_topic(stop, participant, cfg, *rec, out);
+        }
+        if (is_pulse(cfg.input)) {
+            return run_pulse(stop, cfg, *rec, out);
         }
         return run_stream(stop, cfg, *rec, out);
     } catch (const bus::ConfigError& e) {

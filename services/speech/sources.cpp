@@ -39,27 +39,45 @@ FdStreambuf::int_type FdStreambuf::underflow()
     }
 }
 
-bool chunk_samples(const msg::AudioChunk& c, std::vector<int16_t>& out, std::string& error)
+bool ChunkConverter::convert(const msg::AudioChunk& c, std::vector<int16_t>& out, int64_t& stamp_ns,
+                             std::string& error)
 {
-    if (c.sample_rate_hz() != static_cast<uint32_t>(speech::kSampleRate)) {
-        error = "pbi/audio source '" + c.source_id() + "': sample_rate_hz " + std::to_string(c.sample_rate_hz()) +
-                " Hz; 16000 Hz needed";
-        return false;
-    }
+    const std::string name = "pbi/audio source '" + c.source_id() + "'";
     const size_t ch = c.channels();
     if (ch < 1 || c.samples().size() % ch != 0) {
-        error = "pbi/audio source '" + c.source_id() + "': channels " + std::to_string(ch) + " with " +
-                std::to_string(c.samples().size()) + " samples";
+        error = name + ": channels " + std::to_string(ch) + " with " + std::to_string(c.samples().size()) + " samples";
         return false;
     }
-    out.resize(c.samples().size() / ch);
-    for (size_t i = 0; i < out.size(); ++i) {
+    const long rate = static_cast<long>(c.sample_rate_hz());
+    try {
+        speech::check_rate(name, rate, resample_);
+    } catch (const speech::SpeechError& e) {
+        error = e.what();
+        return false;
+    }
+    std::vector<int16_t>& mono = rate == speech::kSampleRate ? out : mono_;
+    mono.resize(c.samples().size() / ch);
+    for (size_t i = 0; i < mono.size(); ++i) {
         int sum = 0;
         for (size_t k = 0; k < ch; ++k) {
             sum += c.samples()[i * ch + k];
         }
-        out[i] = static_cast<int16_t>(sum / static_cast<int>(ch));
+        mono[i] = static_cast<int16_t>(sum / static_cast<int>(ch));
     }
+    stamp_ns = c.stamp();
+    if (rate == speech::kSampleRate) {
+        return true;
+    }
+    auto& r = resamplers_[c.source_id()];
+    if (!r || r->input_rate() != rate) {
+        r = std::make_unique<speech::Resampler>(static_cast<int>(rate));
+    }
+    // The first output sample of this chunk left the resampler's filter delay() samples
+    // after the samples held back from earlier chunks.
+    const double held = r->delay();
+    out.clear();
+    r->process(mono.data(), mono.size(), out);
+    stamp_ns -= static_cast<int64_t>(held * 1e9 / speech::kSampleRate);
     return true;
 }
 
@@ -76,7 +94,7 @@ msg::SpeechEvent to_event(const speech::Utterance& u, const std::string& source_
         r.text(w.text);
         r.start_time(w.start_ns);
         r.end_time(w.end_ns);
-        r.confidence(u.confidence);  // the utterance's: no per-word posterior yet
+        r.confidence(w.confidence);  // the word's own: its score against the phone loop
         words.push_back(std::move(r));
     }
     e.words(std::move(words));

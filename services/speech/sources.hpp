@@ -2,12 +2,15 @@
 //   - a WAV or raw file, or standard input ("-"): read through FdStream, whose reads
 //     wait on the data and on the shutdown fd together, so SIGTERM ends a blocked read;
 //   - the pbi/audio topic: AudioChunks queued by the DDS callback (AudioInbox), taken by
-//     the main loop (pollable fd).
+//     the main loop (pollable fd), resampled to 16 kHz if need be (ChunkConverter);
+//   - a PulseAudio microphone: pulse.hpp.
 #pragma once
 
 #include <unistd.h>
 
 #include <istream>
+#include <map>
+#include <memory>
 #include <streambuf>
 #include <string>
 #include <vector>
@@ -16,6 +19,7 @@
 
 #include "app/inbox.hpp"
 
+#include "speech/audio.hpp"
 #include "speech/stream.hpp"
 
 namespace pbi::speech_service {
@@ -41,7 +45,18 @@ private:
 using AudioInbox = app::Inbox<msg::AudioChunk>;
 
 // Mono 16 kHz samples of a chunk, or an error naming the source and the rate/channels.
-bool chunk_samples(const msg::AudioChunk& c, std::vector<int16_t>& out, std::string& error);
+// Other rates are resampled (one Resampler per source, kept across chunks) when
+// `resample` is set; `stamp_ns` is then moved back by the resampler's delay.
+class ChunkConverter {
+public:
+    explicit ChunkConverter(bool resample) : resample_(resample) {}
+    bool convert(const msg::AudioChunk& c, std::vector<int16_t>& out, int64_t& stamp_ns, std::string& error);
+
+private:
+    bool resample_;
+    std::vector<int16_t> mono_;
+    std::map<std::string, std::unique_ptr<speech::Resampler>> resamplers_;
+};
 
 msg::SpeechEvent to_event(const speech::Utterance& u, const std::string& source_id, uint64_t seq);
 

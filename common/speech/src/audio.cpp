@@ -3,6 +3,8 @@
 #include <cstring>
 #include <fstream>
 
+#include <soxr.h>
+
 namespace pbi::speech {
 namespace {
 
@@ -19,6 +21,70 @@ uint16_t le16(const char* p)
 
 }  // namespace
 
+void check_rate(const std::string& name, long rate, bool resample)
+{
+    if (rate == kSampleRate) {
+        return;
+    }
+    if (!resample) {
+        throw SpeechError(name + ": sample rate " + std::to_string(rate) +
+                          " Hz; 16000 Hz needed and resampling is off (resample: true, or sox in.wav -r 16000 out.wav)");
+    }
+    if (rate < kMinInputRate || rate > kMaxInputRate) {
+        throw SpeechError(name + ": sample rate " + std::to_string(rate) + " Hz is outside " +
+                          std::to_string(kMinInputRate) + ".." + std::to_string(kMaxInputRate) + " Hz");
+    }
+}
+
+Resampler::Resampler(int input_rate) : rate_(input_rate)
+{
+    check_rate("resampler", input_rate, true);
+    soxr_error_t error = nullptr;
+    const soxr_io_spec_t io = soxr_io_spec(SOXR_INT16_I, SOXR_INT16_I);
+    const soxr_quality_spec_t q = soxr_quality_spec(SOXR_MQ, 0);
+    soxr_ = soxr_create(input_rate, kSampleRate, 1, &error, &io, &q, nullptr);
+    if (soxr_ == nullptr || error != nullptr) {
+        throw SpeechError("resampler " + std::to_string(input_rate) + " Hz -> 16000 Hz: " + soxr_strerror(error));
+    }
+}
+
+Resampler::~Resampler() { soxr_delete(static_cast<soxr_t>(soxr_)); }
+
+void Resampler::process(const int16_t* in, size_t count, std::vector<int16_t>& out)
+{
+    auto* s = static_cast<soxr_t>(soxr_);
+    size_t used_total = 0;
+    do {
+        const size_t room = (count - used_total) * kSampleRate / static_cast<size_t>(rate_) + 64;
+        const size_t old = out.size();
+        out.resize(old + room);
+        size_t used = 0, made = 0;
+        soxr_process(s, in + used_total, count - used_total, &used, out.data() + old, room, &made);
+        out.resize(old + made);
+        used_total += used;
+        if (used == 0 && made == 0) {
+            break;
+        }
+    } while (used_total < count);
+}
+
+void Resampler::flush(std::vector<int16_t>& out)
+{
+    auto* s = static_cast<soxr_t>(soxr_);
+    for (;;) {
+        const size_t old = out.size();
+        out.resize(old + 1024);
+        size_t made = 0;
+        soxr_process(s, nullptr, 0, nullptr, out.data() + old, 1024, &made);
+        out.resize(old + made);
+        if (made == 0) {
+            return;
+        }
+    }
+}
+
+double Resampler::delay() const { return soxr_delay(static_cast<soxr_t>(soxr_)); }
+
 AudioFormat parse_audio_format(const std::string& text)
 {
     if (text == "auto") {
@@ -33,7 +99,10 @@ AudioFormat parse_audio_format(const std::string& text)
     throw SpeechError("audio format '" + text + "' is not one of auto, wav, raw");
 }
 
-PcmReader::PcmReader(std::istream& in, std::string name, AudioFormat format) : in_(in), name_(std::move(name))
+PcmReader::~PcmReader() = default;
+
+PcmReader::PcmReader(std::istream& in, std::string name, AudioFormat format, bool resample, int raw_rate)
+    : in_(in), name_(std::move(name))
 {
     char head[12];
     in_.read(head, sizeof head);
@@ -41,6 +110,11 @@ PcmReader::PcmReader(std::istream& in, std::string name, AudioFormat format) : i
     const bool riff = got == sizeof head && std::memcmp(head, "RIFF", 4) == 0;
     if (format == AudioFormat::kRaw || (format == AudioFormat::kAuto && !riff)) {
         pushback_.assign(head, head + got);
+        check_rate(name_ + " (raw)", raw_rate, resample);
+        rate_ = raw_rate;
+        if (rate_ != kSampleRate) {
+            resampler_ = std::make_unique<Resampler>(rate_);
+        }
         return;
     }
     if (!riff || std::memcmp(head + 8, "WAVE", 4) != 0) {
@@ -76,10 +150,8 @@ PcmReader::PcmReader(std::istream& in, std::string name, AudioFormat format) : i
                 throw SpeechError(name_ + ": WAV has " + std::to_string(bits) +
                                   " bits per sample; 16 needed (sox in.wav -b 16 out.wav)");
             }
-            if (rate != static_cast<uint32_t>(kSampleRate)) {
-                throw SpeechError(name_ + ": sample rate " + std::to_string(rate) +
-                                  " Hz; 16000 Hz needed (sox in.wav -r 16000 out.wav)");
-            }
+            check_rate(name_, static_cast<long>(rate), resample);
+            rate_ = static_cast<int>(rate);
             if (channels_ < 1 || channels_ > 16) {
                 throw SpeechError(name_ + ": WAV has " + std::to_string(channels_) + " channels");
             }
@@ -89,6 +161,9 @@ PcmReader::PcmReader(std::istream& in, std::string name, AudioFormat format) : i
                 throw SpeechError(name_ + ": WAV \"data\" chunk before \"fmt \"");
             }
             remaining_ = size == 0xFFFFFFFFu || size == 0 ? UINT64_MAX : size;  // streamed WAVs
+            if (rate_ != kSampleRate) {
+                resampler_ = std::make_unique<Resampler>(rate_);
+            }
             return;
         } else {
             in_.ignore(static_cast<std::streamsize>(size + (size & 1)));
@@ -97,6 +172,31 @@ PcmReader::PcmReader(std::istream& in, std::string name, AudioFormat format) : i
 }
 
 size_t PcmReader::read(int16_t* out, size_t max)
+{
+    if (!resampler_) {
+        return read_input(out, max);
+    }
+    while (resampled_.size() - resampled_pos_ < max && !input_done_) {
+        if (resampled_pos_ > 0) {
+            resampled_.erase(resampled_.begin(), resampled_.begin() + static_cast<std::ptrdiff_t>(resampled_pos_));
+            resampled_pos_ = 0;
+        }
+        int16_t in[2048];
+        const size_t n = read_input(in, 2048);
+        if (n == 0) {
+            resampler_->flush(resampled_);
+            input_done_ = true;
+        } else {
+            resampler_->process(in, n, resampled_);
+        }
+    }
+    const size_t n = std::min(max, resampled_.size() - resampled_pos_);
+    std::memcpy(out, resampled_.data() + resampled_pos_, n * sizeof(int16_t));
+    resampled_pos_ += n;
+    return n;
+}
+
+size_t PcmReader::read_input(int16_t* out, size_t max)
 {
     const size_t frame_bytes = 2 * static_cast<size_t>(channels_);
     size_t want = max * frame_bytes;
@@ -125,13 +225,13 @@ size_t PcmReader::read(int16_t* out, size_t max)
     return n;
 }
 
-std::vector<int16_t> read_audio_file(const std::string& path, AudioFormat format)
+std::vector<int16_t> read_audio_file(const std::string& path, AudioFormat format, bool resample, int raw_rate)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         throw SpeechError(path + ": cannot open the audio file");
     }
-    PcmReader reader(in, path, format);
+    PcmReader reader(in, path, format, resample, raw_rate);
     std::vector<int16_t> all;
     int16_t block[4096];
     while (const size_t n = reader.read(block, 4096)) {

@@ -222,6 +222,8 @@ struct Recognizer::Impl {
     // decoded twice, the second time with the means it taught.
     bool cmn_adapted = false;
     std::vector<int16_t> audio;  // the current utterance, while !cmn_adapted
+    std::vector<double> energies;  // dB per 10 ms frame of the current utterance
+    std::vector<int16_t> frame_rest;  // < one frame, not yet in energies
 };
 
 namespace {
@@ -375,6 +377,20 @@ double Recognizer::confidence_of(double d) const
     return 1.0 / (1.0 + std::exp(-(d - config_.confidence_offset) / config_.confidence_scale));
 }
 
+double Recognizer::confidence_of(const Features& f) const
+{
+    const double z = (f.score_per_frame - config_.confidence_offset) / config_.confidence_scale +
+                     config_.weight_min_word * f.min_word + config_.weight_word_mean * f.word_mean +
+                     config_.weight_filler * f.filler_excess +
+                     config_.weight_phones * (f.phone_ratio - 1.0);
+    return 1.0 / (1.0 + std::exp(-z));
+}
+
+double Recognizer::word_confidence_of(double score) const
+{
+    return 1.0 / (1.0 + std::exp(-(score - config_.word_offset) / config_.word_scale));
+}
+
 void Recognizer::begin()
 {
     if (impl_->in_utterance) {
@@ -385,6 +401,8 @@ void Recognizer::begin()
     ps_start_utt(impl_->phones.get());
     impl_->in_utterance = true;
     impl_->samples = 0;
+    impl_->energies.clear();
+    impl_->frame_rest.clear();
 }
 
 void Recognizer::feed(const int16_t* samples, size_t count)
@@ -395,6 +413,18 @@ void Recognizer::feed(const int16_t* samples, size_t count)
     ps_process_raw(impl_->grammar.get(), samples, count, FALSE, FALSE);
     ps_process_raw(impl_->phones.get(), samples, count, FALSE, FALSE);
     impl_->samples += static_cast<int64_t>(count);
+    auto& rest = impl_->frame_rest;
+    for (size_t i = 0; i < count; ++i) {
+        rest.push_back(samples[i]);
+        if (rest.size() == static_cast<size_t>(kSamplesPerFrame)) {
+            double sum = 0;
+            for (int16_t v : rest) {
+                sum += static_cast<double>(v) * v;
+            }
+            impl_->energies.push_back(10.0 * std::log10(sum / kSamplesPerFrame + 1.0));
+            rest.clear();
+        }
+    }
     if (!impl_->cmn_adapted) {
         impl_->audio.insert(impl_->audio.end(), samples, samples + count);
     }
@@ -441,32 +471,87 @@ Decoded Recognizer::end()
     constexpr double kSenscrScale = 1024.0;
     out.grammar_score = kSenscrScale * logmath_log_to_ln(ps_get_logmath(g), gscore);
     out.phone_score = kSenscrScale * logmath_log_to_ln(ps_get_logmath(p), pscore);
-    std::vector<std::string> texts;
-    if (hyp != nullptr) {
-        // PocketSphinx numbers segment frames across utterances (with an offset that is
-        // not the sum of their frame counts); the best path covers the whole utterance,
-        // so its first segment starts at the utterance's frame 0.
+    // Segments of both paths: frames (utterance-relative) and acoustic scores in nat.
+    struct Seg {
+        std::string word;
+        int sf = 0, ef = 0;  // inclusive
+        double ascr = 0;
+    };
+    const auto segments = [&](ps_decoder_t* ps) {
+        std::vector<Seg> segs;
         int base = -1;
-        for (ps_seg_t* seg = ps_seg_iter(g); seg != nullptr; seg = ps_seg_next(seg)) {
+        for (ps_seg_t* seg = ps_seg_iter(ps); seg != nullptr; seg = ps_seg_next(seg)) {
+            Seg x;
+            ps_seg_frames(seg, &x.sf, &x.ef);
+            // PocketSphinx numbers segment frames across utterances (with an offset that
+            // is not the sum of their frame counts); the best path covers the whole
+            // utterance, so its first segment starts at the utterance's frame 0.
             if (base < 0) {
-                int ef = 0;
-                ps_seg_frames(seg, &base, &ef);
+                base = x.sf;
             }
-            const std::string word = ps_seg_word(seg);
-            if (word.empty() || word.front() == '<' || word.front() == '[' || word == "(NULL)") {
-                continue;  // <s>, </s>, <sil>, [NOISE] ...
+            x.sf -= base;
+            x.ef -= base;
+            int32 ascr = 0, lscr = 0, lback = 0;
+            ps_seg_prob(seg, &ascr, &lscr, &lback);
+            x.ascr = kSenscrScale * logmath_log_to_ln(ps_get_logmath(ps), ascr);
+            const char* w = ps_seg_word(seg);
+            x.word = w != nullptr ? w : "";
+            segs.push_back(std::move(x));
+        }
+        return segs;
+    };
+    std::vector<Seg> gsegs, psegs;
+    if (hyp != nullptr) {
+        gsegs = segments(g);
+        psegs = segments(p);
+    }
+    const auto is_filler_word = [](const std::string& w) {
+        return w.empty() || w.front() == '<' || w.front() == '[' || w == "(NULL)";  // <s>, <sil>, [NOISE] ...
+    };
+    const auto is_nonspeech_phone = [](const std::string& ph) { return ph == "SIL" || (!ph.empty() && ph.front() == '+'); };
+    // The phone loop's acoustic score over frames [sf, ef], its segments prorated by overlap.
+    const auto phone_score_over = [&](int sf, int ef) {
+        double sum = 0;
+        for (const auto& ph : psegs) {
+            const int a = std::max(sf, ph.sf), b = std::min(ef, ph.ef);
+            if (a <= b) {
+                sum += ph.ascr * (b - a + 1) / (ph.ef - ph.sf + 1);
             }
-            int sf = 0, ef = 0;
-            ps_seg_frames(seg, &sf, &ef);
-            sf -= base;
-            ef -= base;
-            std::string text = word;
-            if (auto paren = text.find('('); paren != std::string::npos) {
-                text.erase(paren);  // alternate pronunciation "word(2)"
+        }
+        return sum;
+    };
+    std::vector<std::string> texts;
+    int grammar_nonword_frames = 0, grammar_phones = 0;
+    for (const auto& seg : gsegs) {
+        if (is_filler_word(seg.word)) {
+            grammar_nonword_frames += seg.ef - seg.sf + 1;
+            continue;
+        }
+        std::string text = seg.word;
+        if (auto paren = text.find('('); paren != std::string::npos) {
+            text.erase(paren);  // alternate pronunciation "word(2)"
+        }
+        if (char* pron = ps_lookup_word(g, seg.word.c_str()); pron != nullptr) {
+            std::istringstream phones(pron);
+            for (std::string ph; phones >> ph;) {
+                ++grammar_phones;
             }
-            out.words.push_back({text, static_cast<int64_t>(sf) * kSamplesPerFrame,
-                                 static_cast<int64_t>(ef + 1) * kSamplesPerFrame});
-            texts.push_back(text);
+            ckd_free(pron);
+        }
+        WordSpan w{text, static_cast<int64_t>(seg.sf) * kSamplesPerFrame,
+                   static_cast<int64_t>(seg.ef + 1) * kSamplesPerFrame, 0, 0};
+        const int n = seg.ef - seg.sf + 1;
+        w.score_per_frame = n > 0 ? (seg.ascr - phone_score_over(seg.sf, seg.ef)) / n : 0;
+        w.confidence = word_confidence_of(w.score_per_frame);
+        out.words.push_back(w);
+        texts.push_back(text);
+    }
+    int loop_nonspeech_frames = 0, loop_phones = 0;
+    for (const auto& seg : psegs) {
+        if (is_nonspeech_phone(seg.word)) {
+            loop_nonspeech_frames += seg.ef - seg.sf + 1;
+        } else {
+            ++loop_phones;
         }
     }
     for (const auto& t : texts) {
@@ -475,7 +560,26 @@ Decoded Recognizer::end()
     out.parse = parse(texts);
     if (out.frames > 0 && hyp != nullptr) {
         out.score_per_frame = (out.grammar_score - out.phone_score) / out.frames;
-        out.confidence = confidence_of(out.score_per_frame);
+        Features& f = out.features;
+        f.score_per_frame = out.score_per_frame;
+        f.min_word = 0;
+        double weighted = 0;
+        int64_t word_samples = 0;
+        for (size_t i = 0; i < out.words.size(); ++i) {
+            const auto& w = out.words[i];
+            f.min_word = i == 0 ? w.score_per_frame : std::min(f.min_word, w.score_per_frame);
+            weighted += w.score_per_frame * static_cast<double>(w.end_sample - w.start_sample);
+            word_samples += w.end_sample - w.start_sample;
+        }
+        f.word_mean = word_samples > 0 ? weighted / static_cast<double>(word_samples) : 0;
+        f.filler_excess = static_cast<double>(grammar_nonword_frames - loop_nonspeech_frames) / out.frames;
+        f.phone_ratio = static_cast<double>(grammar_phones) / std::max(1, loop_phones);
+        if (!impl_->energies.empty()) {
+            std::vector<double> e = impl_->energies;
+            std::sort(e.begin(), e.end());
+            f.snr_db = e[e.size() * 9 / 10] - e[e.size() / 10];
+        }
+        out.confidence = confidence_of(f);
     }
     out.accepted = !out.words.empty() && out.confidence >= config_.confidence_threshold;
     return out;

@@ -162,11 +162,13 @@ Utterance StreamRecognizer::close_utterance(int64_t last_loud_end_sample)
     u.start_ns = time_of(u.start_sample);
     u.end_ns = time_of(u.end_sample);
     for (const auto& w : d.words) {
-        u.words.push_back({w.text, time_of(utt_origin_ + w.start_sample), time_of(utt_origin_ + w.end_sample)});
+        u.words.push_back(
+            {w.text, time_of(utt_origin_ + w.start_sample), time_of(utt_origin_ + w.end_sample), w.confidence});
     }
     u.text = d.text;
     u.parse = d.parse;
     u.score_per_frame = d.score_per_frame;
+    u.features = d.features;
     u.confidence = d.confidence;
     u.accepted = d.accepted;
     return u;

@@ -11,7 +11,15 @@
 // rate of non-commands, real-time factor (decode CPU / audio), and delay from the true end
 // of speech to the event (audio time until the VAD closes plus the compute of that push),
 // median and p90.
+//
+// Rejection: every utterance's confidence features (Recognizer Features) are kept. A
+// logistic regression on them (class-balanced, Newton's method) is fitted on the training
+// split: the even-numbered command and non-command sentences, every voice and condition.
+// FA/FR are reported on the held-out odd-numbered sentences, for the configured model
+// (RecognizerConfig defaults, or --config-free flags) and for the model fitted here; the
+// fitted coefficients are printed in config form (confidence.offset/scale/weight_*).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -128,12 +136,104 @@ std::vector<double> noise(size_t n, bool pink, double speech_power, double snr_d
 struct Item {
     std::string ref;
     bool command;
+    bool train;                  // even-numbered sentence: training split
     std::vector<int16_t> clean;  // trimmed to its loud span
 };
+
+// One decoded item, for fitting and evaluating a rejection model afterwards.
+struct Record {
+    std::string table_key;
+    std::string ref;
+    bool command = false;
+    bool train = false;
+    std::vector<std::pair<Features, std::string>> utterances;  // features, text
+};
+
+constexpr int kNumFeatures = 6;  // 1, d, min_word, word_mean, filler_excess, phone_ratio - 1
+std::array<double, kNumFeatures> feature_vector(const Features& f)
+{
+    return {1.0, f.score_per_frame, f.min_word, f.word_mean, f.filler_excess, f.phone_ratio - 1.0};
+}
+
+double logistic(double z) { return 1.0 / (1.0 + std::exp(-z)); }
+
+// Class-balanced L2-regularised logistic regression by Newton's method.
+std::array<double, kNumFeatures> fit_logistic(const std::vector<std::array<double, kNumFeatures>>& x,
+                                              const std::vector<int>& y)
+{
+    std::array<double, kNumFeatures> b{};
+    double n_pos = 0, n_neg = 0;
+    for (int v : y) {
+        (v ? n_pos : n_neg) += 1;
+    }
+    if (n_pos == 0 || n_neg == 0) {
+        return b;
+    }
+    const double w_pos = 0.5 * static_cast<double>(y.size()) / n_pos, w_neg = 0.5 * static_cast<double>(y.size()) / n_neg;
+    const double lambda = 1e-2;
+    for (int iter = 0; iter < 50; ++iter) {
+        double grad[kNumFeatures] = {}, hess[kNumFeatures][kNumFeatures] = {};
+        for (size_t i = 0; i < x.size(); ++i) {
+            double z = 0;
+            for (int k = 0; k < kNumFeatures; ++k) {
+                z += b[static_cast<size_t>(k)] * x[i][static_cast<size_t>(k)];
+            }
+            const double p = logistic(z), w = y[i] ? w_pos : w_neg;
+            for (int k = 0; k < kNumFeatures; ++k) {
+                grad[k] += w * (p - y[i]) * x[i][static_cast<size_t>(k)];
+                for (int l = 0; l < kNumFeatures; ++l) {
+                    hess[k][l] += w * p * (1 - p) * x[i][static_cast<size_t>(k)] * x[i][static_cast<size_t>(l)];
+                }
+            }
+        }
+        for (int k = 1; k < kNumFeatures; ++k) {
+            grad[k] += lambda * b[static_cast<size_t>(k)];
+            hess[k][k] += lambda;
+        }
+        hess[0][0] += 1e-9;
+        // Solve hess * step = grad (Gaussian elimination with partial pivoting).
+        double a[kNumFeatures][kNumFeatures + 1];
+        for (int k = 0; k < kNumFeatures; ++k) {
+            for (int l = 0; l < kNumFeatures; ++l) {
+                a[k][l] = hess[k][l];
+            }
+            a[k][kNumFeatures] = grad[k];
+        }
+        for (int c = 0; c < kNumFeatures; ++c) {
+            int piv = c;
+            for (int r = c + 1; r < kNumFeatures; ++r) {
+                if (std::abs(a[r][c]) > std::abs(a[piv][c])) {
+                    piv = r;
+                }
+            }
+            std::swap(a[c], a[piv]);
+            for (int r = 0; r < kNumFeatures; ++r) {
+                if (r != c && a[c][c] != 0) {
+                    const double m = a[r][c] / a[c][c];
+                    for (int l = c; l <= kNumFeatures; ++l) {
+                        a[r][l] -= m * a[c][l];
+                    }
+                }
+            }
+        }
+        double change = 0;
+        for (int k = 0; k < kNumFeatures; ++k) {
+            const double step = a[k][k] != 0 ? a[k][kNumFeatures] / a[k][k] : 0;
+            b[static_cast<size_t>(k)] -= step;
+            change = std::max(change, std::abs(step));
+        }
+        if (change < 1e-8) {
+            break;
+        }
+    }
+    return b;
+}
 
 struct Stats {
     int commands = 0, sentences_right = 0, false_rejects = 0;
     int non_commands = 0, false_accepts = 0;
+    // Held-out split (odd sentences): configured and fitted model.
+    int test_commands = 0, test_non = 0, test_fr = 0, test_fa = 0, fit_fr = 0, fit_fa = 0, fit_right = 0;
     size_t ref_words = 0, word_errors = 0;
     double audio_s = 0, cpu_s = 0;
     std::vector<double> delays_ms;
@@ -149,7 +249,8 @@ double percentile(std::vector<double> v, double q)
     return v[static_cast<size_t>(std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size())))];
 }
 
-void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::mt19937& rng, Stats& st, bool verbose)
+void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::mt19937& rng, Stats& st, bool verbose,
+              Record& record)
 {
     const std::vector<int16_t> lead(8000, 0), tail(16000, 0);
     std::vector<double> sig;
@@ -203,6 +304,14 @@ void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::m
             accepted += (accepted.empty() ? "" : " ") + u.text;
         }
         dmax = std::max(dmax, u.score_per_frame);
+        record.utterances.emplace_back(u.features, u.text);
+    }
+    record.ref = item.ref;
+    record.command = item.command;
+    record.train = item.train;
+    if (!item.train) {
+        (item.command ? st.test_commands : st.test_non) += 1;
+        (item.command ? st.test_fr : st.test_fa) += item.command ? accepted.empty() : !accepted.empty();
     }
     if (item.command) {
         ++st.commands;
@@ -218,8 +327,18 @@ void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::m
         st.d_non.push_back(dmax);
     }
     if (verbose) {
-        std::printf("  %-6s %-9s %-34s -> %-30s %s d=%.2f\n", item.command ? "cmd" : "non", cond.c_str(),
+        std::printf("  %-6s %-9s %-34s -> %-30s %s d=%.2f", item.command ? "cmd" : "non", cond.c_str(),
                     item.ref.c_str(), decoded.c_str(), accepted.empty() ? "rejected" : "accepted", dmax);
+        for (const auto& u : finals) {
+            std::printf(" [d=%.3f min_word=%.3f word_mean=%.3f filler=%.3f phones=%.3f snr=%.0f words=",
+                        u.features.score_per_frame, u.features.min_word, u.features.word_mean,
+                        u.features.filler_excess, u.features.phone_ratio, u.features.snr_db);
+            for (const auto& w : u.words) {
+                std::printf("%s:%.3f,", w.text.c_str(), w.confidence);
+            }
+            std::printf("]");
+        }
+        std::printf("\n");
     }
 }
 
@@ -231,14 +350,18 @@ int main(int argc, char** argv)
     bool quick = false, verbose = false;
     std::string grammar = std::string(PBI_SOURCE_DIR) + "/deploy/speech/commands.gram";
     std::string extra = std::string(PBI_SOURCE_DIR) + "/deploy/speech/extra.dict";
-    double offset = RecognizerConfig{}.confidence_offset;
-    cli.add_flag("--quick", quick, "two flite voices, 12 commands, 5 non-commands, clean and pink 20 dB");
+    RecognizerConfig rc;
+    cli.add_flag("--quick", quick, "one flite voice, 8 commands, 4 non-commands, clean and pink 20 dB (< 1 min)");
     cli.add_flag("--verbose", verbose, "one line per utterance");
     cli.add_option("--grammar", grammar, "JSGF grammar");
     cli.add_option("--extra-dictionary", extra, "extra pronunciations");
-    cli.add_option("--confidence-offset", offset, "nat/frame at confidence 0.5");
-    double phone_beam = RecognizerConfig{}.phone_beam;
-    cli.add_option("--phone-beam", phone_beam, "beam of the phone loop");
+    cli.add_option("--confidence-offset", rc.confidence_offset, "nat/frame at confidence 0.5 (other features neutral)");
+    cli.add_option("--confidence-scale", rc.confidence_scale, "nat/frame");
+    cli.add_option("--weight-min-word", rc.weight_min_word, "logit per nat/frame of the lowest word score");
+    cli.add_option("--weight-word-mean", rc.weight_word_mean, "logit per nat/frame of the mean word score");
+    cli.add_option("--weight-filler", rc.weight_filler, "logit per unit of filler excess");
+    cli.add_option("--weight-phones", rc.weight_phones, "logit per unit of phone ratio - 1");
+    cli.add_option("--phone-beam", rc.phone_beam, "beam of the phone loop");
     std::string voices_opt, conds_opt;
     size_t n_cmd_opt = 0, n_non_opt = 0;
     cli.add_option("--voices", voices_opt, "comma list, e.g. slt,rms,espeak:en-us (overrides the run's)");
@@ -255,21 +378,18 @@ int main(int argc, char** argv)
         return out;
     };
 
-    RecognizerConfig rc;
     rc.grammar = grammar;
     rc.extra_dictionary = extra;
-    rc.confidence_offset = offset;
-    rc.phone_beam = phone_beam;
     Recognizer rec(rc);
 
     std::vector<std::string> voices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en"};
     std::vector<std::string> conds = {"clean", "pink20", "pink10", "white20", "white10"};
     size_t n_cmd = kCommands.size(), n_non = kNonCommands.size();
     if (quick) {
-        voices = {"slt", "rms"};
+        voices = {"slt"};
         conds = {"clean", "pink20"};
-        n_cmd = 12;
-        n_non = 5;
+        n_cmd = 8;
+        n_non = 4;
     }
     if (!voices_opt.empty()) {
         voices = list(voices_opt);
@@ -281,13 +401,16 @@ int main(int argc, char** argv)
     n_non = n_non_opt > 0 ? std::min(n_non_opt, kNonCommands.size()) : n_non;
     std::mt19937 rng(20261213);
     std::map<std::string, Stats> table;  // "flite/clean", "espeak/pink20", ...
+    std::vector<Record> records;
     for (const auto& voice : voices) {
         std::vector<Item> items;
         for (size_t i = 0; i < n_cmd; ++i) {
-            items.push_back({kCommands[i * kCommands.size() / n_cmd], true, {}});
+            const size_t k = i * kCommands.size() / n_cmd;
+            items.push_back({kCommands[k], true, k % 2 == 0, {}});
         }
         for (size_t i = 0; i < n_non; ++i) {
-            items.push_back({kNonCommands[i], false, {}});
+            const size_t k = i;
+            items.push_back({kNonCommands[k], false, k % 2 == 0, {}});
         }
         for (auto& it : items) {
             const auto s = testing::synthesize(it.ref, voice);
@@ -298,7 +421,10 @@ int main(int argc, char** argv)
         for (const auto& cond : conds) {
             Stats voice_stats;
             for (const auto& it : items) {
-                run_item(rec, it, cond, rng, voice_stats, verbose);
+                Record r;
+                r.table_key = family + "_" + cond;
+                run_item(rec, it, cond, rng, voice_stats, verbose, r);
+                records.push_back(std::move(r));
             }
             auto& s = table[family + "_" + cond];
             s.commands += voice_stats.commands;
@@ -306,6 +432,10 @@ int main(int argc, char** argv)
             s.false_rejects += voice_stats.false_rejects;
             s.non_commands += voice_stats.non_commands;
             s.false_accepts += voice_stats.false_accepts;
+            s.test_commands += voice_stats.test_commands;
+            s.test_non += voice_stats.test_non;
+            s.test_fr += voice_stats.test_fr;
+            s.test_fa += voice_stats.test_fa;
             s.ref_words += voice_stats.ref_words;
             s.word_errors += voice_stats.word_errors;
             s.audio_s += voice_stats.audio_s;
@@ -316,6 +446,63 @@ int main(int argc, char** argv)
             std::fprintf(stderr, "done voice=%s cond=%s\n", voice.c_str(), cond.c_str());
         }
     }
+
+    // The rejection model fitted on the training split: an utterance should be accepted
+    // when it is a command recognised right, rejected otherwise (non-commands, and
+    // commands heard wrong or cut in two).
+    std::vector<std::array<double, kNumFeatures>> x;
+    std::vector<int> y;
+    for (const auto& r : records) {
+        for (const auto& [f, text] : r.utterances) {
+            if (r.train && !text.empty()) {
+                x.push_back(feature_vector(f));
+                y.push_back(r.command && text == r.ref ? 1 : 0);
+            }
+        }
+    }
+    const auto b = fit_logistic(x, y);
+    const auto fitted_accepts = [&](const Features& f, const std::string& text) {
+        if (text.empty()) {
+            return false;
+        }
+        double z = 0;
+        const auto v = feature_vector(f);
+        for (size_t k = 0; k < v.size(); ++k) {
+            z += b[k] * v[k];
+        }
+        return logistic(z) >= 0.5;
+    };
+    for (const auto& r : records) {
+        if (r.train) {
+            continue;
+        }
+        std::string accepted;
+        for (const auto& [f, text] : r.utterances) {
+            if (fitted_accepts(f, text)) {
+                accepted += (accepted.empty() ? "" : " ") + text;
+            }
+        }
+        auto& s = table[r.table_key];
+        if (r.command) {
+            s.fit_fr += accepted.empty();
+            s.fit_right += accepted == r.ref;
+        } else {
+            s.fit_fa += !accepted.empty();
+        }
+    }
+    std::printf("rejection model fitted on the training split (%zu utterances), in config form:\n", x.size());
+    if (b[1] > 0) {
+        std::printf("  confidence: {offset: %.4f, scale: %.4f, weight_min_word: %.4f, weight_word_mean: %.4f, "
+                    "weight_filler: %.4f, weight_phones: %.4f, threshold: 0.5}\n",
+                    -b[0] / b[1], 1.0 / b[1], b[2], b[3], b[4], b[5]);
+    } else {
+        std::printf("  (the fitted weight of d is not positive: %.4f; no config form)\n", b[1]);
+    }
+    std::printf("configured: offset %.4f scale %.4f weight_min_word %.4f weight_word_mean %.4f weight_filler %.4f "
+                "weight_phones %.4f threshold %.2f\n",
+                rc.confidence_offset, rc.confidence_scale, rc.weight_min_word, rc.weight_word_mean, rc.weight_filler,
+                rc.weight_phones, rc.confidence_threshold);
+
     // The real recording.
     {
         const auto audio = read_audio_file("/usr/share/pocketsphinx/test/data/goforward.raw", AudioFormat::kRaw);
@@ -324,8 +511,11 @@ int main(int argc, char** argv)
                     d.text.c_str(), d.parse.c_str(), d.confidence, d.accepted ? "accepted" : "rejected");
         std::printf("BENCH speech_goforward_prefix_correct %d bool\n", d.text == "go forward" && d.accepted ? 1 : 0);
     }
-    std::printf("\n%-16s %6s %8s %8s %8s %8s %6s %9s %9s  %s\n", "condition", "cmds", "sent%", "word%", "FR%",
-                "FA%", "RTF", "delay50", "delay90", "d cmd p10 / non p90");
+    std::printf("\nconfigured model on every sentence; held-out (odd sentences): configured and fitted model\n");
+    std::printf("%-16s %5s %6s %6s %6s %6s %6s %6s %7s | %4s %6s %6s | %6s %6s\n", "condition", "cmds", "sent%",
+                "word%", "FR%", "FA%", "RTF", "dly50", "dly90", "test", "FR%", "FA%", "fitFR%", "fitFA%");
+    int all_tc = 0, all_tn = 0, all_fr = 0, all_fa = 0, all_ffr = 0, all_ffa = 0;
+    std::string lines;
     for (const auto& [name, s] : table) {
         const double sent = 100.0 * s.sentences_right / std::max(1, s.commands);
         const double word = 100.0 * (1.0 - static_cast<double>(s.word_errors) / std::max<size_t>(1, s.ref_words));
@@ -333,15 +523,41 @@ int main(int argc, char** argv)
         const double fa = 100.0 * s.false_accepts / std::max(1, s.non_commands);
         const double rtf = s.cpu_s / s.audio_s;
         const double d50 = percentile(s.delays_ms, 0.5), d90 = percentile(s.delays_ms, 0.9);
-        std::printf("%-16s %6d %8.1f %8.1f %8.1f %8.1f %6.3f %9.0f %9.0f  %.2f / %.2f\n", name.c_str(), s.commands,
-                    sent, word, fr, fa, rtf, d50, d90, percentile(s.d_cmd, 0.1), percentile(s.d_non, 0.9));
-        std::printf("BENCH speech_%s_sentence_accuracy %.1f %%\n", name.c_str(), sent);
-        std::printf("BENCH speech_%s_word_accuracy %.1f %%\n", name.c_str(), word);
-        std::printf("BENCH speech_%s_false_reject %.1f %%\n", name.c_str(), fr);
-        std::printf("BENCH speech_%s_false_accept %.1f %%\n", name.c_str(), fa);
-        std::printf("BENCH speech_%s_rtf %.3f x\n", name.c_str(), rtf);
-        std::printf("BENCH speech_%s_delay_median %.0f ms\n", name.c_str(), d50);
-        std::printf("BENCH speech_%s_delay_p90 %.0f ms\n", name.c_str(), d90);
+        const double tfr = 100.0 * s.test_fr / std::max(1, s.test_commands);
+        const double tfa = 100.0 * s.test_fa / std::max(1, s.test_non);
+        const double ffr = 100.0 * s.fit_fr / std::max(1, s.test_commands);
+        const double ffa = 100.0 * s.fit_fa / std::max(1, s.test_non);
+        all_tc += s.test_commands;
+        all_tn += s.test_non;
+        all_fr += s.test_fr;
+        all_fa += s.test_fa;
+        all_ffr += s.fit_fr;
+        all_ffa += s.fit_fa;
+        std::printf("%-16s %5d %6.1f %6.1f %6.1f %6.1f %6.3f %6.0f %7.0f | %4d %6.1f %6.1f | %6.1f %6.1f\n",
+                    name.c_str(), s.commands, sent, word, fr, fa, rtf, d50, d90, s.test_commands + s.test_non, tfr,
+                    tfa, ffr, ffa);
+        const auto bench = [&](const char* figure, double value, const char* unit, const char* fmt) {
+            char v[64];
+            std::snprintf(v, sizeof v, fmt, value);
+            lines += "BENCH speech_" + name + "_" + figure + " " + v + " " + unit + "\n";
+        };
+        bench("sentence_accuracy", sent, "%", "%.1f");
+        bench("word_accuracy", word, "%", "%.1f");
+        bench("false_reject", fr, "%", "%.1f");
+        bench("false_accept", fa, "%", "%.1f");
+        bench("heldout_false_reject", tfr, "%", "%.1f");
+        bench("heldout_false_accept", tfa, "%", "%.1f");
+        bench("fitted_heldout_false_reject", ffr, "%", "%.1f");
+        bench("fitted_heldout_false_accept", ffa, "%", "%.1f");
+        bench("rtf", rtf, "x", "%.3f");
+        bench("delay_median", d50, "ms", "%.0f");
+        bench("delay_p90", d90, "ms", "%.0f");
     }
+    std::printf("operating point, held-out, all conditions: configured FR %.1f %% FA %.1f %%; fitted FR %.1f %% FA %.1f %%\n\n",
+                100.0 * all_fr / std::max(1, all_tc), 100.0 * all_fa / std::max(1, all_tn),
+                100.0 * all_ffr / std::max(1, all_tc), 100.0 * all_ffa / std::max(1, all_tn));
+    std::fputs(lines.c_str(), stdout);
+    std::printf("BENCH speech_heldout_false_reject %.1f %%\nBENCH speech_heldout_false_accept %.1f %%\n",
+                100.0 * all_fr / std::max(1, all_tc), 100.0 * all_fa / std::max(1, all_tn));
     return 0;
 }

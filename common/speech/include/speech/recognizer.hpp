@@ -8,8 +8,28 @@
 //     d = (score(grammar path) - score(phone loop)) / frames        [natural log units]
 // is near zero when the grammar explains the audio about as well as unconstrained
 // phones, and strongly negative for speech outside the grammar. The confidence is the
-// logistic   1 / (1 + exp(-(d - confidence_offset) / confidence_scale))   and an
-// utterance is accepted when confidence >= confidence_threshold (all three in config).
+// logistic of
+//     z = (d - confidence_offset) / confidence_scale
+//         + w_min_word * min_word + w_word_mean * word_mean + w_filler * filler_excess
+//         + w_phones * (phone_ratio - 1)
+// and an utterance is accepted when confidence >= confidence_threshold (all in config;
+// with the three weights 0 it is the logistic of d alone). The other features:
+//   min_word      the lowest per-word score (below), nat/frame: a word forced onto speech
+//                 it does not fit, which the utterance average dilutes with silence;
+//   word_mean     the word scores' frame-weighted mean, nat/frame;
+//   filler_excess (frames the grammar path spends in silence/noise fillers - frames the
+//                 phone loop spends in SIL/noise phones) / frames: speech the grammar
+//                 could only explain as noise;
+//   phone_ratio   phones of the grammar words / speech phones of the phone loop.
+// pbi-bench-speech fits the weights (a logistic regression on a training split of its
+// corpus) and reports rejection on the held-out split.
+//
+// Per-word score: over each word's frames, (grammar acoustic score of the word - phone
+// loop acoustic score of the same frames, its phones prorated by overlap) / frames, both
+// without language scores; a word that fits its audio about as well as free phones
+// scores near 0 (pbi-bench-speech: -3..+1 for right words, flite, clean and pink 20 dB),
+// one forced onto other speech strongly negative (-4..-12). Its confidence is
+// the logistic  1 / (1 + exp(-(score - word_offset) / word_scale)).
 //
 // Words carry frame-accurate start/end (10 ms frames) as sample offsets from the start
 // of the utterance; StreamRecognizer (stream.hpp) turns them into system-clock times.
@@ -49,6 +69,13 @@ struct RecognizerConfig {
     double confidence_offset = 0.3;     // nat/frame at which confidence is 0.5 (pbi-bench-speech)
     double confidence_scale = 0.15;     // nat/frame, slope of the logistic
     double confidence_threshold = 0.5;  // accept at or above, 0..1
+    double weight_min_word = 0;         // per nat/frame of min_word
+    double weight_word_mean = 0;        // per nat/frame of word_mean
+    double weight_filler = 0;           // per unit of filler_excess
+    double weight_phones = 0;           // per unit of phone_ratio - 1
+    // Per-word confidence: logistic of the word score.
+    double word_offset = -3.5;          // nat/frame at which a word's confidence is 0.5
+    double word_scale = 0.5;            // nat/frame
     // PocketSphinx beams and weights (its defaults when 0).
     double grammar_lw = 0;              // language weight of grammar transitions
     double phone_insertion_penalty = 0;  // -pip of the phone loop
@@ -62,6 +89,18 @@ struct WordSpan {
     std::string text;
     int64_t start_sample = 0;  // first sample of the word's first frame
     int64_t end_sample = 0;    // one past the last sample of its last frame
+    double score_per_frame = 0;  // word score above, nat/frame
+    double confidence = 0;       // 0..1, logistic of score_per_frame
+};
+
+// The features of the utterance confidence (see the top of this file).
+struct Features {
+    double score_per_frame = 0;  // d
+    double min_word = 0;         // lowest word score, nat/frame (0 without words)
+    double word_mean = 0;        // frame-weighted mean word score, nat/frame (0 without words)
+    double filler_excess = 0;
+    double phone_ratio = 1;
+    double snr_db = 0;           // 90th - 10th percentile of frame energy, dB (not in the model)
 };
 
 struct Decoded {
@@ -72,6 +111,7 @@ struct Decoded {
     double grammar_score = 0;      // nat, best grammar path
     double phone_score = 0;        // nat, best phone-loop path
     double score_per_frame = 0;    // d above
+    Features features;
     double confidence = 0;         // 0..1
     bool accepted = false;         // confidence >= threshold and at least one word
 };
@@ -98,8 +138,12 @@ public:
     const std::vector<std::string>& vocabulary() const;
     // The parse of a word sequence, "" if no public rule (other than top_rule) accepts it.
     std::string parse(const std::vector<std::string>& words) const;
-    // Confidence of a per-frame score difference, per the config.
+    // Confidence of a per-frame score difference, per the config (other features neutral).
     double confidence_of(double score_per_frame) const;
+    // Confidence of a full feature set, per the config.
+    double confidence_of(const Features& f) const;
+    // Confidence of a word score, per the config.
+    double word_confidence_of(double word_score_per_frame) const;
 
     const RecognizerConfig& config() const { return config_; }
 

@@ -37,6 +37,7 @@ struct TimedWord {
     std::string text;
     int64_t start_ns = 0;
     int64_t end_ns = 0;
+    double confidence = 0;  // the word's own (Recognizer word score), 0..1
 };
 
 struct Utterance {
@@ -49,6 +50,7 @@ struct Utterance {
     std::string text;
     std::string parse;
     double score_per_frame = 0;
+    Features features;
     double confidence = 0;
     bool accepted = false;
 };
