@@ -1,0 +1,57 @@
+// Issue 15, faults (short form; `pbi bench faults` runs >= 10 trials per service): the
+// services of scenario 1 under pbi up with restart lines (fault_rig.hpp). One trial per
+// service, two for the arbiter: the program "one" runs, the service is SIGKILLed at a
+// random moment while the robot drives, pbi up restarts it, "one" is executed again and
+// completes, and the library file holds "one" exactly as saved. For arbiter kills the
+// robot must stand still; when the deadman stopped it, within pbi-robot's deadman
+// (deploy/robot.yaml: 1 s) plus a control tick and the delivery of the state (the bound
+// checked is loose, 2 s; the delays are printed). When the restarted arbiter's heartbeat
+// came first, the robot ends the dead arbiter's primitive (a finding, fault_rig.hpp).
+#include <unistd.h>
+
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "fault_rig.hpp"
+
+namespace pbi::testing {
+namespace {
+
+TEST(Faults, KilledServicesAreRestartedTheRobotStopsAndTheLibraryIsIntact)
+{
+    const std::string part = unique_partition();
+    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+    const auto dir = std::filesystem::temp_directory_path() / ("pbi-faults-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    faults::FaultRig rig(PBI_SOURCE_DIR, dir, 20);
+    const std::string error = rig.start();
+    ASSERT_EQ(error, "") << rig.log();
+    std::mt19937 rng(static_cast<unsigned>(::getpid()));
+    for (const std::string service : {"pbi-arbiter", "pbi-gesture", "pbi-speech", "pbi-interpret", "pbi-robot", "pbi-arbiter"}) {
+        const faults::Trial t = rig.run(service, rng);
+        std::printf("trial %s: killed %.2f s into the drive, stop delay %.3f s (deadman %d), recovery %.2f s (%d requests, "
+                    "stop needed %d), restarted %d, completed %d, library %d %s\n",
+                    service.c_str(), t.kill_after_s, t.stop_delay_s, t.deadman, t.recovery_s, t.attempts, t.needed_stop,
+                    t.restarted, t.completed, t.library_intact,
+                    t.error.c_str());
+        std::fflush(stdout);
+        EXPECT_EQ(t.error, "") << service << "\n" << rig.log();
+        if (service == "pbi-arbiter") {
+            EXPECT_GE(t.stop_delay_s, 0.0) << "the robot did not stop after the arbiter died";
+            // The deadman's bound holds when the deadman stopped it; otherwise the restarted
+            // arbiter's heartbeat came first and the robot ended the orphaned primitive.
+            if (t.deadman) {
+                EXPECT_LE(t.stop_delay_s, 2.0);
+            }
+        }
+        if (!t.error.empty()) break;
+    }
+    const auto unexpected = rig.unexpected_deaths();
+    for (const auto& d : unexpected) ADD_FAILURE() << "a death nobody injected: " << d;
+    rig.stop();
+    std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace pbi::testing
