@@ -15,6 +15,8 @@ ros2:
   namespace: ""            # e.g. /tb3_0 for a namespaced robot (multi-robot Nav2 / Gazebo)
   cmd_vel_topic: cmd_vel   # relative to the namespace; /absolute names ignore it
   odom_topic: odom
+  cmd_vel_stamped: false   # true: geometry_msgs/TwistStamped (ros2_control diff drive on Jazzy)
+  cmd_vel_frame: base_link # its header.frame_id
   cmd_vel_qos: reliable    # reliable (rmw default) meets reliable and best_effort readers
   odom_qos: best_effort    # best_effort (sensor data) meets reliable and best_effort writers
   odom_timeout: 0.5        # s of odometry silence while moving before it halts (FAILED)

@@ -69,6 +69,8 @@ std::unique_ptr<robot::Executor> make_ros2_executor(app::ConfigFile& file, const
     file.read("ros2.odom_topic", link.odom);
     link.cmd_vel_qos = read_qos(file, "ros2.cmd_vel_qos", link.cmd_vel_qos);
     link.odom_qos = read_qos(file, "ros2.odom_qos", link.odom_qos);
+    file.read("ros2.cmd_vel_stamped", link.cmd_vel_stamped);
+    file.read("ros2.cmd_vel_frame", link.cmd_vel_frame);
     robot::Ros2Params params = robot::read_ros2_params(file);
     double time_scale = 1.0;
     file.read("time_scale", time_scale);

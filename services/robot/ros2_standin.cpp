@@ -1,6 +1,6 @@
 // pbi-ros2-standin: a stand-in ROS 2 mobile robot, for trying and testing pbi-robot's
 // "ros2" kind without ROS. It behaves on the wire as a ROS 2 base driver does (e.g.
-// turtlebot3_node): subscribes geometry_msgs/msg/Twist on <ns>/cmd_vel and publishes
+// turtlebot3_node): subscribes geometry_msgs/msg/Twist (--stamped: TwistStamped) on <ns>/cmd_vel and publishes
 // nav_msgs/msg/Odometry on <ns>/odom (frame "odom", child "base_footprint") at --rate Hz,
 // with ROS 2's DDS topic and type names and QoS, in ROS domain --domain, no partition.
 // The robot is a unicycle that integrates the newest cmd_vel (clamped to its limits)
@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <iostream>
 #include <mutex>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -80,6 +81,7 @@ int main(int argc, char** argv)
     int domain = -1;
     std::string ns, odom_qos = "reliable", cmd_qos = "reliable";
     double rate = 30, max_linear = 0.22, max_angular = 2.84;
+    bool stamped = false;
     cli.add_option("--domain", domain, "ROS domain id (default ROS_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
     cli.add_option("--namespace", ns, "ROS namespace, e.g. /tb3_0 (default none)");
     cli.add_option("--rate", rate, "odometry rate, Hz")->check(CLI::Range(1.0, 1000.0));
@@ -87,6 +89,7 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({"reliable", "best_effort"}));
     cli.add_option("--cmd-vel-qos", cmd_qos, "cmd_vel reader: reliable or best_effort")
         ->check(CLI::IsMember({"reliable", "best_effort"}));
+    cli.add_flag("--stamped", stamped, "cmd_vel is geometry_msgs/TwistStamped (ros2_control's diff drive on Jazzy)");
     cli.add_option("--max-linear", max_linear, "m/s, |linear.x| limit")->check(CLI::PositiveNumber);
     cli.add_option("--max-angular", max_angular, "rad/s, |angular.z| limit")->check(CLI::PositiveNumber);
     CLI11_PARSE(cli, argc, argv);
@@ -101,18 +104,34 @@ int main(int argc, char** argv)
         std::mutex mutex;
         double v = 0, w = 0;  // guarded by mutex
         auto odom = bus::ros2::publisher<bus::ros2::Odometry>(participant, odom_topic, *bus::ros2::qos_from_name(odom_qos));
-        auto cmd = bus::ros2::subscriber<bus::ros2::Twist>(
-            participant, cmd_topic, *bus::ros2::qos_from_name(cmd_qos),
-            [&](const bus::ros2::Twist& t, const bus::SampleInfo& info) {
-                if (!info.valid_data || !std::isfinite(t.linear().x()) || !std::isfinite(t.angular().z())) {
-                    return;  // a base driver ignores what it cannot execute
-                }
-                std::lock_guard lock(mutex);
-                v = std::clamp(t.linear().x(), -max_linear, max_linear);
-                w = std::clamp(t.angular().z(), -max_angular, max_angular);
-            });
+        auto on_twist = [&](const bus::ros2::Twist& t) {
+            if (!std::isfinite(t.linear().x()) || !std::isfinite(t.angular().z())) {
+                return;  // a base driver ignores what it cannot execute
+            }
+            std::lock_guard lock(mutex);
+            v = std::clamp(t.linear().x(), -max_linear, max_linear);
+            w = std::clamp(t.angular().z(), -max_angular, max_angular);
+        };
+        const bus::Intent cmd_intent = *bus::ros2::qos_from_name(cmd_qos);
+        std::optional<bus::Subscriber<bus::ros2::Twist>> cmd;
+        std::optional<bus::Subscriber<bus::ros2::TwistStamped>> cmd_stamped;
+        if (stamped) {
+            cmd_stamped.emplace(bus::ros2::subscriber<bus::ros2::TwistStamped>(
+                participant, cmd_topic, cmd_intent, [&](const bus::ros2::TwistStamped& t, const bus::SampleInfo& info) {
+                    if (info.valid_data) {
+                        on_twist(t.twist());
+                    }
+                }));
+        } else {
+            cmd.emplace(bus::ros2::subscriber<bus::ros2::Twist>(
+                participant, cmd_topic, cmd_intent, [&](const bus::ros2::Twist& t, const bus::SampleInfo& info) {
+                    if (info.valid_data) {
+                        on_twist(t);
+                    }
+                }));
+        }
         std::cout << "READY " << odom_topic << ' ' << cmd_topic << " domain=" << domain << ' '
-                  << bus::Participant::vendor() << std::endl;
+                  << bus::Participant::vendor() << (stamped ? " TwistStamped" : " Twist") << std::endl;
 
         Unicycle u;
         const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate));

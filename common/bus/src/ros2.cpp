@@ -112,7 +112,11 @@ Ros2Link::Ros2Link(const LinkConfig& config)
       odom_topic_(dds_topic_name(config.ros_namespace, config.odom))
 {
     participant_ = std::make_unique<Participant>(ros2_bus_config(config.domain_id, config.participant_name));
-    cmd_vel_.emplace(publisher<Twist>(*participant_, cmd_vel_topic_, config.cmd_vel_qos));
+    if (config.cmd_vel_stamped) {
+        cmd_vel_stamped_.emplace(publisher<TwistStamped>(*participant_, cmd_vel_topic_, config.cmd_vel_qos));
+    } else {
+        cmd_vel_.emplace(publisher<Twist>(*participant_, cmd_vel_topic_, config.cmd_vel_qos));
+    }
     odom_.emplace(subscriber<Odometry>(*participant_, odom_topic_, config.odom_qos,
                                        [this](const Odometry& o, const SampleInfo& info) {
                                            if (!info.valid_data) {
@@ -131,8 +135,13 @@ Ros2Link::~Ros2Link()
 {
     odom_.reset();  // waits for a callback in flight
     // The last Twist (the zero of a halt) reaches the robot before the writer goes.
-    cmd_vel_->wait_for_acknowledgments(std::chrono::milliseconds(500));
+    if (cmd_vel_) {
+        cmd_vel_->wait_for_acknowledgments(std::chrono::milliseconds(500));
+    } else {
+        cmd_vel_stamped_->wait_for_acknowledgments(std::chrono::milliseconds(500));
+    }
     cmd_vel_.reset();
+    cmd_vel_stamped_.reset();
 }
 
 Status Ros2Link::send_velocity(double v, double w)
@@ -143,7 +152,21 @@ Status Ros2Link::send_velocity(double v, double w)
     return send(t);
 }
 
-Status Ros2Link::send(const Twist& twist) { return cmd_vel_->write(twist); }
+Status Ros2Link::send(const Twist& twist)
+{
+    if (cmd_vel_) {
+        return cmd_vel_->write(twist);
+    }
+    TwistStamped t;
+    const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
+    t.header().stamp().sec(static_cast<int32_t>(now / 1'000'000'000));
+    t.header().stamp().nanosec(static_cast<uint32_t>(now % 1'000'000'000));
+    t.header().frame_id(config_.cmd_vel_frame);
+    t.twist(twist);
+    return cmd_vel_stamped_->write(t);
+}
 
 std::optional<OdometrySample> Ros2Link::latest_odometry() const
 {
@@ -154,7 +177,7 @@ std::optional<OdometrySample> Ros2Link::latest_odometry() const
 std::string Ros2Link::describe() const
 {
     auto q = [](Intent i) { return qos_for(i).reliable ? "reliable" : "best effort"; };
-    return cmd_vel_topic_ + " (" + q(config_.cmd_vel_qos) + "), " + odom_topic_ + " (" + q(config_.odom_qos) +
+    return cmd_vel_topic_ + (config_.cmd_vel_stamped ? " TwistStamped" : "") + " (" + q(config_.cmd_vel_qos) + "), " + odom_topic_ + " (" + q(config_.odom_qos) +
            "), ROS domain " + std::to_string(config_.domain_id);
 }
 

@@ -80,10 +80,12 @@ protected:
         fs::remove_all(dir_, ec);
     }
 
-    void start_standin(const std::string& program = "pbi-ros2-standin")
+    void start_standin(const std::string& program = "pbi-ros2-standin", std::vector<std::string> extra = {})
     {
-        standin_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/" + program, "--namespace", ns_, "--domain", std::to_string(ros_domain()), "--rate", "30"});
+        std::vector<std::string> argv{bin_dir() + "/" + program, "--namespace", ns_, "--domain",
+                                      std::to_string(ros_domain()), "--rate", "30"};
+        argv.insert(argv.end(), extra.begin(), extra.end());
+        standin_ = std::make_unique<Process>(argv);
         const auto ready = standin_->wait_for_line("READY", 20s);
         ASSERT_TRUE(ready) << program << " did not start";
         EXPECT_NE(ready->find("rt" + ns_ + "/odom"), std::string::npos) << *ready;
@@ -349,6 +351,16 @@ TEST_F(Ros2Bridge, OdometrySilenceHaltsTheBridge)
     // The zero Twist sent on halt is reliable: the stand-in gets it once it runs again.
     EXPECT_TRUE(standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
         << "the stand-in kept driving after the halt";
+}
+
+// A base that takes TwistStamped on cmd_vel (ros2_control's diff drive on Jazzy) and
+// publishes odom best-effort.
+TEST_F(Ros2Bridge, StampedCmdVelAndBestEffortOdometry)
+{
+    std::ofstream(dir_ / "robot.yaml", std::ios::app) << "  cmd_vel_stamped: true\n";
+    start_standin("pbi-ros2-standin", {"--stamped", "--odom-qos", "best_effort"});
+    start_robot();
+    goto_reaches_its_point();
 }
 
 // The PBI deadman (no arbiter heartbeat) and pbi-robot's own exit both end in a zero Twist.

@@ -97,6 +97,27 @@ TEST(Ros2Wire, TwistBytesAreSixDoublesAfterTheHeader)
     EXPECT_EQ(lib, h.bytes) << "library:\n" << hex(lib) << "\nhand:\n" << hex(h.bytes);
 }
 
+TEST(Ros2Wire, TwistStampedBytesAreHeaderThenTwist)
+{
+    TwistStamped t;
+    t.header().stamp().sec(-5);
+    t.header().stamp().nanosec(999999999);
+    t.header().frame_id("base_link");
+    t.twist().linear().x(0.1);
+    t.twist().angular().z(-0.2);
+    HandCdr h;
+    h.put<int32_t>(-5);
+    h.put<uint32_t>(999999999);
+    h.put_string("base_link");  // 8: 4 + 10 bytes, ends at 22; the doubles start at 24
+    for (double d : {0.1, 0.0, 0.0, 0.0, 0.0, -0.2}) {
+        h.put(d);
+    }
+    ASSERT_EQ(h.body(), 72u);
+    const auto lib = library_bytes(t);
+    EXPECT_EQ(lib, h.bytes) << "library:\n" << hex(lib) << "\nhand:\n" << hex(h.bytes);
+    EXPECT_STREQ(type_ops<TwistStamped>().type_name, "geometry_msgs::msg::dds_::TwistStamped_");
+}
+
 Odometry sample_odometry()
 {
     Odometry o;
@@ -303,6 +324,41 @@ TEST(Ros2Link, SendsTwistAndKeepsTheNewestOdometryOnRos2Topics)
         },
         10s);
     EXPECT_TRUE(seen);
+}
+
+TEST(Ros2Link, StampedCmdVelSendsTwistStampedWithTheWallTime)
+{
+    const std::string ns = "/pbi_stamped_" + std::to_string(::getpid());
+    LinkConfig config;
+    config.ros_namespace = ns;
+    config.domain_id = ros_domain();
+    config.cmd_vel_stamped = true;
+    config.cmd_vel_frame = "base_footprint";
+    Ros2Link link(config);
+    Participant robot(ros2_bus_config(ros_domain(), "ros2-wire-test-robot"));
+    std::mutex m;
+    std::condition_variable cv;
+    std::optional<TwistStamped> got;
+    auto cmd = subscriber<TwistStamped>(robot, link.cmd_vel_topic(), Intent::kRos2Default,
+                                        [&](const TwistStamped& t, const SampleInfo&) {
+                                            std::lock_guard lock(m);
+                                            got = t;
+                                            cv.notify_all();
+                                        });
+    ASSERT_TRUE(cmd.wait_for_matched(1, 20s));
+    for (auto until = Clock::now() + 20s; link.cmd_vel_subscribers() < 1 && Clock::now() < until;) {
+        std::this_thread::sleep_for(10ms);
+    }
+    const int64_t before = std::chrono::duration_cast<std::chrono::seconds>(
+                               std::chrono::system_clock::now().time_since_epoch()).count();
+    ASSERT_TRUE(link.send_velocity(0.05, 0.25));
+    std::unique_lock lock(m);
+    ASSERT_TRUE(cv.wait_for(lock, 10s, [&] { return got.has_value(); }));
+    EXPECT_EQ(got->twist().linear().x(), 0.05);
+    EXPECT_EQ(got->twist().angular().z(), 0.25);
+    EXPECT_EQ(got->header().frame_id(), "base_footprint");
+    EXPECT_GE(got->header().stamp().sec(), before);
+    EXPECT_LE(got->header().stamp().sec(), before + 5);
 }
 
 // The QoS really is what the config says: a reliable odom reader never matches a robot

@@ -42,6 +42,10 @@ struct TypeName<geometry_msgs::msg::dds_::Twist_> {
     static constexpr const char* value = "geometry_msgs::msg::dds_::Twist_";
 };
 template <>
+struct TypeName<geometry_msgs::msg::dds_::TwistStamped_> {
+    static constexpr const char* value = "geometry_msgs::msg::dds_::TwistStamped_";
+};
+template <>
 struct TypeName<geometry_msgs::msg::dds_::Pose_> {
     static constexpr const char* value = "geometry_msgs::msg::dds_::Pose_";
 };
@@ -54,6 +58,7 @@ struct TypeName<nav_msgs::msg::dds_::Odometry_> {
 namespace pbi::bus::ros2 {
 
 using Twist = geometry_msgs::msg::dds_::Twist_;
+using TwistStamped = geometry_msgs::msg::dds_::TwistStamped_;
 using Odometry = nav_msgs::msg::dds_::Odometry_;
 
 // The DDS topic name rmw gives a ROS 2 topic: "rt" + namespace + "/" + name, e.g.
@@ -95,6 +100,10 @@ struct LinkConfig {
     // matches reliable and best-effort writers: these defaults meet any robot.
     Intent cmd_vel_qos = Intent::kRos2Default;
     Intent odom_qos = Intent::kRos2SensorData;
+    // cmd_vel as geometry_msgs/TwistStamped (ros2_control's diff drive since Jazzy), with
+    // header.stamp the wall time and header.frame_id `cmd_vel_frame`.
+    bool cmd_vel_stamped = false;
+    std::string cmd_vel_frame = "base_link";
     std::string participant_name = "pbi-robot";
 };
 
@@ -120,7 +129,7 @@ public:
     std::optional<OdometrySample> latest_odometry() const;
     uint64_t odometry_count() const { return count_.load(); }
 
-    std::size_t cmd_vel_subscribers() const { return cmd_vel_->matched(); }
+    std::size_t cmd_vel_subscribers() const { return cmd_vel_ ? cmd_vel_->matched() : cmd_vel_stamped_->matched(); }
     std::size_t odom_publishers() const { return odom_->matched(); }
     const std::string& cmd_vel_topic() const { return cmd_vel_topic_; }
     const std::string& odom_topic() const { return odom_topic_; }
@@ -134,7 +143,8 @@ private:
     std::string cmd_vel_topic_;
     std::string odom_topic_;
     std::unique_ptr<Participant> participant_;
-    std::optional<Publisher<Twist>> cmd_vel_;
+    std::optional<Publisher<Twist>> cmd_vel_;                // one of these two
+    std::optional<Publisher<TwistStamped>> cmd_vel_stamped_;
     mutable std::mutex mutex_;
     std::optional<OdometrySample> latest_;  // guarded by mutex_
     std::atomic<uint64_t> count_{0};
