@@ -3,7 +3,8 @@
 # and podman-compose: builds the image, starts the services, runs the simulated person
 # until the scenario ends, then checks the stored program and where the robot ended.
 # Not part of deploy/test.sh (the image build alone takes longer than CI allows); run as
-# root on Debian 12:  deploy/compose-test.sh
+# root on Debian 12:  deploy/compose-test.sh   (PBI_JOBS=1: the image build compiles with
+# one job, for a shared machine; default one per CPU)
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -26,7 +27,8 @@ if ! podman image exists docker.io/library/debian:bookworm; then
 fi
 echo "== building the image" >&2
 # The host's CA bundle, for npm behind a TLS-inspecting proxy (docker/Dockerfile).
-podman build --pull=never -v /etc/ssl/certs:/etc/ssl/host-certs:ro -t pbi -f docker/Dockerfile .
+podman build --pull=never -v /etc/ssl/certs:/etc/ssl/host-certs:ro --build-arg PBI_JOBS="${PBI_JOBS:-}" \
+  -t pbi -f docker/Dockerfile .
 
 trap 'compose down -v >/dev/null 2>&1 || true' EXIT
 echo "== starting the services and the simulated person" >&2
@@ -47,14 +49,18 @@ echo "== checking" >&2
 programs=$(compose run --rm interpret pbi program list --file /var/lib/pbi/programs.pb)
 echo "$programs"
 echo "$programs" | grep -q '^one ' || { echo "compose-test: no program 'one' stored" >&2; exit 1; }
+# Where the robot truly is (the simulation's ground truth), and where it believes it is.
+truth=$(compose run --rm robot pbi topic echo pbi/sim/truth -n 1 --timeout 20)
 state=$(compose run --rm robot pbi topic echo pbi/robot/state -n 1 --timeout 20)
-python3 - "$state" <<'PY'
+python3 - "$truth" "$state" <<'PY'
 import json, math, sys
 # podman-compose prints its own lines around the sample: take the JSON one.
-s = json.loads([l for l in sys.argv[1].splitlines() if l.startswith("{")][-1])
-x, y = s["pose"]["x"], s["pose"]["y"]
+def pose(text):
+    s = json.loads([l for l in text.splitlines() if l.startswith("{")][-1])
+    return s["pose"]["x"], s["pose"]["y"]
+(x, y), (bx, by) = pose(sys.argv[1]), pose(sys.argv[2])
 d = math.hypot(x - 3.2, y - 0.2)
-print(f"robot at {x:.2f} {y:.2f}, {d:.2f} m from the program's second point")
-sys.exit(0 if d < 0.35 else 1)
+print(f"robot truly at {x:.2f} {y:.2f}, {d:.2f} m from the program's second point; believes {bx:.2f} {by:.2f}")
+sys.exit(0 if d < 0.35 and math.hypot(x - bx, y - by) < 0.3 else 1)
 PY
 echo "compose-test: scenario 1 passed in containers" >&2

@@ -12,6 +12,9 @@ WORKDIR /src
 COPY deploy/debian-packages.txt deploy/install-deps.sh deploy/
 RUN deploy/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
+# Parallel compile jobs (empty: one per CPU), e.g. --build-arg PBI_JOBS=1 on a shared
+# machine; declared here so that the package layer above stays cached.
+ARG PBI_JOBS=
 # npm ci for the GUI's front end (the install script finds its package-lock.json), then the
 # services without tests or benchmarks. Behind a TLS-inspecting proxy, mount the host's CA
 # bundle for the build: `podman build -v /etc/ssl/certs:/etc/ssl/host-certs:ro ...`.
@@ -19,7 +22,7 @@ RUN if [ -f /etc/ssl/host-certs/ca-certificates.crt ]; then \
       export NODE_EXTRA_CA_CERTS=/etc/ssl/host-certs/ca-certificates.crt; fi && \
     deploy/install-deps.sh && \
     cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPBI_BUILD_TESTS=OFF >/dev/null && \
-    cmake --build /build -j "$(nproc)" && \
+    cmake --build /build -j "${PBI_JOBS:-$(nproc)}" && \
     docker/runtime-packages.sh /build/bin > /build/runtime-packages.txt
 
 FROM debian:bookworm AS runtime
