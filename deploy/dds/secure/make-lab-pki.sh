@@ -171,13 +171,13 @@ XML
         <propertiesPolicy>
           <properties>
             <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
-            <property><name>dds.sec.auth.builtin.PKI-DH.identity_ca</name><value>file:$DIR/ca.pem</value></property>
-            <property><name>dds.sec.auth.builtin.PKI-DH.identity_certificate</name><value>file:$DIR/$id.pem</value></property>
-            <property><name>dds.sec.auth.builtin.PKI-DH.private_key</name><value>file:$DIR/$id.key</value></property>
+            <property><name>dds.sec.auth.builtin.PKI-DH.identity_ca</name><value>file://$DIR/ca.pem</value></property>
+            <property><name>dds.sec.auth.builtin.PKI-DH.identity_certificate</name><value>file://$DIR/$id.pem</value></property>
+            <property><name>dds.sec.auth.builtin.PKI-DH.private_key</name><value>file://$DIR/$id.key</value></property>
             <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
-            <property><name>dds.sec.access.builtin.Access-Permissions.permissions_ca</name><value>file:$DIR/ca.pem</value></property>
-            <property><name>dds.sec.access.builtin.Access-Permissions.governance</name><value>file:$DIR/governance.p7s</value></property>
-            <property><name>dds.sec.access.builtin.Access-Permissions.permissions</name><value>file:$DIR/permissions-$id.p7s</value></property>
+            <property><name>dds.sec.access.builtin.Access-Permissions.permissions_ca</name><value>file://$DIR/ca.pem</value></property>
+            <property><name>dds.sec.access.builtin.Access-Permissions.governance</name><value>file://$DIR/governance.p7s</value></property>
+            <property><name>dds.sec.access.builtin.Access-Permissions.permissions</name><value>file://$DIR/permissions-$id.p7s</value></property>
             <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
           </properties>
         </propertiesPolicy>
