@@ -11,8 +11,12 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <pbi_idl/pbi_finite.hpp>
+#include <pbi_idl/pbi_reflect.hpp>
+
 #include "app/config.hpp"
 #include "app/log.hpp"
+#include "app/refusals.hpp"
 #include "app/shutdown.hpp"
 #include "arbitration/arbiter.hpp"
 #include "bus/bus.hpp"
@@ -123,8 +127,11 @@ int main(int argc, char** argv)
         arbiter_service::BusOutputs outputs(participant);
         arbiter_service::Inbox inbox;
         arbitration::Arbiter arbiter(cfg.arbiter, *policy, outputs);
-        auto push = [&inbox](const auto& sample, const bus::SampleInfo& info) {
-            if (info.valid_data) {
+        // A sample with a NaN or infinite field is refused here, counted and logged.
+        app::Refusals refusals;
+        auto push = [&inbox, &refusals](const auto& sample, const bus::SampleInfo& info) {
+            using T = std::decay_t<decltype(sample)>;
+            if (info.valid_data && !refusals.non_finite(msg::TypeName<T>::value, sample)) {
                 inbox.push(sample);
             }
         };
@@ -142,6 +149,9 @@ int main(int argc, char** argv)
             const int sig = run(stop, arbiter, inbox, static_cast<std::size_t>(cfg.batch_limit));
             arbiter.shutdown("shutdown: pbi-arbiter received signal " + std::to_string(sig), now_ns());
             spdlog::info("stopped signal={}", sig);
+            if (refusals.total() > 0) {
+                spdlog::warn("stopped refused={} (samples with a non-finite value)", refusals.total());
+            }
         } catch (const std::exception& e) {
             arbiter.shutdown(std::string("pbi-arbiter failed: ") + e.what(), now_ns());
             spdlog::error("failed reason=\"{}\"", e.what());

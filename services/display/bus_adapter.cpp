@@ -1,6 +1,9 @@
 #include "bus_adapter.hpp"
 
+#include <pbi_idl/pbi_finite.hpp>
 #include <spdlog/spdlog.h>
+
+#include "app/refusals.hpp"
 
 namespace pbi::display_service {
 
@@ -139,7 +142,9 @@ std::shared_ptr<void> subscribe(bus::Participant& p, const bus::Topic<T>& topic,
 {
     auto sub = p.subscriber(topic, [&worker, &core, handle, key, name = std::string(topic.name)](const T& s,
                                                                                             const bus::SampleInfo& info) {
-        if (!info.valid_data) {
+        // A sample with a NaN or infinite field never reaches the browsers: refused, counted.
+        static app::Refusals refusals;
+        if (!info.valid_data || refusals.non_finite(name, s)) {
             return;
         }
         auto job = [&core, handle, s] { (core.*handle)(s); };

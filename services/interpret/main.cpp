@@ -13,8 +13,12 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <pbi_idl/pbi_finite.hpp>
+#include <pbi_idl/pbi_reflect.hpp>
+
 #include "app/config.hpp"
 #include "app/log.hpp"
+#include "app/refusals.hpp"
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
 #include "bus_adapter.hpp"
@@ -206,8 +210,11 @@ int main(int argc, char** argv)
         if (auto* m = dynamic_cast<interpret_service::MonitorSeam*>(intention.get())) {
             m->restore();
         }
-        auto push = [&inbox](const auto& sample, const bus::SampleInfo& info) {
-            if (info.valid_data) {
+        // A sample with a NaN or infinite field is refused here, counted and logged.
+        app::Refusals refusals;
+        auto push = [&inbox, &refusals](const auto& sample, const bus::SampleInfo& info) {
+            using T = std::decay_t<decltype(sample)>;
+            if (info.valid_data && !refusals.non_finite(msg::TypeName<T>::value, sample)) {
                 inbox.push(sample);
             }
         };
@@ -238,6 +245,9 @@ int main(int argc, char** argv)
         try {
             const int sig = run(stop, service, inbox);
             spdlog::info("stopped signal={}", sig);
+            if (refusals.total() > 0) {
+                spdlog::warn("stopped refused={} (samples with a non-finite value)", refusals.total());
+            }
         } catch (const std::exception& e) {
             spdlog::error("failed reason={}", app::quoted(e.what()));
             code = 1;

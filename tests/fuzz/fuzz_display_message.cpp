@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include <pbi_idl/pbi_reflect.hpp>
+#include <pbi_idl/pbi_finite.hpp>
 
 #include "display.hpp"
 #include "web/hub.hpp"
@@ -13,12 +13,13 @@
 namespace {
 
 struct Sink : pbi::display::Outputs {
-    void task(const pbi::msg::TaskRequest& r) override { check(pbi::msg::to_json(r)); }
-    void program(const pbi::msg::ProgramCommand& c) override { check(pbi::msg::to_json(c)); }
-    void response(const pbi::msg::SuggestionResponse& r) override { check(pbi::msg::to_json(r)); }
-    // Every number sent on is finite (a non-finite double dumps as null).
-    static void check(const nlohmann::ordered_json& j) {
-        if (j.dump().find("null") != std::string::npos) {
+    void task(const pbi::msg::TaskRequest& r) override { check(r); }
+    void program(const pbi::msg::ProgramCommand& c) override { check(c); }
+    void response(const pbi::msg::SuggestionResponse& r) override { check(r); }
+    // Every number sent on is finite.
+    template <class T>
+    static void check(const T& sample) {
+        if (pbi::msg::first_non_finite(sample)) {
             __builtin_trap();
         }
     }

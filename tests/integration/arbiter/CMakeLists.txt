@@ -2,3 +2,7 @@
 pbi_test(arbiter_process_test SOURCES arbiter_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 180)
 add_dependencies(arbiter_process_test pbi-arbiter pbi-robot)
 target_compile_definitions(arbiter_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Issue 15: non-finite and absurd TaskRequests refused where they enter.
+pbi_test(refusal_process_test SOURCES refusal_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
+add_dependencies(refusal_process_test pbi-arbiter pbi-robot)
+target_compile_definitions(refusal_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
