@@ -65,7 +65,7 @@ protected:
         dir_ = fs::temp_directory_path() / ("pbi-ros2-test-" + std::to_string(::getpid()) + "-" + name);
         fs::create_directories(dir_);
         std::ofstream(dir_ / "robot.yaml") << "robot_id: other\nkind: ros2\nlog_level: warn\ndeadman_timeout: 1.0\n"
-                                              "ros2:\n  domain_id: " << ros_domain() << "\n  namespace: " << ns_ << "\n  odom_timeout: 0.5\n";
+                                              "ros2:\n  domain_id: " << ros_domain() << "\n  namespace: " << ns_ << "\n  odom_timeout: 1.0\n";
         const std::string part = unique_partition();
         env_ = {part};
         ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
