@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "speech/audio.hpp"
 #include "synth.hpp"
@@ -123,6 +126,84 @@ TEST_F(RecognizerTest, SpeechOutsideTheGrammarIsRejected)
         EXPECT_FALSE(d.accepted) << text << " heard as '" << d.text << "' confidence " << d.confidence;
         EXPECT_LT(d.score_per_frame, rec_->config().confidence_offset) << text;
     }
+}
+
+TEST_F(RecognizerTest, AWordReplacedByOtherSpeechOrNoiseGetsTheLowestWordConfidence)
+{
+    // "execute program seven" built word by word; then the same with "seven" replaced by
+    // "window" and by white noise of the word's length and level. The grammar needs a
+    // number there, so with "window" it forces one onto the replaced span ("one"); that
+    // word must score below every word decoded inside the clean spans, which stay
+    // confident. Noise may instead leave the grammar no complete path (no words): then
+    // no word claims the span, which is right too; a word that does must score lowest.
+    std::vector<int16_t> clean;
+    testing::append_silence(clean, 0.3);
+    const auto spans = testing::append_words(clean, {"execute", "program", "seven"}, "slt");
+    testing::append_silence(clean, 0.3);
+    const auto& hole = spans[2];
+    std::vector<int16_t> other = testing::synthesize("window", "slt");
+    const auto [oa, ob] = testing::loud_span(other);
+    std::vector<int16_t> by_word = clean, by_noise = clean;
+    double power = 0;
+    for (size_t i = hole.start; i < hole.end; ++i) {
+        power += static_cast<double>(clean[i]) * clean[i];
+        by_word[i] = oa + (i - hole.start) < ob ? other[oa + (i - hole.start)] : 0;
+    }
+    const double rms = std::sqrt(power / static_cast<double>(hole.end - hole.start));
+    std::mt19937 rng(7);
+    std::normal_distribution<double> g(0, rms);
+    for (size_t i = hole.start; i < hole.end; ++i) {
+        by_noise[i] = static_cast<int16_t>(std::clamp(std::lround(g(rng)), -32768L, 32767L));
+    }
+    const auto d = rec_->decode(clean);
+    ASSERT_EQ(d.text, "execute program seven");
+    for (const auto& w : d.words) {
+        EXPECT_GT(w.confidence, 0.5) << w.text << " score " << w.score_per_frame;
+    }
+    for (const auto* audio : {&by_word, &by_noise}) {
+        const auto r = rec_->decode(*audio);
+        double in_hole = 1.0, elsewhere = 1.0;
+        std::string report;
+        for (const auto& w : r.words) {
+            const auto mid = static_cast<size_t>((w.start_sample + w.end_sample) / 2);
+            const bool hit = mid >= hole.start && mid < hole.end;
+            (hit ? in_hole : elsewhere) = std::min(hit ? in_hole : elsewhere, w.confidence);
+            report += w.text + (hit ? "*" : "") + ":" + std::to_string(w.confidence) + " ";
+        }
+        if (audio == &by_word || in_hole < 1.0) {
+            EXPECT_LT(in_hole, elsewhere - 0.03) << (audio == &by_word ? "window: " : "noise: ") << report;
+        }
+        EXPECT_FALSE(r.accepted && in_hole > 0.99) << report;
+    }
+}
+
+TEST_F(RecognizerTest, A44kHzFileDecodesLikeIts16kHzOriginal)
+{
+    // sox (not our resampler) makes the 44.1 kHz WAV from a 16 kHz command; reading it
+    // resamples back to 16 kHz.
+    std::vector<int16_t> command;
+    testing::append_silence(command, 0.3);
+    testing::append_words(command, {"yellow", "robot", "go", "there"}, "slt");
+    testing::append_silence(command, 0.3);
+    const auto raw = (testing::scratch_dir() / "command16.raw").string();
+    const auto wav = (testing::scratch_dir() / "command44.wav").string();
+    testing::write_raw(raw, command);
+    const std::string cmd = "sox -t raw -r 16000 -e signed-integer -b 16 -c 1 " + raw + " -r 44100 " + wav;
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const auto original = rec_->decode(command);
+    EXPECT_EQ(original.text, "yellow robot go there");
+    const auto audio = read_audio_file(wav);
+    std::filesystem::remove(wav);
+    std::filesystem::remove(raw);
+    const auto resampled = rec_->decode(audio);
+    EXPECT_EQ(resampled.text, original.text);
+    EXPECT_EQ(resampled.accepted, original.accepted);
+    ASSERT_EQ(resampled.words.size(), original.words.size());
+    for (size_t i = 0; i < original.words.size(); ++i) {
+        EXPECT_NEAR(resampled.words[i].start_sample, original.words[i].start_sample, 3 * kSamplesPerFrame);
+        EXPECT_NEAR(resampled.words[i].end_sample, original.words[i].end_sample, 3 * kSamplesPerFrame);
+    }
+    EXPECT_NEAR(resampled.confidence, original.confidence, 0.1);
 }
 
 TEST_F(RecognizerTest, SilenceGivesNoAcceptedWords)
