@@ -141,12 +141,12 @@ TEST_F(SpeechProcess, AudioChunksOnTheTopicAreRecognizedWithTheirStamps)
     ASSERT_TRUE(mic.wait_for_matched(1, 30s)) << "pbi-speech never subscribed to pbi/audio";
     ASSERT_TRUE(events.wait_for_matched(1, 30s));
     const int64_t t0 = 1'800'000'000'000'000'000;  // the microphone's capture clock
-    // A wrong rate first: refused (logged), not decoded.
+    // A rate outside 8..192 kHz first: refused (logged), not decoded.
     msg::AudioChunk bad;
     bad.source_id("remote-mic");
-    bad.sample_rate_hz(44100);
+    bad.sample_rate_hz(4000);
     bad.channels(1);
-    bad.samples(std::vector<int16_t>(441, 0));
+    bad.samples(std::vector<int16_t>(400, 0));
     ASSERT_TRUE(mic.write(bad));
     // pbi/audio is best effort, newest wins: chunks go out at the microphone's pace (100 ms).
     const auto pace = std::chrono::steady_clock::now();
@@ -174,6 +174,82 @@ TEST_F(SpeechProcess, AudioChunksOnTheTopicAreRecognizedWithTheirStamps)
     }
     speech.signal(SIGTERM);
     EXPECT_EQ(speech.wait(10s), 0);
+}
+
+// A live microphone: a PulseAudio server of the test's own (a null sink, its monitor as
+// the microphone, a private socket), commands played into it with paplay, pbi-speech
+// recording from the monitor with --input pulse:DEVICE.
+TEST_F(SpeechProcess, PulseAudioMicrophoneHearsCommandsPlayedIntoIt)
+{
+    if (!fs::exists("/usr/bin/pulseaudio") || !fs::exists("/usr/bin/paplay")) {
+        GTEST_SKIP() << "pulseaudio or paplay is not installed (deploy/debian-packages.txt: pulseaudio, "
+                        "pulseaudio-utils)";
+    }
+    const fs::path rt = dir_ / "pulse";
+    fs::create_directories(rt);
+    const std::string socket = (rt / "native").string();
+    std::vector<std::string> env = env_;
+    for (const std::string& kv : {"HOME=" + rt.string(), "XDG_RUNTIME_DIR=" + rt.string(), "PULSE_SERVER=unix:" + socket}) {
+        env.push_back(kv);
+    }
+    Process server({"/usr/bin/pulseaudio", "--daemonize=no", "--exit-idle-time=-1", "-n", "--use-pid-file=no",
+                    "--disable-shm=yes", "-L", "module-null-sink sink_name=pbi_null rate=16000 channels=1", "-L",
+                    "module-native-protocol-unix auth-anonymous=1 socket=" + socket},
+                   env);
+    for (int i = 0; i < 100 && !fs::exists(socket); ++i) {
+        std::this_thread::sleep_for(100ms);
+    }
+    if (!fs::exists(socket)) {
+        GTEST_SKIP() << "the test's PulseAudio server did not start (no " << socket << " after 10 s)";
+    }
+    // Two commands in one file, 16 kHz mono raw, with their true spans.
+    std::vector<int16_t> audio;
+    std::vector<std::vector<st::Span>> truth;
+    st::append_silence(audio, 0.5);
+    for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"go", "there"}}) {
+        truth.push_back(st::append_words(audio, words, "slt"));
+        st::append_silence(audio, 1.0);
+    }
+    const std::string raw = (dir_ / "played.raw").string();
+    st::write_raw(raw, audio);
+
+    bus::Participant participant(bus::BusConfig::from_env("speech-test"));
+    auto events = participant.subscriber(bus::topics::kSpeech);
+    Process speech({bin_dir() + "/pbi-speech", "--config", (dir_ / "speech.yaml").string(), "--input",
+                    "pulse:pbi_null.monitor"},
+                   env);
+    ASSERT_TRUE(speech.wait_for_line("STREAM ", 30s)) << "pbi-speech did not start recording";
+    ASSERT_TRUE(events.wait_for_matched(1, 30s));
+    const auto now = [] {
+        return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count();
+    };
+    const int64_t before = now();
+    Process play({"/usr/bin/paplay", "--device=pbi_null", "--raw", "--format=s16le", "--rate=16000", "--channels=1",
+                  raw},
+                 env);
+    ASSERT_EQ(play.wait(30s), 0) << "paplay failed";
+    const int64_t after = now();
+    const std::vector<std::string> parses = {"program", "goto_deictic"};
+    for (size_t u = 0; u < truth.size(); ++u) {
+        auto e = events.wait_for_sample(20s);
+        ASSERT_TRUE(e) << "no SpeechEvent " << u;
+        EXPECT_TRUE(e->accepted()) << e->confidence();
+        EXPECT_EQ(e->parse(), parses[u]);
+        ASSERT_EQ(e->words().size(), truth[u].size());
+        for (size_t w = 0; w < truth[u].size(); ++w) {
+            EXPECT_EQ(e->words()[w].text(), truth[u][w].word);
+            EXPECT_GT(e->words()[w].confidence(), 0.5) << truth[u][w].word;
+            // On the system clock, while paplay was playing (its start and end bracket the
+            // audio; the recording latency is included in the stamps).
+            EXPECT_GT(e->words()[w].start_time(), before);
+            EXPECT_LT(e->words()[w].end_time(), after + 200'000'000);
+        }
+    }
+    speech.signal(SIGTERM);
+    EXPECT_EQ(speech.wait(10s), 0);
+    server.signal(SIGTERM);
+    server.wait(10s);
 }
 
 TEST_F(SpeechProcess, BadConfigurationExitsWithOneLineNamingTheProblem)
