@@ -107,9 +107,11 @@ int main(int argc, char** argv)
 {
     app::ShutdownSignal stop;
     CLI::App cli{"pbi-robot: the executor of one robot; runs its primitives from pbi/primitive/command"};
-    std::string config_path, robot_id, log_level;
+    std::string config_path, robot_id, kind, log_level;
     cli.add_option("--config", config_path, "YAML config file (e.g. deploy/robot.yaml); defaults without one");
     cli.add_option("--robot-id", robot_id, "robot id, the DDS key of its samples (overrides the config's robot_id)");
+    cli.add_option("--kind", kind,
+                   "executor kind: mobile-vacuum, arm, ros2 (overrides the config's kind; its keys come from the same file)");
     cli.add_option("--log-level", log_level, "trace, debug, info, warn or error (overrides the config)");
     CLI11_PARSE(cli, argc, argv);
 
@@ -121,6 +123,9 @@ int main(int argc, char** argv)
             config_path.empty() ? "." : std::filesystem::absolute(config_path).parent_path().string();
         file.read("robot_id", cfg.node.robot_id);
         file.read("kind", cfg.kind);
+        if (!kind.empty()) {
+            cfg.kind = kind;
+        }
         file.read("log_level", cfg.log_level);
         file.read("control_rate_hz", cfg.node.control_rate_hz, {.min = 20, .max = 1000});
         file.read("time_scale", cfg.node.time_scale, {.min = 0.01, .max = 1000});

@@ -1,3 +1,4 @@
 # pbi-robot in its own process, driven over DDS through every primitive.
 pbi_test(robot_process_test SOURCES robot_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
 add_dependencies(robot_process_test pbi-robot)
+target_compile_definitions(robot_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -382,5 +382,24 @@ TEST_F(RobotProcess, BadWorldFileIsRefusedWithItsLine)
     EXPECT_EQ(p.wait(20s), 2);
 }
 
+TEST_F(RobotProcess, KindFlagOverridesTheConfigAndUnknownKindsAreNamed)
+{
+    const std::string exe = bin_dir() + "/pbi-robot --config " + std::string(PBI_SOURCE_DIR);
+    Process unknown({"/bin/sh", "-c", exe + "/deploy/robot.yaml --kind hovercraft 2>&1"}, env_);
+    const auto line = unknown.read_line(20s);
+    ASSERT_TRUE(line);
+    EXPECT_NE(line->find("hovercraft"), std::string::npos) << *line;
+    EXPECT_NE(line->find("arm"), std::string::npos) << "names the known kinds: " << *line;
+    EXPECT_EQ(unknown.wait(20s), 2);
+
+    // The arm's factory reads the arm's keys: the Cye's config has none of them and its
+    // world key is not the arm's, so the override is really used.
+    Process arm({"/bin/sh", "-c", exe + "/deploy/robot.yaml --kind arm 2>&1"}, env_);
+    const auto refused = arm.read_line(20s);
+    ASSERT_TRUE(refused);
+    EXPECT_NE(refused->find("robot.yaml"), std::string::npos) << *refused;
+    EXPECT_EQ(arm.wait(20s), 2);
+}
+
 }  // namespace
 }  // namespace pbi::testing
