@@ -1,6 +1,7 @@
 #include "interpretation/semantics.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -61,6 +62,8 @@ std::string required(const Ctx& c, const XMLElement* e, const char* name)
     return v;
 }
 
+constexpr int kMaxPriority = 1000000;
+
 double number(const Ctx& c, const XMLElement* e, const char* name, double fallback)
 {
     const char* v = e->Attribute(name);
@@ -74,6 +77,17 @@ double number(const Ctx& c, const XMLElement* e, const char* name, double fallba
         c.fail(e, std::string(name) + ": expected a number, got \"" + v + "\"");
     }
     return d;
+}
+
+// A whole number in [lo, hi] (checked before the conversion: 1e70 is no int).
+int integer(const Ctx& c, const XMLElement* e, const char* name, int fallback, int lo, int hi)
+{
+    const double d = number(c, e, name, fallback);
+    if (!(d >= lo && d <= hi) || d != std::floor(d)) {
+        c.fail(e, std::string(name) + ": expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                      "], got \"" + (e->Attribute(name) ? e->Attribute(name) : "") + "\"");
+    }
+    return static_cast<int>(d);
 }
 
 std::vector<std::string> split(const std::string& s, char sep)
@@ -125,7 +139,7 @@ ParamSpec read_param(const Ctx& c, const XMLElement* e)
             c.fail(e, "<point> needs from=\"gesture\"");
         }
         p.gesture_param = required(c, e, "param");
-        p.index = static_cast<int>(number(c, e, "index", 0));
+        p.index = integer(c, e, "index", 0, 0, 15);
         if (p.index < 0 || p.index > 15) {
             c.fail(e, "<point> index " + std::to_string(p.index) + " is not 0..15");
         }
@@ -167,7 +181,7 @@ Semantics Semantics::parse(const std::string& xml, const std::string& origin)
         if (tag == "priorities") {
             only_attributes(c, e, {"high", "medium", "low"});
             for (const char* level : {"high", "medium", "low"}) {
-                s.levels_[level] = static_cast<int>(number(c, e, level, s.levels_[level]));
+                s.levels_[level] = integer(c, e, level, s.levels_[level], -kMaxPriority, kMaxPriority);
             }
             if (!(s.levels_["high"] > s.levels_["medium"] && s.levels_["medium"] > s.levels_["low"])) {
                 c.fail(e, "<priorities> must be high > medium > low");
@@ -275,9 +289,10 @@ Semantics Semantics::parse(const std::string& xml, const std::string& origin)
         }
         char* end = nullptr;
         const long v = std::strtol(r.priority_name.c_str(), &end, 10);
-        if (end == r.priority_name.c_str() || *end != '\0') {
+        if (end == r.priority_name.c_str() || *end != '\0' || v < -kMaxPriority || v > kMaxPriority) {
             throw SemanticsError(origin + ":" + std::to_string(r.line) + ": rule '" + r.name + "': priority \"" +
-                                 r.priority_name + "\" is not high, medium, low or a number");
+                                 r.priority_name + "\" is not high, medium, low or a number in [-" +
+                                 std::to_string(kMaxPriority) + ", " + std::to_string(kMaxPriority) + "]");
         }
         r.priority = static_cast<int>(v);
     }
