@@ -9,8 +9,19 @@ int run(const std::uint8_t* data, std::size_t size) {
     using pbi::interpretation::Semantics;
     try {
         const Semantics s = Semantics::parse(pbi::fuzz::text(data, size), "fuzz.xml");
+        // What is accepted is what the file says: priorities as written (none wrapped
+        // round an int), point indexes 0..15.
         for (const auto& r : s.rules()) {
-            (void)s.find(r.name);
+            if (s.find(r.name) == nullptr || r.priority < -1000000 || r.priority > 1000000) {
+                __builtin_trap();
+            }
+            for (const auto& call : r.calls) {
+                for (const auto& p : call.params) {
+                    if (p.index < 0 || p.index > 15) {
+                        __builtin_trap();
+                    }
+                }
+            }
         }
         for (const char* level : {"high", "medium", "low"}) {
             try {
