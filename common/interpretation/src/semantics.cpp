@@ -289,10 +289,14 @@ Semantics Semantics::parse(const std::string& xml, const std::string& origin)
         }
         char* end = nullptr;
         const long v = std::strtol(r.priority_name.c_str(), &end, 10);
-        if (end == r.priority_name.c_str() || *end != '\0' || v < -kMaxPriority || v > kMaxPriority) {
+        if (end == r.priority_name.c_str() || *end != '\0') {
             throw SemanticsError(origin + ":" + std::to_string(r.line) + ": rule '" + r.name + "': priority \"" +
-                                 r.priority_name + "\" is not high, medium, low or a number in [-" +
-                                 std::to_string(kMaxPriority) + ", " + std::to_string(kMaxPriority) + "]");
+                                 r.priority_name + "\" is not high, medium, low or a number");
+        }
+        if (v < -kMaxPriority || v > kMaxPriority) {
+            throw SemanticsError(origin + ":" + std::to_string(r.line) + ": rule '" + r.name + "': priority " +
+                                 r.priority_name + " is outside [-" + std::to_string(kMaxPriority) + ", " +
+                                 std::to_string(kMaxPriority) + "]");
         }
         r.priority = static_cast<int>(v);
     }
