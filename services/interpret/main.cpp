@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -32,6 +33,40 @@ using namespace pbi;
 namespace fs = std::filesystem;
 
 namespace {
+
+// Finite but impossible values of a sample (the non-finite ones are refused before this).
+template <class T>
+std::optional<std::string> absurd(const T&)
+{
+    return std::nullopt;
+}
+// Speech: word times that end before they start or lie more than a minute outside their
+// utterance, confidences outside [0, 1].
+std::optional<std::string> absurd(const msg::SpeechEvent& e)
+{
+    constexpr int64_t kSlack = 60'000'000'000;
+    if (e.end_time() < e.start_time()) {
+        return "end_time " + std::to_string(e.end_time()) + " before start_time " + std::to_string(e.start_time());
+    }
+    if (e.confidence() < 0 || e.confidence() > 1) {
+        return "confidence " + std::to_string(e.confidence()) + " outside [0, 1]";
+    }
+    for (std::size_t i = 0; i < e.words().size(); ++i) {
+        const auto& w = e.words()[i];
+        const std::string at = "words[" + std::to_string(i) + "]";
+        if (w.end_time() < w.start_time()) {
+            return at + ".end_time " + std::to_string(w.end_time()) + " before its start_time " + std::to_string(w.start_time());
+        }
+        if (w.start_time() < e.start_time() - kSlack || w.end_time() > e.end_time() + kSlack) {
+            return at + " times [" + std::to_string(w.start_time()) + ", " + std::to_string(w.end_time()) +
+                   "] far outside the utterance [" + std::to_string(e.start_time()) + ", " + std::to_string(e.end_time()) + "]";
+        }
+        if (w.confidence() < 0 || w.confidence() > 1) {
+            return at + ".confidence " + std::to_string(w.confidence()) + " outside [0, 1]";
+        }
+    }
+    return std::nullopt;
+}
 
 int64_t now_ns()
 {
@@ -214,7 +249,8 @@ int main(int argc, char** argv)
         app::Refusals refusals;
         auto push = [&inbox, &refusals](const auto& sample, const bus::SampleInfo& info) {
             using T = std::decay_t<decltype(sample)>;
-            if (info.valid_data && !refusals.non_finite(msg::TypeName<T>::value, sample)) {
+            if (info.valid_data && !refusals.non_finite(msg::TypeName<T>::value, sample) &&
+                !refusals.refuse(msg::TypeName<T>::value, absurd(sample))) {
                 inbox.push(sample);
             }
         };
