@@ -73,8 +73,9 @@ struct Trial {
 class FaultRig {
 public:
     // `source` is the source tree (deploy/ configs), `work` a fresh directory.
-    FaultRig(fs::path source, fs::path work, int max_restarts)
-        : source_(std::move(source)), work_(std::move(work)), max_restarts_(max_restarts)
+    // `env` ("K=V") goes to pbi up and so to every service (e.g. a DDS profile).
+    FaultRig(fs::path source, fs::path work, int max_restarts, std::vector<std::string> env = {})
+        : source_(std::move(source)), work_(std::move(work)), max_restarts_(max_restarts), env_(std::move(env))
     {
     }
     ~FaultRig() { stop(); }
@@ -126,7 +127,8 @@ public:
         up_ = std::make_unique<testing::Process>(std::vector<std::string>{
             "/bin/sh", "-c",
             "cd " + source_.string() + " && exec " + testing::bin_dir() + "/pbi up --max-restarts " +
-                std::to_string(max_restarts_) + " " + (work_ / "faults.launch").string() + " 2>&1"});
+                std::to_string(max_restarts_) + " " + (work_ / "faults.launch").string() + " 2>&1"},
+            env_);
         reader_ = std::thread([this] { read_up(); });
 
         if (!wait_ready(90s, false)) return "the services did not come up: " + readiness();
@@ -387,6 +389,7 @@ private:
 
     fs::path source_, work_, library_;
     int max_restarts_;
+    std::vector<std::string> env_;
     int trials_ = 0;
     std::string saved_, library_error_;
     std::unique_ptr<bus::Participant> participant_;

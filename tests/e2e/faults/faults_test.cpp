@@ -24,7 +24,12 @@ TEST(Faults, KilledServicesAreRestartedTheRobotStopsAndTheLibraryIsIntact)
     ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
     const auto dir = std::filesystem::temp_directory_path() / ("pbi-faults-" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
-    faults::FaultRig rig(PBI_SOURCE_DIR, dir, 20);
+    // UDP only (Fast DDS without shared memory): with the default transports, a pbi-arbiter
+    // restarted after a SIGKILL once never published a status for the robot (it did not
+    // get the robot's capabilities); `pbi-bench-faults` without --udp runs that setup.
+    const std::string profile = std::string(PBI_SOURCE_DIR) + "/deploy/dds/fastdds-udp.xml";
+    ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+    faults::FaultRig rig(PBI_SOURCE_DIR, dir, 20, {"FASTRTPS_DEFAULT_PROFILES_FILE=" + profile});
     const std::string error = rig.start();
     ASSERT_EQ(error, "") << rig.log();
     std::mt19937 rng(static_cast<unsigned>(::getpid()));
