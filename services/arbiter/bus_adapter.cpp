@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 
 namespace pbi::arbiter_service {
@@ -40,7 +42,36 @@ void BusOutputs::command(const msg::PrimitiveCommand& c)
 {
     check(command_.write(c), bus::topics::kPrimitiveCommand.name);
 }
-void BusOutputs::status(const msg::ArbitrationStatus& s) { check(status_.write(s), bus::topics::kTaskStatus.name); }
+void BusOutputs::status(const msg::ArbitrationStatus& s)
+{
+    Load load;
+    load.pending = s.suspended().size() + s.queued().size();
+    for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
+        for (const auto& t : *list) {
+            load.top = std::max<long>(load.top, t.priority());
+        }
+    }
+    load_[s.robot_id()] = load;
+    check(status_.write(s), bus::topics::kTaskStatus.name);
+}
+
+bool BusOutputs::admit(const msg::TaskRequest& r, std::size_t max_pending)
+{
+    if (max_pending == 0) return true;
+    if (r.action() != msg::TASK_EXECUTE && r.action() != msg::TASK_EXECUTE_PROGRAM) return true;
+    if (r.task() == "Stop") return true;
+    const auto it = load_.find(r.robot_id());
+    if (it == load_.end() || it->second.pending < max_pending || r.priority() > it->second.top) return true;
+    ++refused_;
+    const auto now = std::chrono::steady_clock::now();
+    if (refused_ == 1 || now - last_refusal_log_ >= std::chrono::seconds(1)) {
+        last_refusal_log_ = now;
+        spdlog::warn("overload robot_id={} request_id={} priority={} refused={} pending={} reason=\"{} or more suspended "
+                     "and queued tasks: requests not above priority {} (except Stop) are refused until they drain\"",
+                     r.robot_id(), r.request_id(), r.priority(), refused_, it->second.pending, max_pending, it->second.top);
+    }
+    return false;
+}
 void BusOutputs::program(const msg::Program& p)
 {
     msg::ProgramCommand c;

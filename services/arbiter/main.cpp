@@ -31,6 +31,8 @@ struct ServiceConfig {
     std::string policy;               // policy tree file; empty: the built-in tree
     std::string log_level = "info";
     long batch_limit = 256;           // inbound samples handled between status publications
+    long max_pending = 0;             // suspended + queued tasks per robot beyond which requests
+                                      // that would only queue are refused (BusOutputs::admit); 0: never
 };
 
 int64_t now_ns()
@@ -38,11 +40,14 @@ int64_t now_ns()
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-void handle(arbitration::Arbiter& a, arbiter_service::Inbound& item)
+void handle(arbitration::Arbiter& a, arbiter_service::BusOutputs& outputs, std::size_t max_pending,
+            arbiter_service::Inbound& item)
 {
     const int64_t now = now_ns();
     if (auto* q = std::get_if<msg::TaskRequest>(&item)) {
-        a.on_request(*q, now);
+        if (outputs.admit(*q, max_pending)) {
+            a.on_request(*q, now);
+        }
     } else if (auto* s = std::get_if<msg::PrimitiveStatus>(&item)) {
         a.on_primitive_status(*s, now);
     } else if (auto* c = std::get_if<msg::RobotCapabilities>(&item)) {
@@ -53,7 +58,8 @@ void handle(arbitration::Arbiter& a, arbiter_service::Inbound& item)
     }
 }
 
-int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_service::Inbox& inbox, std::size_t batch)
+int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_service::BusOutputs& outputs,
+        arbiter_service::Inbox& inbox, std::size_t batch, std::size_t max_pending)
 {
     pollfd fds[2] = {{stop.fd(), POLLIN, 0}, {inbox.fd(), POLLIN, 0}};
     int64_t next = now_ns();
@@ -68,7 +74,7 @@ int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_servic
         }
         if (fds[1].revents & POLLIN) {
             for (auto& item : inbox.drain(batch)) {
-                handle(arbiter, item);
+                handle(arbiter, outputs, max_pending, item);
             }
         }
         const int64_t now = now_ns();
@@ -105,6 +111,8 @@ int main(int argc, char** argv)
         file.read("status_list_limit", limit, {.min = 1, .max = 100000});
         cfg.arbiter.status_list_limit = static_cast<std::size_t>(limit);
         file.read("batch_limit", cfg.batch_limit, {.min = 1, .max = 1000000});
+        // The statuses list at most status_list_limit tasks: the count admit() sees.
+        file.read("max_pending", cfg.max_pending, {.min = 0, .max = static_cast<double>(cfg.arbiter.status_list_limit)});
         file.reject_unknown();
         if (!log_level.empty()) {
             cfg.log_level = log_level;
@@ -146,11 +154,16 @@ int main(int argc, char** argv)
         spdlog::info("active policy={} rules={} heartbeat_s={}", cfg.policy.empty() ? "builtin" : cfg.policy,
                      policy->rules().size(), cfg.arbiter.heartbeat_period);
         try {
-            const int sig = run(stop, arbiter, inbox, static_cast<std::size_t>(cfg.batch_limit));
+            const int sig = run(stop, arbiter, outputs, inbox, static_cast<std::size_t>(cfg.batch_limit),
+                                static_cast<std::size_t>(cfg.max_pending));
             arbiter.shutdown("shutdown: pbi-arbiter received signal " + std::to_string(sig), now_ns());
             spdlog::info("stopped signal={}", sig);
             if (refusals.total() > 0) {
                 spdlog::warn("stopped refused={} (samples with a non-finite value)", refusals.total());
+            }
+            if (outputs.refused() > 0) {
+                spdlog::warn("stopped overload refused={} (requests that would have queued behind max_pending={})",
+                             outputs.refused(), cfg.max_pending);
             }
         } catch (const std::exception& e) {
             arbiter.shutdown(std::string("pbi-arbiter failed: ") + e.what(), now_ns());
