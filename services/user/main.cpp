@@ -124,6 +124,11 @@ int main(int argc, char** argv)
     const std::string scratch = (std::filesystem::temp_directory_path() / ("pbi-user-" + std::to_string(::getpid()))).string();
     user::Voice voice(config.voice, scratch);
     for (const auto& s : steps) {  // render every utterance before the first sample
+        if (shutdown.wait_for(std::chrono::nanoseconds(0)) != 0) {  // a signal while rendering: stop
+            std::error_code ec;
+            std::filesystem::remove_all(scratch, ec);
+            return 0;
+        }
         if (s.speech.empty()) continue;
         if (auto said = voice.say(s.speech); !said) {
             std::cerr << "pbi-user: " << said.error().message() << "\n";
