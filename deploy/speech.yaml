@@ -7,11 +7,25 @@ model: /usr/share/pocketsphinx/model/en-us/en-us
 dictionary: /usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict
 phone_lm: /usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin
 phone_beam: 1.0e-20
-# confidence = logistic((grammar - phone loop score, nat/frame) - offset) / scale); accept >= threshold
+# Utterance confidence = logistic(z), accepted at >= threshold, with
+#   z = (d - offset) / scale + weight_min_word * min_word + weight_word_mean * word_mean
+#       + weight_filler * filler_excess + weight_phones * (phone_ratio - 1)
+# d: grammar - phone loop score, nat/frame; min_word / word_mean: the lowest / mean word
+# score (word acoustic score - phone loop's over its frames, nat/frame). Fitted by
+# pbi-bench-speech on a training split (common/speech/include/speech/recognizer.hpp).
 confidence:
-  offset: 0.3            # nat/frame; pbi-bench-speech: flite commands mostly >= 1, non-commands mostly <= 0.4
-  scale: 0.15
+  offset: -2.0233
+  scale: 0.6845
+  weight_min_word: 1.255
+  weight_word_mean: -0.168
+  weight_filler: 0
+  weight_phones: 0
   threshold: 0.5
+  # Per-word confidence (SpeechEvent words): logistic((word score - word_offset) / word_scale)
+  word_offset: -3.5
+  word_scale: 0.5
+resample: true             # other rates than 16 kHz (8-192 kHz): resample, or refuse naming the rate
+raw_rate: 16000            # Hz, of raw input (file or stdin; --rate overrides)
 vad:
   threshold_db: 12         # above the noise floor
   min_speech_db: 30
@@ -20,7 +34,7 @@ vad:
   preroll_s: 0.2
   max_utterance_s: 10
   partial_interval_s: 0.3
-input: topic               # a WAV/raw file, "-" (stdin) or "topic" (pbi/audio)
+input: topic               # a WAV/raw file, "-" (stdin), "topic" (pbi/audio) or "pulse[:DEVICE]" (microphone)
 format: auto
 realtime: false
 log_level: info

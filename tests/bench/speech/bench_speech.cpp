@@ -149,10 +149,12 @@ struct Record {
     std::vector<std::pair<Features, std::string>> utterances;  // features, text
 };
 
-constexpr int kNumFeatures = 6;  // 1, d, min_word, word_mean, filler_excess, phone_ratio - 1
+// The model form of the configured defaults: filler_excess and phone_ratio were measured
+// too and gave nothing on held-out sentences, so they are left out (weight 0).
+constexpr int kNumFeatures = 4;  // 1, d, min_word, word_mean
 std::array<double, kNumFeatures> feature_vector(const Features& f)
 {
-    return {1.0, f.score_per_frame, f.min_word, f.word_mean, f.filler_excess, f.phone_ratio - 1.0};
+    return {1.0, f.score_per_frame, f.min_word, f.word_mean};
 }
 
 double logistic(double z) { return 1.0 / (1.0 + std::exp(-z)); }
@@ -170,7 +172,7 @@ std::array<double, kNumFeatures> fit_logistic(const std::vector<std::array<doubl
         return b;
     }
     const double w_pos = 0.5 * static_cast<double>(y.size()) / n_pos, w_neg = 0.5 * static_cast<double>(y.size()) / n_neg;
-    const double lambda = 1e-2;
+    const double lambda = 1.0;
     for (int iter = 0; iter < 50; ++iter) {
         double grad[kNumFeatures] = {}, hess[kNumFeatures][kNumFeatures] = {};
         for (size_t i = 0; i < x.size(); ++i) {
@@ -493,8 +495,8 @@ int main(int argc, char** argv)
     std::printf("rejection model fitted on the training split (%zu utterances), in config form:\n", x.size());
     if (b[1] > 0) {
         std::printf("  confidence: {offset: %.4f, scale: %.4f, weight_min_word: %.4f, weight_word_mean: %.4f, "
-                    "weight_filler: %.4f, weight_phones: %.4f, threshold: 0.5}\n",
-                    -b[0] / b[1], 1.0 / b[1], b[2], b[3], b[4], b[5]);
+                    "threshold: 0.5}\n",
+                    -b[0] / b[1], 1.0 / b[1], b[2], b[3]);
     } else {
         std::printf("  (the fitted weight of d is not positive: %.4f; no config form)\n", b[1]);
     }

@@ -122,9 +122,10 @@ TEST_F(RecognizerTest, SpeechOutsideTheGrammarIsRejected)
         const auto d = rec_->decode(testing::synthesize(text, "slt"));
         // The grammar search always returns some command...
         EXPECT_FALSE(d.words.empty()) << text;
-        // ...but the phone loop explains the audio better, so it is not accepted.
+        // ...but the phone loop explains the audio (and some word) better, so it is not accepted.
         EXPECT_FALSE(d.accepted) << text << " heard as '" << d.text << "' confidence " << d.confidence;
-        EXPECT_LT(d.score_per_frame, rec_->config().confidence_offset) << text;
+        EXPECT_LT(d.confidence, rec_->config().confidence_threshold) << text;
+        EXPECT_LT(d.features.min_word, -3.0) << text << ": some word forced onto speech it does not fit";
     }
 }
 
@@ -185,6 +186,13 @@ TEST_F(RecognizerTest, A44kHzFileDecodesLikeIts16kHzOriginal)
     testing::append_silence(command, 0.3);
     testing::append_words(command, {"yellow", "robot", "go", "there"}, "slt");
     testing::append_silence(command, 0.3);
+    // A room's noise floor instead of digital silence, which the resampler's dither would
+    // turn into something else.
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0, 30);
+    for (auto& v : command) {
+        v = static_cast<int16_t>(std::clamp(std::lround(v + noise(rng)), -32768L, 32767L));
+    }
     const auto raw = (testing::scratch_dir() / "command16.raw").string();
     const auto wav = (testing::scratch_dir() / "command44.wav").string();
     testing::write_raw(raw, command);
@@ -272,6 +280,30 @@ TEST_F(RecognizerTest, ConfidenceIsTheConfiguredLogistic)
     // 1 / (1 + e^-1) = 0.7310585786
     EXPECT_NEAR(rec_->confidence_of(c.confidence_offset + c.confidence_scale), 0.7310585786, 1e-9);
     EXPECT_NEAR(rec_->confidence_of(c.confidence_offset - c.confidence_scale), 1 - 0.7310585786, 1e-9);
+}
+
+TEST(RecognizerConfidenceTest, FullModelIsTheLogisticOfTheWeightedFeatures)
+{
+    // By hand: z = (0.5 - 0) / 1 + 1 * -1 + 2 * 0.25 + 3 * 0.1 + 4 * (1.5 - 1) = 2.3;
+    // 1 / (1 + e^-2.3) = 0.908877. Word: (-2 - -3) / 0.5 = 2 -> 0.880797.
+    RecognizerConfig c = deploy_config();
+    c.confidence_offset = 0;
+    c.confidence_scale = 1;
+    c.weight_min_word = 1;
+    c.weight_word_mean = 2;
+    c.weight_filler = 3;
+    c.weight_phones = 4;
+    c.word_offset = -3;
+    c.word_scale = 0.5;
+    Recognizer r(c);
+    Features f;
+    f.score_per_frame = 0.5;
+    f.min_word = -1;
+    f.word_mean = 0.25;
+    f.filler_excess = 0.1;
+    f.phone_ratio = 1.5;
+    EXPECT_NEAR(r.confidence_of(f), 0.908877, 1e-6);
+    EXPECT_NEAR(r.word_confidence_of(-2), 0.880797, 1e-6);
 }
 
 TEST(RecognizerConfigTest, WordsMissingFromTheDictionaryAreNamed)

@@ -66,13 +66,15 @@ struct RecognizerConfig {
     std::string grammar;
     std::string top_rule = "command";
     // Confidence: logistic of the per-frame grammar-vs-phone-loop log score difference.
-    double confidence_offset = 0.3;     // nat/frame at which confidence is 0.5 (pbi-bench-speech)
-    double confidence_scale = 0.15;     // nat/frame, slope of the logistic
-    double confidence_threshold = 0.5;  // accept at or above, 0..1
-    double weight_min_word = 0;         // per nat/frame of min_word
-    double weight_word_mean = 0;        // per nat/frame of word_mean
-    double weight_filler = 0;           // per unit of filler_excess
-    double weight_phones = 0;           // per unit of phone_ratio - 1
+    // Fitted by pbi-bench-speech (voices slt, kal16, espeak en-us; clean, pink and white
+    // 20 dB; even-numbered sentences): logit = 2.956 + 1.461 d + 1.255 min_word - 0.168 word_mean.
+    double confidence_offset = -2.0233;  // nat/frame at which confidence is 0.5 (other terms 0)
+    double confidence_scale = 0.6845;    // nat/frame, slope of the logistic in d
+    double confidence_threshold = 0.5;   // accept at or above, 0..1
+    double weight_min_word = 1.255;      // per nat/frame of min_word
+    double weight_word_mean = -0.168;    // per nat/frame of word_mean
+    double weight_filler = 0;            // per unit of filler_excess (measured, no gain: 0)
+    double weight_phones = 0;            // per unit of phone_ratio - 1 (measured, no gain: 0)
     // Per-word confidence: logistic of the word score.
     double word_offset = -3.5;          // nat/frame at which a word's confidence is 0.5
     double word_scale = 0.5;            // nat/frame
