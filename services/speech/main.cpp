@@ -289,6 +289,7 @@ int main(int argc, char** argv)
         file.read("confidence.scale", r.confidence_scale, {.min = 1e-6, .max = 100});
         file.read("confidence.threshold", r.confidence_threshold, {.min = 0, .max = 1});
         file.read("confidence.weight_min_word", r.weight_min_word, {.min = -100, .max = 100});
+        file.read("confidence.weight_word_mean", r.weight_word_mean, {.min = -100, .max = 100});
         file.read("confidence.weight_filler", r.weight_filler, {.min = -100, .max = 100});
         file.read("confidence.weight_phones", r.weight_phones, {.min = -100, .max = 100});
         file.read("confidence.word_offset", r.word_offset, {.min = -100, .max = 100});
