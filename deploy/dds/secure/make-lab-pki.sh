@@ -206,6 +206,12 @@ XML
      Made by deploy/dds/secure/make-lab-pki.sh. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
+    <!-- Fixed RTPS ports (7400 + 250 x domain and up), as Fast DDS: firewall rules and
+         captures can name them; up to 100 participants per machine and domain. -->
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>100</MaxAutoParticipantIndex>
+    </Discovery>
     <Security>
       <Authentication>
         <Library path="$lib_auth" initFunction="init_authentication" finalizeFunction="finalize_authentication"/>

@@ -50,6 +50,10 @@ protected:
         }
         ASSERT_EQ(pki.wait(60s), std::optional<int>(0)) << "make-lab-pki.sh failed";
         std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\n";
+        std::ofstream(dir_ / "cyclone-plain.xml")
+            << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><Discovery>"
+               "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>100</MaxAutoParticipantIndex>"
+               "</Discovery></Domain></CycloneDDS>\n";
         std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 2\ndeadman_timeout: 1.0\nmap_period: 1\n"
                                               "log_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
         partition_ = unique_partition();
@@ -72,11 +76,12 @@ protected:
         return {partition_, domain_, "FASTRTPS_DEFAULT_PROFILES_FILE=" + (pki / "fastdds" / (id + ".xml")).string(),
                 "CYCLONEDDS_URI=file://" + (pki / "cyclone" / (id + ".xml")).string()};
     }
-    // No certificate: the vendor over UDP only, no security.
+    // No certificate: the vendor over UDP only, no security (fixed RTPS ports, as the
+    // secure profiles).
     std::vector<std::string> plain() const
     {
         return {partition_, domain_, "FASTRTPS_DEFAULT_PROFILES_FILE=" + kSource + "/deploy/dds/fastdds-udp.xml",
-                "CYCLONEDDS_URI=<CycloneDDS><Domain id=\"any\"/></CycloneDDS>"};
+                "CYCLONEDDS_URI=file://" + (dir_ / "cyclone-plain.xml").string()};
     }
 
     void start_robot(std::vector<std::string> env)
