@@ -44,6 +44,10 @@ protected:
         std::ofstream(dir_ / "robot.yaml") << "robot_id: cye\nworld: test.world\ntime_scale: 2\nlog_level: warn\n"
                                               "map:\n  extent: [-1.5, -2.5, 4.5, 2.5]\n";
         std::ofstream(dir_ / "display.yaml") << "address: 127.0.0.1\nport: 0\nrun_accepted: true\nlog_level: info\n";
+        if (name.find("Token") != std::string::npos) {  // the display has an access token
+            std::ofstream(dir_ / "display.token") << kToken << "\n";
+            std::ofstream(dir_ / "display.yaml", std::ios::app) << "access_token_file: " << (dir_ / "display.token").string() << "\n";
+        }
         const std::string part = unique_partition();
         env_ = {part};
         ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
@@ -102,12 +106,14 @@ protected:
         participant_.reset();
     }
 
-    void start_node(const std::string& scenario)
+    void start_node(const std::string& scenario, const std::string& token = "")
     {
         node_ = std::make_unique<Process>(
-            std::vector<std::string>{"/usr/bin/env", "node", std::string(PBI_DISPLAY_JS_DIR) + "/browser.js", url_, dir_.string(), scenario},
+            std::vector<std::string>{"/usr/bin/env", "node", std::string(PBI_DISPLAY_JS_DIR) + "/browser.js", url_, dir_.string(), scenario,
+                                     token},
             env_);
     }
+    static constexpr const char* kToken = "lab-token-0123456789abcdef";
 
     // The node script's next line starting with `prefix` (every line is echoed); fails the
     // test on FAIL or at the deadline.
@@ -307,6 +313,27 @@ TEST_F(Browser, TheIconicEditorSavesAProgram)
     }
     expect("LATE");  // a third browser, opened now, shows the robot, its map (and the program)
     expect("DONE");
+}
+
+TEST_F(Browser, WithAnAccessTokenOnlyTheBrowserThatHasItCommands)
+{
+    // Issue 15: browser a opened the page as /?token=..., b did not.
+    start_node("token", kToken);
+    expect("CLIENT a");
+    expect("CLIENT b");
+    expect("REFUSED");
+    expect("ARRIVED");
+    expect("DONE");
+    std::lock_guard lock(m_);
+    int gotos = 0;
+    for (const auto& q : requests_log_) {
+        EXPECT_EQ(q.request_id().find(clients_["b"]), std::string::npos) << "b commanded without the token: " << q.request_id();
+        if (q.task() == "Goto") {
+            ++gotos;
+            EXPECT_NE(q.request_id().find(clients_["a"]), std::string::npos) << q.request_id();
+        }
+    }
+    EXPECT_EQ(gotos, 1);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ const { chromium } = require('playwright-core');
 const path = require('path');
 const readline = require('readline');
 
-const [url, shots, scenario] = process.argv.slice(2);
+const [url, shots, scenario, token] = process.argv.slice(2);
 const T = 90000;
 const lines = [];
 let wake = null;
@@ -29,11 +29,11 @@ async function shot(page, name) {
   say('SHOT ' + p);
 }
 
-async function open(browser, name) {
+async function open(browser, name, query = '') {
   const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   const page = await ctx.newPage();
   page.on('pageerror', (e) => say('PAGEERROR ' + name + ' ' + e.message));
-  await page.goto(url);
+  await page.goto(url + query);
   await page.waitForFunction(() => document.body.dataset.client, null, { timeout: T });
   const id = await page.evaluate(() => document.body.dataset.client);
   say(`CLIENT ${name} ${id}`);
@@ -158,6 +158,21 @@ async function editorScenario(a, b, browser) {
   await shot(c, 'editor-c-late-joiner');
 }
 
+async function tokenScenario(a, b) {
+  // A was opened with the display's access token, B without: B's click is refused (its
+  // feed says why), A's runs, and B watches the robot arrive.
+  await a.waitForFunction(() => document.querySelector('#robots .robot[data-x]'), null, { timeout: T });
+  await b.waitForFunction(() => document.querySelector('#robots .robot[data-x]'), null, { timeout: T });
+  await clickWorld(b, 1.0, -0.5);
+  await b.waitForFunction(() => [...document.querySelectorAll('#feed li.bad')]
+    .some((li) => li.textContent.includes('no access token')), null, { timeout: T });
+  say('REFUSED');
+  await shot(b, 'token-b-refused');
+  await clickWorld(a, 1.2, 0.6);
+  await waitNear(b, 1.2, 0.6, 0.15);
+  say('ARRIVED');
+}
+
 (async () => {
   const browser = await chromium.launch({
     executablePath: '/usr/bin/chromium',
@@ -165,11 +180,12 @@ async function editorScenario(a, b, browser) {
            '--disable-sync', '--no-first-run', '--no-proxy-server', '--disable-dev-shm-usage'],
   });
   try {
-    const a = await open(browser, 'a');
+    const a = await open(browser, 'a', scenario === 'token' ? '?token=' + encodeURIComponent(token) : '');
     const b = await open(browser, 'b');
     if (scenario === 'move') await moveScenario(a, b);
     else if (scenario === 'suggestion') await suggestionScenario(a, b);
     else if (scenario === 'editor') await editorScenario(a, b, browser);
+    else if (scenario === 'token') await tokenScenario(a, b);
     else throw new Error('unknown scenario ' + scenario);
     say('DONE');
   } catch (e) {
