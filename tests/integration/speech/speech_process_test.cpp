@@ -252,6 +252,26 @@ TEST_F(SpeechProcess, PulseAudioMicrophoneHearsCommandsPlayedIntoIt)
     server.wait(10s);
 }
 
+TEST_F(SpeechProcess, DeployConfigDecodesA48kHzWavFile)
+{
+    // deploy/speech.yaml as shipped, a 48 kHz WAV made by sox from a 16 kHz command.
+    std::vector<int16_t> audio;
+    st::append_silence(audio, 0.4);
+    st::append_words(audio, {"yellow", "robot", "go", "there"}, "slt");
+    st::append_silence(audio, 0.6);
+    const std::string raw = (dir_ / "c16.raw").string(), wav = (dir_ / "c48.wav").string();
+    st::write_raw(raw, audio);
+    const std::string cmd = "sox -t raw -r 16000 -e signed-integer -b 16 -c 1 " + raw + " -r 48000 " + wav;
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    Process speech({bin_dir() + "/pbi-speech", "--config", std::string(PBI_SOURCE_DIR) + "/deploy/speech.yaml",
+                    "--input", wav, "--log-level", "warn"},
+                   env_);
+    auto line = speech.wait_for_line("EVENT ", 60s);
+    ASSERT_TRUE(line);
+    EXPECT_NE(line->find(" accepted goto_deictic yellow robot go there"), std::string::npos) << *line;
+    EXPECT_EQ(speech.wait(20s), 0);
+}
+
 TEST_F(SpeechProcess, BadConfigurationExitsWithOneLineNamingTheProblem)
 {
     std::ofstream(dir_ / "bad.yaml") << "grammar: /nonexistent.gram\nconfidence:\n  threshold: 2\n";
