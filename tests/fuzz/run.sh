@@ -46,10 +46,14 @@ for h in "${harnesses[@]}"; do
   mkdir -p "$corpus" "$art" "$(dirname "$log")" "$here/regressions/$h"
   rm -rf "$seeds"
   PBI_FUZZ_WRITE_SEEDS=$seeds "$exe" >/dev/null 2>&1
+  extra=()
+  case $h in
+    mcap) extra=(-max_len=16384) ;;  # small recordings mutate fast; the real one is truncated
+  esac
   start=$(date +%s)
   # shellcheck disable=SC2086
   "$exe" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
-    -artifact_prefix="$art/" ${PBI_FUZZ_ARGS:-} "$corpus" "$seeds" "$here/regressions/$h" >"$log" 2>&1
+    -artifact_prefix="$art/" "${extra[@]}" ${PBI_FUZZ_ARGS:-} "$corpus" "$seeds" "$here/regressions/$h" >"$log" 2>&1
   rc=$?
   secs=$(( $(date +%s) - start ))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
