@@ -176,6 +176,53 @@ TEST_F(SpeechProcess, AudioChunksOnTheTopicAreRecognizedWithTheirStamps)
     EXPECT_EQ(speech.wait(10s), 0);
 }
 
+TEST_F(SpeechProcess, AudioChunksAt48kHzAreResampledAndKeepTheirStamps)
+{
+    std::vector<int16_t> audio;
+    st::append_silence(audio, 0.5);
+    const auto truth = st::append_words(audio, {"vacuum", "on"}, "slt");
+    st::append_silence(audio, 1.0);
+    // The microphone delivers 48 kHz (sox makes it); the spans stay those of the 16 kHz audio.
+    const std::string raw16 = (dir_ / "m16.raw").string(), raw48 = (dir_ / "m48.raw").string();
+    st::write_raw(raw16, audio);
+    const std::string cmd = "sox -t raw -r 16000 -e signed-integer -b 16 -c 1 " + raw16 + " -r 48000 -t raw " + raw48;
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::vector<int16_t> audio48 = st::read_raw(raw48);
+    bus::Participant participant(bus::BusConfig::from_env("speech-test"));
+    auto events = participant.subscriber(bus::topics::kSpeech);
+    auto mic = participant.publisher(bus::topics::kAudio);
+    Process speech({bin_dir() + "/pbi-speech", "--config", (dir_ / "speech.yaml").string(), "--input", "topic"}, env_);
+    ASSERT_TRUE(mic.wait_for_matched(1, 30s)) << "pbi-speech never subscribed to pbi/audio";
+    ASSERT_TRUE(events.wait_for_matched(1, 30s));
+    const int64_t t0 = 1'800'000'000'000'000'000;  // the microphone's capture clock
+    // pbi/audio is best effort, newest wins: chunks go out at the microphone's pace (100 ms).
+    const auto pace = std::chrono::steady_clock::now();
+    for (size_t i = 0, seq = 0; i < audio48.size(); i += 4800, ++seq) {
+        std::this_thread::sleep_until(pace + std::chrono::milliseconds(100) * seq);
+        msg::AudioChunk c;
+        c.source_id("remote-mic");
+        c.stamp(t0 + static_cast<int64_t>(i) * 1'000'000'000 / 48000);
+        c.seq(seq);
+        c.sample_rate_hz(48000);
+        c.channels(1);
+        c.samples(std::vector<int16_t>(audio48.begin() + static_cast<std::ptrdiff_t>(i),
+                                       audio48.begin() + static_cast<std::ptrdiff_t>(std::min(audio48.size(), i + 4800))));
+        ASSERT_TRUE(mic.write(c));
+    }
+    auto e = events.wait_for_sample(30s);
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->parse(), "vacuum");
+    EXPECT_TRUE(e->accepted());
+    ASSERT_EQ(e->words().size(), 2u);
+    for (size_t w = 0; w < 2; ++w) {
+        const int64_t mid = (e->words()[w].start_time() + e->words()[w].end_time()) / 2;
+        EXPECT_GT(mid, t0 + static_cast<int64_t>(truth[w].start) * 62'500) << truth[w].word;
+        EXPECT_LT(mid, t0 + static_cast<int64_t>(truth[w].end) * 62'500) << truth[w].word;
+    }
+    speech.signal(SIGTERM);
+    EXPECT_EQ(speech.wait(10s), 0);
+}
+
 // A live microphone: a PulseAudio server of the test's own (a null sink, its monitor as
 // the microphone, a private socket), commands played into it with paplay, pbi-speech
 // recording from the monitor with --input pulse:DEVICE.
