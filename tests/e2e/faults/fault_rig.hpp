@@ -187,12 +187,12 @@ public:
         std::uniform_real_distribution<double> when(0.0, 2.0);
         t.kill_after_s = when(rng);
         std::this_thread::sleep_for(std::chrono::duration<double>(t.kill_after_s));
-        const auto killed = Clock::now();
-        ::kill(old_pid, SIGKILL);
         {
             std::lock_guard lock(m_);
-            injected_.push_back(old_pid);
+            injected_.push_back(old_pid);  // before the kill: pbi up's line may come at once
         }
+        const auto killed = Clock::now();
+        ::kill(old_pid, SIGKILL);
         if (service == "pbi-arbiter") {
             std::unique_lock lock(m_);
             if (!moving_) {
