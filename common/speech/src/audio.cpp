@@ -205,7 +205,9 @@ size_t PcmReader::read_input(int16_t* out, size_t max)
     }
     buf_.resize(want);
     size_t have = std::min(pushback_.size(), want);
-    std::memcpy(buf_.data(), pushback_.data(), have);
+    if (have > 0) {  // memcpy from an empty vector's null data() is undefined even for 0 bytes
+        std::memcpy(buf_.data(), pushback_.data(), have);
+    }
     pushback_.erase(pushback_.begin(), pushback_.begin() + static_cast<std::ptrdiff_t>(have));
     while (have < want && in_) {
         in_.read(buf_.data() + have, static_cast<std::streamsize>(want - have));
