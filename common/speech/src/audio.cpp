@@ -191,7 +191,9 @@ size_t PcmReader::read(int16_t* out, size_t max)
         }
     }
     const size_t n = std::min(max, resampled_.size() - resampled_pos_);
-    std::memcpy(out, resampled_.data() + resampled_pos_, n * sizeof(int16_t));
+    if (n > 0) {
+        std::memcpy(out, resampled_.data() + resampled_pos_, n * sizeof(int16_t));
+    }
     resampled_pos_ += n;
     return n;
 }
