@@ -184,7 +184,7 @@ TEST_F(RecognizerTest, A44kHzFileDecodesLikeIts16kHzOriginal)
     // resamples back to 16 kHz.
     std::vector<int16_t> command;
     testing::append_silence(command, 0.3);
-    testing::append_words(command, {"yellow", "robot", "go", "there"}, "slt");
+    const auto spans = testing::append_words(command, {"yellow", "robot", "go", "there"}, "slt");
     testing::append_silence(command, 0.3);
     // A room's noise floor instead of digital silence, which the resampler's dither would
     // turn into something else.
@@ -208,8 +208,13 @@ TEST_F(RecognizerTest, A44kHzFileDecodesLikeIts16kHzOriginal)
     EXPECT_EQ(resampled.accepted, original.accepted);
     ASSERT_EQ(resampled.words.size(), original.words.size());
     for (size_t i = 0; i < original.words.size(); ++i) {
-        EXPECT_NEAR(resampled.words[i].start_sample, original.words[i].start_sample, 3 * kSamplesPerFrame);
-        EXPECT_NEAR(resampled.words[i].end_sample, original.words[i].end_sample, 3 * kSamplesPerFrame);
+        // Inside its true word span; a boundary next to the 75 ms gap between words may
+        // take the gap or leave it (in either decode), so edges agree to a gap and 2 frames.
+        const auto mid = static_cast<size_t>((resampled.words[i].start_sample + resampled.words[i].end_sample) / 2);
+        EXPECT_GT(mid, spans[i].start) << spans[i].word;
+        EXPECT_LT(mid, spans[i].end) << spans[i].word;
+        EXPECT_NEAR(resampled.words[i].start_sample, original.words[i].start_sample, 1200 + 2 * kSamplesPerFrame);
+        EXPECT_NEAR(resampled.words[i].end_sample, original.words[i].end_sample, 1200 + 2 * kSamplesPerFrame);
     }
     EXPECT_NEAR(resampled.confidence, original.confidence, 0.1);
 }
