@@ -134,6 +134,9 @@ Expected<World> parse_world(const std::string& text, const std::string& source)
                 return fail("'pellets_around_boxes': GRAMS and OFFSET must be >= 0, got " + fmt(nums[0]) + " " +
                             fmt(nums[1]));
             }
+            if (nums[0] > 1000) {  // 5000 pellets per edge; more only makes the simulation slow
+                return fail("'pellets_around_boxes': GRAMS must be at most 1000 per edge, got " + fmt(nums[0]));
+            }
             around.push_back({line_no, nums[0], nums[1]});
         } else {
             return fail("unknown keyword '" + keyword + "'; expected room, box, pellet or pellets_around_boxes");
