@@ -162,6 +162,17 @@ Expected<World> parse_world(const std::string& text, const std::string& source)
         }
         w.pellets.push_back(p);
     }
+    // At most 100000 pellets placed around boxes in all (each costs a collision check
+    // against every box): more is a typo, and would make the parse take minutes.
+    double planned = 0;
+    for (const auto& a : around) {
+        planned += std::round(a.grams / (kPelletMassKg * 1000)) * 4 * static_cast<double>(w.obstacles.size());
+        if (planned > 100000) {
+            line_no = a.line;
+            return fail("'pellets_around_boxes': more than 100000 pellets around the " +
+                        std::to_string(w.obstacles.size()) + " boxes");
+        }
+    }
     for (const auto& a : around) {
         pellets_around(w, a.grams, a.offset);
     }
