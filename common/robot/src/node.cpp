@@ -60,6 +60,8 @@ bool RobotNode::on_command(const msg::PrimitiveCommand& c)
         publish({{c.command_id(), c.call().primitive(), msg::PRIMITIVE_REJECTED, 0, "the robot is shutting down"}});
         return true;
     }
+    live_requests_[c.command_id()] = c.request_id();
+    orphan_warned_ = false;
     const Updates u = executor_->submit(c.command_id(), c.call());
     for (const auto& s : u) {
         if (s.state == msg::PRIMITIVE_REJECTED) {
@@ -77,6 +79,28 @@ bool RobotNode::on_heartbeat(const msg::ArbitrationStatus& s)
 {
     if (s.robot_id() != config_.robot_id) {
         return false;
+    }
+    auto known = [&](const std::string& request) {
+        if (request.empty()) return true;
+        for (const auto* tasks : {&s.running(), &s.suspended(), &s.queued()}) {
+            for (const auto& t : *tasks) {
+                if (t.request_id() == request) return true;
+            }
+        }
+        return false;
+    };
+    bool keeps = live_requests_.empty();
+    for (const auto& [command, request] : live_requests_) {
+        keeps = keeps || known(request);
+    }
+    if (!keeps) {
+        if (!orphan_warned_) {
+            spdlog::warn("heartbeat ignored: the arbiter's status names none of the running primitives' tasks ({}); "
+                         "the deadman will stop them",
+                         live_requests_.begin()->second);
+            orphan_warned_ = true;
+        }
+        return true;
     }
     last_contact_ = wall_now_();
     return true;
@@ -148,6 +172,9 @@ void RobotNode::deactivate(const std::string& reason)
 void RobotNode::publish(const Updates& updates)
 {
     for (const auto& u : updates) {
+        if (u.state != msg::PRIMITIVE_ACCEPTED && u.state != msg::PRIMITIVE_RUNNING) {
+            live_requests_.erase(u.command_id);
+        }
         msg::PrimitiveStatus s;
         s.robot_id(config_.robot_id);
         s.command_id(u.command_id);

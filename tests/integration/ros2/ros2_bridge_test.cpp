@@ -225,6 +225,9 @@ protected:
             while (beating_) {
                 msg::ArbitrationStatus s;
                 s.robot_id(kRobot);
+                msg::TaskSummary task;  // the commands' request: a heartbeat counts only for it
+                task.request_id("test");
+                s.running({task});
                 heartbeat_->write(s);
                 beat_cv_.wait_for(lock, 100ms, [&] { return !beating_; });
             }

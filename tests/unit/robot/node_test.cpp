@@ -137,6 +137,37 @@ TEST_F(Node, HeartbeatsKeepItGoingAndOtherRobotsDoNotCount)
     EXPECT_EQ(out_.last("m")->state(), msg::PRIMITIVE_FAILED);
 }
 
+TEST_F(Node, OnlyAStatusThatStillRunsTheTaskKeepsItGoing)
+{
+    auto move = command("m", call("Move", {scalar("velocity", 0.3), scalar("duration", 30)}));
+    move.request_id("req-1");
+    node_->on_command(move);
+    auto beat = [&](std::vector<std::string> running, std::vector<std::string> suspended) {
+        msg::ArbitrationStatus s = heartbeat();
+        std::vector<msg::TaskSummary> r, p;
+        for (const auto& id : running) r.emplace_back().request_id(id);
+        for (const auto& id : suspended) p.emplace_back().request_id(id);
+        s.running(r);
+        s.suspended(p);
+        return s;
+    };
+    int n = 0;
+    // The arbiter that sent it runs it, then suspends it under another task: kept going.
+    run_wall(2.0, [&] {
+        if (++n % 20 == 0) node_->on_heartbeat(n < 100 ? beat({"req-1"}, {}) : beat({"waive"}, {"req-1"}));
+    });
+    EXPECT_FALSE(node_->deadman_tripped());
+    EXPECT_EQ(out_.last("m")->state(), msg::PRIMITIVE_RUNNING);
+    // A restarted arbiter knows nothing of req-1: its heartbeats do not count, and the
+    // deadman stops the orphaned primitive one deadman time after the last real contact.
+    run_wall(1.2, [&] {
+        if (++n % 20 == 0) node_->on_heartbeat(beat({}, {}));
+    });
+    EXPECT_TRUE(node_->deadman_tripped());
+    EXPECT_EQ(out_.last("m")->state(), msg::PRIMITIVE_FAILED);
+    EXPECT_EQ(out_.states.back().velocity().vx(), 0.0);
+}
+
 TEST_F(Node, AnIdleRobotNeedsNoHeartbeat)
 {
     run_wall(5.0);

@@ -26,6 +26,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -68,6 +69,10 @@ public:
     void activate();
     // A command sample; others' robot_id are ignored. Returns false for those.
     bool on_command(const msg::PrimitiveCommand& command);
+    // The arbiter's status for this robot keeps the deadman quiet only while it still
+    // runs, suspends or queues the task of a primitive the robot runs: a restarted
+    // arbiter, which knows nothing of the dead one's tasks, lets the deadman stop them.
+    // (Commands with no request id, sent by hand, are kept by any status.)
     bool on_heartbeat(const msg::ArbitrationStatus& status);
     // An obstacle placed into or removed from the simulated room (others' robot_id are
     // ignored). Returns what was done or why not, for the log: a real robot, or a box
@@ -102,6 +107,8 @@ private:
     bool active_ = false;
     bool tripped_ = false;
     int64_t last_contact_ = 0;
+    std::map<std::string, std::string> live_requests_;  // command id -> request id, until it ends
+    bool orphan_warned_ = false;
     int64_t last_map_ = 0;
     uint64_t map_revision_ = ~0ull;
 };
