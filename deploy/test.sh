@@ -1,7 +1,9 @@
 #!/bin/sh
 # Installs what PBI needs, builds it and runs every test, on each DDS vendor: Fast DDS in
-# build/, Cyclone DDS in build-cyclonedds/ (PBI_VENDORS="fastdds" for one). The README's
-# test command; .ci/run calls it and nothing else. Run as root on Debian 12.
+# build/, Cyclone DDS in build-cyclonedds/ (PBI_VENDORS="fastdds" for one), then the
+# fuzzers' short form (tests/fuzz/ci.sh in build-fuzzers/, PBI_FUZZ_SECONDS per harness,
+# 0 to skip). The README's test command; .ci/run calls it and nothing else. Run as root
+# on Debian 12.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/deploy/install-deps.sh"
@@ -12,3 +14,7 @@ for vendor in ${PBI_VENDORS:-fastdds cyclonedds}; do
   echo "== $vendor: testing" >&2
   (cd "$build" && ctest --output-on-failure -j "$(nproc)" --timeout 600)
 done
+if [ "${PBI_FUZZ_SECONDS:-5}" != 0 ]; then
+  echo "== fuzzers: ${PBI_FUZZ_SECONDS:-5} s per harness (the long form: tests/fuzz/run.sh --runs 1000000)" >&2
+  "$root/tests/fuzz/ci.sh" "${PBI_FUZZ_SECONDS:-5}"
+fi

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The fuzzers' short form for CI: configures the fuzz build dir (clang, -DPBI_FUZZ=ON,
-# ASan + UBSan), builds the pbi-fuzz-* executables with -j1, runs each for a few seconds
+# ASan + UBSan), builds the pbi-fuzz-* executables (PBI_JOBS, default every core), runs each for a few seconds
 # (tests/fuzz/run.sh), exits non-zero on a crash, leak, hang or build failure.
 #
 #   tests/fuzz/ci.sh                 # configure, build, 10 s per harness
@@ -22,7 +22,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPBI_FUZZ=ON -DPBI_DDS="${PBI_DDS:-fastdds}" \
   "${launcher[@]}" >"$build.configure.log" 2>&1 \
   || { tail -20 "$build.configure.log"; exit 1; }
-cmake --build "$build" -j1 --target pbi-fuzzers
+cmake --build "$build" -j"${PBI_JOBS:-$(nproc)}" --target pbi-fuzzers
 if [[ ${1:-} == --build-only ]]; then
   exit 0
 fi
