@@ -16,6 +16,7 @@
 #include <functional>
 #include <mutex>
 #include <sstream>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -507,24 +508,33 @@ TEST_F(InterpretProcess, ADamagedLibraryOrABadConfigExitsTwoNamingIt)
 TEST_F(InterpretProcess, MalformedSamplesAreRefusedAndTheServiceGoesOn)
 {
     ASSERT_NO_FATAL_FAILURE(start_interpret());
-    auto refused = [&](const std::string& reason) {
-        return interpretations_.wait([&](const msg::Interpretation& i) { return !i.understood() && i.reason() == reason; });
+    // The refusals, in whatever order they come (each waits for its own gesture window).
+    auto refused = [&](std::set<std::string> reasons) {
+        while (!reasons.empty()) {
+            const auto i = interpretations_.wait(
+                [&](const msg::Interpretation& x) { return !x.understood() && reasons.count(x.reason()) > 0; });
+            if (!i) break;
+            reasons.erase(i->reason());
+        }
+        return reasons;
     };
     msg::SpeechEvent empty;  // no words, no times
     empty.event_id("empty");
     empty.accepted(true);
     empty.parse("goto_deictic");
     ASSERT_TRUE(speech_->write(empty));
+    // A non-finite gesture is refused where it enters (counted, logged with its field), so
+    // the "go there" after it finds no pointing gesture.
     gesture("PTI", "Point", {msg::point_parameter("target", std::nan(""), 1.0)}, 0.9);
     say("goto_deictic", "go there", 0.4);
-    EXPECT_TRUE(refused("'go there': the gesture's 'target' is not a finite point"));
     msg::Parameter corners;  // a two-hand point without its corners
     corners.name("corners");
     corners.kind(msg::PARAMETER_POINTS);
     gesture("PT2", "Point", {corners}, 0.8);
     say("cover_area", "cover area", 0.3);
-    EXPECT_TRUE(refused("'cover area': the gesture has no 'corners'"));
-    EXPECT_TRUE(refused("'' without a pointing gesture"));
+    EXPECT_EQ(refused({"'' without a pointing gesture", "'go there' without a pointing gesture",
+                       "'cover area': the gesture has no 'corners'"}),
+              std::set<std::string>{});
     say("stop", "stop");  // still serving
     EXPECT_EQ(request().task(), "Stop");
 }
