@@ -15,8 +15,8 @@
 #include <fstream>
 #include <functional>
 #include <mutex>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 

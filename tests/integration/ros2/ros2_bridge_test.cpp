@@ -114,7 +114,7 @@ protected:
                                                      }
                                                  }));
         auto caps = participant_->subscriber(bus::topics::kRobotCapabilities);
-        auto c = caps.wait_for_sample(20s);
+        auto c = caps.wait_for_sample(60s);  // generous: a loaded 2-core CI machine once took > 20 s
         ASSERT_TRUE(c) << "no RobotCapabilities from pbi-robot";
         caps_ = *c;
         ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
