@@ -4,7 +4,7 @@
 # the service logic (RobotNode) that pbi-robot wraps. No DDS in here.
 find_package(spdlog REQUIRED)
 pbi_library(robot
-  SOURCES src/world.cpp src/sim.cpp src/grid_map.cpp src/planner.cpp src/executor.cpp
+  SOURCES src/geometry.cpp src/world.cpp src/sim.cpp src/grid_map.cpp src/planner.cpp src/executor.cpp
           src/mobile_executor.cpp src/node.cpp
   DEPS pbi::idl pbi::app spdlog::spdlog)
 # The simulated manipulator (kind "arm", issue 14): planar 3R kinematics, Eigen for the jog.

@@ -12,25 +12,9 @@ namespace pbi::robot {
 
 namespace {
 
-std::string fmt(double v)
-{
-    std::ostringstream s;
-    s.precision(3);
-    s << v;
-    return s.str();
-}
-
-std::string at(Vec2 p)
-{
-    std::ostringstream s;
-    s.precision(3);
-    s << "(" << p.x << ", " << p.y << ")";
-    return s.str();
-}
-
 std::string table_text(const Box& b)
 {
-    return "x [" + fmt(b.min.x) + ", " + fmt(b.max.x) + "] y [" + fmt(b.min.y) + ", " + fmt(b.max.y) + "]";
+    return "x [" + to_text(b.min.x) + ", " + to_text(b.max.x) + "] y [" + to_text(b.min.y) + ", " + to_text(b.max.y) + "]";
 }
 
 enum class Outcome { kRunning, kSucceeded, kFailed };
@@ -107,7 +91,7 @@ Expected<TableWorld> parse_table_world(const std::string& text, const std::strin
     }
     for (const auto& o : w.objects) {
         if (!w.table.contains(o.position)) {
-            return Error{source + ": object '" + o.id + "' at " + at(o.position) + " is off the table " +
+            return Error{source + ": object '" + o.id + "' at " + to_text(o.position) + " is off the table " +
                          table_text(w.table)};
         }
     }
@@ -156,7 +140,7 @@ public:
             return Outcome::kRunning;
         }
         const Vec2 goal = forward_kinematics(p_.geometry, traj_.goal()).position();
-        message = "reached " + what_ + " " + at(forward_kinematics(p_.geometry, q).position());
+        message = "reached " + what_ + " " + to_text(forward_kinematics(p_.geometry, q).position());
         return distance(forward_kinematics(p_.geometry, q).position(), goal) <= p_.goal_tolerance ? Outcome::kSucceeded
                                                                                                   : Outcome::kFailed;
     }
@@ -216,21 +200,21 @@ public:
             if (next[i] < p_.geometry.min[i] || next[i] > p_.geometry.max[i]) {
                 qd = {0, 0, 0};
                 message = "joint " + std::to_string(i + 1) + " reached its limit " +
-                          fmt(next[i] < p_.geometry.min[i] ? p_.geometry.min[i] : p_.geometry.max[i]) + " rad at " +
-                          at(now.position());
+                          to_text(next[i] < p_.geometry.min[i] ? p_.geometry.min[i] : p_.geometry.max[i]) + " rad at " +
+                          to_text(now.position());
                 return Outcome::kFailed;
             }
         }
         const Vec2 tool = forward_kinematics(p_.geometry, next).position();
         if (!table_.contains(tool)) {
             qd = {0, 0, 0};
-            message = "the tool reached the table's edge at " + at(now.position());
+            message = "the tool reached the table's edge at " + to_text(now.position());
             return Outcome::kFailed;
         }
         q = next;
         if (t_ >= duration_) {
             qd = {0, 0, 0};
-            message = "jogged to " + at(tool);
+            message = "jogged to " + to_text(tool);
             return Outcome::kSucceeded;
         }
         return Outcome::kRunning;
@@ -261,7 +245,7 @@ std::vector<PrimitiveDef> make_definitions(const TableWorld& w, const ArmParams&
 {
     const double lo = std::min(w.table.min.x, w.table.min.y);
     const double hi = std::max(w.table.max.x, w.table.max.y);
-    const std::string dur = "how long, s (optional, default " + fmt(p.move_duration) + ")";
+    const std::string dur = "how long, s (optional, default " + to_text(p.move_duration) + ")";
     return {
         {spec("Goto",
               {parameter_spec("position", msg::PARAMETER_POINT, "m", lo, hi,
@@ -352,7 +336,7 @@ Updates ArmExecutor::submit(const std::string& command_id, const msg::PrimitiveC
     if (name == "Goto") {
         const Vec2 p = point_parameter(call, "position");
         if (!world_.table.contains(p)) {
-            return reject("Goto: parameter 'position' " + at(p) + " is off the table " + table_text(world_.table));
+            return reject("Goto: parameter 'position' " + to_text(p) + " is off the table " + table_text(world_.table));
         }
         const IkResult ik = solve_position(params_.geometry, p, q_);
         if (!ik.q) {
@@ -414,15 +398,15 @@ void ArmExecutor::step_grasp(double dt, Updates& out)
     std::string message;
     msg::PrimitiveState state = msg::PRIMITIVE_SUCCEEDED;
     if (!grasp_close_) {
-        message = "gripper open at " + at(tool);
+        message = "gripper open at " + to_text(tool);
         for (const auto& o : world_.objects) {
             if (o.id == released_) {
-                message = "released " + o.id + " at " + at(o.position);
+                message = "released " + o.id + " at " + to_text(o.position);
             }
         }
         released_.clear();
     } else if (holding) {
-        message = "holding " + holding->id + " at " + at(tool);
+        message = "holding " + holding->id + " at " + to_text(tool);
     } else {
         TableObject* nearest = nullptr;
         for (auto& o : world_.objects) {
@@ -434,12 +418,12 @@ void ArmExecutor::step_grasp(double dt, Updates& out)
             nearest->held = true;
             nearest->position = tool;
             gripper_ = 0.03;  // the fingers close on it
-            message = "grasped " + nearest->id + " at " + at(tool);
+            message = "grasped " + nearest->id + " at " + to_text(tool);
         } else {
             state = msg::PRIMITIVE_FAILED;
-            message = "nothing to grasp within " + fmt(params_.grasp_radius) + " m of the tool at " + at(tool) +
+            message = "nothing to grasp within " + to_text(params_.grasp_radius) + " m of the tool at " + to_text(tool) +
                       (nearest ? "; the nearest object, " + nearest->id + ", is " +
-                                     fmt(distance(nearest->position, tool)) + " m away at " + at(nearest->position)
+                                     to_text(distance(nearest->position, tool)) + " m away at " + to_text(nearest->position)
                                : "; the table is empty");
         }
     }
@@ -593,8 +577,8 @@ std::unique_ptr<Executor> make_arm_executor(app::ConfigFile& f, const std::strin
     g.max = triple("joint_max", {g.max[0], g.max[1], g.max[2]}, {.min = -pi, .max = pi}, "three upper joint limits (rad)");
     for (std::size_t i = 0; i < 3; ++i) {
         if (!(g.min[i] < g.max[i])) {
-            throw app::ConfigError(f.where("joint_max") + "joint " + std::to_string(i + 1) + "'s upper limit " + fmt(g.max[i]) +
-                                   " is not above its lower limit " + fmt(g.min[i]));
+            throw app::ConfigError(f.where("joint_max") + "joint " + std::to_string(i + 1) + "'s upper limit " + to_text(g.max[i]) +
+                                   " is not above its lower limit " + to_text(g.min[i]));
         }
     }
     p.home = triple("home", {p.home[0], p.home[1], p.home[2]}, {.min = -pi, .max = pi}, "three joint angles (rad)");

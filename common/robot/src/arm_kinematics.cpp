@@ -11,22 +11,6 @@ namespace pbi::robot {
 
 namespace {
 
-std::string fmt(double v)
-{
-    std::ostringstream s;
-    s.precision(3);
-    s << v;
-    return s.str();
-}
-
-std::string at(Vec2 p)
-{
-    std::ostringstream s;
-    s.precision(3);
-    s << "(" << p.x << ", " << p.y << ")";
-    return s.str();
-}
-
 Vec2 unit(double a) { return {std::cos(a), std::sin(a)}; }
 
 }  // namespace
@@ -81,12 +65,12 @@ IkResult solve_position(const ArmGeometry& g, Vec2 p, const Joints& current)
 {
     const double d = distance(p, g.base.position());
     if (d > g.reach() + 1e-9) {
-        return {std::nullopt, at(p) + " is " + fmt(d) + " m from the arm's shoulder at " + at(g.base.position()) +
-                                  "; it reaches at most " + fmt(g.reach()) + " m"};
+        return {std::nullopt, to_text(p) + " is " + to_text(d) + " m from the arm's shoulder at " + to_text(g.base.position()) +
+                                  "; it reaches at most " + to_text(g.reach()) + " m"};
     }
     if (d < g.min_reach() - 1e-9) {
-        return {std::nullopt, at(p) + " is " + fmt(d) + " m from the arm's shoulder at " + at(g.base.position()) +
-                                  "; the tool cannot come nearer than " + fmt(g.min_reach()) + " m"};
+        return {std::nullopt, to_text(p) + " is " + to_text(d) + " m from the arm's shoulder at " + to_text(g.base.position()) +
+                                  "; the tool cannot come nearer than " + to_text(g.min_reach()) + " m"};
     }
     const Vec2 rel = p - g.base.position();
     const double radial = std::atan2(rel.y, rel.x);
@@ -119,7 +103,7 @@ IkResult solve_position(const ArmGeometry& g, Vec2 p, const Joints& current)
             return {best, ""};
         }
     }
-    return {std::nullopt, "no joint configuration within the joint limits puts the tool at " + at(p)};
+    return {std::nullopt, "no joint configuration within the joint limits puts the tool at " + to_text(p)};
 }
 
 std::array<std::array<double, 3>, 3> jacobian(const ArmGeometry& g, const Joints& q)

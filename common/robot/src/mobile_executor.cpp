@@ -12,14 +12,6 @@ namespace pbi::robot {
 
 namespace {
 
-std::string at(Vec2 p)
-{
-    std::ostringstream s;
-    s.precision(3);
-    s << "(" << p.x << ", " << p.y << ")";
-    return s.str();
-}
-
 enum class Outcome { kRunning, kSucceeded, kFailed };
 
 // Drives to one point along a planned path; on a bump it backs off and replans on the
@@ -38,7 +30,7 @@ public:
         const Vec2 at_now = s.odometry.position();
         if (bump) {
             if (++bumps_ > max_bumps_) {
-                message = "gave up after " + std::to_string(max_bumps_) + " bumps on the way to " + at(goal_);
+                message = "gave up after " + std::to_string(max_bumps_) + " bumps on the way to " + to_text(goal_);
                 return Outcome::kFailed;
             }
             mode_ = Mode::kBackoff;
@@ -86,7 +78,7 @@ public:
             best_ = remaining;
             since_better_ = 0;
         } else if ((since_better_ += dt) > stall_timeout_) {
-            message = "no progress toward " + at(goal_) + " for " + std::to_string(static_cast<int>(stall_timeout_)) + " s";
+            message = "no progress toward " + to_text(goal_) + " for " + std::to_string(static_cast<int>(stall_timeout_)) + " s";
             return Outcome::kFailed;
         }
         const Vec2 d = target - at_now;
@@ -165,7 +157,7 @@ public:
     Outcome step(const Sensing& s, bool bump, double dt, double& v, double& w) override
     {
         const Outcome o = f_.step(s, bump, dt, v, w);
-        message = o == Outcome::kSucceeded ? "reached " + at(goal_) : f_.message;
+        message = o == Outcome::kSucceeded ? "reached " + to_text(goal_) : f_.message;
         return o;
     }
     double progress() const override { return f_.initial > 0 ? std::clamp(1 - f_.remaining / f_.initial, 0.0, 1.0) : 0.0; }
@@ -192,7 +184,7 @@ public:
         }
         const Pose believed = s.odometry;
         if (!base_.dock()) {
-            message = "the charging station is not under the robot at its believed home " + at(believed.position()) +
+            message = "the charging station is not under the robot at its believed home " + to_text(believed.position()) +
                       ": odometry has drifted too far";
             return Outcome::kFailed;
         }
@@ -239,7 +231,7 @@ public:
             bump = false;
             v = w = 0;
         }
-        message = "covered " + at(area_.min) + " to " + at(area_.max) + " in " + std::to_string(stripes_) +
+        message = "covered " + to_text(area_.min) + " to " + to_text(area_.max) + " in " + std::to_string(stripes_) +
                   " stripes; skipped " + std::to_string(skipped_) + " of " + std::to_string(waypoints_.size()) +
                   " waypoints at obstacles";
         return Outcome::kSucceeded;
@@ -313,7 +305,7 @@ public:
     Outcome step(const Sensing& s, bool bump, double dt, double& v, double& w) override
     {
         if (bump) {
-            message = "bumped into an obstacle at " + at(s.odometry.position());
+            message = "bumped into an obstacle at " + to_text(s.odometry.position());
             return Outcome::kFailed;
         }
         if (elapsed_ >= duration_) {
@@ -412,7 +404,7 @@ Updates MobileExecutor::submit(const std::string& command_id, const msg::Primiti
         if (find_parameter(call, p) && !map_.inside(point_parameter(call, p))) {
             const GridSpec& g = map_.spec();
             std::ostringstream s;
-            s << name << ": parameter '" << p << "' " << at(point_parameter(call, p)) << " is outside the robot's map, x ["
+            s << name << ": parameter '" << p << "' " << to_text(point_parameter(call, p)) << " is outside the robot's map, x ["
               << g.origin.x << ", " << g.origin.x + g.width * g.resolution << "] y [" << g.origin.y << ", "
               << g.origin.y + g.height * g.resolution << "]";
             return reject(s.str());

@@ -8,16 +8,6 @@
 
 namespace pbi::robot {
 
-namespace {
-std::string at(Vec2 p)
-{
-    std::ostringstream s;
-    s.precision(3);
-    s << "(" << p.x << ", " << p.y << ")";
-    return s.str();
-}
-}  // namespace
-
 CostMap::CostMap(const ProbabilityGrid& map, const PlannerParams& params)
     : grid_(map), lethal_(static_cast<std::size_t>(map.spec().width) * map.spec().height, 0),
       penalty_(lethal_.size(), 0.0f)
@@ -67,14 +57,14 @@ Expected<std::vector<Vec2>> plan_path(const ProbabilityGrid& map, Vec2 start, Ve
 {
     const GridSpec& s = map.spec();
     if (!map.inside(goal)) {
-        return Error{"goal " + at(goal) + " is outside the robot's map"};
+        return Error{"goal " + to_text(goal) + " is outside the robot's map"};
     }
     if (!map.inside(start)) {
-        return Error{"the robot's believed position " + at(start) + " is outside its map"};
+        return Error{"the robot's believed position " + to_text(start) + " is outside its map"};
     }
     const CostMap cost(map, params);
     if (cost.lethal(goal)) {
-        return Error{"goal " + at(goal) + " is inside or within the robot's radius of an obstacle it has found"};
+        return Error{"goal " + to_text(goal) + " is inside or within the robot's radius of an obstacle it has found"};
     }
     Cell from = map.cell(start);
     const Cell to = map.cell(goal);
@@ -96,7 +86,7 @@ Expected<std::vector<Vec2>> plan_path(const ProbabilityGrid& map, Vec2 start, Ve
             }
         }
         if (found == from) {
-            return Error{"the robot at " + at(start) + " is boxed in by obstacles it has found"};
+            return Error{"the robot at " + to_text(start) + " is boxed in by obstacles it has found"};
         }
         from = found;
         prefix.push_back(map.center(from));
@@ -148,7 +138,7 @@ Expected<std::vector<Vec2>> plan_path(const ProbabilityGrid& map, Vec2 start, Ve
         }
     }
     if (!reached) {
-        return Error{"no path from " + at(start) + " to " + at(goal) + ": the obstacles found so far wall it in"};
+        return Error{"no path from " + to_text(start) + " to " + to_text(goal) + ": the obstacles found so far wall it in"};
     }
     std::vector<Vec2> cells;
     for (int32_t idx = goal_idx; idx != -1; idx = parent[idx]) {

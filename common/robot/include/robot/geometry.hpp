@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 namespace pbi::robot {
 
@@ -19,6 +20,10 @@ struct Vec2 {
     double dot(Vec2 o) const { return x * o.x + y * o.y; }
     double norm() const { return std::hypot(x, y); }
 };
+
+// For messages: "(1.5, -0.5)" and "2.3", three significant digits.
+std::string to_text(Vec2 p);
+std::string to_text(double v);
 
 inline double distance(Vec2 a, Vec2 b) { return (a - b).norm(); }
 
