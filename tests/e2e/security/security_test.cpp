@@ -6,12 +6,13 @@
 // certificate (UDP profile, no security), and ones with a valid certificate whose
 // permissions lack the topic (intruder: only pbi/robot/capabilities and pbi/sim/obstacle;
 // display: task requests but no primitive commands). What moves the robot is seen in its
-// pose, read by the operator. The wire test captures UDP with tcpdump (root only) and
-// looks for the robot id, a string in every RobotState sample, and the type name, which
-// endpoint discovery carries.
+// pose, read by the operator. The wire test captures UDP between two network namespaces
+// with tcpdump (root only) and looks for the robot id, a string in every RobotState
+// sample, and the type name, which endpoint discovery carries.
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -57,10 +58,7 @@ protected:
         std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 2\ndeadman_timeout: 1.0\nmap_period: 1\n"
                                               "log_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
         partition_ = unique_partition();
-        domain_ = "PBI_DOMAIN=" + std::to_string(domain());
     }
-    // Domain 0 unless a test takes its own.
-    virtual int domain() const { return 0; }
     void TearDown() override
     {
         arbiter_.reset();
@@ -73,14 +71,14 @@ protected:
     std::vector<std::string> secure(const std::string& id) const
     {
         const fs::path pki = dir_ / "pki";
-        return {partition_, domain_, "FASTRTPS_DEFAULT_PROFILES_FILE=" + (pki / "fastdds" / (id + ".xml")).string(),
+        return {partition_, "FASTRTPS_DEFAULT_PROFILES_FILE=" + (pki / "fastdds" / (id + ".xml")).string(),
                 "CYCLONEDDS_URI=file://" + (pki / "cyclone" / (id + ".xml")).string()};
     }
     // No certificate: the vendor over UDP only, no security (fixed RTPS ports, as the
     // secure profiles).
     std::vector<std::string> plain() const
     {
-        return {partition_, domain_, "FASTRTPS_DEFAULT_PROFILES_FILE=" + kSource + "/deploy/dds/fastdds-udp.xml",
+        return {partition_, "FASTRTPS_DEFAULT_PROFILES_FILE=" + kSource + "/deploy/dds/fastdds-udp.xml",
                 "CYCLONEDDS_URI=file://" + (dir_ / "cyclone-plain.xml").string()};
     }
 
@@ -101,9 +99,16 @@ protected:
     std::pair<std::vector<std::string>, std::optional<int>> echo(const std::string& topic, int count, double timeout_s,
                                                                  std::vector<std::string> env)
     {
-        Process p({bin_dir() + "/pbi", "topic", "echo", topic, "-n", std::to_string(count), "--timeout",
-                   std::to_string(timeout_s)},
-                  std::move(env));
+        return echo_argv(echo_command(topic, count, timeout_s), timeout_s, std::move(env));
+    }
+    static std::vector<std::string> echo_command(const std::string& topic, int count, double timeout_s)
+    {
+        return {bin_dir() + "/pbi", "topic", "echo", topic, "-n", std::to_string(count), "--timeout", std::to_string(timeout_s)};
+    }
+    std::pair<std::vector<std::string>, std::optional<int>> echo_argv(std::vector<std::string> argv, double timeout_s,
+                                                                      std::vector<std::string> env)
+    {
+        Process p(std::move(argv), std::move(env));
         std::vector<std::string> lines;
         const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000) + 15000);
         while (std::chrono::steady_clock::now() < deadline) {
@@ -163,7 +168,6 @@ protected:
     fs::path dir_;
     std::string robot_id_;
     std::string partition_;
-    std::string domain_;
     std::unique_ptr<Process> robot_;
     std::unique_ptr<Process> arbiter_;
 };
@@ -239,37 +243,49 @@ std::string slurp(const fs::path& p)
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// The capture runs in a domain of its own, so that only this test's RTPS ports (7400 +
-// 250 x domain and the 250 above) are captured, not other tests' traffic on the machine.
-class SecurityOnTheWire : public Security {
-protected:
-    int domain() const override { return 150 + ::getpid() % 80; }
-};
+const std::string kHosts = kSource + "/tests/e2e/multihost/hosts.sh";
+const std::string kIp = fs::exists("/usr/sbin/ip") ? "/usr/sbin/ip" : "/sbin/ip";
 
-TEST_F(SecurityOnTheWire, CapturedTrafficCarriesNoPlaintext)
+// The wire: the robot on one host and its reader on another, network namespaces joined by
+// veth links to a bridge (the multi-host test's hosts.sh), and tcpdump on the robot's port
+// of the bridge. Every packet between them crosses that link, so the capture holds the
+// whole conversation, and no other test's. --immediate-mode: without it tcpdump hands
+// packets over in blocks (a second or a full block), and a run this short ended with the
+// packets "received by filter" but none written.
+TEST_F(Security, TrafficOnTheWireCarriesNoPlaintext)
 {
-    const int base = 7400 + 250 * domain();
-    const std::string ports = "udp portrange " + std::to_string(base) + "-" + std::to_string(base + 249);
     if (::geteuid() != 0) GTEST_SKIP() << "capturing with tcpdump needs root";
-    // On the Cyclone DDS build the capture inside the test comes out (almost) empty, for the
-    // secure and the plain run alike, while the readers get every sample; not understood yet
-    // (issue 15). The Fast DDS build runs this test.
-    if (std::string(PBI_DDS_VENDOR) == "cyclonedds")
-        GTEST_SKIP() << "the in-test capture sees no Cyclone DDS traffic (not understood; see issue 15)";
     if (!fs::exists("/usr/bin/tcpdump") && !fs::exists("/usr/sbin/tcpdump")) GTEST_SKIP() << "tcpdump is not installed";
+    if (std::system((kHosts + " check >/dev/null 2>&1").c_str()) != 0)
+        GTEST_SKIP() << "network namespaces cannot be created here (needs CAP_NET_ADMIN): " << kHosts << " check";
     const std::string tcpdump = fs::exists("/usr/bin/tcpdump") ? "/usr/bin/tcpdump" : "/usr/sbin/tcpdump";
-    // One run per variant: a robot and an operator reading its state, all of it captured.
+    const std::string tag = "sec" + std::to_string(::getpid());
+    ASSERT_EQ(std::system((kHosts + " up " + tag + " " + std::to_string(::getpid())).c_str()), 0) << kHosts << " up " << tag;
+    struct Down {
+        std::string tag;
+        ~Down() { std::system((kHosts + " down " + tag).c_str()); }
+    } down{tag};
+    const auto on = [&](const std::string& host, std::vector<std::string> argv) {
+        argv.insert(argv.begin(), {kIp, "netns", "exec", "pbi-" + tag + "-" + host});
+        return argv;
+    };
+    // One run per variant: the robot on h1, an operator on h2 reading its state.
     auto run = [&](const std::string& variant, std::vector<std::string> robot_env, std::vector<std::string> reader_env) {
         const fs::path pcap = dir_ / (variant + ".pcap");
-        Process cap({"/bin/sh", "-c", "exec " + tcpdump + " -i any -U -n -s 0 -w " + pcap.string() + " " + ports + " 2>&1"});
+        Process cap(on("lan", {"/bin/sh", "-c", "exec " + tcpdump + " -i h1 --immediate-mode -U -n -s 0 -w " + pcap.string() + " udp 2>&1"}));
         EXPECT_TRUE(cap.wait_for_line("listening on", 10s)) << "tcpdump did not start";
-        start_robot(std::move(robot_env));
-        auto [lines, code] = echo("pbi/robot/state", 20, 30, std::move(reader_env));
-        robot_.reset();
+        Process robot(on("h1", {bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string(), "--robot-id", robot_id_}),
+                      std::move(robot_env));
+        auto [lines, code] = echo_argv(on("h2", echo_command("pbi/robot/state", 20, 30)), 30, std::move(reader_env));
+        robot.signal(SIGTERM);
+        robot.wait(10s);
         std::this_thread::sleep_for(500ms);
         cap.signal(SIGINT);
+        std::string said;
+        while (auto l = cap.read_line(10s)) said += *l + "; ";
         cap.wait(10s);
-        EXPECT_EQ(lines.size(), 20u) << variant << ": the reader got too few samples";
+        EXPECT_NE(said.find(" 0 packets dropped"), std::string::npos) << variant << ": tcpdump: " << said;
+        EXPECT_EQ(lines.size(), 20u) << variant << ": the reader on the other host got too few samples";
         if (!lines.empty()) {
             EXPECT_NE(lines.back().find(robot_id_), std::string::npos) << lines.back();
         }
@@ -277,18 +293,16 @@ TEST_F(SecurityOnTheWire, CapturedTrafficCarriesNoPlaintext)
     };
     const std::string encrypted = run("secure", secure("robot"), secure("cli"));
     const std::string clear = run("plain", plain(), plain());
-    EXPECT_GT(encrypted.size(), 20000u) << "the secure run captured almost nothing";
+    // The contrast first: without security the robot id and the type name cross the link.
+    EXPECT_GT(clear.size(), 4000u) << "the plaintext run's capture is almost empty";
+    EXPECT_NE(clear.find(robot_id_), std::string::npos) << "the plaintext run's capture (" << clear.size() << " bytes) lacks the robot id";
+    EXPECT_NE(clear.find("msg::RobotState"), std::string::npos) << "the plaintext run's discovery lacks the type name";
+    EXPECT_GT(encrypted.size(), 4000u) << "the secure run's capture is almost empty";
     EXPECT_EQ(encrypted.find(robot_id_), std::string::npos) << "the robot id is readable in the secure run's traffic";
     // Endpoint discovery is encrypted too: no type name. (Topic names are readable in the
     // authentication handshake, inside the signed permissions document each participant
     // sends, as DDS-Security specifies; so are the participants' names and certificates.)
     EXPECT_EQ(encrypted.find("msg::RobotState"), std::string::npos) << "a type name is readable in the secure run's traffic";
-    // The contrast: without security both strings are on the wire. (On the Cyclone DDS
-    // build the plain run's packets were not captured in this test although its reader got
-    // every sample, while the same two processes by hand show them: not understood yet.)
-    if (clear.size() <= 24) GTEST_SKIP() << "the plaintext run's traffic was not captured (an empty capture): no contrast";
-    EXPECT_NE(clear.find(robot_id_), std::string::npos) << "the plaintext run's capture (" << clear.size() << " bytes) lacks the robot id";
-    EXPECT_NE(clear.find("msg::RobotState"), std::string::npos) << "the plaintext run's discovery lacks the type name";
 }
 
 }  // namespace
