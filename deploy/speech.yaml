@@ -31,6 +31,7 @@ vad:
   min_speech_db: 30
   onset_s: 0.05
   hangover_s: 0.25         # silence that ends an utterance; the event follows it
+  early_hangover_s: 0.1    # ... when the partial hypothesis is a command no word could continue (0: off)
   preroll_s: 0.2
   max_utterance_s: 10
   partial_interval_s: 0.3

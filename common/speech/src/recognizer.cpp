@@ -110,14 +110,17 @@ struct Acceptor {
     std::vector<std::string> vocab;                    // word id -> text
     std::vector<std::vector<std::pair<int, int>>> arcs;  // state -> (word id or -1, to)
 
-    bool accepts(const std::vector<std::string>& words) const
+    bool accepts(const std::vector<std::string>& words) const { return states_after(words).count(final) > 0; }
+
+    // The states reachable after `words` (closed under null arcs); empty if none.
+    std::set<int> states_after(const std::vector<std::string>& words) const
     {
         std::set<int> states{start};
         close(states);
         for (const auto& w : words) {
             auto it = std::find(vocab.begin(), vocab.end(), w);
             if (it == vocab.end()) {
-                return false;
+                return {};
             }
             const int wid = static_cast<int>(it - vocab.begin());
             std::set<int> next;
@@ -130,11 +133,24 @@ struct Acceptor {
             }
             close(next);
             if (next.empty()) {
-                return false;
+                return {};
             }
             states = std::move(next);
         }
-        return states.count(final) > 0;
+        return states;
+    }
+
+    // Whether any word arc leaves one of `states`.
+    bool can_continue(const std::set<int>& states) const
+    {
+        for (int s : states) {
+            for (auto [wid, to] : arcs[static_cast<size_t>(s)]) {
+                if (wid >= 0) {
+                    return true;
+                }
+            }
+        }
+        return false;
     }
 
     void close(std::set<int>& states) const
@@ -215,6 +231,7 @@ struct Recognizer::Impl {
     std::vector<std::string> rules;
     std::vector<std::string> vocabulary;
     std::vector<Acceptor> acceptors;  // public rules other than the top rule, file order
+    Acceptor top;                     // top_rule itself
     bool in_utterance = false;
     int64_t samples = 0;
     // Live cepstral mean normalisation starts from the model's prior means, which fit
@@ -313,6 +330,7 @@ Recognizer::Recognizer(const RecognizerConfig& config) : config_(config), impl_(
             throw SpeechError(config_.grammar + ": rule <" + name + "> cannot be compiled: " + log.errors());
         }
         if (name == config_.top_rule) {
+            impl_->top = make_acceptor(name, fsg.get());
             top = std::move(fsg);
         } else {
             impl_->acceptors.push_back(make_acceptor(name, fsg.get()));
@@ -370,6 +388,34 @@ std::string Recognizer::parse(const std::vector<std::string>& words) const
         }
     }
     return {};
+}
+
+Recognizer::Completion Recognizer::completion(const std::vector<std::string>& words) const
+{
+    if (words.empty()) {
+        return Completion::kIncomplete;
+    }
+    const auto states = impl_->top.states_after(words);
+    if (states.count(impl_->top.final) == 0) {
+        return Completion::kIncomplete;
+    }
+    return impl_->top.can_continue(states) ? Completion::kExtendable : Completion::kFinal;
+}
+
+std::vector<std::string> Recognizer::words_of(const std::string& hypothesis)
+{
+    std::vector<std::string> out;
+    std::istringstream in(hypothesis);
+    for (std::string w; in >> w;) {
+        if (w.front() == '<' || w.front() == '[') {
+            continue;
+        }
+        if (auto paren = w.find('('); paren != std::string::npos && paren > 0) {
+            w.erase(paren);
+        }
+        out.push_back(w);
+    }
+    return out;
 }
 
 double Recognizer::confidence_of(double d) const

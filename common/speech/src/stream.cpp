@@ -66,7 +66,8 @@ StreamRecognizer::StreamRecognizer(Recognizer& recognizer, const VadConfig& vad)
     : rec_(recognizer),
       config_(vad),
       vad_(vad),
-      preroll_samples_(static_cast<size_t>(std::max(0.0, vad.preroll_s) * kSampleRate))
+      preroll_samples_(static_cast<size_t>(std::max(0.0, vad.preroll_s) * kSampleRate)),
+      early_frames_(vad.early_hangover_s > 0 ? frames_of(vad.early_hangover_s) : 0)
 {
 }
 
@@ -127,6 +128,13 @@ void StreamRecognizer::process_frame(const int16_t* frame, std::vector<Utterance
     rec_.feed(frame, kSamplesPerFrame);
     if (edge == EnergyVad::Edge::kEnd) {
         out.push_back(close_utterance(total_ - static_cast<int64_t>(vad_.hangover_frames()) * kSamplesPerFrame));
+        return;
+    }
+    // A pause after a sentence nothing can continue ends the utterance now.
+    if (const int quiet = vad_.quiet_run(); early_frames_ > 0 && quiet >= early_frames_ && quiet < vad_.hangover_frames() &&
+        rec_.completion(Recognizer::words_of(rec_.partial())) == Recognizer::Completion::kFinal) {
+        out.push_back(close_utterance(total_ - static_cast<int64_t>(quiet) * kSamplesPerFrame));
+        vad_.reset();
         return;
     }
     const bool too_long = static_cast<double>(total_ - utt_origin_) > config_.max_utterance_s * kSampleRate;

@@ -23,10 +23,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <random>
 #include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -141,11 +145,16 @@ struct Item {
 };
 
 // One decoded item, for fitting and evaluating a rejection model afterwards.
+// Worker processes (--jobs) send these to the parent as text lines (serialize/parse).
 struct Record {
     std::string table_key;
     std::string ref;
     bool command = false;
     bool train = false;
+    double audio_s = 0, cpu_s = 0;
+    double delay_ms = NAN;  // of the first final utterance; NaN without one
+    std::string decoded;    // every final utterance's words
+    std::string accepted;   // the accepted utterances' words
     std::vector<std::pair<Features, std::string>> utterances;  // features, text
 };
 
@@ -239,7 +248,6 @@ struct Stats {
     size_t ref_words = 0, word_errors = 0;
     double audio_s = 0, cpu_s = 0;
     std::vector<double> delays_ms;
-    std::vector<double> d_cmd, d_non;
 };
 
 double percentile(std::vector<double> v, double q)
@@ -251,9 +259,13 @@ double percentile(std::vector<double> v, double q)
     return v[static_cast<size_t>(std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size())))];
 }
 
-void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::mt19937& rng, Stats& st, bool verbose,
-              Record& record)
+VadConfig g_vad;
+
+// Streams one item (lead silence, speech, tail silence; noise mixed in) through a
+// StreamRecognizer in 20 ms pushes, as pbi-speech does.
+Record run_item(Recognizer& rec, const Item& item, const std::string& cond, std::mt19937& rng, bool verbose)
 {
+    Record record;
     const std::vector<int16_t> lead(8000, 0), tail(16000, 0);
     std::vector<double> sig;
     for (const std::vector<int16_t>* part : {&lead, &item.clean, &tail}) {
@@ -274,7 +286,7 @@ void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::m
     for (size_t i = 0; i < sig.size(); ++i) {
         audio[i] = static_cast<int16_t>(std::clamp(std::lround(sig[i]), -32768L, 32767L));
     }
-    StreamRecognizer stream(rec, VadConfig{});
+    StreamRecognizer stream(rec, g_vad);
     std::vector<Utterance> finals;
     double cpu = 0;
     for (size_t i = 0; i < audio.size(); i += 320) {
@@ -287,7 +299,7 @@ void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::m
             if (u.final) {
                 if (finals.empty()) {
                     const double audio_delay = (static_cast<double>(i + n) - static_cast<double>(speech_end)) / 16.0;
-                    st.delays_ms.push_back(audio_delay + dt * 1000);
+                    record.delay_ms = audio_delay + dt * 1000;
                 }
                 finals.push_back(std::move(u));
             }
@@ -296,14 +308,13 @@ void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::m
     for (auto& u : stream.finish()) {
         finals.push_back(std::move(u));
     }
-    st.audio_s += static_cast<double>(audio.size()) / 16000;
-    st.cpu_s += cpu;
-    std::string accepted, decoded;
+    record.audio_s = static_cast<double>(audio.size()) / 16000;
+    record.cpu_s = cpu;
     double dmax = -1e9;
     for (const auto& u : finals) {
-        decoded += (decoded.empty() ? "" : " ") + u.text;
+        record.decoded += (record.decoded.empty() ? "" : " ") + u.text;
         if (u.accepted) {
-            accepted += (accepted.empty() ? "" : " ") + u.text;
+            record.accepted += (record.accepted.empty() ? "" : " ") + u.text;
         }
         dmax = std::max(dmax, u.score_per_frame);
         record.utterances.emplace_back(u.features, u.text);
@@ -311,37 +322,185 @@ void run_item(Recognizer& rec, const Item& item, const std::string& cond, std::m
     record.ref = item.ref;
     record.command = item.command;
     record.train = item.train;
-    if (!item.train) {
-        (item.command ? st.test_commands : st.test_non) += 1;
-        (item.command ? st.test_fr : st.test_fa) += item.command ? accepted.empty() : !accepted.empty();
-    }
-    if (item.command) {
-        ++st.commands;
-        st.sentences_right += accepted == item.ref;
-        st.false_rejects += accepted.empty();
-        const auto ref = split(item.ref);
-        st.ref_words += ref.size();
-        st.word_errors += edit_distance(ref, split(decoded));
-        st.d_cmd.push_back(dmax);
-    } else {
-        ++st.non_commands;
-        st.false_accepts += !accepted.empty();
-        st.d_non.push_back(dmax);
-    }
     if (verbose) {
-        std::printf("  %-6s %-9s %-34s -> %-30s %s d=%.2f", item.command ? "cmd" : "non", cond.c_str(),
-                    item.ref.c_str(), decoded.c_str(), accepted.empty() ? "rejected" : "accepted", dmax);
+        std::string line;
+        char buf[512];
+        std::snprintf(buf, sizeof buf, "  %-6s %-9s %-34s -> %-30s %s d=%.2f dly=%.0f", item.command ? "cmd" : "non",
+                      cond.c_str(), item.ref.c_str(), record.decoded.c_str(),
+                      record.accepted.empty() ? "rejected" : "accepted", dmax, record.delay_ms);
+        line += buf;
         for (const auto& u : finals) {
-            std::printf(" [d=%.3f min_word=%.3f word_mean=%.3f filler=%.3f phones=%.3f snr=%.0f words=",
-                        u.features.score_per_frame, u.features.min_word, u.features.word_mean,
-                        u.features.filler_excess, u.features.phone_ratio, u.features.snr_db);
+            std::snprintf(buf, sizeof buf, " [d=%.3f min_word=%.3f word_mean=%.3f filler=%.3f phones=%.3f snr=%.0f words=",
+                          u.features.score_per_frame, u.features.min_word, u.features.word_mean,
+                          u.features.filler_excess, u.features.phone_ratio, u.features.snr_db);
+            line += buf;
             for (const auto& w : u.words) {
-                std::printf("%s:%.3f,", w.text.c_str(), w.confidence);
+                std::snprintf(buf, sizeof buf, "%s:%.3f,", w.text.c_str(), w.confidence);
+                line += buf;
             }
-            std::printf("]");
+            line += "]";
         }
-        std::printf("\n");
+        std::printf("%s\n", line.c_str());
+        std::fflush(stdout);
     }
+    return record;
+}
+
+// Records as text: one "R" line (tab-separated) and one "U" line per utterance.
+void serialize(std::ostream& out, const Record& r)
+{
+    out.precision(17);
+    out << "R\t" << r.table_key << '\t' << r.ref << '\t' << r.command << '\t' << r.train << '\t' << r.audio_s << '\t'
+        << r.cpu_s << '\t' << r.delay_ms << '\t' << r.decoded << '\t' << r.accepted << '\t' << r.utterances.size()
+        << '\n';
+    for (const auto& [f, text] : r.utterances) {
+        out << "U\t" << f.score_per_frame << '\t' << f.min_word << '\t' << f.word_mean << '\t' << f.filler_excess << '\t'
+            << f.phone_ratio << '\t' << f.snr_db << '\t' << text << '\n';
+    }
+}
+
+std::vector<std::string> split_tabs(const std::string& line)
+{
+    std::vector<std::string> out;
+    size_t a = 0;
+    for (size_t b; (b = line.find('\t', a)) != std::string::npos; a = b + 1) {
+        out.push_back(line.substr(a, b - a));
+    }
+    out.push_back(line.substr(a));
+    return out;
+}
+
+std::vector<Record> parse_records(std::istream& in)
+{
+    std::vector<Record> out;
+    for (std::string line; std::getline(in, line);) {
+        const auto f = split_tabs(line);
+        if (f[0] == "R" && f.size() == 11) {
+            Record r;
+            r.table_key = f[1];
+            r.ref = f[2];
+            r.command = f[3] == "1";
+            r.train = f[4] == "1";
+            r.audio_s = std::stod(f[5]);
+            r.cpu_s = std::stod(f[6]);
+            r.delay_ms = f[7] == "nan" || f[7] == "-nan" ? NAN : std::stod(f[7]);
+            r.decoded = f[8];
+            r.accepted = f[9];
+            out.push_back(std::move(r));
+        } else if (f[0] == "U" && f.size() == 8 && !out.empty()) {
+            Features x;
+            x.score_per_frame = std::stod(f[1]);
+            x.min_word = std::stod(f[2]);
+            x.word_mean = std::stod(f[3]);
+            x.filler_excess = std::stod(f[4]);
+            x.phone_ratio = std::stod(f[5]);
+            x.snr_db = std::stod(f[6]);
+            out.back().utterances.emplace_back(x, f[7]);
+        } else {
+            throw std::runtime_error("bench worker output: malformed line '" + line + "'");
+        }
+    }
+    return out;
+}
+
+struct Task {
+    std::string voice, cond;
+};
+
+// One (voice, condition) with a Recognizer of its own (a new microphone: live CMN starts
+// from the model's means) and a noise generator seeded by the task, so that the figures
+// do not depend on how the tasks are spread over workers.
+std::vector<Record> run_task(const RecognizerConfig& rc, const Task& task, size_t n_cmd, size_t n_non, bool verbose)
+{
+    std::vector<Item> items;
+    for (size_t i = 0; i < n_cmd; ++i) {
+        const size_t k = i * kCommands.size() / n_cmd;
+        items.push_back({kCommands[k], true, k % 2 == 0, {}});
+    }
+    for (size_t k = 0; k < n_non; ++k) {
+        items.push_back({kNonCommands[k], false, k % 2 == 0, {}});
+    }
+    for (auto& it : items) {
+        const auto s = testing::synthesize(it.ref, task.voice);
+        const auto [a, b] = testing::loud_span(s, 30.0);
+        it.clean.assign(s.begin() + static_cast<std::ptrdiff_t>(a), s.begin() + static_cast<std::ptrdiff_t>(b));
+    }
+    Recognizer rec(rc);
+    std::seed_seq seed(task.voice.begin(), task.voice.end());
+    std::vector<uint32_t> s1(1);
+    seed.generate(s1.begin(), s1.end());
+    std::mt19937 rng(s1[0] ^ static_cast<uint32_t>(std::hash<std::string>{}(task.cond)) ^ 20261213u);
+    const std::string family = task.voice.rfind("espeak:", 0) == 0 ? "espeak" : "flite";
+    std::vector<Record> out;
+    for (const auto& it : items) {
+        Record r = run_item(rec, it, task.cond, rng, verbose);
+        r.table_key = family + "_" + task.cond;
+        out.push_back(std::move(r));
+    }
+    std::fprintf(stderr, "done voice=%s cond=%s\n", task.voice.c_str(), task.cond.c_str());
+    return out;
+}
+
+// Runs the tasks in `jobs` worker processes (task i in worker i % jobs), each writing its
+// records to a file of its own; returns all records, in task order.
+std::vector<Record> run_tasks(const RecognizerConfig& rc, const std::vector<Task>& tasks, size_t n_cmd, size_t n_non,
+                              bool verbose, int jobs)
+{
+    if (jobs <= 1) {
+        std::vector<Record> all;
+        for (const auto& t : tasks) {
+            auto r = run_task(rc, t, n_cmd, n_non, verbose);
+            all.insert(all.end(), r.begin(), r.end());
+        }
+        return all;
+    }
+    const auto dir = testing::scratch_dir();
+    std::vector<pid_t> pids;
+    std::fflush(stdout);
+    for (int w = 0; w < jobs; ++w) {
+        const pid_t pid = ::fork();
+        if (pid < 0) {
+            throw std::runtime_error("fork failed");
+        }
+        if (pid == 0) {
+            int rc_exit = 0;
+            try {
+                for (size_t t = static_cast<size_t>(w); t < tasks.size(); t += static_cast<size_t>(jobs)) {
+                    std::ofstream out(dir / ("task-" + std::to_string(t) + ".txt"));
+                    for (const auto& r : run_task(rc, tasks[t], n_cmd, n_non, verbose)) {
+                        serialize(out, r);
+                    }
+                    if (!out) {
+                        throw std::runtime_error("cannot write a task's records");
+                    }
+                }
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "worker %d: %s\n", w, e.what());
+                rc_exit = 1;
+            }
+            std::fflush(stdout);
+            ::_exit(rc_exit);
+        }
+        pids.push_back(pid);
+    }
+    bool ok = true;
+    for (pid_t pid : pids) {
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    }
+    if (!ok) {
+        throw std::runtime_error("a bench worker failed");
+    }
+    std::vector<Record> all;
+    for (size_t t = 0; t < tasks.size(); ++t) {
+        const auto path = dir / ("task-" + std::to_string(t) + ".txt");
+        std::ifstream in(path);
+        auto r = parse_records(in);
+        all.insert(all.end(), r.begin(), r.end());
+        std::filesystem::remove(path);
+    }
+    return all;
 }
 
 }  // namespace
@@ -350,11 +509,13 @@ int main(int argc, char** argv)
 {
     CLI::App cli{"pbi-bench-speech: accuracy, rejection, real-time factor and delay of pbi-speech's recogniser"};
     bool quick = false, verbose = false;
+    int jobs = 1;
     std::string grammar = std::string(PBI_SOURCE_DIR) + "/deploy/speech/commands.gram";
     std::string extra = std::string(PBI_SOURCE_DIR) + "/deploy/speech/extra.dict";
     RecognizerConfig rc;
     cli.add_flag("--quick", quick, "one flite voice, 8 commands, 4 non-commands, clean and pink 20 dB (< 1 min)");
     cli.add_flag("--verbose", verbose, "one line per utterance");
+    cli.add_option("--jobs", jobs, "worker processes, one (voice, condition) at a time each (default 1)");
     cli.add_option("--grammar", grammar, "JSGF grammar");
     cli.add_option("--extra-dictionary", extra, "extra pronunciations");
     cli.add_option("--confidence-offset", rc.confidence_offset, "nat/frame at confidence 0.5 (other features neutral)");
@@ -364,6 +525,9 @@ int main(int argc, char** argv)
     cli.add_option("--weight-filler", rc.weight_filler, "logit per unit of filler excess");
     cli.add_option("--weight-phones", rc.weight_phones, "logit per unit of phone ratio - 1");
     cli.add_option("--phone-beam", rc.phone_beam, "beam of the phone loop");
+    cli.add_option("--hangover", g_vad.hangover_s, "VAD: quiet time that ends an utterance, s");
+    cli.add_option("--early-hangover", g_vad.early_hangover_s,
+                   "VAD: quiet time that ends an utterance whose hypothesis is a final sentence, s (0: off)");
     std::string voices_opt, conds_opt;
     size_t n_cmd_opt = 0, n_non_opt = 0;
     cli.add_option("--voices", voices_opt, "comma list, e.g. slt,rms,espeak:en-us (overrides the run's)");
@@ -382,7 +546,6 @@ int main(int argc, char** argv)
 
     rc.grammar = grammar;
     rc.extra_dictionary = extra;
-    Recognizer rec(rc);
 
     std::vector<std::string> voices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en"};
     std::vector<std::string> conds = {"clean", "pink20", "pink10", "white20", "white10"};
@@ -401,51 +564,38 @@ int main(int argc, char** argv)
     }
     n_cmd = n_cmd_opt > 0 ? std::min(n_cmd_opt, kCommands.size()) : n_cmd;
     n_non = n_non_opt > 0 ? std::min(n_non_opt, kNonCommands.size()) : n_non;
-    std::mt19937 rng(20261213);
-    std::map<std::string, Stats> table;  // "flite/clean", "espeak/pink20", ...
-    std::vector<Record> records;
+    std::vector<Task> tasks;
     for (const auto& voice : voices) {
-        std::vector<Item> items;
-        for (size_t i = 0; i < n_cmd; ++i) {
-            const size_t k = i * kCommands.size() / n_cmd;
-            items.push_back({kCommands[k], true, k % 2 == 0, {}});
-        }
-        for (size_t i = 0; i < n_non; ++i) {
-            const size_t k = i;
-            items.push_back({kNonCommands[k], false, k % 2 == 0, {}});
-        }
-        for (auto& it : items) {
-            const auto s = testing::synthesize(it.ref, voice);
-            const auto [a, b] = testing::loud_span(s, 30.0);
-            it.clean.assign(s.begin() + static_cast<std::ptrdiff_t>(a), s.begin() + static_cast<std::ptrdiff_t>(b));
-        }
-        const std::string family = voice.rfind("espeak:", 0) == 0 ? "espeak" : "flite";
         for (const auto& cond : conds) {
-            Stats voice_stats;
-            for (const auto& it : items) {
-                Record r;
-                r.table_key = family + "_" + cond;
-                run_item(rec, it, cond, rng, voice_stats, verbose, r);
-                records.push_back(std::move(r));
-            }
-            auto& s = table[family + "_" + cond];
-            s.commands += voice_stats.commands;
-            s.sentences_right += voice_stats.sentences_right;
-            s.false_rejects += voice_stats.false_rejects;
-            s.non_commands += voice_stats.non_commands;
-            s.false_accepts += voice_stats.false_accepts;
-            s.test_commands += voice_stats.test_commands;
-            s.test_non += voice_stats.test_non;
-            s.test_fr += voice_stats.test_fr;
-            s.test_fa += voice_stats.test_fa;
-            s.ref_words += voice_stats.ref_words;
-            s.word_errors += voice_stats.word_errors;
-            s.audio_s += voice_stats.audio_s;
-            s.cpu_s += voice_stats.cpu_s;
-            s.delays_ms.insert(s.delays_ms.end(), voice_stats.delays_ms.begin(), voice_stats.delays_ms.end());
-            s.d_cmd.insert(s.d_cmd.end(), voice_stats.d_cmd.begin(), voice_stats.d_cmd.end());
-            s.d_non.insert(s.d_non.end(), voice_stats.d_non.begin(), voice_stats.d_non.end());
-            std::fprintf(stderr, "done voice=%s cond=%s\n", voice.c_str(), cond.c_str());
+            tasks.push_back({voice, cond});
+        }
+    }
+    const auto wall0 = std::chrono::steady_clock::now();
+    const std::vector<Record> records = run_tasks(rc, tasks, n_cmd, n_non, verbose, std::max(1, jobs));
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+    std::map<std::string, Stats> table;  // "flite_clean", "espeak_pink20", ...
+    for (const auto& r : records) {
+        auto& s = table[r.table_key];
+        s.audio_s += r.audio_s;
+        s.cpu_s += r.cpu_s;
+        if (!std::isnan(r.delay_ms)) {
+            s.delays_ms.push_back(r.delay_ms);
+        }
+        if (!r.train) {
+            (r.command ? s.test_commands : s.test_non) += 1;
+            (r.command ? s.test_fr : s.test_fa) += r.command ? r.accepted.empty() : !r.accepted.empty();
+        }
+        if (r.command) {
+            ++s.commands;
+            s.sentences_right += r.accepted == r.ref;
+            s.false_rejects += r.accepted.empty();
+            const auto ref = split(r.ref);
+            s.ref_words += ref.size();
+            s.word_errors += edit_distance(ref, split(r.decoded));
+        } else {
+            ++s.non_commands;
+            s.false_accepts += !r.accepted.empty();
         }
     }
 
@@ -507,12 +657,15 @@ int main(int argc, char** argv)
 
     // The real recording.
     {
+        Recognizer rec(rc);
         const auto audio = read_audio_file("/usr/share/pocketsphinx/test/data/goforward.raw", AudioFormat::kRaw);
         const auto d = rec.decode(audio);
         std::printf("goforward.raw (\"go forward ten meters\"): heard '%s' parse %s confidence %.3f %s\n",
                     d.text.c_str(), d.parse.c_str(), d.confidence, d.accepted ? "accepted" : "rejected");
         std::printf("BENCH speech_goforward_prefix_correct %d bool\n", d.text == "go forward" && d.accepted ? 1 : 0);
     }
+    std::printf("%zu tasks (voice x condition) in %d worker(s): %.0f s wall; VAD hangover %.2f s, early %.2f s\n",
+                tasks.size(), std::max(1, jobs), wall_s, g_vad.hangover_s, g_vad.early_hangover_s);
     std::printf("\nconfigured model on every sentence; held-out (odd sentences): configured and fitted model\n");
     std::printf("%-16s %5s %6s %6s %6s %6s %6s %6s %7s | %4s %6s %6s | %6s %6s\n", "condition", "cmds", "sent%",
                 "word%", "FR%", "FA%", "RTF", "dly50", "dly90", "test", "FR%", "FA%", "fitFR%", "fitFA%");

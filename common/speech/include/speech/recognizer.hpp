@@ -140,6 +140,13 @@ public:
     const std::vector<std::string>& vocabulary() const;
     // The parse of a word sequence, "" if no public rule (other than top_rule) accepts it.
     std::string parse(const std::vector<std::string>& words) const;
+    // Where a word sequence stands in top_rule: not a sentence of it (kIncomplete, which
+    // includes word sequences outside it), a sentence that more words could continue
+    // ("go", "complete"), or a sentence nothing can continue ("go there", "program one").
+    enum class Completion { kIncomplete, kExtendable, kFinal };
+    Completion completion(const std::vector<std::string>& words) const;
+    // The words of a hypothesis string: fillers (<sil>, [NOISE]) dropped, "word(2)" -> "word".
+    static std::vector<std::string> words_of(const std::string& hypothesis);
     // Confidence of a per-frame score difference, per the config (other features neutral).
     double confidence_of(double score_per_frame) const;
     // Confidence of a full feature set, per the config.

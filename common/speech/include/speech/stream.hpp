@@ -10,6 +10,13 @@
 // frames start an utterance (preroll_s of audio before them is included); hangover_s of
 // consecutive quiet frames end it; max_utterance_s cuts it.
 //
+// Endpointing: an utterance ends sooner, after early_hangover_s of quiet, when the
+// decoder's partial hypothesis at that point is a sentence of the grammar that no word
+// could continue ("go there", "program one"; not "go", which "go there" continues, nor
+// "yellow robot"). Such a pause cannot be the middle of a command; any other pause must
+// last hangover_s. The decoder lags the audio by a few frames, so a last word not yet
+// finished leaves the hypothesis incomplete and the longer hangover applies.
+//
 // Not thread-safe; single consumer.
 #pragma once
 
@@ -28,6 +35,7 @@ struct VadConfig {
     double floor_rise_db_per_s = 3.0;  // noise floor adaptation upwards, dB/s
     double onset_s = 0.05;             // loud time that starts an utterance, s
     double hangover_s = 0.25;          // quiet time that ends it, s
+    double early_hangover_s = 0.1;     // ... when the hypothesis is a final sentence, s (0: off)
     double preroll_s = 0.2;            // audio kept before the onset, s
     double max_utterance_s = 10.0;     // longer utterances are cut, s
     double partial_interval_s = 0.3;   // partial hypotheses at most this often, s (0: none)
@@ -70,6 +78,8 @@ public:
     void reset();
     int onset_frames() const { return onset_; }
     int hangover_frames() const { return hangover_; }
+    // Consecutive quiet frames so far in speech (0 in silence).
+    int quiet_run() const { return in_speech_ ? run_ : 0; }
     double floor_db() const { return floor_; }
     static double energy_db(const int16_t* samples, int count);
 
@@ -113,6 +123,7 @@ private:
     int64_t utt_origin_ = 0;            // stream sample of the decoder's first sample
     int64_t utt_start_ = 0;             // first loud sample
     int64_t last_partial_ = 0;          // sample index of the last partial
+    const int early_frames_;            // early_hangover_s in frames (0: off)
     std::string last_partial_text_;
 };
 
