@@ -12,11 +12,16 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <pbi_idl/pbi_finite.hpp>
+#include <pbi_idl/pbi_reflect.hpp>
+
 #include "app/config.hpp"
 #include "app/log.hpp"
+#include "app/refusals.hpp"
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
 #include "bus_adapter.hpp"
+#include "entry_gate.hpp"
 #include "robot/executor.hpp"
 #include "robot/node.hpp"
 
@@ -159,21 +164,40 @@ int main(int argc, char** argv)
         const int64_t epoch =
             std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
         robot::RobotNode node(cfg.node, std::move(executor), outputs, steady_ns, epoch);
-        auto commands = participant.subscriber(bus::topics::kPrimitiveCommand,
-                                               [&](const msg::PrimitiveCommand& c, const bus::SampleInfo& info) {
-                                                   if (info.valid_data) {
-                                                       inbox.push(c);
-                                                   }
-                                               });
+        // The entry gate (entry_gate.hpp): a sample with a NaN or infinite field, or an
+        // absurd value, is refused here, counted and logged, and never reaches the node. A
+        // refused command for this robot is answered with PRIMITIVE_REJECTED naming the
+        // field, so that its sender does not wait for it.
+        app::Refusals refusals;
+        auto refused = [&refusals](const auto& sample) {
+            using T = std::decay_t<decltype(sample)>;
+            return refusals.refuse(msg::TypeName<T>::value, robot_service::why_refused(sample));
+        };
+        const std::string self = cfg.node.robot_id;
+        auto commands = participant.subscriber(
+            bus::topics::kPrimitiveCommand, [&, self](const msg::PrimitiveCommand& c, const bus::SampleInfo& info) {
+                if (!info.valid_data) {
+                    return;
+                }
+                const std::optional<std::string> why = robot_service::why_refused(c);
+                if (!refusals.refuse(msg::TypeName<msg::PrimitiveCommand>::value, why)) {
+                    inbox.push(c);
+                } else if (c.robot_id() == self) {
+                    const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                            std::chrono::system_clock::now().time_since_epoch())
+                                            .count();
+                    outputs.status(robot_service::refusal_status(c, *why, now));
+                }
+            });
         auto heartbeats = participant.subscriber(bus::topics::kTaskStatus,
                                                  [&](const msg::ArbitrationStatus& s, const bus::SampleInfo& info) {
-                                                     if (info.valid_data) {
+                                                     if (info.valid_data && !refused(s)) {
                                                          inbox.push(s);
                                                      }
                                                  });
         auto obstacles = participant.subscriber(bus::topics::kSimObstacle,
                                                 [&](const msg::SimObstacle& o, const bus::SampleInfo& info) {
-                                                    if (info.valid_data) {
+                                                    if (info.valid_data && !refused(o)) {
                                                         inbox.push(o);
                                                     }
                                                 });
@@ -181,6 +205,9 @@ int main(int argc, char** argv)
             const int sig = run(stop, node, inbox, outputs);
             node.deactivate("shutdown: pbi-robot received signal " + std::to_string(sig));
             spdlog::info("stopped signal={}", sig);
+            if (refusals.total() > 0) {
+                spdlog::warn("stopped refused={} (samples with a non-finite or absurd value)", refusals.total());
+            }
         } catch (const std::exception& e) {
             node.deactivate(std::string("pbi-robot failed: ") + e.what());
             spdlog::error("failed reason=\"{}\"", e.what());

@@ -2,7 +2,7 @@
 // pbi-robot in their own processes: a TaskRequest with a NaN or infinite number is
 // refused by the arbiter at its subscriber (counted, the first one logged with the field
 // path), never decided or sent to the robot, and the arbiter goes on deciding; a Goto to
-// 1e300 (finite) is refused by the robot's check of its map, the robot does not move.
+// 1e300 (finite) is refused by the robot (its entry gate), the robot does not move.
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -171,7 +171,10 @@ TEST_F(Refusal, AGotoTo1e300IsRefusedAndTheRobotStays) {
     for (const auto& s : primitive_log_) {
         EXPECT_NE(s.state(), msg::PRIMITIVE_RUNNING) << "the far Goto ran: " << s.message();
         if (s.primitive() == "Goto" && s.state() == msg::PRIMITIVE_REJECTED) {
-            EXPECT_NE(s.message().find("outside the robot's map"), std::string::npos) << s.message();
+            // pbi-robot's entry gate refuses it (the coordinate is absurd); its map check would too.
+            EXPECT_TRUE(s.message().find("(position) = 1e+300 beyond") != std::string::npos ||
+                        s.message().find("outside the robot's map") != std::string::npos)
+                << s.message();
         }
     }
 }

@@ -318,7 +318,8 @@ TEST_F(RobotProcess, RefusesBadCommandsAndDoesNotMove)
     };
     const std::vector<Case> cases = {
         {"fly", "Fly", {}, "unknown primitive 'Fly'"},
-        {"nan", "Goto", {point("position", nan, 1.0)}, "parameter 'position' x = nan is not a finite number"},
+        // refused by pbi-robot's entry gate before the executor sees it (robot_gate_process_test)
+        {"nan", "Goto", {point("position", nan, 1.0)}, "non-finite call.parameters[0].points[0].x"},
         {"fast", "Move", {scalar("velocity", 5.0)}, "parameter 'velocity' = 5 m/s is outside [-0.5, 0.5]"},
         {"away", "Goto", {point("position", -2.0, 0.0)}, "(-2, 0) is outside the robot's map, x [-1, 7] y [-3, 3]"},
         {"none", "Goto", {}, "parameter 'position' (a point) is missing"},
