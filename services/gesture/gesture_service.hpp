@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,18 @@ struct GestureConfig {
     static GestureConfig load(app::ConfigFile& file);
     hand::SpotterOptions spotter_options() const;
 };
+
+// The entry gate's check of a finite sample (issue 15; main.cpp refuses non-finite ones
+// first, and counts both through app::Refusals): values no glove or tracker can send,
+// whatever the user did. The field and value of the first one, or nothing:
+//   hand not HAND_LEFT or HAND_RIGHT, a joint angle beyond +-kMaxJointAngle rad (a full
+//   turn; hand::SampleValidator then checks each joint's own range), a wrist coordinate
+//   beyond +-kMaxWristCoordinate m (10 km: a 1e300 pose), a quaternion component beyond
+//   +-kMaxQuaternion (the validator checks its length).
+inline constexpr double kMaxJointAngle = 6.283185307179586;
+inline constexpr double kMaxWristCoordinate = 1e4;
+inline constexpr double kMaxQuaternion = 10;
+std::optional<std::string> absurd(const msg::GloveSample& sample);
 
 class GestureService {
 public:

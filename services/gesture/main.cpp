@@ -13,10 +13,12 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <pbi_idl/pbi_finite.hpp>
 #include <pbi_idl/pbi_reflect.hpp>
 #include <spdlog/spdlog.h>
 
 #include "app/log.hpp"
+#include "app/refusals.hpp"
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
 #include "gesture_service.hpp"
@@ -58,8 +60,13 @@ int serve(app::ShutdownSignal& shutdown, const std::string& config_path, const s
     bool stop = false;                                            // guarded by mu
     bus::Participant participant(bus::BusConfig::from_env("pbi-gesture"));
     auto pub = participant.publisher(bus::topics::kGesture);
+    // The entry gate: a sample with a NaN or infinite field, or an absurd value
+    // (gesture::absurd), is refused here, counted and logged, before it is queued.
+    app::Refusals refusals;
     auto sub = participant.subscriber(bus::topics::kGlove, [&](const msg::GloveSample& s, const bus::SampleInfo& info) {
         if (!info.valid_data) return;
+        constexpr const char* kind = msg::TypeName<msg::GloveSample>::value;
+        if (refusals.non_finite(kind, s) || refusals.refuse(kind, gesture::absurd(s))) return;
         {
             std::lock_guard<std::mutex> lock(mu);
             queue.emplace_back(s, now_ns());
@@ -101,6 +108,9 @@ int serve(app::ShutdownSignal& shutdown, const std::string& config_path, const s
     waiter.join();
     const auto& c = service->counters();
     spdlog::info("stopped: {} samples, {} dropped, {} events", c.samples, c.dropped, c.events);
+    if (refusals.total() > 0) {
+        spdlog::warn("stopped refused={} (samples with a non-finite or absurd value)", refusals.total());
+    }
     return 0;
 }
 

@@ -1,0 +1,93 @@
+// Issue 15: non-finite and absurd glove samples are refused where they enter pbi-gesture
+// (its subscriber: msg::first_non_finite, then gesture::absurd). pbi-gesture in its own
+// process gets a NaN joint angle, a wrist at 1e300 m and a joint bent 1e9 rad, from
+// this test's publisher: each is refused with a one-line warning naming the field and
+// value, and counted; then pbi-glove's simulated user points and pbi-gesture still
+// spots it, and its exit line counts the three refusals.
+#include <signal.h>
+#include <stdlib.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "bus/bus.hpp"
+#include "process.hpp"
+
+namespace pbi::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+const std::string kModels = std::string(PBI_SOURCE_DIR) + "/deploy/models/gesture.hmm";
+
+msg::GloveSample sample(std::uint32_t seq)
+{
+    msg::GloveSample s;
+    s.hand(msg::HAND_RIGHT);
+    s.user_id("sim-user");
+    s.stamp(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+    s.seq(seq);
+    msg::Pose3 w;
+    w.qw(1);
+    w.position().z(1);
+    s.wrist(w);
+    return s;
+}
+
+TEST(GestureGate, NonFiniteAndAbsurdSamplesAreRefusedCountedAndSpottingGoesOn)
+{
+    const std::string part = unique_partition();
+    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+    Process gesture({"/bin/sh", "-c",
+                     "exec '" + bin_dir() + "/pbi-gesture' --models '" + kModels + "' --echo --log-level warn 2>&1"},
+                    {part});
+    ASSERT_TRUE(gesture.wait_for_line("ready", 30s));
+    bus::Participant participant(bus::BusConfig::from_env("gesture-gate-test"));
+    auto glove = participant.publisher(bus::topics::kGlove);
+    ASSERT_TRUE(glove.wait_for_matched(1, 20s));
+
+    msg::GloveSample nan = sample(1);
+    nan.joint_angles()[3] = std::numeric_limits<double>::quiet_NaN();
+    ASSERT_TRUE(glove.write(nan));
+    auto line = gesture.wait_for_line("refused kind=pbi::msg::GloveSample count=1", 20s);
+    ASSERT_TRUE(line) << "no refusal logged";
+    EXPECT_NE(line->find("non-finite joint_angles[3]"), std::string::npos) << *line;
+
+    msg::GloveSample far = sample(2);
+    far.wrist().position().x(1e300);
+    ASSERT_TRUE(glove.write(far));
+    msg::GloveSample bent = sample(3);
+    bent.joint_angles()[5] = 1e9;
+    ASSERT_TRUE(glove.write(bent));
+    // Only the first refusal of a kind is logged; the others show in the exit count.
+
+    Process user({bin_dir() + "/pbi-glove", "--once", "--wait-readers", "1", "--log-level", "warn", "--step", "pause 0.5",
+                  "--step", "right PTI at 2.0 1.5 hold 1.0", "--step", "pause 1.0"},
+                 {part});
+    std::optional<json> event;
+    while (!event) {
+        auto l = gesture.read_line(30s);
+        ASSERT_TRUE(l) << "no gesture event after the refused samples";
+        if (!l->empty() && l->front() == '{') event = json::parse(*l);
+    }
+    EXPECT_EQ((*event)["symbol"], "PTI");
+    EXPECT_EQ(user.wait(30s), 0);
+
+    gesture.signal(SIGTERM);
+    bool counted = false;
+    while (auto l = gesture.read_line(10s)) {
+        counted = counted || l->find("stopped refused=3") != std::string::npos;
+    }
+    EXPECT_TRUE(counted) << "pbi-gesture's exit line should count the three refusals";
+    EXPECT_EQ(gesture.wait(10s), std::optional<int>(0));
+}
+
+}  // namespace
+}  // namespace pbi::testing
