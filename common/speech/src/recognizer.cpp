@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -279,6 +280,78 @@ DecoderPtr make_decoder(const RecognizerConfig& c, bool phone_loop, LogCapture& 
     return DecoderPtr(ps);
 }
 
+// The grammar part of construction (Recognizer and check_grammar): sphinxbase's JSGF parse
+// of `path`, every public rule compiled to an FSG (listed in file order), the vocabulary of
+// `top_rule` checked word by word with `in_dictionary`. Throws SpeechError naming the file.
+struct LoadedGrammar {
+    std::vector<std::string> rules;       // public rules, file order
+    std::vector<std::string> vocabulary;  // words of top_rule, sorted
+    std::vector<Acceptor> acceptors;      // public rules other than top_rule, file order
+    Acceptor top_acceptor;
+    FsgPtr top;
+};
+
+LoadedGrammar load_grammar(const std::string& path, const std::string& top_rule, logmath_t* lmath, float lw,
+                           LogCapture& log, const std::function<bool(const std::string&)>& in_dictionary)
+{
+    LoadedGrammar out;
+    std::unique_ptr<jsgf_t, JsgfDeleter> jsgf(jsgf_parse_file(path.c_str(), nullptr));
+    if (!jsgf) {
+        const std::string why = log.errors();
+        throw SpeechError(path + ": not a valid JSGF grammar" + (why.empty() ? "" : ": " + why));
+    }
+    for (jsgf_rule_iter_t* it = jsgf_rule_iter(jsgf.get()); it != nullptr; it = jsgf_rule_iter_next(it)) {
+        jsgf_rule_t* rule = jsgf_rule_iter_rule(it);
+        if (!jsgf_rule_public(rule)) {
+            continue;
+        }
+        const std::string name = rule_short_name(jsgf_rule_name(rule));
+        out.rules.push_back(name);
+        FsgPtr fsg(jsgf_build_fsg(jsgf.get(), rule, lmath, lw));
+        if (!fsg) {
+            throw SpeechError(path + ": rule <" + name + "> cannot be compiled: " + log.errors());
+        }
+        if (name == top_rule) {
+            out.top_acceptor = make_acceptor(name, fsg.get());
+            out.top = std::move(fsg);
+        } else {
+            out.acceptors.push_back(make_acceptor(name, fsg.get()));
+        }
+    }
+    if (!out.top) {
+        throw SpeechError(path + ": no public rule <" + top_rule + "> (top_rule)");
+    }
+    // jsgf_rule_iter returns rules in hash order; put them back in file order.
+    {
+        std::ifstream in(path);
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        auto pos = [&](const std::string& r) { return text.find("public <" + r + ">"); };
+        std::sort(out.rules.begin(), out.rules.end(),
+                  [&](const std::string& a, const std::string& b) { return pos(a) < pos(b); });
+        std::sort(out.acceptors.begin(), out.acceptors.end(),
+                  [&](const Acceptor& a, const Acceptor& b) { return pos(a.rule) < pos(b.rule); });
+    }
+
+    std::vector<std::string> missing;
+    for (int w = 0; w < fsg_model_n_word(out.top.get()); ++w) {
+        const std::string word = fsg_model_word_str(out.top.get(), w);
+        out.vocabulary.push_back(word);
+        if (!in_dictionary(word)) {
+            missing.push_back(word);
+        }
+    }
+    if (!missing.empty()) {
+        std::string list;
+        for (const auto& m : missing) {
+            list += (list.empty() ? "'" : ", '") + m + "'";
+        }
+        throw SpeechError(path + ": words missing from the dictionary: " + list +
+                          " (give each a pronunciation in extra_dictionary, e.g. 'cye S AY')");
+    }
+    std::sort(out.vocabulary.begin(), out.vocabulary.end());
+    return out;
+}
+
 }  // namespace
 
 Recognizer::Recognizer(const RecognizerConfig& config) : config_(config), impl_(std::make_unique<Impl>())
@@ -310,65 +383,19 @@ Recognizer::Recognizer(const RecognizerConfig& config) : config_(config), impl_(
         }
     }
 
-    std::unique_ptr<jsgf_t, JsgfDeleter> jsgf(jsgf_parse_file(config_.grammar.c_str(), nullptr));
-    if (!jsgf) {
-        const std::string why = log.errors();
-        throw SpeechError(config_.grammar + ": not a valid JSGF grammar" + (why.empty() ? "" : ": " + why));
-    }
-    logmath_t* lmath = ps_get_logmath(impl_->grammar.get());
     const float lw = config_.grammar_lw != 0 ? static_cast<float>(config_.grammar_lw) : 6.5f;
-    FsgPtr top;
-    for (jsgf_rule_iter_t* it = jsgf_rule_iter(jsgf.get()); it != nullptr; it = jsgf_rule_iter_next(it)) {
-        jsgf_rule_t* rule = jsgf_rule_iter_rule(it);
-        if (!jsgf_rule_public(rule)) {
-            continue;
-        }
-        const std::string name = rule_short_name(jsgf_rule_name(rule));
-        impl_->rules.push_back(name);
-        FsgPtr fsg(jsgf_build_fsg(jsgf.get(), rule, lmath, lw));
-        if (!fsg) {
-            throw SpeechError(config_.grammar + ": rule <" + name + "> cannot be compiled: " + log.errors());
-        }
-        if (name == config_.top_rule) {
-            impl_->top = make_acceptor(name, fsg.get());
-            top = std::move(fsg);
-        } else {
-            impl_->acceptors.push_back(make_acceptor(name, fsg.get()));
-        }
-    }
-    if (!top) {
-        throw SpeechError(config_.grammar + ": no public rule <" + config_.top_rule + "> (top_rule)");
-    }
-    // jsgf_rule_iter returns rules in hash order; put them back in file order.
-    {
-        std::ifstream in(config_.grammar);
-        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        auto pos = [&](const std::string& r) { return text.find("public <" + r + ">"); };
-        std::sort(impl_->rules.begin(), impl_->rules.end(),
-                  [&](const std::string& a, const std::string& b) { return pos(a) < pos(b); });
-        std::sort(impl_->acceptors.begin(), impl_->acceptors.end(),
-                  [&](const Acceptor& a, const Acceptor& b) { return pos(a.rule) < pos(b.rule); });
-    }
-
-    std::vector<std::string> missing;
-    for (int w = 0; w < fsg_model_n_word(top.get()); ++w) {
-        const std::string word = fsg_model_word_str(top.get(), w);
-        impl_->vocabulary.push_back(word);
-        char* pron = ps_lookup_word(impl_->grammar.get(), word.c_str());
-        if (pron == nullptr) {
-            missing.push_back(word);
-        }
-        ckd_free(pron);
-    }
-    if (!missing.empty()) {
-        std::string list;
-        for (const auto& m : missing) {
-            list += (list.empty() ? "'" : ", '") + m + "'";
-        }
-        throw SpeechError(config_.grammar + ": words missing from the dictionary: " + list +
-                          " (give each a pronunciation in extra_dictionary, e.g. 'cye S AY')");
-    }
-    std::sort(impl_->vocabulary.begin(), impl_->vocabulary.end());
+    LoadedGrammar g = load_grammar(config_.grammar, config_.top_rule, ps_get_logmath(impl_->grammar.get()), lw, log,
+                                   [&](const std::string& word) {
+                                       char* pron = ps_lookup_word(impl_->grammar.get(), word.c_str());
+                                       const bool found = pron != nullptr;
+                                       ckd_free(pron);
+                                       return found;
+                                   });
+    impl_->rules = std::move(g.rules);
+    impl_->vocabulary = std::move(g.vocabulary);
+    impl_->acceptors = std::move(g.acceptors);
+    impl_->top = std::move(g.top_acceptor);
+    FsgPtr top = std::move(g.top);
     if (ps_set_fsg(impl_->grammar.get(), "grammar", top.get()) < 0 ||
         ps_set_search(impl_->grammar.get(), "grammar") < 0) {
         throw SpeechError(config_.grammar + ": pocketsphinx refused the grammar: " + log.errors());
@@ -376,6 +403,19 @@ Recognizer::Recognizer(const RecognizerConfig& config) : config_(config), impl_(
 }
 
 Recognizer::~Recognizer() = default;
+
+GrammarSummary check_grammar(const std::string& path, const std::string& top_rule,
+                             const std::function<bool(const std::string&)>& in_dictionary)
+{
+    if (!std::filesystem::exists(path)) {
+        throw SpeechError(path + ": grammar file does not exist");
+    }
+    // pocketsphinx's defaults (-logbase 1.0001), as the decoder's own logmath.
+    std::unique_ptr<logmath_t, int (*)(logmath_t*)> lmath(logmath_init(1.0001, 0, 0), logmath_free);
+    LogCapture log;
+    LoadedGrammar g = load_grammar(path, top_rule, lmath.get(), 6.5f, log, in_dictionary);
+    return {std::move(g.rules), std::move(g.vocabulary)};
+}
 
 const std::vector<std::string>& Recognizer::rules() const { return impl_->rules; }
 const std::vector<std::string>& Recognizer::vocabulary() const { return impl_->vocabulary; }

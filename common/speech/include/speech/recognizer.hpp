@@ -40,6 +40,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -117,6 +118,18 @@ struct Decoded {
     double confidence = 0;         // 0..1
     bool accepted = false;         // confidence >= threshold and at least one word
 };
+
+// What a grammar file gives, without the acoustic model: the same loading the Recognizer
+// does (sphinxbase's JSGF parse, every public rule compiled, the public rules in file
+// order, the words of top_rule each checked with `in_dictionary`), for checks of a grammar
+// before deployment and for the fuzz harness (tests/fuzz/fuzz_grammar.cpp). Throws
+// SpeechError naming the file, as the constructor does.
+struct GrammarSummary {
+    std::vector<std::string> rules;       // public rules, file order
+    std::vector<std::string> vocabulary;  // words of top_rule, sorted
+};
+GrammarSummary check_grammar(const std::string& path, const std::string& top_rule,
+                             const std::function<bool(const std::string&)>& in_dictionary);
 
 class Recognizer {
 public:
