@@ -1,8 +1,8 @@
 // pbi-speech: spoken commands (thesis 4.3) to SpeechEvents.
 //
 // Reads:  audio from one source (config `input`): a WAV/raw file path, "-" for standard
-//         input, "topic" for pbi/audio (AudioChunk), or "pulse[:DEVICE]" for a live
-//         PulseAudio microphone. Other rates than 16 kHz are resampled (`resample: true`)
+//         input, "topic" for pbi/audio (AudioChunk), "pulse[:DEVICE]" for a live
+//         PulseAudio microphone or "alsa[:DEVICE]" for an ALSA one (reopened when lost). Other rates than 16 kHz are resampled (`resample: true`)
 //         or refused with a message naming the rate.
 // Writes: pbi/speech (SpeechEvent) once per utterance, accepted or rejected (accepted is
 //         false for speech outside the grammar); words with system-clock times.
@@ -22,12 +22,15 @@
 #include <map>
 
 #include <CLI/CLI.hpp>
+#include <pbi_idl/pbi_reflect.hpp>
 #include <spdlog/spdlog.h>
 
 #include "app/config.hpp"
 #include "app/log.hpp"
+#include "app/refusals.hpp"
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
+#include "alsa.hpp"
 #include "pulse.hpp"
 #include "sources.hpp"
 #include "speech/audio.hpp"
@@ -49,6 +52,7 @@ struct ServiceConfig {
     std::string source_id;         // SpeechEvent.source_id; default: the file name, "stdin" or the chunk's
     int wait_subscribers = 0;      // wait for this many pbi/speech readers before reading a file
     double wait_timeout = 10;      // s, for wait_subscribers
+    double reconnect_s = 0.5;      // s between attempts to open a lost microphone
     std::string log_level = "info";
 };
 
@@ -171,10 +175,19 @@ int run_topic(app::ShutdownSignal& stop, bus::Participant& participant, const Se
 {
     speech_service::AudioInbox inbox;
     speech_service::ChunkConverter converter(cfg.resample);
+    // The entry gate: absurd chunks are refused where they enter, counted per field and
+    // logged (the first of each field, then every 1000th); the service goes on.
+    app::Refusals refusals;
+    const std::string type = msg::TypeName<msg::AudioChunk>::value;
     auto sub = participant.subscriber(bus::topics::kAudio, [&](const msg::AudioChunk& c, const bus::SampleInfo& info) {
-        if (info.valid_data) {
-            inbox.push(c);
+        if (!info.valid_data) {
+            return;
         }
+        if (const auto why = speech_service::absurd_chunk(c)) {
+            refusals.refuse(type + "." + why->substr(0, why->find(' ')), why);
+            return;
+        }
+        inbox.push(c);
     });
     // One stream per microphone; a decoder is shared, so one microphone is decoded at a time
     // (the first to speak); the others are still tracked for their VAD state.
@@ -192,7 +205,7 @@ int run_topic(app::ShutdownSignal& stop, bus::Participant& participant, const Se
                 out.publish(s.finish(), cfg.source_id.empty() ? id : cfg.source_id, system_ns());
             }
             out.flush();
-            spdlog::info("stopped signal={}", sig);
+            spdlog::info("stopped signal={} refused={}", sig, refusals.total());
             return 0;
         }
         if (fds[1].revents & POLLIN) {
@@ -223,28 +236,68 @@ int run_topic(app::ShutdownSignal& stop, bus::Participant& participant, const Se
 }
 
 bool is_pulse(const std::string& input) { return input == "pulse" || input.rfind("pulse:", 0) == 0; }
+bool is_alsa(const std::string& input) { return input == "alsa" || input.rfind("alsa:", 0) == 0; }
 
-// A live PulseAudio microphone, read in 20 ms blocks until SIGINT/SIGTERM. The first
-// sample of a block was captured (latency + block length) before the read returned.
-int run_pulse(app::ShutdownSignal& stop, const ServiceConfig& cfg, speech::Recognizer& rec, Publisher& out)
+// A live microphone (PulseAudio or ALSA), read in 20 ms blocks until SIGINT/SIGTERM. The
+// first sample of a block was captured (latency + block length) before the read returned.
+// The first open failing is a configuration error (exit 2); once recording, a lost
+// source (the sound server or device gone) ends the utterance in progress and is opened
+// again every reconnect_s until it is back.
+int run_live(app::ShutdownSignal& stop, const ServiceConfig& cfg, speech::Recognizer& rec, Publisher& out)
 {
-    const std::string device = cfg.input.size() > 6 ? cfg.input.substr(6) : "";
-    speech_service::PulseSource mic(device, "pbi-speech commands");
-    const std::string source = !cfg.source_id.empty() ? cfg.source_id : device.empty() ? "pulse" : device;
-    spdlog::info("microphone pulse device={}", device.empty() ? "(default)" : device);
+    const bool pulse = is_pulse(cfg.input);
+    const std::string device = cfg.input.size() > (pulse ? 6 : 5) ? cfg.input.substr(pulse ? 6 : 5) : "";
+    const auto open = [&]() -> std::unique_ptr<speech_service::Microphone> {
+        if (pulse) {
+            return std::make_unique<speech_service::PulseSource>(device, "pbi-speech commands");
+        }
+        return std::make_unique<speech_service::AlsaSource>(device.empty() ? "default" : device);
+    };
+    const std::string kind = pulse ? "pulse" : "alsa";
+    const std::string source = !cfg.source_id.empty() ? cfg.source_id : device.empty() ? kind : device;
+    auto mic = open();
+    spdlog::info("microphone {} device={}", kind, device.empty() ? "(default)" : device);
     std::cout << "STREAM " << source << " start_ns=" << system_ns() << std::endl;
     speech::StreamRecognizer stream(rec, cfg.vad);
     constexpr size_t kBlock = 320;  // 20 ms
     int16_t block[kBlock];
     int sig = 0;
+    uint64_t reconnects = 0;
     while ((sig = stop.wait_for(std::chrono::nanoseconds(0))) == 0) {
-        mic.read(block, kBlock);
-        const int64_t stamp = system_ns() - mic.latency_ns() - static_cast<int64_t>(kBlock) * 1'000'000'000 / speech::kSampleRate;
+        try {
+            mic->read(block, kBlock);
+        } catch (const speech::SpeechError& e) {
+            spdlog::warn("microphone lost {} device={} reason={}; reconnecting every {} s", kind,
+                         device.empty() ? "(default)" : device, app::quoted(e.what()), cfg.reconnect_s);
+            mic.reset();
+            out.publish(stream.finish(), source, system_ns());
+            std::string last;
+            while ((sig = stop.wait_for(std::chrono::milliseconds(static_cast<int64_t>(cfg.reconnect_s * 1000)))) == 0) {
+                try {
+                    mic = open();
+                    break;
+                } catch (const speech::SpeechError& again) {
+                    if (last != again.what()) {
+                        last = again.what();
+                        spdlog::info("microphone still away reason={}", app::quoted(last));
+                    }
+                }
+            }
+            if (!mic) {
+                break;
+            }
+            ++reconnects;
+            spdlog::info("microphone back {} device={} reconnects={}", kind, device.empty() ? "(default)" : device,
+                         reconnects);
+            std::cout << "RECONNECTED " << source << " count=" << reconnects << std::endl;
+            continue;
+        }
+        const int64_t stamp = system_ns() - mic->latency_ns() - static_cast<int64_t>(kBlock) * 1'000'000'000 / speech::kSampleRate;
         out.publish(stream.push(block, kBlock, stamp), source, system_ns());
     }
     out.publish(stream.finish(), source, system_ns());
     out.flush();
-    spdlog::info("stopped signal={}", sig);
+    spdlog::info("stopped signal={} reconnects={}", sig, reconnects);
     return 0;
 }
 
@@ -259,8 +312,8 @@ int main(int argc, char** argv)
     int wait_subscribers = -1;
     cli.add_option("--config", config_path, "YAML config file (e.g. deploy/speech.yaml)");
     cli.add_option("--input", input,
-                   "audio: a WAV/raw file, '-' for stdin, 'topic' for pbi/audio, or 'pulse[:DEVICE]' for a PulseAudio "
-                   "microphone (overrides config)");
+                   "audio: a WAV/raw file, '-' for stdin, 'topic' for pbi/audio, 'pulse[:DEVICE]' for a PulseAudio "
+                   "microphone, or 'alsa[:DEVICE]' for an ALSA one (overrides config)");
     int raw_rate = 0;
     cli.add_option("--rate", raw_rate, "sample rate of raw input, Hz (overrides config raw_rate)");
     cli.add_option("--format", format, "auto, wav or raw for a file or stdin (overrides config)");
@@ -312,6 +365,7 @@ int main(int argc, char** argv)
         file.read("source_id", cfg.source_id);
         file.read("wait_subscribers", cfg.wait_subscribers, {.min = 0, .max = 1000});
         file.read("wait_timeout", cfg.wait_timeout, {.min = 0, .max = 3600});
+        file.read("reconnect_s", cfg.reconnect_s, {.min = 0.01, .max = 60});
         file.read("log_level", cfg.log_level);
         file.reject_unknown();
         r.grammar = resolve(dir, r.grammar);
@@ -341,10 +395,12 @@ int main(int argc, char** argv)
         }
         if (cfg.input == "mic") {
             throw app::ConfigError(file.where("input") +
-                                   "'mic': a live microphone is 'pulse' or 'pulse:DEVICE' (PulseAudio source name)");
+                                   "'mic': a live microphone is 'pulse[:DEVICE]' (PulseAudio source name) or 'alsa[:DEVICE]' (ALSA PCM)");
         }
-        if (cfg.input != "topic" && cfg.input != "-" && !is_pulse(cfg.input) && !std::filesystem::exists(cfg.input)) {
-            throw app::ConfigError("input '" + cfg.input + "': no such file (or '-', 'topic', 'pulse[:DEVICE]')");
+        if (cfg.input != "topic" && cfg.input != "-" && !is_pulse(cfg.input) && !is_alsa(cfg.input) &&
+            !std::filesystem::exists(cfg.input)) {
+            throw app::ConfigError("input '" + cfg.input +
+                                   "': no such file (or '-', 'topic', 'pulse[:DEVICE]', 'alsa[:DEVICE]')");
         }
         speech::parse_audio_format(cfg.format);
         app::init_logging("pbi-speech", cfg.log_level);
@@ -362,8 +418,8 @@ int main(int argc, char** argv)
         if (cfg.input == "topic") {
             return run_topic(stop, participant, cfg, *rec, out);
         }
-        if (is_pulse(cfg.input)) {
-            return run_pulse(stop, cfg, *rec, out);
+        if (is_pulse(cfg.input) || is_alsa(cfg.input)) {
+            return run_live(stop, cfg, *rec, out);
         }
         return run_stream(stop, cfg, *rec, out);
     } catch (const bus::ConfigError& e) {

@@ -10,20 +10,22 @@
 #include <memory>
 #include <string>
 
+#include "microphone.hpp"
+
 namespace pbi::speech_service {
 
-class PulseSource {
+class PulseSource : public Microphone {
 public:
     // Connects and starts recording; throws speech::SpeechError naming the device and
     // PulseAudio's reason.
     PulseSource(const std::string& device, const std::string& stream_name);
-    ~PulseSource();
+    ~PulseSource() override;
     PulseSource(const PulseSource&) = delete;
     PulseSource& operator=(const PulseSource&) = delete;
     // Blocks until `count` samples are recorded; throws SpeechError on a lost connection.
-    void read(int16_t* out, size_t count);
+    void read(int16_t* out, size_t count) override;
     // The recording latency (samples captured but not yet read), ns; 0 if unknown.
-    int64_t latency_ns();
+    int64_t latency_ns() override;
     const std::string& device() const { return device_; }
 
 private:

@@ -3,6 +3,7 @@
 #include <poll.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <utility>
 
 namespace pbi::speech_service {
@@ -37,6 +38,37 @@ FdStreambuf::int_type FdStreambuf::underflow()
         setg(buf_, buf_, buf_ + n);
         return traits_type::to_int_type(*gptr());
     }
+}
+
+std::optional<std::string> absurd_chunk(const msg::AudioChunk& c)
+{
+    const uint32_t rate = c.sample_rate_hz();
+    if (rate < static_cast<uint32_t>(speech::kMinInputRate) || rate > static_cast<uint32_t>(speech::kMaxInputRate)) {
+        return "sample_rate_hz " + std::to_string(rate) + " (outside " + std::to_string(speech::kMinInputRate) + ".." +
+               std::to_string(speech::kMaxInputRate) + " Hz)";
+    }
+    const unsigned ch = c.channels();
+    if (ch < 1 || ch > static_cast<unsigned>(kMaxChannels)) {
+        return "channels " + std::to_string(ch) + " (outside 1.." + std::to_string(kMaxChannels) + ")";
+    }
+    const size_t n = c.samples().size();
+    if (n == 0) {
+        return std::string("samples empty (0 samples)");
+    }
+    if (n % ch != 0) {
+        return "samples " + std::to_string(n) + " (not a multiple of channels " + std::to_string(ch) + ")";
+    }
+    const double seconds = static_cast<double>(n / ch) / rate;
+    if (seconds > kMaxChunkSeconds) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "samples %zu (%.1f s at %u Hz x %u channels; at most %.0f s per chunk)", n,
+                      seconds, rate, ch, kMaxChunkSeconds);
+        return std::string(buf);
+    }
+    if (c.stamp() < 0) {
+        return "stamp " + std::to_string(c.stamp()) + " (negative)";
+    }
+    return std::nullopt;
 }
 
 bool ChunkConverter::convert(const msg::AudioChunk& c, std::vector<int16_t>& out, int64_t& stamp_ns,

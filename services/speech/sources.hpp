@@ -11,6 +11,7 @@
 #include <istream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <streambuf>
 #include <string>
 #include <vector>
@@ -43,6 +44,14 @@ private:
 
 // Thread-safe queue of AudioChunks with a pollable eventfd.
 using AudioInbox = app::Inbox<msg::AudioChunk>;
+
+// The entry gate of pbi/audio: the field and value of the first absurd one, if any (a
+// rate outside kMinInputRate..kMaxInputRate, channels 0 or above kMaxChannels, no samples,
+// samples not a whole number of frames, more than kMaxChunkSeconds of audio, a negative
+// stamp). pbi-speech refuses such a chunk (app::Refusals: counted, one warning line).
+inline constexpr int kMaxChannels = 32;
+inline constexpr double kMaxChunkSeconds = 10.0;
+std::optional<std::string> absurd_chunk(const msg::AudioChunk& c);
 
 // Mono 16 kHz samples of a chunk, or an error naming the source and the rate/channels.
 // Other rates are resampled (one Resampler per source, kept across chunks) when

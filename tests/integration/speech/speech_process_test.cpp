@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -50,6 +51,44 @@ protected:
             return -1;
         }
         return std::stoll(line->substr(line->find("start_ns=") + 9));
+    }
+
+    // pbi-speech with its log (stderr) on the stdout the test reads.
+    Process start_logged(const std::vector<std::string>& args, const std::vector<std::string>& env)
+    {
+        std::string cmd = "exec '" + bin_dir() + "/pbi-speech' --config '" + (dir_ / "speech.yaml").string() + "'";
+        for (const auto& a : args) {
+            cmd += " '" + a + "'";
+        }
+        return Process({"/bin/sh", "-c", cmd + " 2>&1"}, env);
+    }
+
+    // A PulseAudio server of the test's own: a 16 kHz mono null sink "pbi_null" (its
+    // monitor is the microphone), a private socket; `env` gets the variables that reach it.
+    // Null if it did not start within 10 s.
+    std::unique_ptr<Process> start_pulse(const fs::path& rt, std::vector<std::string>& env)
+    {
+        fs::create_directories(rt);
+        const std::string socket = (rt / "native").string();
+        if (env.empty() || env.back() != "PULSE_SERVER=unix:" + socket) {
+            for (const std::string& kv : {"HOME=" + rt.string(), "XDG_RUNTIME_DIR=" + rt.string(), "PULSE_SERVER=unix:" + socket}) {
+                env.push_back(kv);
+            }
+        }
+        fs::remove(socket);
+        auto server = std::make_unique<Process>(
+            std::vector<std::string>{"/usr/bin/pulseaudio", "--daemonize=no", "--exit-idle-time=-1", "-n",
+                                     "--use-pid-file=no", "--disable-shm=yes", "-L",
+                                     "module-null-sink sink_name=pbi_null rate=16000 channels=1", "-L",
+                                     "module-native-protocol-unix auth-anonymous=1 socket=" + socket},
+            env);
+        for (int i = 0; i < 100 && !fs::exists(socket); ++i) {
+            std::this_thread::sleep_for(100ms);
+        }
+        if (!fs::exists(socket)) {
+            return nullptr;
+        }
+        return server;
     }
 
     fs::path dir_;
@@ -327,6 +366,194 @@ TEST_F(SpeechProcess, BadConfigurationExitsWithOneLineNamingTheProblem)
     std::ofstream(dir_ / "typo.yaml") << "grammar: /nonexistent.gram\nthreshhold: 0.5\n";
     Process q({bin_dir() + "/pbi-speech", "--config", (dir_ / "typo.yaml").string()}, env_);
     EXPECT_EQ(q.wait(20s), 2);
+}
+
+
+// The entry gate of pbi/audio: absurd chunks are refused with one counted warning naming
+// the field and value each, nothing of them is decoded, and the service goes on to
+// recognise the next good audio.
+TEST_F(SpeechProcess, AbsurdAudioChunksAreRefusedNamingTheFieldAndTheServiceGoesOn)
+{
+    std::vector<int16_t> audio;
+    st::append_silence(audio, 0.5);
+    st::append_words(audio, {"vacuum", "on"}, "slt");
+    st::append_silence(audio, 1.0);
+    bus::Participant participant(bus::BusConfig::from_env("speech-test"));
+    auto events = participant.subscriber(bus::topics::kSpeech);
+    auto mic = participant.publisher(bus::topics::kAudio);
+    Process speech = start_logged({"--input", "topic", "--log-level", "info"}, env_);
+    ASSERT_TRUE(mic.wait_for_matched(1, 30s)) << "pbi-speech never subscribed to pbi/audio";
+    ASSERT_TRUE(events.wait_for_matched(1, 30s));
+    const auto chunk = [](const std::string& src, uint32_t rate, uint16_t channels, size_t n, int64_t stamp) {
+        msg::AudioChunk c;
+        c.source_id(src);
+        c.stamp(stamp);
+        c.sample_rate_hz(rate);
+        c.channels(channels);
+        c.samples(std::vector<int16_t>(n, 100));
+        return c;
+    };
+    // Silence from the good microphone until pbi-speech has it (best effort: samples sent
+    // before both sides matched are lost).
+    const int64_t t0 = 1'800'000'000'000'000'000;
+    bool heard = false;
+    for (int i = 0; i < 100 && !heard; ++i) {
+        ASSERT_TRUE(mic.write(chunk("good-mic", 16000, 1, 1600, t0 - 10'000'000'000 + i * 100'000'000)));
+        heard = speech.wait_for_line("audio source=good-mic", 200ms).has_value();
+    }
+    ASSERT_TRUE(heard) << "pbi-speech never logged the good microphone's first chunk";
+    // Each kind of absurd chunk, from a source of its own (each would else be the one
+    // microphone decoded), and the warning expected for it: the first refusal of each
+    // field is logged, the others counted.
+    struct Case {
+        msg::AudioChunk chunk;
+        std::string field, why;  // why: "" when only counted
+    };
+    const std::vector<Case> absurd = {
+        {chunk("rate0", 0, 1, 320, 1), "sample_rate_hz", "sample_rate_hz 0 (outside 8000..192000 Hz)"},
+        {chunk("rate1e9", 1'000'000'000, 1, 320, 1), "sample_rate_hz", ""},
+        {chunk("ch0", 16000, 0, 320, 1), "channels", "channels 0 (outside 1..32)"},
+        {chunk("empty", 16000, 1, 0, 1), "samples", "samples empty"},
+        {chunk("huge", 8000, 1, 8000 * 11, 1), "samples", ""},
+        {chunk("odd", 16000, 2, 321, 1), "samples", ""},
+        {chunk("past", 16000, 1, 320, -5), "stamp", "stamp -5 (negative)"},
+    };
+    for (const auto& c : absurd) {
+        ASSERT_TRUE(mic.write(c.chunk));
+        if (c.why.empty()) {
+            continue;
+        }
+        const auto line = speech.wait_for_line("refused kind=pbi::msg::AudioChunk." + c.field + " count=1 ", 20s);
+        ASSERT_TRUE(line) << "no refusal for " << c.chunk.source_id();
+        EXPECT_NE(line->find("why=\"" + c.why), std::string::npos) << *line;
+    }
+    // Then the good microphone is decoded as usual.
+    const auto pace = std::chrono::steady_clock::now();
+    for (size_t i = 0, seq = 0; i < audio.size(); i += 1600, ++seq) {
+        std::this_thread::sleep_until(pace + std::chrono::milliseconds(100) * seq);
+        msg::AudioChunk c = chunk("good-mic", 16000, 1, 0, t0 + static_cast<int64_t>(i) * 62'500);
+        c.seq(seq);
+        c.samples(std::vector<int16_t>(audio.begin() + static_cast<std::ptrdiff_t>(i),
+                                       audio.begin() + static_cast<std::ptrdiff_t>(std::min(audio.size(), i + 1600))));
+        ASSERT_TRUE(mic.write(c));
+    }
+    auto e = events.wait_for_sample(30s);
+    ASSERT_TRUE(e) << "the service stopped decoding after the refusals";
+    EXPECT_EQ(e->source_id(), "test-mic");
+    EXPECT_EQ(e->parse(), "vacuum");
+    EXPECT_TRUE(e->accepted());
+    EXPECT_FALSE(events.wait_for_sample(500ms)) << "an absurd chunk was decoded";
+    speech.signal(SIGTERM);
+    EXPECT_TRUE(speech.wait_for_line("refused=" + std::to_string(absurd.size()), 10s)) << "the count at exit";
+    EXPECT_EQ(speech.wait(10s), 0);
+}
+
+// An ALSA microphone: a PCM of type "file" in the test's own ~/.asoundrc, which records
+// from a raw file (infile) through the null PCM, at the null PCM's pace. Real ALSA code,
+// no sound card needed.
+TEST_F(SpeechProcess, AlsaMicrophoneHearsCommandsThroughTheFilePlugin)
+{
+    std::vector<int16_t> audio;
+    std::vector<std::vector<st::Span>> truth;
+    st::append_silence(audio, 0.5);
+    for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"go", "there"}}) {
+        truth.push_back(st::append_words(audio, words, "slt"));
+        st::append_silence(audio, 1.0);
+    }
+    st::append_silence(audio, 2.0);
+    const std::string raw = (dir_ / "mic.raw").string();
+    st::write_raw(raw, audio);
+    std::ofstream(dir_ / ".asoundrc") << "pcm.pbi_file {\n  type file\n  slave.pcm \"null\"\n  file \"/dev/null\"\n"
+                                      << "  infile \"" << raw << "\"\n  format \"raw\"\n}\n";
+    std::vector<std::string> env = env_;
+    env.push_back("HOME=" + dir_.string());
+    bus::Participant participant(bus::BusConfig::from_env("speech-test"));
+    auto events = participant.subscriber(bus::topics::kSpeech);
+    Process speech({bin_dir() + "/pbi-speech", "--config", (dir_ / "speech.yaml").string(), "--input", "alsa:pbi_file"},
+                   env);
+    ASSERT_TRUE(speech.wait_for_line("STREAM test-mic", 30s)) << "pbi-speech did not open the ALSA PCM";
+    const std::vector<std::string> parses = {"program", "goto_deictic"};
+    for (size_t u = 0; u < truth.size(); ++u) {
+        auto e = events.wait_for_sample(20s);
+        ASSERT_TRUE(e) << "no SpeechEvent " << u;
+        EXPECT_TRUE(e->accepted()) << e->confidence();
+        EXPECT_EQ(e->parse(), parses[u]);
+        ASSERT_EQ(e->words().size(), truth[u].size());
+        for (size_t w = 0; w < truth[u].size(); ++w) {
+            EXPECT_EQ(e->words()[w].text(), truth[u][w].word);
+        }
+        EXPECT_LT(e->start_time(), e->end_time());
+    }
+    speech.signal(SIGTERM);
+    EXPECT_EQ(speech.wait(10s), 0);
+}
+
+TEST_F(SpeechProcess, AMissingAlsaDeviceExitsWithOneLineNamingIt)
+{
+    std::vector<std::string> env = env_;
+    env.push_back("HOME=" + dir_.string());  // no ~/.asoundrc here
+    Process speech({"/bin/sh", "-c",
+                    "exec '" + bin_dir() + "/pbi-speech' --config '" + (dir_ / "speech.yaml").string() +
+                        "' --input alsa:pbi_no_such_pcm 2>&1 | grep -v '^ALSA lib'"},
+                   env);
+    const auto line = speech.wait_for_line("pbi-speech:", 30s);
+    ASSERT_TRUE(line);
+    EXPECT_NE(line->find("ALSA device 'pbi_no_such_pcm'"), std::string::npos) << *line;
+    EXPECT_EQ(speech.wait(10s), 0) << "grep's status: the line was there";
+}
+
+// The PulseAudio server goes away (killed) and comes back: pbi-speech logs the loss,
+// opens the microphone again once the server is back, and goes on producing events; it
+// neither crashes nor exits.
+TEST_F(SpeechProcess, PulseAudioMicrophoneReconnectsWhenTheServerComesBack)
+{
+    if (!fs::exists("/usr/bin/pulseaudio") || !fs::exists("/usr/bin/paplay")) {
+        GTEST_SKIP() << "pulseaudio or paplay is not installed (deploy/debian-packages.txt: pulseaudio, "
+                        "pulseaudio-utils)";
+    }
+    std::vector<std::string> env = env_;
+    auto server = start_pulse(dir_ / "pulse", env);
+    ASSERT_TRUE(server) << "the test's PulseAudio server did not start";
+    std::vector<int16_t> audio;
+    st::append_silence(audio, 0.5);
+    st::append_words(audio, {"go", "there"}, "slt");
+    st::append_silence(audio, 1.0);
+    const std::string raw = (dir_ / "played.raw").string();
+    st::write_raw(raw, audio);
+    const auto play = [&] {
+        Process p({"/usr/bin/paplay", "--device=pbi_null", "--raw", "--format=s16le", "--rate=16000", "--channels=1", raw},
+                  env);
+        return p.wait(30s);
+    };
+
+    bus::Participant participant(bus::BusConfig::from_env("speech-test"));
+    auto events = participant.subscriber(bus::topics::kSpeech);
+    Process speech = start_logged({"--input", "pulse:pbi_null.monitor", "--log-level", "info"}, env);
+    ASSERT_TRUE(speech.wait_for_line("STREAM ", 30s)) << "pbi-speech did not start recording";
+    ASSERT_TRUE(events.wait_for_matched(1, 30s));
+    ASSERT_EQ(play(), 0) << "paplay failed";
+    auto first = events.wait_for_sample(20s);
+    ASSERT_TRUE(first) << "no SpeechEvent before the server went away";
+    EXPECT_EQ(first->parse(), "goto_deictic");
+
+    server->signal(SIGKILL);
+    server->wait(10s);
+    const auto lost = speech.wait_for_line("microphone lost", 20s);
+    ASSERT_TRUE(lost) << "pbi-speech did not notice the server going away";
+    EXPECT_NE(lost->find("pulse"), std::string::npos) << *lost;
+    std::this_thread::sleep_for(1500ms);  // a few failed attempts while it is away
+    server = start_pulse(dir_ / "pulse", env);
+    ASSERT_TRUE(server) << "the test's PulseAudio server did not start again";
+    ASSERT_TRUE(speech.wait_for_line("RECONNECTED ", 20s)) << "pbi-speech did not reconnect";
+    ASSERT_EQ(play(), 0) << "paplay failed after the restart";
+    auto second = events.wait_for_sample(20s);
+    ASSERT_TRUE(second) << "no SpeechEvent after the server came back";
+    EXPECT_TRUE(second->accepted());
+    EXPECT_EQ(second->parse(), "goto_deictic");
+    speech.signal(SIGTERM);
+    EXPECT_EQ(speech.wait(10s), 0) << "pbi-speech exits cleanly after the reconnection";
+    server->signal(SIGTERM);
+    server->wait(10s);
 }
 
 }  // namespace
