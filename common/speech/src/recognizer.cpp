@@ -1,6 +1,7 @@
 #include "speech/recognizer.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -291,25 +292,101 @@ struct LoadedGrammar {
     FsgPtr top;
 };
 
+// What sphinxbase 0.8's JSGF code mishandles, refused before it runs (grammar fuzz harness
+// findings, tests/fuzz/regressions/grammar): an `import` (it searches the grammar's
+// directory for other files, and leaks when one is missing) and <VOID> (its expansion
+// returns without popping sphinxbase's rule stack, as a failed build does, see below).
+// Scans the text without comments, quoted tokens and {tags}.
+void precheck_jsgf(const std::string& path, const std::string& text)
+{
+    std::string code;
+    std::size_t line = 1, i = 0;
+    std::vector<std::size_t> lines;  // line of each character of `code`
+    auto keep = [&](char c) {
+        code += c;
+        lines.push_back(line);
+    };
+    while (i < text.size()) {
+        const char c = text[i];
+        if (c == '\n') {
+            keep(' ');
+            ++line;
+            ++i;
+        } else if (text.compare(i, 2, "//") == 0) {
+            i = text.find('\n', i);
+            i = i == std::string::npos ? text.size() : i;
+        } else if (text.compare(i, 2, "/*") == 0) {
+            const std::size_t end = text.find("*/", i + 2);
+            const std::size_t stop = end == std::string::npos ? text.size() : end + 2;
+            line += static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
+                                                        text.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
+            i = stop;
+            keep(' ');
+        } else if (c == '"' || c == '{') {
+            const char close = c == '"' ? '"' : '}';
+            std::size_t j = i + 1;
+            while (j < text.size() && text[j] != close) {
+                j += text[j] == '\\' ? 2 : 1;
+            }
+            const std::size_t stop = std::min(text.size(), j + 1);
+            line += static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
+                                                        text.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
+            i = stop;
+            keep(' ');
+        } else {
+            keep(c);
+            ++i;
+        }
+    }
+    auto word_at = [&](std::size_t at, const std::string& w) {
+        const auto ident = [](char x) { return std::isalnum(static_cast<unsigned char>(x)) || x == '_'; };
+        return code.compare(at, w.size(), w) == 0 && (at == 0 || !ident(code[at - 1])) &&
+               (at + w.size() >= code.size() || !ident(code[at + w.size()]));
+    };
+    for (std::size_t at = 0; at < code.size(); ++at) {
+        if (word_at(at, "import")) {
+            throw SpeechError(path + ":" + std::to_string(lines[at]) +
+                              ": 'import' is not supported (a PBI grammar is one self-contained file)");
+        }
+        if (code.compare(at, 6, "<VOID>") == 0) {
+            throw SpeechError(path + ":" + std::to_string(lines[at]) +
+                              ": <VOID> is not supported (sphinxbase 0.8 mishandles it)");
+        }
+    }
+}
+
 LoadedGrammar load_grammar(const std::string& path, const std::string& top_rule, logmath_t* lmath, float lw,
                            LogCapture& log, const std::function<bool(const std::string&)>& in_dictionary)
 {
     LoadedGrammar out;
+    std::string text;
+    {
+        std::ifstream in(path, std::ios::binary);
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    precheck_jsgf(path, text);
     std::unique_ptr<jsgf_t, JsgfDeleter> jsgf(jsgf_parse_file(path.c_str(), nullptr));
     if (!jsgf) {
         const std::string why = log.errors();
         throw SpeechError(path + ": not a valid JSGF grammar" + (why.empty() ? "" : ": " + why));
     }
+    std::vector<jsgf_rule_t*> public_rules;  // the iteration runs to its end, which frees the iterator
     for (jsgf_rule_iter_t* it = jsgf_rule_iter(jsgf.get()); it != nullptr; it = jsgf_rule_iter_next(it)) {
-        jsgf_rule_t* rule = jsgf_rule_iter_rule(it);
-        if (!jsgf_rule_public(rule)) {
-            continue;
+        if (jsgf_rule_public(jsgf_rule_iter_rule(it))) {
+            public_rules.push_back(jsgf_rule_iter_rule(it));
         }
+    }
+    for (jsgf_rule_t* rule : public_rules) {
         const std::string name = rule_short_name(jsgf_rule_name(rule));
         out.rules.push_back(name);
+        // jsgf_build_fsg returns an FSG even when it failed (an undefined rule, left
+        // recursion): it logs an ERROR, and its rule stack is then corrupt, so that the
+        // next build would crash (fuzz finding). Its errors are the test.
+        const std::size_t errors_before = log.errors().size();
         FsgPtr fsg(jsgf_build_fsg(jsgf.get(), rule, lmath, lw));
-        if (!fsg) {
-            throw SpeechError(path + ": rule <" + name + "> cannot be compiled: " + log.errors());
+        if (const std::string errors = log.errors(); !fsg || errors.size() != errors_before) {
+            throw SpeechError(path + ": rule <" + name + "> cannot be compiled: " +
+                              errors.substr(std::min(errors_before, errors.size())));
         }
         if (name == top_rule) {
             out.top_acceptor = make_acceptor(name, fsg.get());
@@ -323,8 +400,6 @@ LoadedGrammar load_grammar(const std::string& path, const std::string& top_rule,
     }
     // jsgf_rule_iter returns rules in hash order; put them back in file order.
     {
-        std::ifstream in(path);
-        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
         auto pos = [&](const std::string& r) { return text.find("public <" + r + ">"); };
         std::sort(out.rules.begin(), out.rules.end(),
                   [&](const std::string& a, const std::string& b) { return pos(a) < pos(b); });
