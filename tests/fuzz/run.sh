@@ -47,16 +47,26 @@ for h in "${harnesses[@]}"; do
   rm -rf "$seeds"
   PBI_FUZZ_WRITE_SEEDS=$seeds "$exe" >/dev/null 2>&1
   extra=()
+  leak_pass=0
   case $h in
     mcap) extra=(-max_len=16384) ;;  # small recordings mutate fast; the real one is truncated
+    # sphinxbase leaks on most malformed grammars (suppressed by fuzz_grammar.cpp), and
+    # libFuzzer's leak check on every such input runs at 40 inputs/s instead of 230: the
+    # loop runs without it, then every corpus input is replayed once with it (below).
+    grammar) extra=(-detect_leaks=0); leak_pass=1 ;;
   esac
   start=$(date +%s)
   # shellcheck disable=SC2086
   "$exe" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
     -artifact_prefix="$art/" "${extra[@]}" ${PBI_FUZZ_ARGS:-} "$corpus" "$seeds" "$here/regressions/$h" >"$log" 2>&1
   rc=$?
+  if [[ $rc -eq 0 && $leak_pass -eq 1 ]]; then
+    "$exe" -runs=0 -detect_leaks=1 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -artifact_prefix="$art/" \
+      "$corpus" "$seeds" "$here/regressions/$h" >>"$log" 2>&1
+    rc=$?
+  fi
   secs=$(( $(date +%s) - start ))
-  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | head -1)  # the first: the fuzzing loop
   files=$(find "$corpus" -type f | wc -l)
   if [[ $rc -eq 0 ]]; then
     echo "FUZZ $h runs=${runs:-?} seconds=$secs corpus=$files result=ok"
