@@ -9,3 +9,13 @@ status_coalesce_above: 64         # with more suspended + queued tasks than this
                                   # most one status per status_min_period (bursts coalesce)
 status_list_limit: 1000           # at most this many suspended / queued tasks per status
 batch_limit: 256                  # requests handled before the statuses are published
+# Overload (issue 15): a flood of requests from a misbehaving publisher is bounded, counted
+# and answered (a REJECT on pbi/task/status per source, at most one each 0.1 s). The thesis
+# scenarios queue a handful of tasks and never reach these.
+max_pending: 256                  # suspended + queued tasks per robot beyond which a request
+                                  # that would only queue is refused (not a Stop, not one above
+                                  # every task of the robot); 0: no bound
+inbox_requests: 2048              # ordinary requests waiting in the inbox; beyond: dropped
+inbox_urgent: 1024                # Stops / cancels, and requests above every task of their
+                                  # robot, waiting (each its own lane, handled first)
+inbox_service: 16384              # robot statuses, capabilities and programs waiting

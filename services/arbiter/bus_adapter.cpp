@@ -2,8 +2,6 @@
 
 #include <unistd.h>
 
-#include <algorithm>
-
 #include <spdlog/spdlog.h>
 
 namespace pbi::arbiter_service {
@@ -44,33 +42,10 @@ void BusOutputs::command(const msg::PrimitiveCommand& c)
 }
 void BusOutputs::status(const msg::ArbitrationStatus& s)
 {
-    Load load;
-    load.pending = s.suspended().size() + s.queued().size();
-    for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
-        for (const auto& t : *list) {
-            load.top = std::max<long>(load.top, t.priority());
-        }
+    if (overload_) {
+        overload_->note_status(s);
     }
-    load_[s.robot_id()] = load;
     check(status_.write(s), bus::topics::kTaskStatus.name);
-}
-
-bool BusOutputs::admit(const msg::TaskRequest& r, std::size_t max_pending)
-{
-    if (max_pending == 0) return true;
-    if (r.action() != msg::TASK_EXECUTE && r.action() != msg::TASK_EXECUTE_PROGRAM) return true;
-    if (r.task() == "Stop") return true;
-    const auto it = load_.find(r.robot_id());
-    if (it == load_.end() || it->second.pending < max_pending || r.priority() > it->second.top) return true;
-    ++refused_;
-    const auto now = std::chrono::steady_clock::now();
-    if (refused_ == 1 || now - last_refusal_log_ >= std::chrono::seconds(1)) {
-        last_refusal_log_ = now;
-        spdlog::warn("overload robot_id={} request_id={} priority={} refused={} pending={} reason=\"{} or more suspended "
-                     "and queued tasks: requests not above priority {} (except Stop) are refused until they drain\"",
-                     r.robot_id(), r.request_id(), r.priority(), refused_, it->second.pending, max_pending, it->second.top);
-    }
-    return false;
 }
 void BusOutputs::program(const msg::Program& p)
 {

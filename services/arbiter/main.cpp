@@ -31,8 +31,7 @@ struct ServiceConfig {
     std::string policy;               // policy tree file; empty: the built-in tree
     std::string log_level = "info";
     long batch_limit = 256;           // inbound samples handled between status publications
-    long max_pending = 0;             // suspended + queued tasks per robot beyond which requests
-                                      // that would only queue are refused (BusOutputs::admit); 0: never
+    arbiter_service::OverloadConfig overload;  // inbox lanes and the per-robot task bound
 };
 
 int64_t now_ns()
@@ -40,12 +39,11 @@ int64_t now_ns()
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-void handle(arbitration::Arbiter& a, arbiter_service::BusOutputs& outputs, std::size_t max_pending,
-            arbiter_service::Inbound& item)
+void handle(arbitration::Arbiter& a, arbiter_service::Overload& overload, arbiter_service::Inbound& item)
 {
     const int64_t now = now_ns();
     if (auto* q = std::get_if<msg::TaskRequest>(&item)) {
-        if (outputs.admit(*q, max_pending)) {
+        if (overload.admit(*q)) {
             a.on_request(*q, now);
         }
     } else if (auto* s = std::get_if<msg::PrimitiveStatus>(&item)) {
@@ -58,11 +56,42 @@ void handle(arbitration::Arbiter& a, arbiter_service::BusOutputs& outputs, std::
     }
 }
 
+std::size_t lane(arbiter_service::Lane l) { return static_cast<std::size_t>(l); }
+
+// The refusals of the last period as REJECT decisions on pbi/task/status (the robot's
+// status as it stands, its last decision the refused request), and a summary line at
+// most once a second.
+void answer(arbitration::Arbiter& a, arbiter_service::Overload& overload, arbiter_service::BusOutputs& outputs,
+            const arbiter_service::Inbox& inbox)
+{
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& r : overload.take_answers(now)) {
+        auto s = a.status(r.robot_id, now_ns());
+        if (!s) {
+            s.emplace();
+            s->robot_id(r.robot_id);
+            s->stamp(now_ns());
+        }
+        s->last_outcome(msg::ARBITRATION_REJECT);
+        s->last_request_id(r.request_id);
+        s->last_reason(r.reason);
+        outputs.status(*s);
+    }
+    if (overload.log_due(now)) {
+        spdlog::warn("overload received={} accepted={} refused={} dropped={} request_lane={} reason=\"requests refused "
+                     "(robot's tasks at max_pending={}) or dropped (inbox lane full); each source is answered with a "
+                     "REJECT on pbi/task/status\"",
+                     overload.received(), overload.accepted(), overload.refused(), overload.dropped(),
+                     inbox.size(lane(arbiter_service::Lane::kOrdinary)), overload.config().max_pending);
+    }
+}
+
 int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_service::BusOutputs& outputs,
-        arbiter_service::Inbox& inbox, std::size_t batch, std::size_t max_pending)
+        arbiter_service::Overload& overload, arbiter_service::Inbox& inbox, std::size_t batch)
 {
     pollfd fds[2] = {{stop.fd(), POLLIN, 0}, {inbox.fd(), POLLIN, 0}};
     int64_t next = now_ns();
+    const std::size_t stops = lane(arbiter_service::Lane::kStop);
     for (;;) {
         const int64_t wait = std::max<int64_t>(0, next - now_ns());
         const timespec ts{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
@@ -74,12 +103,22 @@ int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_servic
         }
         if (fds[1].revents & POLLIN) {
             for (auto& item : inbox.drain(batch)) {
-                handle(arbiter, outputs, max_pending, item);
+                // A Stop that arrives while a batch is handled goes before the rest of it.
+                if (inbox.waiting(stops)) {
+                    for (auto& s : inbox.drain_lane(stops)) {
+                        handle(arbiter, overload, s);
+                    }
+                }
+                handle(arbiter, overload, item);
             }
         }
         const int64_t now = now_ns();
         arbiter.tick(now);
+        answer(arbiter, overload, outputs, inbox);
         next = arbiter.next_tick(now);
+        if (overload.refused() + overload.dropped() > 0) {
+            next = std::min<int64_t>(next, now + static_cast<int64_t>(overload.config().answer_period * 1e9));
+        }
     }
 }
 
@@ -112,7 +151,16 @@ int main(int argc, char** argv)
         cfg.arbiter.status_list_limit = static_cast<std::size_t>(limit);
         file.read("batch_limit", cfg.batch_limit, {.min = 1, .max = 1000000});
         // The statuses list at most status_list_limit tasks: the count admit() sees.
-        file.read("max_pending", cfg.max_pending, {.min = 0, .max = static_cast<double>(cfg.arbiter.status_list_limit)});
+        auto read_size = [&file](const char* key, std::size_t& v, double min, double max) {
+            long n = static_cast<long>(v);
+            file.read(key, n, {.min = min, .max = max});
+            v = static_cast<std::size_t>(n);
+        };
+        read_size("max_pending", cfg.overload.max_pending, 0, static_cast<double>(cfg.arbiter.status_list_limit));
+        read_size("inbox_requests", cfg.overload.request_lane, 1, 10'000'000);
+        read_size("inbox_urgent", cfg.overload.stop_lane, 1, 10'000'000);
+        cfg.overload.outranking_lane = cfg.overload.stop_lane;
+        read_size("inbox_service", cfg.overload.service_lane, 1, 10'000'000);
         file.reject_unknown();
         if (!log_level.empty()) {
             cfg.log_level = log_level;
@@ -133,18 +181,30 @@ int main(int argc, char** argv)
     try {
         bus::Participant participant(bus::BusConfig::from_env("pbi-arbiter"));
         arbiter_service::BusOutputs outputs(participant);
-        arbiter_service::Inbox inbox;
+        arbiter_service::Overload overload(cfg.overload);
+        outputs.watch(overload);
+        arbiter_service::Inbox inbox({cfg.overload.stop_lane, cfg.overload.outranking_lane, cfg.overload.service_lane,
+                                      cfg.overload.request_lane});
         arbitration::Arbiter arbiter(cfg.arbiter, *policy, outputs);
-        // A sample with a NaN or infinite field is refused here, counted and logged.
+        // A sample with a NaN or infinite field is refused here, counted and logged. A
+        // request goes on its lane (Overload::classify); one that finds it full is dropped,
+        // counted and answered; a robot's sample that finds its lane full is counted.
         app::Refusals refusals;
         auto push = [&inbox, &refusals](const auto& sample, const bus::SampleInfo& info) {
             using T = std::decay_t<decltype(sample)>;
             if (info.valid_data && !refusals.non_finite(msg::TypeName<T>::value, sample)) {
-                inbox.push(sample);
+                inbox.push(sample, lane(arbiter_service::Lane::kService));
             }
         };
-        auto requests = participant.subscriber(bus::topics::kTaskRequest,
-                                               [&](const msg::TaskRequest& s, const bus::SampleInfo& i) { push(s, i); });
+        auto requests = participant.subscriber(bus::topics::kTaskRequest, [&](const msg::TaskRequest& s,
+                                                                              const bus::SampleInfo& i) {
+            if (!i.valid_data) return;
+            overload.note_received();
+            if (refusals.non_finite(msg::TypeName<msg::TaskRequest>::value, s)) return;
+            if (!inbox.push(s, lane(overload.classify(s)))) {
+                overload.refuse(s, arbiter_service::Refusal::kInboxFull);
+            }
+        });
         auto statuses = participant.subscriber(bus::topics::kPrimitiveStatus,
                                                [&](const msg::PrimitiveStatus& s, const bus::SampleInfo& i) { push(s, i); });
         auto caps = participant.subscriber(bus::topics::kRobotCapabilities,
@@ -154,16 +214,27 @@ int main(int argc, char** argv)
         spdlog::info("active policy={} rules={} heartbeat_s={}", cfg.policy.empty() ? "builtin" : cfg.policy,
                      policy->rules().size(), cfg.arbiter.heartbeat_period);
         try {
-            const int sig = run(stop, arbiter, outputs, inbox, static_cast<std::size_t>(cfg.batch_limit),
-                                static_cast<std::size_t>(cfg.max_pending));
+            const int sig = run(stop, arbiter, outputs, overload, inbox, static_cast<std::size_t>(cfg.batch_limit));
             arbiter.shutdown("shutdown: pbi-arbiter received signal " + std::to_string(sig), now_ns());
             spdlog::info("stopped signal={}", sig);
             if (refusals.total() > 0) {
                 spdlog::warn("stopped refused={} (samples with a non-finite value)", refusals.total());
             }
-            if (outputs.refused() > 0) {
-                spdlog::warn("stopped overload refused={} (requests that would have queued behind max_pending={})",
-                             outputs.refused(), cfg.max_pending);
+            const uint64_t lost_service = inbox.dropped(lane(arbiter_service::Lane::kService));
+            // Requests still in the inbox at the signal: never decided (the shutdown drops every task anyway).
+            const std::size_t waiting = inbox.size(lane(arbiter_service::Lane::kStop)) +
+                                        inbox.size(lane(arbiter_service::Lane::kOutranking)) +
+                                        inbox.size(lane(arbiter_service::Lane::kOrdinary));
+            if (overload.refused() + overload.dropped() + lost_service > 0) {
+                spdlog::warn("stopped overload received={} accepted={} refused={} dropped={} non_finite={} waiting={} "
+                             "service_dropped={} max_pending={} inbox_requests={} request_lane_high_water={}",
+                             overload.received(), overload.accepted(), overload.refused(), overload.dropped(),
+                             refusals.count(msg::TypeName<msg::TaskRequest>::value), waiting, lost_service,
+                             cfg.overload.max_pending, cfg.overload.request_lane,
+                             inbox.high_water(lane(arbiter_service::Lane::kOrdinary)));
+            } else {
+                spdlog::info("stopped overload received={} accepted={} refused=0 dropped=0", overload.received(),
+                             overload.accepted());
             }
         } catch (const std::exception& e) {
             arbiter.shutdown(std::string("pbi-arbiter failed: ") + e.what(), now_ns());

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <type_traits>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -23,6 +24,7 @@
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
 #include "bus_adapter.hpp"
+#include "gesture_gate.hpp"
 #include "intention_seam.hpp"
 #include "monitor_seam.hpp"
 #include "interpretation/interpreter.hpp"
@@ -125,7 +127,15 @@ void handle(Service& s, interpret_service::Inbound& item, int64_t now)
     }
 }
 
-int run(app::ShutdownSignal& stop, Service& s, interpret_service::Inbox& inbox)
+void log_gesture_drops(const interpret_service::GestureGate& gate, const char* what)
+{
+    spdlog::warn("{} gestures_received={} gestures_dropped={} over_rate={} lane_full={} users={} reason=\"more than {} "
+                 "gesture events a second from one user (bursts of {}) or {} waiting: the excess is dropped\"",
+                 what, gate.received(), gate.dropped(), gate.dropped_rate(), gate.dropped_full(), gate.users(),
+                 gate.config().rate, gate.config().burst, gate.config().lane);
+}
+
+int run(app::ShutdownSignal& stop, Service& s, interpret_service::Inbox& inbox, interpret_service::GestureGate& gate)
 {
     pollfd fds[2] = {{stop.fd(), POLLIN, 0}, {inbox.fd(), POLLIN, 0}};
     constexpr int64_t kMaxWait = 100'000'000;  // the intention seam ticks at least at 10 Hz
@@ -150,6 +160,9 @@ int run(app::ShutdownSignal& stop, Service& s, interpret_service::Inbox& inbox)
         }
         s.interp.tick(now_ns());
         s.intention.tick(now_ns());
+        if (gate.log_due(std::chrono::steady_clock::now())) {
+            log_gesture_drops(gate, "overload");
+        }
     }
 }
 
@@ -171,6 +184,7 @@ int main(int argc, char** argv)
     std::optional<interpretation::Semantics> semantics;
     std::unique_ptr<store::ProgramLibrary> library;
     interpret_service::IntentionConfig intention_cfg;
+    interpret_service::GestureGateConfig gate_cfg;
     try {
         app::ConfigFile file = config_path.empty() ? app::ConfigFile() : app::ConfigFile(config_path);
         const fs::path dir = config_path.empty() ? fs::path(PBI_DEPLOY_DIR) : fs::absolute(config_path).parent_path();
@@ -180,6 +194,11 @@ int main(int argc, char** argv)
         file.read("binding_window", icfg.binding_window, {.min = 0, .max = 30});
         file.read("gesture_latency", icfg.gesture_latency, {.min = 0, .max = 10});
         file.read("gesture_history", icfg.history, {.min = 1, .max = 3600});
+        file.read("gesture_rate", gate_cfg.rate, {.min = 0, .max = 1e6});
+        file.read("gesture_burst", gate_cfg.burst, {.min = 1, .max = 1e6});
+        long lane = static_cast<long>(gate_cfg.lane);
+        file.read("inbox_gestures", lane, {.min = 1, .max = 10'000'000});
+        gate_cfg.lane = static_cast<std::size_t>(lane);
         std::vector<std::string> robots = {"cye"};
         file.read("robots", robots);
         if (robots.empty()) {
@@ -216,10 +235,14 @@ int main(int argc, char** argv)
     try {
         bus::Participant participant(bus::BusConfig::from_env("pbi-interpret"));
         interpret_service::BusOutputs outputs(participant);
-        interpret_service::Inbox inbox;
+        // Lane 0: gesture events (bounded, drained first: a gesture is usually over before
+        // the words that refer to it); lane 1: everything else, unbounded, in arrival order.
+        interpret_service::Inbox inbox({gate_cfg.lane, interpret_service::Inbox::kUnbounded});
+        constexpr std::size_t kGestureLane = 0, kOtherLane = 1;
+        interpret_service::GestureGate gate(gate_cfg);
         // The interpreter's own answers ("yes"/"no") reach the seam through the inbox, after
         // the interpreter's line for them (and maybe a second time over the bus).
-        outputs.on_response = [&](const msg::SuggestionResponse& r) { inbox.push(r); };
+        outputs.on_response = [&](const msg::SuggestionResponse& r) { inbox.push(r, kOtherLane); };
         const std::size_t rules = semantics->rules().size();
         interpretation::Interpreter interp(std::move(*semantics), icfg, outputs);
         interpretation::LibraryKeeper keeper(*library, outputs, icfg.id_prefix + "c");
@@ -247,11 +270,18 @@ int main(int argc, char** argv)
         }
         // A sample with a NaN or infinite field is refused here, counted and logged.
         app::Refusals refusals;
-        auto push = [&inbox, &refusals](const auto& sample, const bus::SampleInfo& info) {
+        // A GestureEvent then passes the gesture gate (its user's rate) and the gesture lane.
+        auto push = [&inbox, &refusals, &gate](const auto& sample, const bus::SampleInfo& info) {
             using T = std::decay_t<decltype(sample)>;
             if (info.valid_data && !refusals.non_finite(msg::TypeName<T>::value, sample) &&
                 !refusals.refuse(msg::TypeName<T>::value, absurd(sample))) {
-                inbox.push(sample);
+                if constexpr (std::is_same_v<T, msg::GestureEvent>) {
+                    if (gate.admit(sample.user_id(), std::chrono::steady_clock::now()) && !inbox.push(sample, kGestureLane)) {
+                        gate.lane_full();
+                    }
+                } else {
+                    inbox.push(sample, kOtherLane);
+                }
             }
         };
         auto speech = participant.subscriber(bus::topics::kSpeech,
@@ -279,8 +309,11 @@ int main(int argc, char** argv)
         spdlog::info("active semantics={} rules={} library={} programs={} robots={} addressed={}", semantics_file, rules,
                      library->file().string(), library->programs().size(), icfg.robots.size(), interp.addressed());
         try {
-            const int sig = run(stop, service, inbox);
+            const int sig = run(stop, service, inbox, gate);
             spdlog::info("stopped signal={}", sig);
+            if (gate.dropped() > 0) {
+                log_gesture_drops(gate, "stopped overload");
+            }
             if (refusals.total() > 0) {
                 spdlog::warn("stopped refused={} (samples with a non-finite value)", refusals.total());
             }

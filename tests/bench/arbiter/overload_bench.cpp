@@ -1,24 +1,27 @@
-// pbi-bench-overload [--quick] [--seconds S] [--request-rate R] [--gesture-rate G]
+// pbi-bench-overload [--quick] [--seconds S] [--request-rate R] [--gesture-rate G] [--max-pending N]
 // A misbehaving publisher floods pbi-arbiter with low-priority task requests (R per
 // second, default 5000) and pbi-interpret with gesture events (G, default 5000; 0: as
 // fast as the writer goes, which on a small machine mostly measures the CPU the flooder
 // takes from everyone) for S seconds (default 60; --quick 12), while pbi-robot (4x real
-// time) runs:
-//   phase 1 (first half): the flood alone, plus one Goto (priority 5) that the arbiter
-//     accepts; it must complete (an accepted command is not lost);
-//   phase 2 (second half): every second a Turn (priority 5), then a Stop (priority 10),
-//     timed from the Stop written to the first RobotState at rest (as pbi-bench-arbiter).
+// time) runs. The services run with deploy/arbiter.yaml and deploy/interpret.yaml as they
+// are (their overload bounds on), unless --max-pending is given.
+//   phase 0 (before the flood): Turn (priority 5), then Stop (priority 10), timed from
+//     the Stop written to the first RobotState at rest (as pbi-bench-arbiter): the bound;
+//   phase 1 (first half of the flood): one Goto (priority 5) that the arbiter accepts; it
+//     must complete (an accepted command is not lost);
+//   phase 2 (second half): the same Turn and Stop trials as phase 0, under the flood.
 // Memory: VmRSS of pbi-arbiter and pbi-interpret before, at the middle and at the end of
-// the flood, and 3 s after it.
+// the flood, and 3 s after it. Counts from the services' exit lines (stderr).
+//   BENCH overload_idle_stop_p50|p99|max N us     Stop without the flood
 //   BENCH overload_stop_p50|p99|max N us          Stop under the flood
+//   BENCH overload_stop_p50_ratio|p99_ratio N x   flood / no flood
 //   BENCH overload_flood_requests_rate N req/s    task requests written
 //   BENCH overload_flood_gestures_rate N ev/s     gesture events written
 //   BENCH overload_accepted_goto_completed 0|1 bool
 //   BENCH overload_rss_<arbiter|interpret>_<before|middle|end|after> N MiB
-//   BENCH overload_arbiter_refused N count        requests the arbiter refused as overload
-//                                                 (its "overload" log lines; --max-pending N,
-//                                                 default 0: none refused, as deployed)
-// The services' stderr is read for their counters.
+//   BENCH overload_arbiter_<received|accepted|refused|dropped> N count   requests at pbi-arbiter
+//   BENCH overload_requests_unaccounted N count   written - (accepted + refused + dropped)
+//   BENCH overload_interpret_gestures_<received|dropped> N count
 #include <signal.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -26,6 +29,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
@@ -135,11 +139,14 @@ int main(int argc, char** argv)
     double seconds = 60;
     app.add_flag("--quick", quick, "a 12 s flood");
     app.add_option("--seconds", seconds, "length of the flood")->check(CLI::Range(4.0, 3600.0));
-    long max_pending = 0;
-    app.add_option("--max-pending", max_pending, "pbi-arbiter's max_pending (0: unbounded, as deployed)")->check(CLI::Range(0, 1000));
+    long max_pending = -1;
+    app.add_option("--max-pending", max_pending, "pbi-arbiter's max_pending (0: unbounded; default: as deployed)")
+        ->check(CLI::Range(0, 1000));
     double request_rate = 5000, gesture_rate = 5000;
     app.add_option("--request-rate", request_rate, "flooded task requests per second (0: as fast as the writer goes)");
     app.add_option("--gesture-rate", gesture_rate, "flooded gesture events per second (0: as fast as the writer goes)");
+    std::string logs;
+    app.add_option("--logs", logs, "write the services' logs to LOGS.<service>.log at the end");
     CLI11_PARSE(app, argc, argv);
     if (quick) seconds = 12;
 
@@ -153,15 +160,16 @@ int main(int argc, char** argv)
     const std::string bin = testing::bin_dir();
     int code = 0;
     {
-        // deploy/arbiter.yaml with max_pending.
+        // deploy/arbiter.yaml (with --max-pending's value).
         {
             std::ifstream in(std::string(PBI_SOURCE_DIR) + "/deploy/arbiter.yaml");
             std::ofstream out(dir / "arbiter.yaml");
             for (std::string line; std::getline(in, line);) {
                 if (line.rfind("policy:", 0) == 0) line = std::string("policy: ") + PBI_SOURCE_DIR + "/deploy/arbitration-policy.yaml";
+                if (max_pending >= 0 && line.rfind("max_pending:", 0) == 0) continue;
                 out << line << '\n';
             }
-            out << "max_pending: " << max_pending << '\n';
+            if (max_pending >= 0) out << "max_pending: " << max_pending << '\n';
         }
         Service arbiter(bin + "/pbi-arbiter --config " + (dir / "arbiter.yaml").string() + " --log-level warn", part);
         Service interpret(bin + "/pbi-interpret --config " + std::string(PBI_SOURCE_DIR) + "/deploy/interpret.yaml --log-level warn --library " +
@@ -178,11 +186,17 @@ int main(int argc, char** argv)
         Clock::time_point rest_at{};
         uint64_t rest_count = 0;
         std::vector<std::string> completed;
+        // The kept Goto: seen among the robot's tasks, then gone with the robot at its
+        // target (coalesced statuses may never show its COMPLETE as the last decision).
+        constexpr double kGoalX = 1.5, kGoalY = 0.5;
+        bool goto_seen = false, goto_arrived = false;
+        msg::Pose2 pose;
         auto states = p.subscriber(bus::topics::kRobotState, [&](const msg::RobotState& s, const bus::SampleInfo&) {
             const auto t = Clock::now();
             if (s.robot_id() != kRobot) return;
             std::lock_guard lock(m);
             const bool rest = s.velocity().vx() == 0 && s.velocity().omega() == 0;
+            pose = s.pose();
             turning = std::abs(s.velocity().omega()) > 0.2;
             moving = !rest;
             if (rest) {
@@ -195,6 +209,16 @@ int main(int argc, char** argv)
             if (s.robot_id() != kRobot) return;
             std::lock_guard lock(m);
             if (s.last_outcome() == msg::ARBITRATION_COMPLETE) completed.push_back(s.last_request_id());
+            bool listed = false;
+            for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
+                for (const auto& t : *list) listed = listed || t.request_id() == "keep-goto";
+            }
+            if (listed) {
+                goto_seen = true;
+            } else if (goto_seen && !goto_arrived) {
+                goto_arrived = std::hypot(pose.x() - kGoalX, pose.y() - kGoalY) < 0.25;
+                goto_seen = false;
+            }
             cv.notify_all();
         });
         bool ready = requests.wait_for_matched(1, 30s) && gestures.wait_for_matched(1, 30s) && states.wait_for_matched(1, 30s);
@@ -207,6 +231,37 @@ int main(int argc, char** argv)
             std::fprintf(stderr, "pbi-bench-overload: the services did not appear on the bus\n");
             return 1;
         }
+        // Turn, then Stop, timed, until `until`; each trial's id gets `tag`.
+        long trial_requests = 0;
+        auto stop_trials = [&](const std::string& tag, Clock::time_point until, int at_most) {
+            std::vector<double> us;
+            for (int i = 0; Clock::now() < until && i < at_most; ++i) {
+                requests.write(request("turn-" + tag + std::to_string(i), "Turn", 5,
+                                       {call("Turn", {msg::scalar_parameter("angular_velocity", i % 2 ? 1.0 : -1.0),
+                                                      msg::scalar_parameter("duration", 30)})}));
+                ++trial_requests;
+                std::unique_lock lock(m);
+                if (!cv.wait_for(lock, 5s, [&] { return turning; })) {
+                    std::fprintf(stderr, "pbi-bench-overload: the robot did not turn (%s trial %d)\n", tag.c_str(), i);
+                    continue;
+                }
+                const uint64_t rests = rest_count;
+                const auto t0 = Clock::now();
+                requests.write(request("stop-" + tag + std::to_string(i), "Stop", 10, {}));
+                ++trial_requests;
+                if (!cv.wait_for(lock, 10s, [&] { return rest_count > rests; })) {
+                    std::fprintf(stderr, "pbi-bench-overload: the robot did not stop (%s trial %d)\n", tag.c_str(), i);
+                    code = 1;
+                    break;
+                }
+                us.push_back(std::chrono::duration<double, std::micro>(rest_at - t0).count());
+                lock.unlock();
+                std::this_thread::sleep_for(300ms);
+            }
+            return us;
+        };
+        // Phase 0: the bound, without the flood.
+        const std::vector<double> idle_us = stop_trials("idle-", Clock::now() + std::chrono::seconds(quick ? 8 : 30), quick ? 8 : 30);
         const double arb0 = rss_mib(arbiter.p.pid()), int0 = rss_mib(interpret.p.pid());
 
         std::atomic<bool> quit{false};
@@ -215,7 +270,9 @@ int main(int argc, char** argv)
             msg::Parameter st = msg::word_parameter("state", "off");
             auto next = Clock::now();
             while (!quit) {
-                flood_requests.write(request("flood-" + std::to_string(n_req++), "Vacuum", 1, {call("Vacuum", {st})}));
+                auto q = request("flood-" + std::to_string(n_req++), "Vacuum", 1, {call("Vacuum", {st})});
+                q.source("flooder");
+                flood_requests.write(q);
                 if (request_rate > 0) {
                     next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / request_rate));
                     std::this_thread::sleep_until(next);
@@ -244,37 +301,18 @@ int main(int argc, char** argv)
         const auto f0 = Clock::now();
         const auto half = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds / 2));
         // Phase 1: one accepted Goto must complete.
-        requests.write(request("keep-goto", "Goto", 5, {call("Goto", {msg::point_parameter("position", 1.5, 0.5)})}));
+        requests.write(request("keep-goto", "Goto", 5, {call("Goto", {msg::point_parameter("position", kGoalX, kGoalY)})}));
         bool kept = false;
         {
             std::unique_lock lock(m);
-            kept = cv.wait_until(lock, f0 + half, [&] { return std::find(completed.begin(), completed.end(), "keep-goto") != completed.end(); });
+            kept = cv.wait_until(lock, f0 + half, [&] {
+                return goto_arrived || std::find(completed.begin(), completed.end(), "keep-goto") != completed.end();
+            });
         }
         std::this_thread::sleep_until(f0 + half);
         const double arb1 = rss_mib(arbiter.p.pid()), int1 = rss_mib(interpret.p.pid());
-        // Phase 2: Turn, then Stop, timed.
-        std::vector<double> us;
-        for (int i = 0; Clock::now() < f0 + 2 * half; ++i) {
-            requests.write(request("turn-" + std::to_string(i), "Turn", 5,
-                                   {call("Turn", {msg::scalar_parameter("angular_velocity", i % 2 ? 1.0 : -1.0),
-                                                  msg::scalar_parameter("duration", 30)})}));
-            std::unique_lock lock(m);
-            if (!cv.wait_for(lock, 5s, [&] { return turning; })) {
-                std::fprintf(stderr, "pbi-bench-overload: the robot did not turn under the flood (trial %d)\n", i);
-                continue;
-            }
-            const uint64_t rests = rest_count;
-            const auto t0 = Clock::now();
-            requests.write(request("stop-" + std::to_string(i), "Stop", 10, {}));
-            if (!cv.wait_for(lock, 10s, [&] { return rest_count > rests; })) {
-                std::fprintf(stderr, "pbi-bench-overload: the robot did not stop under the flood (trial %d)\n", i);
-                code = 1;
-                break;
-            }
-            us.push_back(std::chrono::duration<double, std::micro>(rest_at - t0).count());
-            lock.unlock();
-            std::this_thread::sleep_for(300ms);
-        }
+        // Phase 2: Turn, then Stop, timed, under the flood.
+        const std::vector<double> us = stop_trials("", f0 + 2 * half, 1 << 30);
         const double arb2 = rss_mib(arbiter.p.pid()), int2 = rss_mib(interpret.p.pid());
         quit = true;
         flood_a.join();
@@ -282,10 +320,18 @@ int main(int argc, char** argv)
         const double secs = std::chrono::duration<double>(Clock::now() - f0).count();
         std::this_thread::sleep_for(3s);
         const double arb3 = rss_mib(arbiter.p.pid()), int3 = rss_mib(interpret.p.pid());
-        if (us.empty()) code = 1;
-        std::printf("BENCH overload_stop_p50 %.1f us\nBENCH overload_stop_p99 %.1f us\nBENCH overload_stop_max %.1f us\n",
-                    percentile(us, 0.5), percentile(us, 0.99), percentile(us, 1.0));
-        std::printf("BENCH overload_stop_trials %zu count\n", us.size());
+        if (us.empty() || idle_us.empty()) code = 1;
+        auto print_stop = [](const char* name, const std::vector<double>& v) {
+            std::printf("BENCH %s_p50 %.1f us\nBENCH %s_p99 %.1f us\nBENCH %s_max %.1f us\nBENCH %s_trials %zu count\n", name,
+                        percentile(v, 0.5), name, percentile(v, 0.99), name, percentile(v, 1.0), name, v.size());
+        };
+        print_stop("overload_idle_stop", idle_us);
+        print_stop("overload_stop", us);
+        const auto ratio = [&](double q) {
+            const double idle = percentile(idle_us, q);
+            return idle > 0 ? percentile(us, q) / idle : 0.0;
+        };
+        std::printf("BENCH overload_stop_p50_ratio %.2f x\nBENCH overload_stop_p99_ratio %.2f x\n", ratio(0.5), ratio(0.99));
         std::printf("BENCH overload_flood_requests_rate %.0f req/s\nBENCH overload_flood_gestures_rate %.0f ev/s\n",
                     static_cast<double>(n_req) / secs, static_cast<double>(n_gest) / secs);
         std::printf("BENCH overload_accepted_goto_completed %d bool\n", kept ? 1 : 0);
@@ -296,8 +342,29 @@ int main(int argc, char** argv)
                     "BENCH overload_rss_interpret_end %.1f MiB\nBENCH overload_rss_interpret_after %.1f MiB\n",
                     int0, int1, int2, int3);
         arbiter.stop();
-        std::printf("BENCH overload_arbiter_refused %ld count\n", arbiter.counter("overload", "refused"));
+        interpret.stop();
+        const long received = arbiter.counter("stopped overload", "received");
+        const long accepted = arbiter.counter("stopped overload", "accepted");
+        const long refused = arbiter.counter("stopped overload", "refused");
+        const long dropped = arbiter.counter("stopped overload", "dropped");
+        std::printf("BENCH overload_arbiter_received %ld count\nBENCH overload_arbiter_accepted %ld count\n"
+                    "BENCH overload_arbiter_refused %ld count\nBENCH overload_arbiter_dropped %ld count\n",
+                    received, accepted, refused, dropped);
+        // Every request this process wrote (the flood, the Goto, the trials) is accounted for.
+        const long written = static_cast<long>(n_req) + 1 + trial_requests;
+        std::printf("BENCH overload_requests_written %ld count\nBENCH overload_requests_unaccounted %ld count\n", written,
+                    written - (accepted + refused + dropped));
+        std::printf("BENCH overload_interpret_gestures_received %ld count\nBENCH overload_interpret_gestures_dropped %ld count\n",
+                    interpret.counter("stopped overload", "gestures_received"),
+                    interpret.counter("stopped overload", "gestures_dropped"));
         std::fflush(stdout);
+        if (!logs.empty()) {
+            for (auto [name, svc] : {std::pair<const char*, Service*>{"arbiter", &arbiter}, {"interpret", &interpret}}) {
+                std::ofstream out(logs + "." + name + ".log");
+                std::lock_guard lock(svc->m);
+                for (const auto& l : svc->log) out << l << '\n';
+            }
+        }
         if (!kept) code = 1;
     }
     std::error_code ec;

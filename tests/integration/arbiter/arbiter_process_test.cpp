@@ -49,7 +49,9 @@ protected:
                                               "map_period: 0.5\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n"
                                               "executor:\n  max_duration: 3600\n";
         std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
-                                             << "heartbeat_period: 0.1\nlog_level: warn\nstatus_list_limit: 20000\n";
+                                             << "heartbeat_period: 0.1\nlog_level: warn\nstatus_list_limit: 20000\n"
+                                             // The burst test queues 10,000: no overload bounds (on by default).
+                                             << "max_pending: 0\ninbox_requests: 20000\n";
         const std::string part = unique_partition();
         env_ = {part};
         ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);

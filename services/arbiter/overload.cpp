@@ -1,0 +1,151 @@
+#include "overload.hpp"
+
+#include <algorithm>
+
+namespace pbi::arbiter_service {
+
+namespace {
+bool is_stop(const msg::TaskRequest& r)
+{
+    return r.action() == msg::TASK_CANCEL || (r.action() == msg::TASK_EXECUTE && r.task() == "Stop");
+}
+bool is_execute(const msg::TaskRequest& r)
+{
+    return r.action() == msg::TASK_EXECUTE || r.action() == msg::TASK_EXECUTE_PROGRAM;
+}
+}  // namespace
+
+std::string Overload::reason(const Kept& k, const std::string& source) const
+{
+    std::string s = "overload: ";
+    s.append(std::to_string(k.count)).append(k.count == 1 ? " request" : " requests");
+    if (!source.empty()) {
+        s.append(" from source '").append(source).append("'");
+    }
+    s.append(" refused (newest ").append(k.request_id).append("): ");
+    if (k.why == Refusal::kInboxFull) {
+        s.append("the arbiter's inbox holds ").append(std::to_string(config_.request_lane));
+        s.append(" waiting requests; send fewer, or a Stop or a higher priority, which do not wait");
+    } else {
+        s.append("the robot has ").append(std::to_string(config_.max_pending));
+        s.append(" or more suspended and queued tasks; only a Stop or a request above all of them is taken until they drain");
+    }
+    return s;
+}
+
+const char* to_string(Refusal r)
+{
+    return r == Refusal::kInboxFull ? "inbox_full" : "queue_full";
+}
+
+Overload::Overload(OverloadConfig config) : config_(config) {}
+
+Lane Overload::classify(const msg::TaskRequest& r) const
+{
+    if (is_stop(r)) return Lane::kStop;
+    if (!is_execute(r)) return Lane::kOrdinary;
+    std::lock_guard lock(mutex_);
+    const auto it = top_.find(r.robot_id());
+    return it == top_.end() || r.priority() > it->second ? Lane::kOutranking : Lane::kOrdinary;
+}
+
+void Overload::note_status(const msg::ArbitrationStatus& s)
+{
+    Load load;
+    load.pending = s.suspended().size() + s.queued().size();
+    for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
+        for (const auto& t : *list) {
+            load.top = std::max<long>(load.top, t.priority());
+        }
+    }
+    load_[s.robot_id()] = load;
+    std::lock_guard lock(mutex_);
+    top_[s.robot_id()] = load.top;
+}
+
+bool Overload::admit(const msg::TaskRequest& r)
+{
+    if (!is_execute(r) || is_stop(r)) {
+        ++accepted_;
+        return true;
+    }
+    Load& load = load_[r.robot_id()];
+    const bool outranks = r.priority() > load.top;
+    if (config_.max_pending > 0 && load.pending >= config_.max_pending && !outranks) {
+        refuse(r, Refusal::kQueueFull);
+        return false;
+    }
+    // Until the next status: it may queue (or suspend the running task), and it may be
+    // the robot's new top.
+    ++load.pending;
+    load.top = std::max<long>(load.top, r.priority());
+    ++accepted_;
+    return true;
+}
+
+void Overload::refuse(const msg::TaskRequest& r, Refusal why)
+{
+    std::lock_guard lock(mutex_);
+    ++(why == Refusal::kInboxFull ? dropped_ : refused_);
+    auto robot = kept_.find(r.robot_id());
+    if (robot == kept_.end()) {
+        if (kept_.size() >= kMaxRobots) return;  // counted, not answered
+        robot = kept_.emplace(r.robot_id(), std::map<std::string, Kept>{}).first;
+    }
+    auto& sources = robot->second;
+    static const std::string kOthers(1, '*');
+    const bool room = sources.count(r.source()) > 0 || sources.size() < kMaxSourcesPerRobot;
+    Kept& k = sources[room ? r.source() : kOthers];
+    k.request_id = r.request_id();
+    ++k.count;
+    k.why = why;
+}
+
+std::vector<Answer> Overload::take_answers(std::chrono::steady_clock::time_point now)
+{
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(config_.answer_period));
+    std::vector<Answer> out;
+    std::lock_guard lock(mutex_);
+    for (auto& [robot, sources] : kept_) {
+        for (auto& [source, k] : sources) {
+            if (k.count == 0 || (k.last_answer != std::chrono::steady_clock::time_point{} && now - k.last_answer < period)) {
+                continue;
+            }
+            Answer a;
+            a.robot_id = robot;
+            a.source = source;
+            a.request_id = k.request_id;
+            a.count = k.count;
+            a.why = k.why;
+            a.reason = reason(k, source);
+            out.push_back(std::move(a));
+            k.count = 0;
+            k.last_answer = now;
+        }
+    }
+    return out;
+}
+
+bool Overload::log_due(std::chrono::steady_clock::time_point now)
+{
+    const uint64_t total = dropped() + refused();
+    if (total == logged_at_) return false;
+    if (logged_at_ != 0 && now - last_log_ < std::chrono::seconds(1)) return false;
+    logged_at_ = total;
+    last_log_ = now;
+    return true;
+}
+
+uint64_t Overload::dropped() const
+{
+    std::lock_guard lock(mutex_);
+    return dropped_;
+}
+uint64_t Overload::refused() const
+{
+    std::lock_guard lock(mutex_);
+    return refused_;
+}
+
+}  // namespace pbi::arbiter_service

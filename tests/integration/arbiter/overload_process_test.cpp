@@ -1,0 +1,261 @@
+// Issue 15, overload: pbi-arbiter and pbi-robot in their own processes, flooded with
+// low-priority TaskRequests by this test (a misbehaving publisher).
+//  - StopOvertakesTheBacklog: the arbiter's loop is held (its log pipe full, this test
+//    not reading) while the flood and then a Stop reach its inbox. Let go, it decides the
+//    Stop before the backlog: its log shows the Stop's decision before most of the
+//    flood's (in arrival order the Stop would come last). Ordering only, no clock.
+//  - EveryRequestIsAcceptedRefusedOrDroppedAndCounted: small bounds (4 queued tasks, an
+//    inbox lane of 50); the flood source and a person whose request would only queue are
+//    answered with an "overload:" REJECT on pbi/task/status; the arbiter's exit line
+//    counts received = accepted + refused + dropped = what was sent; the Turn that was
+//    accepted still runs and a Stop still stops the robot.
+// Memory under a flood is measured by `pbi bench overload`, not asserted here.
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <condition_variable>
+#include <functional>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include <pbi_idl/parameters.hpp>
+
+#include "bus/bus.hpp"
+#include "process.hpp"
+
+namespace pbi::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+constexpr const char* kRobot = "yellow";
+
+msg::TaskRequest request(const std::string& id, const std::string& task, long priority, const std::string& source,
+                         std::vector<msg::PrimitiveCall> prims)
+{
+    msg::TaskRequest q;
+    q.robot_id(kRobot);
+    q.request_id(id);
+    q.action(msg::TASK_EXECUTE);
+    q.task(task);
+    q.priority(priority);
+    q.primitives(std::move(prims));
+    q.source(source);
+    return q;
+}
+msg::TaskRequest turn() { return request("turn", "Turn", 5, "person", {msg::primitive_call("Turn", {msg::scalar_parameter("angular_velocity", 1.0), msg::scalar_parameter("duration", 600)})}); }
+msg::TaskRequest vacuum(const std::string& id, const std::string& source)
+{
+    return request(id, "Vacuum", 1, source, {msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})});
+}
+msg::TaskRequest stop() { return request("stop", "Stop", 10, "person", {}); }
+
+// The N of `key=N` in `line`, -1 when absent.
+long field(const std::string& line, const std::string& key)
+{
+    std::smatch m;
+    const std::regex re("(^| )" + key + "=([0-9]+)");
+    return std::regex_search(line, m, re) ? std::stol(m[2]) : -1;
+}
+
+class Overload : public ::testing::Test {
+protected:
+    // `deadman`: pbi-robot's deadman_timeout, s.
+    void start(const std::string& arbiter_yaml, double deadman = 1)
+    {
+        dir_ = fs::temp_directory_path() / ("pbi-overload-test-" + std::to_string(::getpid()) + "-" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir_);
+        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\n";
+        std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\nlog_level: warn\ndeadman_timeout: " << deadman << "\n"
+                                              "map:\n  extent: [-1, -3, 7, 3]\nexecutor:\n  max_duration: 3600\n";
+        std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
+                                             << "heartbeat_period: 0.1\n" << arbiter_yaml;
+        const std::string part = unique_partition();
+        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("overload-process-test"));
+        requests_.emplace(participant_->publisher(bus::topics::kTaskRequest));
+        flood_.emplace(participant_->publisher(bus::topics::kTaskRequest));
+        statuses_.emplace(participant_->subscriber(
+            bus::topics::kTaskStatus, [this](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
+                std::lock_guard lock(m_);
+                if (i.valid_data && s.robot_id() == kRobot) log_.push_back(s);
+                cv_.notify_all();
+            }));
+        states_.emplace(participant_->subscriber(bus::topics::kRobotState,
+                                                 [this](const msg::RobotState& s, const bus::SampleInfo&) {
+                                                     std::lock_guard lock(m_);
+                                                     if (s.robot_id() == kRobot) state_ = s;
+                                                     cv_.notify_all();
+                                                 }));
+        arbiter_ = std::make_unique<Process>(
+            std::vector<std::string>{"/bin/sh", "-c",
+                                     "exec '" + bin_dir() + "/pbi-arbiter' --config '" + (dir_ / "arbiter.yaml").string() +
+                                         "' 2>&1"},
+            std::vector<std::string>{part});
+        robot_ = std::make_unique<Process>(std::vector<std::string>{bin_dir() + "/pbi-robot", "--config",
+                                                                    (dir_ / "robot.yaml").string(), "--robot-id", kRobot},
+                                           std::vector<std::string>{part});
+        // The arbiter publishes a robot's status once it has its capabilities.
+        ASSERT_TRUE(wait_status([](const auto&) { return true; }, 30s)) << "the arbiter never heard the robot";
+        ASSERT_TRUE(requests_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(flood_->wait_for_matched(1, 20s));
+    }
+    void TearDown() override
+    {
+        if (arbiter_) {
+            arbiter_->signal(SIGTERM);
+            arbiter_->wait(10s);
+        }
+        robot_.reset();
+        arbiter_.reset();
+        statuses_.reset();
+        states_.reset();
+        flood_.reset();
+        requests_.reset();
+        participant_.reset();
+        std::error_code ec;
+        fs::remove_all(dir_, ec);
+    }
+    // The index in the status log of the first status that `pred` holds for, from `from`.
+    std::optional<std::size_t> wait_status(const std::function<bool(const msg::ArbitrationStatus&)>& pred,
+                                           std::chrono::milliseconds timeout, std::size_t from = 0)
+    {
+        std::unique_lock lock(m_);
+        std::optional<std::size_t> at;
+        cv_.wait_for(lock, timeout, [&] {
+            for (std::size_t i = from; i < log_.size(); ++i) {
+                if (pred(log_[i])) {
+                    at = i;
+                    return true;
+                }
+            }
+            return false;
+        });
+        return at;
+    }
+    bool wait_at_rest(std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        return cv_.wait_for(lock, timeout,
+                            [&] { return state_ && state_->velocity().vx() == 0 && state_->velocity().omega() == 0; });
+    }
+    // SIGTERM, then the arbiter's exit summary line.
+    std::string exit_line()
+    {
+        arbiter_->signal(SIGTERM);
+        std::string summary;
+        while (auto l = arbiter_->read_line(15s)) {
+            if (l->find("stopped overload") != std::string::npos) summary = *l;
+        }
+        EXPECT_EQ(arbiter_->wait(10s), std::optional<int>(0)) << "pbi-arbiter did not exit cleanly";
+        arbiter_.reset();
+        return summary;
+    }
+
+    fs::path dir_;
+    std::unique_ptr<bus::Participant> participant_;
+    std::optional<bus::Publisher<msg::TaskRequest>> requests_, flood_;
+    std::optional<bus::Subscriber<msg::ArbitrationStatus>> statuses_;
+    std::optional<bus::Subscriber<msg::RobotState>> states_;
+    std::unique_ptr<Process> arbiter_, robot_;
+    std::mutex m_;
+    std::condition_variable cv_;
+    std::vector<msg::ArbitrationStatus> log_;  // guarded by m_
+    std::optional<msg::RobotState> state_;     // guarded by m_
+};
+
+TEST_F(Overload, StopOvertakesTheBacklog)
+{
+    // Every decision logged (debug) on a pipe this test stops reading: once the pipe is
+    // full, the arbiter's loop blocks in the middle of the flood while its middleware
+    // thread goes on queueing the rest, and the Stop, in its inbox.
+    // The robot's deadman would stop it while the loop is held: long enough here that only
+    // the Stop does.
+    start("log_level: debug\nmax_pending: 0\ninbox_requests: 100000\n", 60);
+    ASSERT_TRUE(requests_->write(turn()));
+    ASSERT_TRUE(wait_status([](const auto& s) { return s.last_request_id() == "turn"; }, 20s));
+    while (arbiter_->read_line(200ms)) {
+    }
+    constexpr int kFlood = 3000;  // ~150 bytes of log each: far more than a pipe holds
+    for (int i = 0; i < kFlood; ++i) ASSERT_TRUE(flood_->write(vacuum(std::string("flood-").append(std::to_string(i)), "flooder")));
+    ASSERT_TRUE(flood_->wait_for_acknowledgments(20s)) << "the flood did not reach the arbiter";
+    ASSERT_TRUE(requests_->write(stop()));
+    ASSERT_TRUE(requests_->wait_for_acknowledgments(20s));
+    // Read the log again: the loop goes on, and decides the Stop before the backlog.
+    std::vector<std::string> lines;
+    std::optional<std::size_t> stop_at, last_at;
+    const std::string last = "request_id=flood-" + std::to_string(kFlood - 1) + " ";
+    while (auto l = arbiter_->read_line(10s)) {
+        if (l->find("decision ") != std::string::npos) {
+            if (!stop_at && l->find("request_id=stop outcome=override") != std::string::npos) stop_at = lines.size();
+            if (!last_at && l->find(last) != std::string::npos) last_at = lines.size();
+        }
+        lines.push_back(*l);
+        if (stop_at && last_at) break;
+    }
+    ASSERT_TRUE(stop_at) << "no Stop decision in the log";
+    ASSERT_TRUE(last_at) << "the last flood request was never decided";
+    EXPECT_LT(*stop_at, *last_at) << "the Stop waited behind the backlog";
+    std::size_t flood_before_stop = 0;
+    for (std::size_t i = 0; i < *stop_at; ++i) flood_before_stop += lines[i].find("request_id=flood-") != std::string::npos;
+    EXPECT_LT(flood_before_stop, static_cast<std::size_t>(kFlood) / 2) << "most of the flood came after the Stop";
+    EXPECT_TRUE(wait_at_rest(10s)) << "the Stop did not stop the robot";
+    // None lost: every request was taken (no bound in this config).
+    const std::string line = exit_line();
+    EXPECT_EQ(field(line, "received"), kFlood + 2) << line;
+    EXPECT_EQ(field(line, "accepted"), kFlood + 2) << line;
+}
+
+TEST_F(Overload, EveryRequestIsAcceptedRefusedOrDroppedAndCounted)
+{
+    start("log_level: warn\nmax_pending: 4\ninbox_requests: 50\n");
+    ASSERT_TRUE(requests_->write(turn()));
+    ASSERT_TRUE(wait_status([](const auto& s) { return s.running().size() == 1 && s.running()[0].request_id() == "turn"; }, 20s));
+    constexpr int kFlood = 4000;
+    for (int i = 0; i < kFlood; ++i) ASSERT_TRUE(flood_->write(vacuum(std::string("flood-").append(std::to_string(i)), "flooder")));
+    ASSERT_TRUE(flood_->wait_for_acknowledgments(20s)) << "the flood did not reach the arbiter";
+    // The flooder hears why.
+    const auto flood_answer = wait_status(
+        [](const auto& s) {
+            return s.last_outcome() == msg::ARBITRATION_REJECT && s.last_request_id().rfind("flood-", 0) == 0 &&
+                   s.last_reason().rfind("overload: ", 0) == 0 && s.last_reason().find("source 'flooder'") != std::string::npos;
+        },
+        20s);
+    ASSERT_TRUE(flood_answer) << "no overload answer to the flood";
+    // A person's request that would only queue behind the full queue is refused and answered.
+    ASSERT_TRUE(requests_->write(vacuum("person-vacuum", "person")));
+    const auto person = wait_status(
+        [](const auto& s) { return s.last_outcome() == msg::ARBITRATION_REJECT && s.last_request_id() == "person-vacuum"; }, 20s);
+    ASSERT_TRUE(person) << "the person's refused request got no answer";
+    {
+        std::lock_guard lock(m_);
+        EXPECT_NE(log_[*person].last_reason().find("source 'person'"), std::string::npos) << log_[*person].last_reason();
+        EXPECT_LE(log_[*person].queued().size(), 4u + 1) << "the task bound holds (4, and one admitted before its status)";
+        ASSERT_FALSE(log_[*person].running().empty());
+        EXPECT_EQ(log_[*person].running()[0].request_id(), "turn") << "the accepted Turn still runs";
+    }
+    ASSERT_TRUE(requests_->write(stop()));
+    ASSERT_TRUE(wait_status([](const auto& s) { return s.last_request_id() == "stop"; }, 20s));
+    EXPECT_TRUE(wait_at_rest(10s));
+    const std::string line = exit_line();
+    ASSERT_FALSE(line.empty()) << "no exit summary";
+    const long received = field(line, "received"), accepted = field(line, "accepted");
+    const long refused = field(line, "refused"), dropped = field(line, "dropped"), non_finite = field(line, "non_finite");
+    const long waiting = field(line, "waiting");
+    const long sent = kFlood + 3;  // the Turn, the person's Vacuum, the Stop
+    EXPECT_EQ(received, sent) << line;
+    EXPECT_EQ(non_finite, 0) << line;
+    EXPECT_EQ(waiting, 0) << line;
+    EXPECT_EQ(accepted + refused + dropped, sent) << line;
+    EXPECT_GT(refused + dropped, kFlood / 2) << "a flood far beyond the bounds is mostly turned away: " << line;
+    EXPECT_GE(accepted, 3) << "the Turn, the Stop and at least the first flood request: " << line;
+}
+
+}  // namespace
+}  // namespace pbi::testing
