@@ -6,11 +6,13 @@ target_compile_definitions(arbiter_process_test PRIVATE PBI_SOURCE_DIR="${PROJEC
 pbi_test(refusal_process_test SOURCES refusal_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
 add_dependencies(refusal_process_test pbi-arbiter pbi-robot)
 target_compile_definitions(refusal_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Issue 15, overload: the inbox lanes and pbi-arbiter's Overload without a bus (its source
-# compiled in), then pbi-arbiter flooded in its own process.
+# Issue 15, overload: the inbox lanes, pbi-arbiter's Overload (its source compiled in) and
+# pbi-interpret's GestureGate (header-only) without a bus, then pbi-arbiter flooded in its
+# own process.
 pbi_test(arbiter_overload_test SOURCES overload_test.cpp ${PROJECT_SOURCE_DIR}/services/arbiter/overload.cpp
   DEPS pbi::app pbi::idl LABELS unit TIMEOUT 60)
-target_include_directories(arbiter_overload_test PRIVATE ${PROJECT_SOURCE_DIR}/services/arbiter)
+target_include_directories(arbiter_overload_test PRIVATE ${PROJECT_SOURCE_DIR}/services/arbiter
+  ${PROJECT_SOURCE_DIR}/services/interpret)
 pbi_test(overload_process_test SOURCES overload_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
 add_dependencies(overload_process_test pbi-arbiter pbi-robot)
 target_compile_definitions(overload_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
