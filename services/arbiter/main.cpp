@@ -68,9 +68,7 @@ void answer(arbitration::Arbiter& a, arbiter_service::Overload& overload, arbite
     for (const auto& r : overload.take_answers(now)) {
         auto s = a.status(r.robot_id, now_ns());
         if (!s) {
-            s.emplace();
-            s->robot_id(r.robot_id);
-            s->stamp(now_ns());
+            continue;  // a robot it does not know: counted and logged, no status instance of its own
         }
         s->last_outcome(msg::ARBITRATION_REJECT);
         s->last_request_id(r.request_id);

@@ -46,7 +46,7 @@ Lane Overload::classify(const msg::TaskRequest& r) const
     if (!is_execute(r)) return Lane::kOrdinary;
     std::lock_guard lock(mutex_);
     const auto it = top_.find(r.robot_id());
-    return it == top_.end() || r.priority() > it->second ? Lane::kOutranking : Lane::kOrdinary;
+    return it != top_.end() && r.priority() > it->second ? Lane::kOutranking : Lane::kOrdinary;
 }
 
 void Overload::note_status(const msg::ArbitrationStatus& s)
@@ -69,7 +69,15 @@ bool Overload::admit(const msg::TaskRequest& r)
         ++accepted_;
         return true;
     }
-    Load& load = load_[r.robot_id()];
+    auto it = load_.find(r.robot_id());
+    if (it == load_.end()) {
+        if (load_.size() >= kMaxRobots) {  // invented robot ids: the arbiter rejects them, nothing queues
+            ++accepted_;
+            return true;
+        }
+        it = load_.emplace(r.robot_id(), Load{}).first;
+    }
+    Load& load = it->second;
     const bool outranks = r.priority() > load.top;
     if (config_.max_pending > 0 && load.pending >= config_.max_pending && !outranks) {
         refuse(r, Refusal::kQueueFull);

@@ -4,15 +4,17 @@
 // Where a request goes: classify() picks its inbox lane on the middleware thread, from
 // the newest status of its robot (note_status()):
 //   kStop       a Stop (TASK_EXECUTE of task "Stop") or a TASK_CANCEL: drained first;
-//   kOutranking a TASK_EXECUTE / TASK_EXECUTE_PROGRAM above every task of its robot (or
-//               for a robot with none): it would run at once, so it does not wait behind
-//               requests that would only queue;
+//   kOutranking a TASK_EXECUTE / TASK_EXECUTE_PROGRAM above every task of its robot (an
+//               idle robot has none): it would run at once, so it does not wait behind
+//               requests that would only queue; a robot the arbiter has published no
+//               status for (unknown, or an invented id) is not trusted with this lane;
 //   kOrdinary   everything else, behind the robot's statuses and capabilities.
 // Every lane is bounded (the Inbox refuses a push onto a full lane); admit() bounds the
 // suspended + queued tasks per robot. A request refused by either is counted here
 // (refused()), logged at most once a second (log_due()), and answered: take_answers()
 // hands the loop, per robot and source, the newest refused request and how many, for an
-// ArbitrationStatus whose last decision is ARBITRATION_REJECT with that request id. So
+// ArbitrationStatus whose last decision is ARBITRATION_REJECT with that request id (the
+// loop answers robots it knows; one it does not is not given a status of its own). So
 // a requester sees its refusal, and a flooding source's refusals cost one answer per
 // period rather than one each.
 //
@@ -104,7 +106,7 @@ private:
     std::string reason(const Kept& k, const std::string& source) const;
 
     static constexpr std::size_t kMaxSourcesPerRobot = 32;  // beyond: kept under source "*"
-    static constexpr std::size_t kMaxRobots = 256;          // beyond: refusals counted, not answered
+    static constexpr std::size_t kMaxRobots = 4096;         // robots tracked; beyond: counted, not answered
 
     const OverloadConfig config_;
     std::map<std::string, Load> load_;  // by robot; loop thread

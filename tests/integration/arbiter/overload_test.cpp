@@ -130,7 +130,11 @@ TEST(InboxLanes, EveryPushFromManyThreadsIsEitherQueuedOrCounted)
 TEST(Overload, StopsAndOutrankingRequestsTakeTheirOwnLanes)
 {
     Overload o(OverloadConfig{});
-    EXPECT_EQ(o.classify(request("a", "Vacuum", 1)), Lane::kOutranking) << "a robot with no status has no tasks";
+    EXPECT_EQ(o.classify(request("a", "Vacuum", 1)), Lane::kOrdinary) << "a robot with no status (an invented id?)";
+    msg::ArbitrationStatus idle;
+    idle.robot_id("cye");
+    o.note_status(idle);
+    EXPECT_EQ(o.classify(request("a", "Vacuum", 1)), Lane::kOutranking) << "an idle robot runs it at once";
     o.note_status(status(10, 5));
     EXPECT_EQ(o.classify(request("s", "Stop", 0)), Lane::kStop) << "a Stop at any priority";
     EXPECT_EQ(o.classify(request("c", "", 0, "test", msg::TASK_CANCEL)), Lane::kStop);
