@@ -349,6 +349,7 @@ int main(int argc, char** argv)
         file.read("confidence.word_scale", r.word_scale, {.min = 1e-6, .max = 100});
         auto& v = cfg.vad;
         file.read("vad.threshold_db", v.threshold_db, {.min = 0, .max = 60});
+        file.read("vad.release_db", v.release_db, {.min = 0, .max = 60});
         file.read("vad.min_speech_db", v.min_speech_db, {.min = 0, .max = 90});
         file.read("vad.floor_rise_db_per_s", v.floor_rise_db_per_s, {.min = 0, .max = 100});
         file.read("vad.onset_s", v.onset_s, {.min = 0.01, .max = 1});

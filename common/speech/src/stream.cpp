@@ -38,7 +38,9 @@ EnergyVad::Edge EnergyVad::frame(const int16_t* samples)
     if (floor_ < 0) {
         floor_ = e;
     }
-    const bool loud = e > std::max(floor_ + config_.threshold_db, config_.min_speech_db);
+    const bool loud = e > std::max(floor_ + (in_speech_ ? std::min(config_.release_db, config_.threshold_db)
+                                                        : config_.threshold_db),
+                                   config_.min_speech_db);
     if (!in_speech_) {
         if (e < floor_) {
             floor_ = e;

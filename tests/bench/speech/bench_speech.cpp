@@ -12,6 +12,11 @@
 // of speech to the event (audio time until the VAD closes plus the compute of that push),
 // median and p90.
 //
+// Each (voice, condition) is a task with a Recognizer of its own (live CMN starts afresh,
+// as with a new microphone) and its own noise seed; --jobs N runs the tasks in N worker
+// processes (fork), which write their records to files the parent merges, so the figures
+// do not depend on N (RTF and delays do, on a loaded machine).
+//
 // Rejection: every utterance's confidence features (Recognizer Features) are kept. A
 // logistic regression on them (class-balanced, Newton's method) is fitted on the training
 // split: the even-numbered command and non-command sentences, every voice and condition.
@@ -158,12 +163,14 @@ struct Record {
     std::vector<std::pair<Features, std::string>> utterances;  // features, text
 };
 
-// The model form of the configured defaults: filler_excess and phone_ratio were measured
-// too and gave nothing on held-out sentences, so they are left out (weight 0).
-constexpr int kNumFeatures = 4;  // 1, d, min_word, word_mean
+// The model form of the configured defaults: phone_ratio was measured too and gave
+// nothing on held-out sentences, so it is left out (weight 0). filler_excess (speech the
+// grammar explains as noise) separates the fragments of non-commands the early endpoint
+// cuts off ("... cup of coffee" -> "cye move right" with 45 % filler frames).
+constexpr int kNumFeatures = 5;  // 1, d, min_word, word_mean, filler_excess
 std::array<double, kNumFeatures> feature_vector(const Features& f)
 {
-    return {1.0, f.score_per_frame, f.min_word, f.word_mean};
+    return {1.0, f.score_per_frame, f.min_word, f.word_mean, f.filler_excess};
 }
 
 double logistic(double z) { return 1.0 / (1.0 + std::exp(-z)); }
@@ -525,6 +532,7 @@ int main(int argc, char** argv)
     cli.add_option("--weight-filler", rc.weight_filler, "logit per unit of filler excess");
     cli.add_option("--weight-phones", rc.weight_phones, "logit per unit of phone ratio - 1");
     cli.add_option("--phone-beam", rc.phone_beam, "beam of the phone loop");
+    cli.add_option("--release-db", g_vad.release_db, "VAD: dB above the noise floor that keep speech going");
     cli.add_option("--hangover", g_vad.hangover_s, "VAD: quiet time that ends an utterance, s");
     cli.add_option("--early-hangover", g_vad.early_hangover_s,
                    "VAD: quiet time that ends an utterance whose hypothesis is a final sentence, s (0: off)");
@@ -645,8 +653,8 @@ int main(int argc, char** argv)
     std::printf("rejection model fitted on the training split (%zu utterances), in config form:\n", x.size());
     if (b[1] > 0) {
         std::printf("  confidence: {offset: %.4f, scale: %.4f, weight_min_word: %.4f, weight_word_mean: %.4f, "
-                    "threshold: 0.5}\n",
-                    -b[0] / b[1], 1.0 / b[1], b[2], b[3]);
+                    "weight_filler: %.4f, threshold: 0.5}\n",
+                    -b[0] / b[1], 1.0 / b[1], b[2], b[3], b[4]);
     } else {
         std::printf("  (the fitted weight of d is not positive: %.4f; no config form)\n", b[1]);
     }
@@ -664,8 +672,9 @@ int main(int argc, char** argv)
                     d.text.c_str(), d.parse.c_str(), d.confidence, d.accepted ? "accepted" : "rejected");
         std::printf("BENCH speech_goforward_prefix_correct %d bool\n", d.text == "go forward" && d.accepted ? 1 : 0);
     }
-    std::printf("%zu tasks (voice x condition) in %d worker(s): %.0f s wall; VAD hangover %.2f s, early %.2f s\n",
-                tasks.size(), std::max(1, jobs), wall_s, g_vad.hangover_s, g_vad.early_hangover_s);
+    std::printf("%zu tasks (voice x condition) in %d worker(s): %.0f s wall; VAD hangover %.2f s, early %.2f s, "
+                "release %.1f dB\n",
+                tasks.size(), std::max(1, jobs), wall_s, g_vad.hangover_s, g_vad.early_hangover_s, g_vad.release_db);
     std::printf("\nconfigured model on every sentence; held-out (odd sentences): configured and fitted model\n");
     std::printf("%-16s %5s %6s %6s %6s %6s %6s %6s %7s | %4s %6s %6s | %6s %6s\n", "condition", "cmds", "sent%",
                 "word%", "FR%", "FA%", "RTF", "dly50", "dly90", "test", "FR%", "FA%", "fitFR%", "fitFA%");

@@ -6,7 +6,9 @@
 //
 // VAD: per 10 ms frame, energy E = 10 log10(mean(x^2) + 1) dB. The noise floor follows
 // E down at once and up by floor_rise_db_per_s while no speech is detected. A frame is
-// loud when E > max(floor + threshold_db, min_speech_db). onset_s of consecutive loud
+// loud when E > max(floor + threshold_db, min_speech_db) in silence, and, with hysteresis,
+// when E > max(floor + release_db, min_speech_db) in speech: the quiet ends of words in
+// noise (the floor high, min_speech_db below it) stay in the utterance. onset_s of consecutive loud
 // frames start an utterance (preroll_s of audio before them is included); hangover_s of
 // consecutive quiet frames end it; max_utterance_s cuts it.
 //
@@ -30,7 +32,8 @@
 namespace pbi::speech {
 
 struct VadConfig {
-    double threshold_db = 12.0;        // above the noise floor, dB
+    double threshold_db = 12.0;        // above the noise floor, dB: starts speech
+    double release_db = 6.0;           // above the noise floor, dB: keeps speech going
     double min_speech_db = 30.0;       // absolute floor for "loud", dB (rms ~ 32 of 32768)
     double floor_rise_db_per_s = 3.0;  // noise floor adaptation upwards, dB/s
     double onset_s = 0.05;             // loud time that starts an utterance, s
