@@ -28,7 +28,7 @@ resample: true             # other rates than 16 kHz (8-192 kHz): resample, or r
 raw_rate: 16000            # Hz, of raw input (file or stdin; --rate overrides)
 vad:
   threshold_db: 12         # above the noise floor: starts an utterance
-  release_db: 6            # above the noise floor: keeps it going (hysteresis; at most threshold_db)
+  release_db: 9            # above the noise floor: keeps it going (hysteresis; at most threshold_db)
   min_speech_db: 30
   onset_s: 0.05
   hangover_s: 0.25         # silence that ends an utterance; the event follows it

@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <pocketsphinx.h>
 #include <sphinxbase/err.h>
@@ -292,6 +294,133 @@ struct LoadedGrammar {
     FsgPtr top;
 };
 
+// jsgf_build_fsg copies a rule's expansion at every reference to it, and X+ twice (X | X
+// <X+>): nested repetitions or rules referring twice to the one before take exponential
+// time and memory (fuzz finding: 37 nested `+` ran for minutes, then out of memory). This
+// estimates the arcs each public rule expands to, from the text without comments, and
+// refuses more than kMaxArcs: the deployed <command> has a few hundred, and at 10,000 the
+// build (and make_acceptor, quadratic in states) already takes about a second.
+constexpr double kMaxArcs = 10000;
+
+void check_expansion(const std::string& path, const std::string& code)
+{
+    // Tokens: one of ;=|()[]*+/ , a <rule name>, or a word.
+    std::vector<std::string> tokens;
+    for (std::size_t i = 0; i < code.size();) {
+        const char c = code[i];
+        if (std::isspace(static_cast<unsigned char>(c))) {
+            ++i;
+        } else if (std::string_view(";=|()[]*+/").find(c) != std::string_view::npos) {
+            tokens.emplace_back(1, c);
+            ++i;
+        } else if (c == '<') {
+            const std::size_t end = code.find('>', i);
+            const std::size_t stop = end == std::string::npos ? code.size() : end + 1;
+            tokens.push_back(code.substr(i, stop - i));
+            i = stop;
+        } else {
+            std::size_t j = i;
+            while (j < code.size() && !std::isspace(static_cast<unsigned char>(code[j])) &&
+                   std::string_view(";=|()[]*+/<").find(code[j]) == std::string_view::npos) {
+                ++j;
+            }
+            tokens.push_back(code.substr(i, j - i));
+            i = j;
+        }
+    }
+    // Statements: "grammar NAME", "[public] <name> = body".
+    std::string grammar;
+    std::map<std::string, std::pair<std::size_t, std::size_t>> bodies;  // rule -> token range
+    std::vector<std::string> publics;
+    for (std::size_t i = 0; i < tokens.size();) {
+        std::size_t end = i;
+        while (end < tokens.size() && tokens[end] != ";") ++end;
+        std::size_t k = i;
+        const bool is_public = k < end && tokens[k] == "public";
+        if (is_public) ++k;
+        if (k < end && tokens[k] == "grammar" && k + 1 < end) {
+            grammar = tokens[k + 1];
+        } else if (k + 1 < end && tokens[k].size() > 2 && tokens[k].front() == '<' && tokens[k + 1] == "=") {
+            const std::string name = tokens[k].substr(1, tokens[k].size() - 2);
+            bodies[name] = {k + 2, end};
+            if (is_public) publics.push_back(name);
+        }
+        i = end + 1;
+    }
+    std::map<std::string, double> sizes;
+    std::set<std::string> open;
+    std::function<double(const std::string&)> rule_size;
+    // alts := seq ('|' seq)*; seq := item*; item := primary ('*' | '+')*;
+    // primary := word | <ref> | '(' alts ')' | '[' alts ']' | '/' weight '/'.
+    auto body_size = [&](std::size_t from, std::size_t to) {
+        std::size_t at = from;
+        std::function<double()> alts;
+        auto primary = [&]() -> double {
+            const std::string& t = tokens[at++];
+            if (t == "(" || t == "[") {
+                const double inner = alts();
+                if (at < to && (tokens[at] == ")" || tokens[at] == "]")) ++at;
+                return inner + (t == "[" ? 1 : 0);
+            }
+            if (t == "/") {
+                while (at < to && tokens[at] != "/") ++at;
+                if (at < to) ++at;
+                return 0;
+            }
+            if (t.size() > 2 && t.front() == '<' && t != "<NULL>") {
+                std::string ref = t.substr(1, t.size() - 2);
+                if (const auto dot = ref.rfind('.'); dot != std::string::npos) {
+                    ref = ref.substr(0, dot) == grammar ? ref.substr(dot + 1) : std::string();
+                }
+                return std::max(1.0, rule_size(ref));
+            }
+            return 1;
+        };
+        auto seq = [&]() {
+            double total = 0;
+            while (at < to && tokens[at] != "|" && tokens[at] != ")" && tokens[at] != "]") {
+                double item = primary();
+                while (at < to && (tokens[at] == "*" || tokens[at] == "+")) {
+                    item = tokens[at++] == "+" ? 2 * item + 1 : item + 2;
+                }
+                total = std::min(total + item, 1e300);
+            }
+            return total;
+        };
+        alts = [&]() {
+            double total = seq();
+            while (at < to && tokens[at] == "|") {
+                ++at;
+                total = std::min(total + seq(), 1e300);
+            }
+            return total;
+        };
+        double total = 0;
+        while (at < to) {
+            total = std::min(total + alts(), 1e300);
+            if (at < to) ++at;  // an unmatched ) or ]
+        }
+        return total;
+    };
+    rule_size = [&](const std::string& name) -> double {
+        if (auto it = sizes.find(name); it != sizes.end()) return it->second;
+        const auto body = bodies.find(name);
+        if (body == bodies.end() || !open.insert(name).second) return 1;  // unknown, or recursion: one arc
+        const double n = body_size(body->second.first, body->second.second);
+        open.erase(name);
+        return sizes[name] = n;
+    };
+    for (const auto& name : publics) {
+        if (const double n = rule_size(name); n > kMaxArcs) {
+            char count[32];
+            std::snprintf(count, sizeof count, "%.3g", n);
+            throw SpeechError(path + ": rule <" + name + "> expands to about " + count + " arcs, more than " +
+                              std::to_string(static_cast<long>(kMaxArcs)) +
+                              " (nested repetitions, or rules referring many times to each other)");
+        }
+    }
+}
+
 // What sphinxbase 0.8's JSGF code mishandles, refused before it runs (grammar fuzz harness
 // findings, tests/fuzz/regressions/grammar): an `import` (it searches the grammar's
 // directory for other files, and leaks when one is missing) and <VOID> (its expansion
@@ -332,7 +461,7 @@ void precheck_jsgf(const std::string& path, const std::string& text)
             line += static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(i),
                                                         text.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
             i = stop;
-            keep(' ');
+            keep(c == '"' ? 'q' : ' ');  // a quoted token is one word; a tag is none
         } else {
             keep(c);
             ++i;
@@ -353,6 +482,7 @@ void precheck_jsgf(const std::string& path, const std::string& text)
                               ": <VOID> is not supported (sphinxbase 0.8 mishandles it)");
         }
     }
+    check_expansion(path, code);
 }
 
 LoadedGrammar load_grammar(const std::string& path, const std::string& top_rule, logmath_t* lmath, float lw,

@@ -65,6 +65,35 @@ TEST(EnergyVadTest, NoiseFloorFollowsSteadyNoiseSoItIsNotSpeech)
     EXPECT_NEAR(vad.floor_db(), 10 * std::log10(2000.0 * 2000 / 2 + 1), 0.5);
 }
 
+// Hysteresis by hand: a steady floor (57 dB), 30 frames 20 dB above it, then 50 frames
+// 9 dB above it, then the floor. With release_db 6 the 9 dB part is still speech (the
+// utterance ends a hangover after it); with release_db 12 (= threshold_db) it is not.
+TEST(EnergyVadTest, HysteresisKeepsSpeechGoingAboveTheReleaseLevel)
+{
+    std::vector<int16_t> s = tone(0.5, 1000);  // frames 0..49: the floor
+    for (const auto& part : {tone(0.3, 10000), tone(0.5, 1000 * std::pow(10.0, 9.0 / 20)), tone(1.0, 1000)}) {
+        s.insert(s.end(), part.begin(), part.end());  // 50..79 +20 dB, 80..129 +9 dB, 130.. floor
+    }
+    for (const double release : {6.0, 12.0}) {
+        VadConfig c;
+        c.threshold_db = 12;
+        c.release_db = release;
+        c.min_speech_db = 30;  // below the floor: the floor decides
+        EnergyVad vad(c);
+        std::vector<std::pair<int, EnergyVad::Edge>> edges;
+        for (size_t f = 0; f + kSamplesPerFrame <= s.size(); f += kSamplesPerFrame) {
+            if (auto e = vad.frame(s.data() + f); e != EnergyVad::Edge::kNone) {
+                edges.emplace_back(static_cast<int>(f / kSamplesPerFrame), e);
+            }
+        }
+        SCOPED_TRACE(release);
+        ASSERT_EQ(edges.size(), 2u);
+        EXPECT_EQ(edges[0], std::pair(54, EnergyVad::Edge::kStart));
+        // The last loud frame is 129 (release 6) or 79 (release 12), then 25 quiet frames.
+        EXPECT_EQ(edges[1], std::pair(release == 6.0 ? 154 : 104, EnergyVad::Edge::kEnd));
+    }
+}
+
 struct Session {
     std::vector<int16_t> audio;
     std::vector<std::vector<testing::Span>> utterances;
@@ -217,6 +246,70 @@ TEST_F(StreamTest, FinishClosesAnUtteranceCutOffByTheEndOfTheStream)
     ASSERT_EQ(out.size(), 1u);
     EXPECT_EQ(out[0].text, "stop");
     EXPECT_TRUE(stream.finish().empty());
+}
+
+// Where word sequences stand in <command> (deploy/speech/commands.gram, read by hand).
+TEST_F(StreamTest, CompletionOfWordSequencesFollowsTheGrammar)
+{
+    using C = Recognizer::Completion;
+    const auto of = [&](const std::string& text) { return rec_->completion(Recognizer::words_of(text)); };
+    for (const char* final_sentence : {"go there", "program one", "stop", "yellow robot stop", "vacuum on", "yes",
+                                       "execute program ten", "complete program two", "go this way", "cover area"}) {
+        EXPECT_EQ(of(final_sentence), C::kFinal) << final_sentence;
+    }
+    // Sentences more words may continue: "go" (there), "turn" (left), "complete" (program
+    // one), "go that" (way).
+    for (const char* open_sentence : {"go", "turn", "complete", "go that", "yellow robot go", "move"}) {
+        EXPECT_EQ(of(open_sentence), C::kExtendable) << open_sentence;
+    }
+    for (const char* not_sentence : {"", "yellow robot", "program", "execute program", "sweep", "the weather",
+                                     "go there now", "stop stop"}) {
+        EXPECT_EQ(of(not_sentence), C::kIncomplete) << not_sentence;
+    }
+    // Hypothesis strings: fillers dropped, alternate pronunciations folded.
+    EXPECT_EQ(Recognizer::words_of("<sil> go(2) [NOISE] there <sil>"), (std::vector<std::string>{"go", "there"}));
+    EXPECT_EQ(of("<s> program one </s>"), C::kFinal);
+}
+
+// The early endpoint: after "go there" (nothing can follow) the utterance ends after
+// early_hangover_s of quiet; with it off, after hangover_s. A 150 ms pause after "go",
+// which "there" may follow, does not end it.
+TEST_F(StreamTest, AFinalCommandEndsAfterTheEarlyHangoverAnOpenOneDoesNot)
+{
+    std::vector<int16_t> a;
+    testing::append_silence(a, 0.5);
+    const auto go = testing::append_words(a, {"go"});
+    testing::append_silence(a, 0.15);
+    const auto there = testing::append_words(a, {"there"});
+    testing::append_silence(a, 1.0);
+    const size_t speech_end = there.back().end;
+    // The sample count at which the final utterance came out of push().
+    const auto closed_at = [&](double early) {
+        VadConfig c;
+        c.early_hangover_s = early;
+        StreamRecognizer stream(*rec_, c);
+        for (size_t i = 0; i < a.size(); i += kSamplesPerFrame) {
+            for (const auto& u : stream.push(a.data() + i, std::min<size_t>(kSamplesPerFrame, a.size() - i), 0)) {
+                if (u.final) {
+                    EXPECT_EQ(u.text, "go there");
+                    EXPECT_TRUE(u.accepted) << u.confidence;
+                    return static_cast<double>(i + kSamplesPerFrame - speech_end) / kSampleRate;
+                }
+            }
+        }
+        ADD_FAILURE() << "no final utterance with early_hangover_s " << early;
+        return 0.0;
+    };
+    // The loud span ends within a frame of the words' true end (same energy measure, 30
+    // dB against loud_span's 40), so the delay is the hangover give or take 20 ms, plus
+    // the decoder's few frames of lag for the early one.
+    const double early = closed_at(0.1), late = closed_at(0.0);
+    EXPECT_GE(early, 0.1 - 0.02);
+    EXPECT_LE(early, 0.1 + 0.1);
+    EXPECT_GE(late, 0.25 - 0.02);
+    EXPECT_LE(late, 0.25 + 0.03);
+    EXPECT_LT(early, late);
+    (void)go;
 }
 
 }  // namespace

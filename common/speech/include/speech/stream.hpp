@@ -33,7 +33,7 @@ namespace pbi::speech {
 
 struct VadConfig {
     double threshold_db = 12.0;        // above the noise floor, dB: starts speech
-    double release_db = 6.0;           // above the noise floor, dB: keeps speech going
+    double release_db = 9.0;           // above the noise floor, dB: keeps speech going
     double min_speech_db = 30.0;       // absolute floor for "loud", dB (rms ~ 32 of 32768)
     double floor_rise_db_per_s = 3.0;  // noise floor adaptation upwards, dB/s
     double onset_s = 0.05;             // loud time that starts an utterance, s
