@@ -304,11 +304,13 @@ constexpr double kMaxArcs = 10000;
 
 void check_expansion(const std::string& path, const std::string& code)
 {
-    // Tokens: one of ;=|()[]*+/ , a <rule name>, or a word.
+    // Tokens: one of ;=|()[]*+/ , a <rule name>, or a word; control characters (a NUL
+    // too) separate them.
+    const auto blank = [](char x) { return static_cast<unsigned char>(x) <= ' ' || x == 0x7f; };
     std::vector<std::string> tokens;
     for (std::size_t i = 0; i < code.size();) {
         const char c = code[i];
-        if (std::isspace(static_cast<unsigned char>(c))) {
+        if (blank(c)) {
             ++i;
         } else if (std::string_view(";=|()[]*+/").find(c) != std::string_view::npos) {
             tokens.emplace_back(1, c);
@@ -320,7 +322,7 @@ void check_expansion(const std::string& path, const std::string& code)
             i = stop;
         } else {
             std::size_t j = i;
-            while (j < code.size() && !std::isspace(static_cast<unsigned char>(code[j])) &&
+            while (j < code.size() && !blank(code[j]) &&
                    std::string_view(";=|()[]*+/<").find(code[j]) == std::string_view::npos) {
                 ++j;
             }
@@ -328,22 +330,23 @@ void check_expansion(const std::string& path, const std::string& code)
             i = j;
         }
     }
-    // Statements: "grammar NAME", "[public] <name> = body".
+    // Statements: "grammar NAME", "[public] <name> = body". Read generously, so as not to
+    // underestimate: a rule is defined by the first "<name> =" of a statement, whatever
+    // precedes it, and public when "public" does; every rule counts as public.
     std::string grammar;
     std::map<std::string, std::pair<std::size_t, std::size_t>> bodies;  // rule -> token range
-    std::vector<std::string> publics;
     for (std::size_t i = 0; i < tokens.size();) {
         std::size_t end = i;
         while (end < tokens.size() && tokens[end] != ";") ++end;
-        std::size_t k = i;
-        const bool is_public = k < end && tokens[k] == "public";
-        if (is_public) ++k;
-        if (k < end && tokens[k] == "grammar" && k + 1 < end) {
-            grammar = tokens[k + 1];
-        } else if (k + 1 < end && tokens[k].size() > 2 && tokens[k].front() == '<' && tokens[k + 1] == "=") {
-            const std::string name = tokens[k].substr(1, tokens[k].size() - 2);
-            bodies[name] = {k + 2, end};
-            if (is_public) publics.push_back(name);
+        for (std::size_t k = i; k < end; ++k) {
+            if (tokens[k] == "grammar" && k + 1 < end && tokens[k + 1] != "=") {
+                grammar = tokens[k + 1];
+                break;
+            }
+            if (k + 1 < end && tokens[k].size() > 2 && tokens[k].front() == '<' && tokens[k + 1] == "=") {
+                bodies[tokens[k].substr(1, tokens[k].size() - 2)] = {k + 2, end};
+                break;
+            }
         }
         i = end + 1;
     }
@@ -410,7 +413,7 @@ void check_expansion(const std::string& path, const std::string& code)
         open.erase(name);
         return sizes[name] = n;
     };
-    for (const auto& name : publics) {
+    for (const auto& [name, body] : bodies) {
         if (const double n = rule_size(name); n > kMaxArcs) {
             char count[32];
             std::snprintf(count, sizeof count, "%.3g", n);
