@@ -12,6 +12,8 @@ batch_limit: 256                  # requests handled before the statuses are pub
 # Overload (issue 15): a flood of requests from a misbehaving publisher is bounded, counted
 # and answered (a REJECT on pbi/task/status per source, at most one each 0.1 s). The thesis
 # scenarios queue a handful of tasks and never reach these.
+request_rate: 50                  # requests a second per robot and source (Stops and cancels
+request_burst: 200                # aside); beyond: refused; 0: no limit
 max_pending: 256                  # suspended + queued tasks per robot beyond which a request
                                   # that would only queue is refused (not a Stop, not one above
                                   # every task of the robot); 0: no bound

@@ -76,11 +76,13 @@ void answer(arbitration::Arbiter& a, arbiter_service::Overload& overload, arbite
         outputs.status(*s);
     }
     if (overload.log_due(now)) {
-        spdlog::warn("overload received={} accepted={} refused={} dropped={} request_lane={} reason=\"requests refused "
-                     "(robot's tasks at max_pending={}) or dropped (inbox lane full); each source is answered with a "
-                     "REJECT on pbi/task/status\"",
-                     overload.received(), overload.accepted(), overload.refused(), overload.dropped(),
-                     inbox.size(lane(arbiter_service::Lane::kOrdinary)), overload.config().max_pending);
+        spdlog::warn("overload received={} accepted={} refused={} rate_limited={} dropped={} request_lane={} "
+                     "reason=\"requests refused (over request_rate={}/s of their source, or the robot's tasks at "
+                     "max_pending={}) or dropped (inbox lane full); each source is answered with a REJECT on "
+                     "pbi/task/status\"",
+                     overload.received(), overload.accepted(), overload.refused(), overload.rate_limited(),
+                     overload.dropped(), inbox.size(lane(arbiter_service::Lane::kOrdinary)),
+                     overload.config().request_rate, overload.config().max_pending);
     }
 }
 
@@ -159,6 +161,8 @@ int main(int argc, char** argv)
         read_size("inbox_urgent", cfg.overload.stop_lane, 1, 10'000'000);
         cfg.overload.outranking_lane = cfg.overload.stop_lane;
         read_size("inbox_service", cfg.overload.service_lane, 1, 10'000'000);
+        file.read("request_rate", cfg.overload.request_rate, {.min = 0, .max = 1e6});
+        file.read("request_burst", cfg.overload.request_burst, {.min = 1, .max = 1e7});
         file.reject_unknown();
         if (!log_level.empty()) {
             cfg.log_level = log_level;
@@ -199,6 +203,7 @@ int main(int argc, char** argv)
             if (!i.valid_data) return;
             overload.note_received();
             if (refusals.non_finite(msg::TypeName<msg::TaskRequest>::value, s)) return;
+            if (!overload.within_rate(s, std::chrono::steady_clock::now())) return;
             if (!inbox.push(s, lane(overload.classify(s)))) {
                 overload.refuse(s, arbiter_service::Refusal::kInboxFull);
             }
@@ -224,9 +229,11 @@ int main(int argc, char** argv)
                                         inbox.size(lane(arbiter_service::Lane::kOutranking)) +
                                         inbox.size(lane(arbiter_service::Lane::kOrdinary));
             if (overload.refused() + overload.dropped() + lost_service > 0) {
-                spdlog::warn("stopped overload received={} accepted={} refused={} dropped={} non_finite={} waiting={} "
-                             "service_dropped={} max_pending={} inbox_requests={} request_lane_high_water={}",
-                             overload.received(), overload.accepted(), overload.refused(), overload.dropped(),
+                spdlog::warn("stopped overload received={} accepted={} refused={} rate_limited={} dropped={} "
+                             "non_finite={} waiting={} service_dropped={} max_pending={} inbox_requests={} "
+                             "request_lane_high_water={}",
+                             overload.received(), overload.accepted(), overload.refused(), overload.rate_limited(),
+                             overload.dropped(),
                              refusals.count(msg::TypeName<msg::TaskRequest>::value), waiting, lost_service,
                              cfg.overload.max_pending, cfg.overload.request_lane,
                              inbox.high_water(lane(arbiter_service::Lane::kOrdinary)));

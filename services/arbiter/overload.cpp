@@ -23,7 +23,11 @@ std::string Overload::reason(const Kept& k, const std::string& source) const
         s.append(" from source '").append(source).append("'");
     }
     s.append(" refused (newest ").append(k.request_id).append("): ");
-    if (k.why == Refusal::kInboxFull) {
+    if (k.why == Refusal::kRate) {
+        s.append("more than ").append(std::to_string(static_cast<long>(config_.request_rate)));
+        s.append(" requests a second from this source (bursts of ");
+        s.append(std::to_string(static_cast<long>(config_.request_burst))).append("); a Stop always passes");
+    } else if (k.why == Refusal::kInboxFull) {
         s.append("the arbiter's inbox holds ").append(std::to_string(config_.request_lane));
         s.append(" waiting requests; send fewer, or a Stop or a higher priority, which do not wait");
     } else {
@@ -35,7 +39,12 @@ std::string Overload::reason(const Kept& k, const std::string& source) const
 
 const char* to_string(Refusal r)
 {
-    return r == Refusal::kInboxFull ? "inbox_full" : "queue_full";
+    switch (r) {
+    case Refusal::kInboxFull: return "inbox_full";
+    case Refusal::kQueueFull: return "queue_full";
+    case Refusal::kRate: return "rate";
+    }
+    return "?";
 }
 
 Overload::Overload(OverloadConfig config) : config_(config) {}
@@ -91,22 +100,54 @@ bool Overload::admit(const msg::TaskRequest& r)
     return true;
 }
 
-void Overload::refuse(const msg::TaskRequest& r, Refusal why)
+Overload::Kept* Overload::kept(const msg::TaskRequest& r)
 {
-    std::lock_guard lock(mutex_);
-    ++(why == Refusal::kInboxFull ? dropped_ : refused_);
     auto robot = kept_.find(r.robot_id());
     if (robot == kept_.end()) {
-        if (kept_.size() >= kMaxRobots) return;  // counted, not answered
+        if (kept_.size() >= kMaxRobots) return nullptr;
         robot = kept_.emplace(r.robot_id(), std::map<std::string, Kept>{}).first;
     }
     auto& sources = robot->second;
     static const std::string kOthers(1, '*');
     const bool room = sources.count(r.source()) > 0 || sources.size() < kMaxSourcesPerRobot;
-    Kept& k = sources[room ? r.source() : kOthers];
-    k.request_id = r.request_id();
-    ++k.count;
-    k.why = why;
+    return &sources[room ? r.source() : kOthers];
+}
+
+bool Overload::within_rate(const msg::TaskRequest& r, std::chrono::steady_clock::time_point now)
+{
+    if (config_.request_rate <= 0 || is_stop(r)) return true;
+    std::lock_guard lock(mutex_);
+    Kept* k = kept(r);
+    if (!k) return true;  // too many robots: the other bounds still hold
+    if (k->tokens < 0) {
+        k->tokens = config_.request_burst;
+    } else {
+        const double dt = std::max(0.0, std::chrono::duration<double>(now - k->refilled).count());
+        k->tokens = std::min(config_.request_burst, k->tokens + dt * config_.request_rate);
+    }
+    k->refilled = now;
+    if (k->tokens >= 1) {
+        k->tokens -= 1;
+        return true;
+    }
+    ++refused_;
+    ++rate_limited_;
+    k->request_id = r.request_id();
+    ++k->count;
+    k->why = Refusal::kRate;
+    return false;
+}
+
+void Overload::refuse(const msg::TaskRequest& r, Refusal why)
+{
+    std::lock_guard lock(mutex_);
+    ++(why == Refusal::kInboxFull ? dropped_ : refused_);
+    if (why == Refusal::kRate) ++rate_limited_;
+    Kept* k = kept(r);
+    if (!k) return;  // counted, not answered
+    k->request_id = r.request_id();
+    ++k->count;
+    k->why = why;
 }
 
 std::vector<Answer> Overload::take_answers(std::chrono::steady_clock::time_point now)
@@ -154,6 +195,11 @@ uint64_t Overload::refused() const
 {
     std::lock_guard lock(mutex_);
     return refused_;
+}
+uint64_t Overload::rate_limited() const
+{
+    std::lock_guard lock(mutex_);
+    return rate_limited_;
 }
 
 }  // namespace pbi::arbiter_service

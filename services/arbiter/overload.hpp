@@ -9,8 +9,10 @@
 //               requests that would only queue; a robot the arbiter has published no
 //               status for (unknown, or an invented id) is not trusted with this lane;
 //   kOrdinary   everything else, behind the robot's statuses and capabilities.
-// Every lane is bounded (the Inbox refuses a push onto a full lane); admit() bounds the
-// suspended + queued tasks per robot. A request refused by either is counted here
+// Every lane is bounded (the Inbox refuses a push onto a full lane); within_rate() limits
+// each source to request_rate requests a second per robot before the inbox (a flood of
+// tiny tasks would otherwise keep the arbiter and the robot busy running them); admit()
+// bounds the suspended + queued tasks per robot. A request refused by either is counted here
 // (refused()), logged at most once a second (log_due()), and answered: take_answers()
 // hands the loop, per robot and source, the newest refused request and how many, for an
 // ArbitrationStatus whose last decision is ARBITRATION_REJECT with that request id (the
@@ -40,7 +42,7 @@
 namespace pbi::arbiter_service {
 
 enum class Lane : std::size_t { kStop = 0, kOutranking = 1, kService = 2, kOrdinary = 3 };
-enum class Refusal { kInboxFull, kQueueFull };
+enum class Refusal { kInboxFull, kQueueFull, kRate };
 
 struct OverloadConfig {
     std::size_t stop_lane = 1024;       // Stops and cancels waiting in the inbox, at most
@@ -48,6 +50,8 @@ struct OverloadConfig {
     std::size_t service_lane = 16384;   // robot statuses, capabilities, programs, at most
     std::size_t request_lane = 2048;    // other requests waiting in the inbox, at most
     std::size_t max_pending = 256;      // suspended + queued tasks per robot (0: no bound)
+    double request_rate = 50;           // requests a second per source, Stops and cancels aside (0: no limit)
+    double request_burst = 200;         // requests a source may send at once
     double answer_period = 0.1;         // s: at most one refusal answer per robot and source per period
 };
 
@@ -76,6 +80,9 @@ public:
     // the newest status plus every request admitted since (a bound, not a guess: admitted
     // requests that started or were rejected only make it err towards refusing).
     bool admit(const msg::TaskRequest& r);
+    // Whether `r` is within its source's rate (a token bucket per robot and source; Stops and
+    // cancels always are); false: refused as kRate, counted and kept for an answer (any thread).
+    bool within_rate(const msg::TaskRequest& r, std::chrono::steady_clock::time_point now);
     // Counts a refusal of `r` and keeps it for an answer (any thread).
     void refuse(const msg::TaskRequest& r, Refusal why);
     void note_received() { received_.fetch_add(1, std::memory_order_relaxed); }
@@ -89,7 +96,8 @@ public:
     uint64_t received() const { return received_.load(std::memory_order_relaxed); }
     uint64_t accepted() const { return accepted_; }
     uint64_t dropped() const;  // kInboxFull
-    uint64_t refused() const;  // kQueueFull
+    uint64_t refused() const;  // kQueueFull and kRate
+    uint64_t rate_limited() const;  // kRate
     const OverloadConfig& config() const { return config_; }
 
 private:
@@ -102,7 +110,11 @@ private:
         uint64_t count = 0;
         Refusal why = Refusal::kQueueFull;
         std::chrono::steady_clock::time_point last_answer{};
+        double tokens = -1;  // the source's rate allowance (< 0: not started)
+        std::chrono::steady_clock::time_point refilled{};
     };
+    // The entry of r's robot and source (nullptr: too many robots); mutex_ held.
+    Kept* kept(const msg::TaskRequest& r);
     std::string reason(const Kept& k, const std::string& source) const;
 
     static constexpr std::size_t kMaxSourcesPerRobot = 32;  // beyond: kept under source "*"
@@ -115,7 +127,7 @@ private:
     mutable std::mutex mutex_;
     std::map<std::string, long> top_;                          // guarded by mutex_: classify()'s view
     std::map<std::string, std::map<std::string, Kept>> kept_;  // robot -> source; guarded by mutex_
-    uint64_t dropped_ = 0, refused_ = 0;                        // guarded by mutex_
+    uint64_t dropped_ = 0, refused_ = 0, rate_limited_ = 0;     // guarded by mutex_
     std::chrono::steady_clock::time_point last_log_{};         // loop thread
     uint64_t logged_at_ = 0;                                    // refusals at the last log line; loop thread
 };

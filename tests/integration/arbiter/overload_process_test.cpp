@@ -5,7 +5,7 @@
 //    Stop before the backlog: its log shows the Stop's decision before most of the
 //    flood's (in arrival order the Stop would come last). Ordering only, no clock.
 //  - EveryRequestIsAcceptedRefusedOrDroppedAndCounted: small bounds (4 queued tasks, an
-//    inbox lane of 50); the flood source and a person whose request would only queue are
+//    inbox lane of 50, 100 requests/s per source in bursts of 1000); the flood source and a person whose request would only queue are
 //    answered with an "overload:" REJECT on pbi/task/status; the arbiter's exit line
 //    counts received = accepted + refused + dropped = what was sent; the Turn that was
 //    accepted still runs and a Stop still stops the robot.
@@ -177,7 +177,7 @@ TEST_F(Overload, StopOvertakesTheBacklog)
     // thread goes on queueing the rest, and the Stop, in its inbox.
     // The robot's deadman would stop it while the loop is held: long enough here that only
     // the Stop does.
-    start("log_level: debug\nmax_pending: 0\ninbox_requests: 100000\n", 60);
+    start("log_level: debug\nmax_pending: 0\ninbox_requests: 100000\nrequest_rate: 0\n", 60);
     ASSERT_TRUE(requests_->write(turn()));
     ASSERT_TRUE(wait_status([](const auto& s) { return s.last_request_id() == "turn"; }, 20s));
     while (arbiter_->read_line(200ms)) {
@@ -206,7 +206,7 @@ TEST_F(Overload, StopOvertakesTheBacklog)
     for (std::size_t i = 0; i < *stop_at; ++i) flood_before_stop += lines[i].find("request_id=flood-") != std::string::npos;
     EXPECT_LT(flood_before_stop, static_cast<std::size_t>(kFlood) / 2) << "most of the flood came after the Stop";
     EXPECT_TRUE(wait_at_rest(10s)) << "the Stop did not stop the robot";
-    // None lost: every request was taken (no bound in this config).
+    // None lost: every request was taken (no bound, no rate limit in this config).
     const std::string line = exit_line();
     EXPECT_EQ(field(line, "received"), kFlood + 2) << line;
     EXPECT_EQ(field(line, "accepted"), kFlood + 2) << line;
@@ -214,7 +214,7 @@ TEST_F(Overload, StopOvertakesTheBacklog)
 
 TEST_F(Overload, EveryRequestIsAcceptedRefusedOrDroppedAndCounted)
 {
-    start("log_level: warn\nmax_pending: 4\ninbox_requests: 50\n");
+    start("log_level: warn\nmax_pending: 4\ninbox_requests: 50\nrequest_rate: 100\nrequest_burst: 1000\n");
     ASSERT_TRUE(requests_->write(turn()));
     ASSERT_TRUE(wait_status([](const auto& s) { return s.running().size() == 1 && s.running()[0].request_id() == "turn"; }, 20s));
     constexpr int kFlood = 4000;
@@ -249,6 +249,7 @@ TEST_F(Overload, EveryRequestIsAcceptedRefusedOrDroppedAndCounted)
     const long refused = field(line, "refused"), dropped = field(line, "dropped"), non_finite = field(line, "non_finite");
     const long waiting = field(line, "waiting");
     const long sent = kFlood + 3;  // the Turn, the person's Vacuum, the Stop
+    EXPECT_GE(field(line, "rate_limited"), kFlood - 1000 - 100) << "the burst and what the rate refilled pass: " << line;
     EXPECT_EQ(received, sent) << line;
     EXPECT_EQ(non_finite, 0) << line;
     EXPECT_EQ(waiting, 0) << line;

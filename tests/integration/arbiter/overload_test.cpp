@@ -236,6 +236,33 @@ TEST(Overload, TheSummaryLineIsDueAtTheFirstRefusalThenAtMostOnceASecond)
     EXPECT_FALSE(o.log_due(t0 + 5s)) << "no new refusal since";
 }
 
+TEST(Overload, EachSourceHasARateAndABurstStopsAside)
+{
+    OverloadConfig c;
+    c.request_rate = 10;
+    c.request_burst = 3;
+    Overload o(c);
+    const auto t0 = Clock::now();
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(o.within_rate(request("f", "Vacuum", 1, "flooder"), t0)) << i;
+    EXPECT_FALSE(o.within_rate(request("f3", "Vacuum", 1, "flooder"), t0));
+    EXPECT_TRUE(o.within_rate(request("s", "Stop", 10, "flooder"), t0)) << "a Stop always passes";
+    EXPECT_TRUE(o.within_rate(request("p", "Goto", 5, "person"), t0)) << "another source has its own";
+    EXPECT_TRUE(o.within_rate(request("f4", "Vacuum", 1, "flooder"), t0 + 100ms)) << "one token each 0.1 s";
+    EXPECT_FALSE(o.within_rate(request("f5", "Vacuum", 1, "flooder"), t0 + 150ms));
+    EXPECT_EQ(o.rate_limited(), 2u);
+    EXPECT_EQ(o.refused(), 2u);
+    const auto answers = o.take_answers(t0 + 150ms);
+    ASSERT_EQ(answers.size(), 1u);
+    EXPECT_EQ(answers[0].request_id, "f5");
+    EXPECT_EQ(answers[0].count, 2u);
+    EXPECT_EQ(answers[0].reason, "overload: 2 requests from source 'flooder' refused (newest f5): more than 10 requests "
+                                 "a second from this source (bursts of 3); a Stop always passes");
+    OverloadConfig off;
+    off.request_rate = 0;
+    Overload unlimited(off);
+    for (int i = 0; i < 10000; ++i) ASSERT_TRUE(unlimited.within_rate(request("x", "Vacuum", 1), t0));
+}
+
 TEST(GestureGate, EachUserHasARateAndABurstAndTheRestShareOne)
 {
     interpret_service::GestureGateConfig c;
