@@ -140,7 +140,10 @@ int run(int trials, double flood_rate)
                 st.kind(msg::PARAMETER_WORD);
                 st.word("off");
                 vac.parameters({st});
-                requests.write(request("low-" + std::to_string(n++), "Vacuum", 1, {vac}));
+                // Another publisher: its own source (pbi-arbiter's rate is per source).
+                auto q = request("low-" + std::to_string(n++), "Vacuum", 1, {vac});
+                q.source("bench-flood");
+                requests.write(q);
                 flooded++;
                 next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / flood_rate));
                 std::this_thread::sleep_until(next);
