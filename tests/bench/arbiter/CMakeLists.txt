@@ -9,3 +9,9 @@ if(TARGET pbi-interpret)
   target_compile_definitions(pbi-bench-overload PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(pbi-bench-overload pbi-arbiter pbi-robot pbi-interpret)
 endif()
+if(TARGET pbi-bench-overload AND PBI_BUILD_TESTS)
+  # Smoke (~35 s): the quick run; the accepted Goto completes and every request is accounted for.
+  add_test(NAME OverloadBenchQuick COMMAND pbi-bench-overload --quick)
+  set_tests_properties(OverloadBenchQuick PROPERTIES TIMEOUT 180 LABELS "bench;slow"
+    PASS_REGULAR_EXPRESSION "BENCH overload_accepted_goto_completed 1 bool.*BENCH overload_requests_unaccounted 0 count")
+endif()
