@@ -134,7 +134,7 @@ void StreamRecognizer::process_frame(const int16_t* frame, std::vector<Utterance
     }
     // A pause after a sentence nothing can continue ends the utterance now.
     if (const int quiet = vad_.quiet_run(); early_frames_ > 0 && quiet >= early_frames_ && quiet < vad_.hangover_frames() &&
-        rec_.completion(Recognizer::words_of(rec_.partial())) == Recognizer::Completion::kFinal) {
+        early_final(Recognizer::words_of(rec_.partial()))) {
         out.push_back(close_utterance(total_ - static_cast<int64_t>(quiet) * kSamplesPerFrame));
         vad_.reset();
         return;
@@ -161,6 +161,12 @@ void StreamRecognizer::process_frame(const int16_t* frame, std::vector<Utterance
             out.push_back(std::move(p));
         }
     }
+}
+
+bool StreamRecognizer::early_final(const std::vector<std::string>& words) const
+{
+    return static_cast<int>(words.size()) >= std::max(1, config_.early_min_words) &&
+           rec_.completion(words) == Recognizer::Completion::kFinal;
 }
 
 Utterance StreamRecognizer::close_utterance(int64_t last_loud_end_sample)

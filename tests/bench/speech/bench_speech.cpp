@@ -536,6 +536,7 @@ int main(int argc, char** argv)
     cli.add_option("--hangover", g_vad.hangover_s, "VAD: quiet time that ends an utterance, s");
     cli.add_option("--early-hangover", g_vad.early_hangover_s,
                    "VAD: quiet time that ends an utterance whose hypothesis is a final sentence, s (0: off)");
+    cli.add_option("--early-min-words", g_vad.early_min_words, "VAD: fewest words of an early-ended sentence");
     std::string voices_opt, conds_opt;
     size_t n_cmd_opt = 0, n_non_opt = 0;
     cli.add_option("--voices", voices_opt, "comma list, e.g. slt,rms,espeak:en-us (overrides the run's)");
@@ -672,9 +673,10 @@ int main(int argc, char** argv)
                     d.text.c_str(), d.parse.c_str(), d.confidence, d.accepted ? "accepted" : "rejected");
         std::printf("BENCH speech_goforward_prefix_correct %d bool\n", d.text == "go forward" && d.accepted ? 1 : 0);
     }
-    std::printf("%zu tasks (voice x condition) in %d worker(s): %.0f s wall; VAD hangover %.2f s, early %.2f s, "
-                "release %.1f dB\n",
-                tasks.size(), std::max(1, jobs), wall_s, g_vad.hangover_s, g_vad.early_hangover_s, g_vad.release_db);
+    std::printf("%zu tasks (voice x condition) in %d worker(s): %.0f s wall; VAD hangover %.2f s, early %.2f s "
+                "(>= %d words), release %.1f dB\n",
+                tasks.size(), std::max(1, jobs), wall_s, g_vad.hangover_s, g_vad.early_hangover_s, g_vad.early_min_words,
+                g_vad.release_db);
     std::printf("\nconfigured model on every sentence; held-out (odd sentences): configured and fitted model\n");
     std::printf("%-16s %5s %6s %6s %6s %6s %6s %6s %7s | %4s %6s %6s | %6s %6s\n", "condition", "cmds", "sent%",
                 "word%", "FR%", "FA%", "RTF", "dly50", "dly90", "test", "FR%", "FA%", "fitFR%", "fitFA%");

@@ -17,7 +17,9 @@
 // could continue ("go there", "program one"; not "go", which "go there" continues, nor
 // "yellow robot"). Such a pause cannot be the middle of a command; any other pause must
 // last hangover_s. The decoder lags the audio by a few frames, so a last word not yet
-// finished leaves the hypothesis incomplete and the longer hangover applies.
+// finished leaves the hypothesis incomplete and the longer hangover applies. One-word
+// sentences ("accept", "stop") do not end early (early_min_words 2): the first word of a
+// longer command is often heard as one ("execute ..." as "accept" in noise).
 //
 // Not thread-safe; single consumer.
 #pragma once
@@ -39,6 +41,7 @@ struct VadConfig {
     double onset_s = 0.05;             // loud time that starts an utterance, s
     double hangover_s = 0.25;          // quiet time that ends it, s
     double early_hangover_s = 0.1;     // ... when the hypothesis is a final sentence, s (0: off)
+    int early_min_words = 2;           // ... of at least this many words
     double preroll_s = 0.2;            // audio kept before the onset, s
     double max_utterance_s = 10.0;     // longer utterances are cut, s
     double partial_interval_s = 0.3;   // partial hypotheses at most this often, s (0: none)
@@ -112,6 +115,7 @@ public:
 private:
     void process_frame(const int16_t* frame, std::vector<Utterance>& out);
     Utterance close_utterance(int64_t last_loud_end_sample);
+    bool early_final(const std::vector<std::string>& words) const;
     int64_t time_of(int64_t sample) const;
 
     Recognizer& rec_;
