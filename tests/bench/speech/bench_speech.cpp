@@ -531,6 +531,7 @@ int main(int argc, char** argv)
     cli.add_option("--weight-word-mean", rc.weight_word_mean, "logit per nat/frame of the mean word score");
     cli.add_option("--weight-filler", rc.weight_filler, "logit per unit of filler excess");
     cli.add_option("--weight-phones", rc.weight_phones, "logit per unit of phone ratio - 1");
+    cli.add_option("--threshold", rc.confidence_threshold, "confidence at or above which an utterance is accepted");
     cli.add_option("--phone-beam", rc.phone_beam, "beam of the phone loop");
     cli.add_option("--release-db", g_vad.release_db, "VAD: dB above the noise floor that keep speech going");
     cli.add_option("--hangover", g_vad.hangover_s, "VAD: quiet time that ends an utterance, s");
