@@ -10,6 +10,8 @@
 //   BENCH faults_stop_needed N count           robot kills after which a Stop request was
 //                                              needed (the arbiter awaited the dead primitive)
 //   BENCH faults_recovery_max_<service> N s    kill -> the re-executed program moves the robot
+//   BENCH faults_library_intact N count        trials after which the library file read
+//                                              back exactly as saved (of faults_trials)
 //   BENCH faults_trials N count                trials run
 //   BENCH faults_failed N count                trials where something did not hold
 //   BENCH faults_unexpected_deaths N count     deaths nobody injected (crashes)
@@ -67,7 +69,7 @@ int main(int argc, char** argv)
     std::vector<double> stops, orphaned;
     int needed_stop = 0;
     std::map<std::string, double> recovery;
-    int failed = 0, run = 0;
+    int failed = 0, run = 0, intact = 0;
     for (const auto& s : order) {
         const faults::Trial t = rig.run(s, rng);
         ++run;
@@ -86,6 +88,7 @@ int main(int argc, char** argv)
             else orphaned.push_back(t.stop_delay_s);
         }
         needed_stop += t.needed_stop ? 1 : 0;
+        intact += t.library_intact ? 1 : 0;
         if (t.recovery_s >= 0) recovery[s] = std::max(recovery[s], t.recovery_s);
         if (!t.error.empty() && !t.restarted) break;  // the system is not there any more
     }
@@ -102,6 +105,7 @@ int main(int argc, char** argv)
     if (!orphaned.empty()) std::printf("BENCH faults_arbiter_orphan_stop_delay_max %.3f s\n", orphaned.back());
     std::printf("BENCH faults_stop_needed %d count\n", needed_stop);
     for (const auto& [s, r] : recovery) std::printf("BENCH faults_recovery_max_%s %.2f s\n", s.substr(4).c_str(), r);
+    std::printf("BENCH faults_library_intact %d count\n", intact);
     std::printf("BENCH faults_trials %d count\nBENCH faults_failed %d count\nBENCH faults_unexpected_deaths %zu count\n", run,
                 failed, unexpected.size());
     std::filesystem::remove_all(dir);
