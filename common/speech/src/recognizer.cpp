@@ -301,6 +301,7 @@ struct LoadedGrammar {
 // refuses more than kMaxArcs: the deployed <command> has a few hundred, and at 10,000 the
 // build (and make_acceptor, quadratic in states) already takes about a second.
 constexpr double kMaxArcs = 10000;
+constexpr int kMaxRepetitions = 64;  // * and + in all (the deployed grammars have none)
 
 void check_expansion(const std::string& path, const std::string& code)
 {
@@ -352,6 +353,7 @@ void check_expansion(const std::string& path, const std::string& code)
     }
     std::map<std::string, double> sizes;
     std::set<std::string> open;
+    int repetitions = 0;
     std::function<double(const std::string&)> rule_size;
     // alts := seq ('|' seq)*; seq := item*; item := primary ('*' | '+')*;
     // primary := word | <ref> | '(' alts ')' | '[' alts ']' | '/' weight '/'.
@@ -383,7 +385,14 @@ void check_expansion(const std::string& path, const std::string& code)
             double total = 0;
             while (at < to && tokens[at] != "|" && tokens[at] != ")" && tokens[at] != "]") {
                 double item = primary();
-                while (at < to && (tokens[at] == "*" || tokens[at] == "+")) {
+                for (int ops = 0; at < to && (tokens[at] == "*" || tokens[at] == "+"); ++ops) {
+                    // Each operator is a rule of sphinxbase's around the item, and null arcs
+                    // to close over: X** means X* and took seconds 90 deep (fuzz finding).
+                    if (ops > 0 || ++repetitions > kMaxRepetitions) {
+                        throw SpeechError(path + ": " + (ops > 0 ? "a repeated repetition (X** or X+*)" :
+                                                         "more than " + std::to_string(kMaxRepetitions) +
+                                                             " repetitions (* and +)"));
+                    }
                     item = tokens[at++] == "+" ? 2 * item + 1 : item + 2;
                 }
                 total = std::min(total + item, 1e300);
