@@ -579,6 +579,9 @@ public:
     {
         const dds_entity_t t = core_->topic(topic, ops).first;
         dds_qos_t* qos = make_qos(intent);
+        if (const Qos q = qos_for(intent); q.keep_all && q.reader_backlog > 0) {
+            dds_qset_resource_limits(qos, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, q.reader_backlog);
+        }
         dds_listener_t* l = dds_create_listener(this);
         dds_lset_subscription_matched(l, [](dds_entity_t, const dds_subscription_matched_status_t st, void* self) {
             static_cast<CycloneReader*>(self)->matched_.set(st.current_count);

@@ -338,6 +338,7 @@ public:
         fdds::Topic* t = core_->topic(topic, ops);
         fdds::DataReaderQos qos = core_->subscriber()->get_default_datareader_qos();
         apply(qos_for(intent), qos.reliability(), qos.durability(), qos.history(), qos.resource_limits());
+        if (qos_for(intent).keep_all) qos.resource_limits().max_samples_per_instance = qos_for(intent).reader_backlog;
         reader_ = core_->subscriber()->create_datareader(
             t, qos, this, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
         if (reader_ == nullptr) {

@@ -1,10 +1,11 @@
-// pbi-bench-overload [--quick] [--seconds S] [--request-rate R] [--gesture-rate G] [--max-pending N]
+// pbi-bench-overload [--quick] [--seconds S] [--request-rate R] [--gesture-rate G] [--max-pending N] [--source-rate L]
 // A misbehaving publisher floods pbi-arbiter with low-priority task requests (R per
 // second, default 5000) and pbi-interpret with gesture events (G, default 5000; 0: as
 // fast as the writer goes, which on a small machine mostly measures the CPU the flooder
 // takes from everyone) for S seconds (default 60; --quick 12), while pbi-robot (4x real
 // time) runs. The services run with deploy/arbiter.yaml and deploy/interpret.yaml as they
-// are (their overload bounds on), unless --max-pending is given.
+// are (their overload bounds on), unless --max-pending or --source-rate (pbi-arbiter's
+// request_rate; 0 takes the per-source limit off, leaving the lanes and DDS's bounds) is given.
 //   phase 0 (before the flood): Turn (priority 5), then Stop (priority 10), timed from
 //     the Stop written to the first RobotState at rest (as pbi-bench-arbiter): the bound;
 //   phase 1 (first half of the flood): one Goto (priority 5) that the arbiter accepts; it
@@ -142,6 +143,9 @@ int main(int argc, char** argv)
     long max_pending = -1;
     app.add_option("--max-pending", max_pending, "pbi-arbiter's max_pending (0: unbounded; default: as deployed)")
         ->check(CLI::Range(0, 1000));
+    double source_rate = -1;
+    app.add_option("--source-rate", source_rate, "pbi-arbiter's request_rate per source (0: no limit; default: as deployed)")
+        ->check(CLI::Range(0.0, 1e6));
     double request_rate = 5000, gesture_rate = 5000;
     app.add_option("--request-rate", request_rate, "flooded task requests per second (0: as fast as the writer goes)");
     app.add_option("--gesture-rate", gesture_rate, "flooded gesture events per second (0: as fast as the writer goes)");
@@ -160,16 +164,18 @@ int main(int argc, char** argv)
     const std::string bin = testing::bin_dir();
     int code = 0;
     {
-        // deploy/arbiter.yaml (with --max-pending's value).
+        // deploy/arbiter.yaml (with --max-pending's and --source-rate's values).
         {
             std::ifstream in(std::string(PBI_SOURCE_DIR) + "/deploy/arbiter.yaml");
             std::ofstream out(dir / "arbiter.yaml");
             for (std::string line; std::getline(in, line);) {
                 if (line.rfind("policy:", 0) == 0) line = std::string("policy: ") + PBI_SOURCE_DIR + "/deploy/arbitration-policy.yaml";
                 if (max_pending >= 0 && line.rfind("max_pending:", 0) == 0) continue;
+                if (source_rate >= 0 && line.rfind("request_rate:", 0) == 0) continue;
                 out << line << '\n';
             }
             if (max_pending >= 0) out << "max_pending: " << max_pending << '\n';
+            if (source_rate >= 0) out << "request_rate: " << source_rate << '\n';
         }
         Service arbiter(bin + "/pbi-arbiter --config " + (dir / "arbiter.yaml").string() + " --log-level warn", part);
         Service interpret(bin + "/pbi-interpret --config " + std::string(PBI_SOURCE_DIR) + "/deploy/interpret.yaml --log-level warn --library " +

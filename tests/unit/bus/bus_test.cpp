@@ -2,6 +2,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -89,6 +90,39 @@ TEST_F(BusTest, CommandBurstOfTenThousandIsNeverDropped)
             std::lock_guard lock(m);
             seen.push_back(static_cast<uint32_t>(std::stoul(c.command_id())));
         }
+        count.add();
+    });
+    auto pub = a_.publisher(topics::kPrimitiveCommand);
+    ASSERT_TRUE(pub.wait_for_matched(1, 10s));
+    msg::PrimitiveCommand cmd = msg::make_example<msg::PrimitiveCommand>(1);
+    for (uint32_t i = 0; i < kBurst; ++i) {
+        cmd.command_id(std::to_string(i));
+        ASSERT_TRUE(pub.write(cmd)) << "write " << i;
+    }
+    EXPECT_TRUE(count.wait_for(kBurst, 60s)) << count.get();
+    std::lock_guard lock(m);
+    ASSERT_EQ(seen.size(), kBurst);
+    for (uint32_t i = 0; i < kBurst; ++i) {
+        ASSERT_EQ(seen[i], i) << "out of order or lost at " << i;
+    }
+}
+
+// Past the reader's backlog (Qos::reader_backlog, 4096 per key for commands) the reader
+// stops acknowledging and the writer keeps the rest: a slow reader still gets every one.
+TEST_F(BusTest, CommandBurstPastTheReaderBacklogReachesASlowReaderInOrder)
+{
+    constexpr uint32_t kBurst = 3 * 4096;
+    std::mutex m;
+    std::vector<uint32_t> seen;
+    Counter count;
+    auto sub = b_.subscriber(topics::kPrimitiveCommand, [&](const msg::PrimitiveCommand& c, const SampleInfo&) {
+        std::size_t n;
+        {
+            std::lock_guard lock(m);
+            seen.push_back(static_cast<uint32_t>(std::stoul(c.command_id())));
+            n = seen.size();
+        }
+        if (n <= 200) std::this_thread::sleep_for(2ms);  // a reader busy while the burst arrives
         count.add();
     });
     auto pub = a_.publisher(topics::kPrimitiveCommand);

@@ -22,6 +22,10 @@ struct Qos {
     bool transient_local = false;  // late-joining readers get what was written before them
     bool keep_all = false;         // else keep the last `depth` samples per key
     int32_t depth = 1;             // history per key when !keep_all
+    // keep_all readers: samples per key held before the reader stops acknowledging, so a
+    // reliable writer keeps (and resends) the rest: a flooding publisher's backlog waits
+    // in its own process, not in the reader's (0: unlimited). Nothing is dropped.
+    int32_t reader_backlog = 0;
 };
 
 // The QoS of an intent; readers and writers of a topic use the same, so they always match.
@@ -30,7 +34,8 @@ constexpr Qos qos_for(Intent intent)
     switch (intent) {
     case Intent::kSensorStream: return {.reliable = false, .transient_local = false, .keep_all = false, .depth = 8};
     case Intent::kEvent: return {.reliable = true, .transient_local = false, .keep_all = false, .depth = 256};
-    case Intent::kCommand: return {.reliable = true, .transient_local = false, .keep_all = true, .depth = 0};
+    case Intent::kCommand:
+        return {.reliable = true, .transient_local = false, .keep_all = true, .depth = 0, .reader_backlog = 4096};
     case Intent::kState: return {.reliable = true, .transient_local = true, .keep_all = false, .depth = 1};
     case Intent::kRos2Default: return {.reliable = true, .transient_local = false, .keep_all = false, .depth = 10};
     case Intent::kRos2SensorData: return {.reliable = false, .transient_local = false, .keep_all = false, .depth = 5};
