@@ -14,6 +14,8 @@ batch_limit: 256                  # requests handled before the statuses are pub
 # scenarios queue a handful of tasks and never reach these.
 request_rate: 50                  # requests a second per robot and source (Stops and cancels
 request_burst: 200                # aside); beyond: refused; 0: no limit
+robot_request_rate: 200           # requests a second per robot from all sources together
+robot_request_burst: 400          # (a flood under many source names); 0: no limit
 max_pending: 256                  # suspended + queued tasks per robot beyond which a request
                                   # that would only queue is refused (not a Stop, not one above
                                   # every task of the robot); 0: no bound

@@ -163,6 +163,8 @@ int main(int argc, char** argv)
         read_size("inbox_service", cfg.overload.service_lane, 1, 10'000'000);
         file.read("request_rate", cfg.overload.request_rate, {.min = 0, .max = 1e6});
         file.read("request_burst", cfg.overload.request_burst, {.min = 1, .max = 1e7});
+        file.read("robot_request_rate", cfg.overload.robot_request_rate, {.min = 0, .max = 1e6});
+        file.read("robot_request_burst", cfg.overload.robot_request_burst, {.min = 1, .max = 1e7});
         file.reject_unknown();
         if (!log_level.empty()) {
             cfg.log_level = log_level;

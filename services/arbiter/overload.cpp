@@ -23,7 +23,11 @@ std::string Overload::reason(const Kept& k, const std::string& source) const
         s.append(" from source '").append(source).append("'");
     }
     s.append(" refused (newest ").append(k.request_id).append("): ");
-    if (k.why == Refusal::kRate) {
+    if (k.why == Refusal::kRate && k.robot_rate) {
+        s.append("more than ").append(std::to_string(static_cast<long>(config_.robot_request_rate)));
+        s.append(" requests a second for this robot from all sources (bursts of ");
+        s.append(std::to_string(static_cast<long>(config_.robot_request_burst))).append("); a Stop always passes");
+    } else if (k.why == Refusal::kRate) {
         s.append("more than ").append(std::to_string(static_cast<long>(config_.request_rate)));
         s.append(" requests a second from this source (bursts of ");
         s.append(std::to_string(static_cast<long>(config_.request_burst))).append("); a Stop always passes");
@@ -113,28 +117,37 @@ Overload::Kept* Overload::kept(const msg::TaskRequest& r)
     return &sources[room ? r.source() : kOthers];
 }
 
+bool Overload::Bucket::take(double rate, double burst, std::chrono::steady_clock::time_point now)
+{
+    if (tokens < 0) {
+        tokens = burst;
+    } else {
+        const double dt = std::max(0.0, std::chrono::duration<double>(now - refilled).count());
+        tokens = std::min(burst, tokens + dt * rate);
+    }
+    refilled = now;
+    if (tokens < 1) return false;
+    tokens -= 1;
+    return true;
+}
+
 bool Overload::within_rate(const msg::TaskRequest& r, std::chrono::steady_clock::time_point now)
 {
-    if (config_.request_rate <= 0 || is_stop(r)) return true;
+    if ((config_.request_rate <= 0 && config_.robot_request_rate <= 0) || is_stop(r)) return true;
     std::lock_guard lock(mutex_);
     Kept* k = kept(r);
     if (!k) return true;  // too many robots: the other bounds still hold
-    if (k->tokens < 0) {
-        k->tokens = config_.request_burst;
-    } else {
-        const double dt = std::max(0.0, std::chrono::duration<double>(now - k->refilled).count());
-        k->tokens = std::min(config_.request_burst, k->tokens + dt * config_.request_rate);
-    }
-    k->refilled = now;
-    if (k->tokens >= 1) {
-        k->tokens -= 1;
-        return true;
-    }
+    // The source's own allowance first: a flooder spends its own, not the robot's.
+    const bool source_ok = config_.request_rate <= 0 || k->rate.take(config_.request_rate, config_.request_burst, now);
+    const bool robot_ok = !source_ok || config_.robot_request_rate <= 0 ||
+                          robot_rate_[r.robot_id()].take(config_.robot_request_rate, config_.robot_request_burst, now);
+    if (source_ok && robot_ok) return true;
     ++refused_;
     ++rate_limited_;
     k->request_id = r.request_id();
     ++k->count;
     k->why = Refusal::kRate;
+    k->robot_rate = source_ok;
     return false;
 }
 

@@ -52,6 +52,10 @@ struct OverloadConfig {
     std::size_t max_pending = 256;      // suspended + queued tasks per robot (0: no bound)
     double request_rate = 50;           // requests a second per source, Stops and cancels aside (0: no limit)
     double request_burst = 200;         // requests a source may send at once
+    double robot_request_rate = 200;    // requests a second per robot from all sources together,
+                                        // Stops and cancels aside (0: no limit): a flood under
+                                        // many source names
+    double robot_request_burst = 400;
     double answer_period = 0.1;         // s: at most one refusal answer per robot and source per period
 };
 
@@ -80,8 +84,9 @@ public:
     // the newest status plus every request admitted since (a bound, not a guess: admitted
     // requests that started or were rejected only make it err towards refusing).
     bool admit(const msg::TaskRequest& r);
-    // Whether `r` is within its source's rate (a token bucket per robot and source; Stops and
-    // cancels always are); false: refused as kRate, counted and kept for an answer (any thread).
+    // Whether `r` is within its source's rate and its robot's (token buckets per robot and
+    // source, and per robot; Stops and cancels always are); false: refused as kRate,
+    // counted and kept for an answer (any thread).
     bool within_rate(const msg::TaskRequest& r, std::chrono::steady_clock::time_point now);
     // Counts a refusal of `r` and keeps it for an answer (any thread).
     void refuse(const msg::TaskRequest& r, Refusal why);
@@ -105,13 +110,19 @@ private:
         std::size_t pending = 0;  // suspended + queued at the newest status, plus admitted since
         long top = LONG_MIN;      // the highest priority of its tasks, or of an admitted outranking request
     };
+    struct Bucket {
+        double tokens = -1;  // the allowance (< 0: not started)
+        std::chrono::steady_clock::time_point refilled{};
+        // Refills at `rate` up to `burst` and takes one token if there is one.
+        bool take(double rate, double burst, std::chrono::steady_clock::time_point now);
+    };
     struct Kept {
         std::string request_id;
         uint64_t count = 0;
         Refusal why = Refusal::kQueueFull;
         std::chrono::steady_clock::time_point last_answer{};
-        double tokens = -1;  // the source's rate allowance (< 0: not started)
-        std::chrono::steady_clock::time_point refilled{};
+        bool robot_rate = false;  // the newest kRate refusal was the robot's rate, not the source's
+        Bucket rate;              // the source's
     };
     // The entry of r's robot and source (nullptr: too many robots); mutex_ held.
     Kept* kept(const msg::TaskRequest& r);
@@ -127,6 +138,7 @@ private:
     mutable std::mutex mutex_;
     std::map<std::string, long> top_;                          // guarded by mutex_: classify()'s view
     std::map<std::string, std::map<std::string, Kept>> kept_;  // robot -> source; guarded by mutex_
+    std::map<std::string, Bucket> robot_rate_;                 // by robot (the robots in kept_); guarded by mutex_
     uint64_t dropped_ = 0, refused_ = 0, rate_limited_ = 0;     // guarded by mutex_
     std::chrono::steady_clock::time_point last_log_{};         // loop thread
     uint64_t logged_at_ = 0;                                    // refusals at the last log line; loop thread

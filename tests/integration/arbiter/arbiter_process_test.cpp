@@ -51,7 +51,7 @@ protected:
         std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
                                              << "heartbeat_period: 0.1\nlog_level: warn\nstatus_list_limit: 20000\n"
                                              // The burst test queues 10,000: no overload bounds (on by default).
-                                             << "max_pending: 0\ninbox_requests: 20000\nrequest_rate: 0\n";
+                                             << "max_pending: 0\ninbox_requests: 20000\nrequest_rate: 0\nrobot_request_rate: 0\n";
         const std::string part = unique_partition();
         env_ = {part};
         ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);

@@ -177,7 +177,7 @@ TEST_F(Overload, StopOvertakesTheBacklog)
     // thread goes on queueing the rest, and the Stop, in its inbox.
     // The robot's deadman would stop it while the loop is held: long enough here that only
     // the Stop does.
-    start("log_level: debug\nmax_pending: 0\ninbox_requests: 100000\nrequest_rate: 0\n", 60);
+    start("log_level: debug\nmax_pending: 0\ninbox_requests: 100000\nrequest_rate: 0\nrobot_request_rate: 0\n", 60);
     ASSERT_TRUE(requests_->write(turn()));
     ASSERT_TRUE(wait_status([](const auto& s) { return s.last_request_id() == "turn"; }, 20s));
     while (arbiter_->read_line(200ms)) {

@@ -259,8 +259,48 @@ TEST(Overload, EachSourceHasARateAndABurstStopsAside)
                                  "a second from this source (bursts of 3); a Stop always passes");
     OverloadConfig off;
     off.request_rate = 0;
+    off.robot_request_rate = 0;
     Overload unlimited(off);
     for (int i = 0; i < 10000; ++i) ASSERT_TRUE(unlimited.within_rate(request("x", "Vacuum", 1), t0));
+}
+
+TEST(Overload, ARobotHasARateOverAllSourcesStopsAside)
+{
+    OverloadConfig c;
+    c.request_rate = 10;
+    c.request_burst = 3;
+    c.robot_request_rate = 10;
+    c.robot_request_burst = 5;
+    Overload o(c);
+    const auto t0 = Clock::now();
+    // Five sources, two requests each: every source within its own burst of 3, the robot's
+    // burst of 5 spent after the first five.
+    int passed = 0;
+    for (int i = 0; i < 10; ++i) {
+        const std::string n = std::to_string(i);
+        passed += o.within_rate(request("r" + n, "Vacuum", 1, "source" + std::to_string(i % 5)), t0) ? 1 : 0;
+    }
+    EXPECT_EQ(passed, 5);
+    EXPECT_TRUE(o.within_rate(request("s", "Stop", 10, "source9"), t0)) << "a Stop always passes";
+    EXPECT_TRUE(o.within_rate(request("late", "Goto", 5, "person"), t0 + 100ms)) << "one token each 0.1 s";
+    EXPECT_FALSE(o.within_rate(request("later", "Goto", 5, "person"), t0 + 150ms));
+    EXPECT_EQ(o.rate_limited(), 6u);
+    const auto answers = o.take_answers(t0 + 150ms);
+    bool person = false;
+    for (const auto& a : answers) {
+        if (a.source != "person") continue;
+        person = true;
+        EXPECT_EQ(a.reason, "overload: 1 request from source 'person' refused (newest later): more than 10 requests a "
+                            "second for this robot from all sources (bursts of 5); a Stop always passes");
+    }
+    EXPECT_TRUE(person);
+    // A refusal by the source's own rate does not spend the robot's allowance.
+    OverloadConfig d = c;
+    d.request_burst = 1;
+    Overload own(d);
+    EXPECT_TRUE(own.within_rate(request("a", "Vacuum", 1, "flooder"), t0));
+    for (int i = 0; i < 100; ++i) EXPECT_FALSE(own.within_rate(request("b", "Vacuum", 1, "flooder"), t0));
+    for (int i = 0; i < 4; ++i) EXPECT_TRUE(own.within_rate(request("p", "Goto", 5, "person" + std::to_string(i)), t0)) << i;
 }
 
 TEST(GestureGate, EachUserHasARateAndABurstAndTheRestShareOne)
