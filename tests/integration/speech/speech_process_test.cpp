@@ -2,6 +2,9 @@
 // played into pbi-speech (its own process, at real time) and the right SpeechEvents
 // arrive over DDS, with word times inside the audio's true word spans.
 #include <signal.h>
+#include <unistd.h>
+#include <sys/stat.h>
+#include <fcntl.h>
 #include <stdlib.h>
 
 #include <filesystem>
@@ -461,8 +464,12 @@ TEST_F(SpeechProcess, AlsaMicrophoneHearsCommandsThroughTheFilePlugin)
         st::append_silence(audio, 1.0);
     }
     st::append_silence(audio, 2.0);
-    const std::string raw = (dir_ / "mic.raw").string();
-    st::write_raw(raw, audio);
+    // The "microphone" is a FIFO the file plugin reads: ALSA's null device delivers as fast
+    // as it is read, so a plain file was used up before this test's reader had matched
+    // pbi-speech's writer (the events were lost when CTest ran tests side by side). The
+    // plugin's open waits for the writing end, which the test opens once matched.
+    const std::string raw = (dir_ / "mic.fifo").string();
+    ASSERT_EQ(::mkfifo(raw.c_str(), 0600), 0) << raw;
     std::ofstream(dir_ / ".asoundrc") << "pcm.pbi_file {\n  type file\n  slave.pcm \"null\"\n  file \"/dev/null\"\n"
                                       << "  infile \"" << raw << "\"\n  format \"raw\"\n}\n";
     std::vector<std::string> env = env_;
@@ -471,7 +478,16 @@ TEST_F(SpeechProcess, AlsaMicrophoneHearsCommandsThroughTheFilePlugin)
     auto events = participant.subscriber(bus::topics::kSpeech);
     Process speech({bin_dir() + "/pbi-speech", "--config", (dir_ / "speech.yaml").string(), "--input", "alsa:pbi_file"},
                    env);
+    ASSERT_TRUE(events.wait_for_matched(1, 60s)) << "pbi-speech's SpeechEvent writer never matched";
+    const int mic = ::open(raw.c_str(), O_WRONLY | O_CLOEXEC);
+    ASSERT_GE(mic, 0) << raw;
     ASSERT_TRUE(speech.wait_for_line("STREAM test-mic", 30s)) << "pbi-speech did not open the ALSA PCM";
+    const auto* bytes = reinterpret_cast<const char*>(audio.data());
+    for (size_t done = 0, n = audio.size() * sizeof(int16_t); done < n;) {
+        const ssize_t w = ::write(mic, bytes + done, n - done);
+        ASSERT_GT(w, 0) << "writing the FIFO";
+        done += static_cast<size_t>(w);
+    }
     const std::vector<std::string> parses = {"program", "goto_deictic"};
     for (size_t u = 0; u < truth.size(); ++u) {
         auto e = events.wait_for_sample(20s);
@@ -485,6 +501,7 @@ TEST_F(SpeechProcess, AlsaMicrophoneHearsCommandsThroughTheFilePlugin)
         EXPECT_LT(e->start_time(), e->end_time());
     }
     speech.signal(SIGTERM);
+    ::close(mic);  // the read in progress returns
     EXPECT_EQ(speech.wait(10s), 0);
 }
 

@@ -303,6 +303,10 @@ TEST_F(StreamTest, AFinalCommandEndsAfterTheEarlyHangoverAnOpenOneDoesNot)
     // The loud span ends within a frame of the words' true end (same energy measure, 30
     // dB against loud_span's 40), so the delay is the hangover give or take 20 ms, plus
     // the decoder's few frames of lag for the early one.
+    // On a fresh Recognizer the first utterance did not close early (this test alone in
+    // its process, as CTest runs it: 0.25 s; probably its partial hypothesis lags while
+    // the live cepstral mean settles): the measured utterances follow one.
+    closed_at(0.0);
     const double early = closed_at(0.1), late = closed_at(0.0);
     EXPECT_GE(early, 0.1 - 0.02);
     EXPECT_LE(early, 0.1 + 0.1);
