@@ -79,65 +79,45 @@ TEST_F(BusTest, StateReachesALateJoinerOncePerKey)
     EXPECT_FALSE(sub.wait_for_sample(200ms).has_value()) << "older revisions must not be replayed";
 }
 
-TEST_F(BusTest, CommandBurstOfTenThousandIsNeverDropped)
+// Writes `burst` PrimitiveCommands from a to b as fast as the writer goes; b's callback
+// sleeps 2 ms on each of the first `slow` samples. Every one must arrive, in order.
+void expect_burst_arrives_in_order(Participant& a, Participant& b, uint32_t burst, std::size_t slow)
 {
-    constexpr uint32_t kBurst = 10000;
     std::mutex m;
     std::vector<uint32_t> seen;
     Counter count;
-    auto sub = b_.subscriber(topics::kPrimitiveCommand, [&](const msg::PrimitiveCommand& c, const SampleInfo&) {
-        {
-            std::lock_guard lock(m);
-            seen.push_back(static_cast<uint32_t>(std::stoul(c.command_id())));
-        }
-        count.add();
-    });
-    auto pub = a_.publisher(topics::kPrimitiveCommand);
-    ASSERT_TRUE(pub.wait_for_matched(1, 10s));
-    msg::PrimitiveCommand cmd = msg::make_example<msg::PrimitiveCommand>(1);
-    for (uint32_t i = 0; i < kBurst; ++i) {
-        cmd.command_id(std::to_string(i));
-        ASSERT_TRUE(pub.write(cmd)) << "write " << i;
-    }
-    EXPECT_TRUE(count.wait_for(kBurst, 60s)) << count.get();
-    std::lock_guard lock(m);
-    ASSERT_EQ(seen.size(), kBurst);
-    for (uint32_t i = 0; i < kBurst; ++i) {
-        ASSERT_EQ(seen[i], i) << "out of order or lost at " << i;
-    }
-}
-
-// Past the reader's backlog (Qos::reader_backlog, 4096 per key for commands) the reader
-// stops acknowledging and the writer keeps the rest: a slow reader still gets every one.
-TEST_F(BusTest, CommandBurstPastTheReaderBacklogReachesASlowReaderInOrder)
-{
-    constexpr uint32_t kBurst = 3 * 4096;
-    std::mutex m;
-    std::vector<uint32_t> seen;
-    Counter count;
-    auto sub = b_.subscriber(topics::kPrimitiveCommand, [&](const msg::PrimitiveCommand& c, const SampleInfo&) {
+    auto sub = b.subscriber(topics::kPrimitiveCommand, [&](const msg::PrimitiveCommand& c, const SampleInfo&) {
         std::size_t n;
         {
             std::lock_guard lock(m);
             seen.push_back(static_cast<uint32_t>(std::stoul(c.command_id())));
             n = seen.size();
         }
-        if (n <= 200) std::this_thread::sleep_for(2ms);  // a reader busy while the burst arrives
+        if (n <= slow) std::this_thread::sleep_for(2ms);  // a reader busy while the burst arrives
         count.add();
     });
-    auto pub = a_.publisher(topics::kPrimitiveCommand);
+    auto pub = a.publisher(topics::kPrimitiveCommand);
     ASSERT_TRUE(pub.wait_for_matched(1, 10s));
     msg::PrimitiveCommand cmd = msg::make_example<msg::PrimitiveCommand>(1);
-    for (uint32_t i = 0; i < kBurst; ++i) {
+    for (uint32_t i = 0; i < burst; ++i) {
         cmd.command_id(std::to_string(i));
         ASSERT_TRUE(pub.write(cmd)) << "write " << i;
     }
-    EXPECT_TRUE(count.wait_for(kBurst, 60s)) << count.get();
+    EXPECT_TRUE(count.wait_for(static_cast<int>(burst), 60s)) << count.get();
     std::lock_guard lock(m);
-    ASSERT_EQ(seen.size(), kBurst);
-    for (uint32_t i = 0; i < kBurst; ++i) {
+    ASSERT_EQ(seen.size(), burst);
+    for (uint32_t i = 0; i < burst; ++i) {
         ASSERT_EQ(seen[i], i) << "out of order or lost at " << i;
     }
+}
+
+TEST_F(BusTest, CommandBurstOfTenThousandIsNeverDropped) { expect_burst_arrives_in_order(a_, b_, 10000, 0); }
+
+// Past the reader's backlog (Qos::reader_backlog, 4096 per key for commands) the reader
+// stops acknowledging and the writer keeps the rest: a slow reader still gets every one.
+TEST_F(BusTest, CommandBurstPastTheReaderBacklogReachesASlowReaderInOrder)
+{
+    expect_burst_arrives_in_order(a_, b_, 3 * 4096, 200);
 }
 
 TEST_F(BusTest, SensorStreamKeepsOnlyTheNewestForASlowReader)
