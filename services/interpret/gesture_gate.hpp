@@ -5,8 +5,8 @@
 // Each user_id has a token bucket: `rate` events a second, bursts of up to `burst`. An
 // event beyond it is dropped and counted (a person's gestures come a few a second; the
 // recognizers emit one event per gesture). Users beyond `max_users` share one bucket,
-// so a flood of invented user ids costs one bucket, not one each. The inbox's gesture
-// lane (its own capacity) bounds what waits for the loop; the interpreter's fusion
+// so a flood of invented user ids costs one bucket, not one each. At most `lane` gesture
+// events wait in the inbox for the loop (pbi-interpret counts them); the interpreter's fusion
 // window (gesture_history seconds) then holds at most rate * history events per user.
 // A summary line is due at the first drop and then at most once a second (log_due()).
 // Thread-safe.

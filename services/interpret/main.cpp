@@ -4,6 +4,7 @@
 // the file on disk, pbi/program/library out. Logic in common/interpretation (no DDS).
 #include <poll.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -135,7 +136,8 @@ void log_gesture_drops(const interpret_service::GestureGate& gate, const char* w
                  gate.config().rate, gate.config().burst, gate.config().lane);
 }
 
-int run(app::ShutdownSignal& stop, Service& s, interpret_service::Inbox& inbox, interpret_service::GestureGate& gate)
+int run(app::ShutdownSignal& stop, Service& s, interpret_service::Inbox& inbox, interpret_service::GestureGate& gate,
+        std::atomic<std::size_t>& gestures_waiting)
 {
     pollfd fds[2] = {{stop.fd(), POLLIN, 0}, {inbox.fd(), POLLIN, 0}};
     constexpr int64_t kMaxWait = 100'000'000;  // the intention seam ticks at least at 10 Hz
@@ -151,6 +153,7 @@ int run(app::ShutdownSignal& stop, Service& s, interpret_service::Inbox& inbox, 
         }
         if (fds[1].revents & POLLIN) {
             for (auto& item : inbox.drain()) {
+                if (std::holds_alternative<msg::GestureEvent>(item)) gestures_waiting.fetch_sub(1, std::memory_order_relaxed);
                 try {
                     handle(s, item, now_ns());
                 } catch (const std::exception& e) {  // a malformed sample never ends the service
@@ -235,14 +238,15 @@ int main(int argc, char** argv)
     try {
         bus::Participant participant(bus::BusConfig::from_env("pbi-interpret"));
         interpret_service::BusOutputs outputs(participant);
-        // Lane 0: gesture events (bounded, drained first: a gesture is usually over before
-        // the words that refer to it); lane 1: everything else, unbounded, in arrival order.
-        interpret_service::Inbox inbox({gate_cfg.lane, interpret_service::Inbox::kUnbounded});
-        constexpr std::size_t kGestureLane = 0, kOtherLane = 1;
+        // One lane, in arrival order: fusion depends on it ("go" then a Waive is one
+        // request, the Waive before the words another). At most gate_cfg.lane gesture
+        // events wait in it; beyond, they are dropped and counted.
+        interpret_service::Inbox inbox;
+        std::atomic<std::size_t> gestures_waiting{0};
         interpret_service::GestureGate gate(gate_cfg);
         // The interpreter's own answers ("yes"/"no") reach the seam through the inbox, after
         // the interpreter's line for them (and maybe a second time over the bus).
-        outputs.on_response = [&](const msg::SuggestionResponse& r) { inbox.push(r, kOtherLane); };
+        outputs.on_response = [&](const msg::SuggestionResponse& r) { inbox.push(r); };
         const std::size_t rules = semantics->rules().size();
         interpretation::Interpreter interp(std::move(*semantics), icfg, outputs);
         interpretation::LibraryKeeper keeper(*library, outputs, icfg.id_prefix + "c");
@@ -270,17 +274,22 @@ int main(int argc, char** argv)
         }
         // A sample with a NaN or infinite field is refused here, counted and logged.
         app::Refusals refusals;
-        // A GestureEvent then passes the gesture gate (its user's rate) and the gesture lane.
-        auto push = [&inbox, &refusals, &gate](const auto& sample, const bus::SampleInfo& info) {
+        // A GestureEvent then passes the gesture gate (its user's rate) and the bound on
+        // waiting gestures.
+        auto push = [&inbox, &refusals, &gate, &gestures_waiting, &gate_cfg](const auto& sample, const bus::SampleInfo& info) {
             using T = std::decay_t<decltype(sample)>;
             if (info.valid_data && !refusals.non_finite(msg::TypeName<T>::value, sample) &&
                 !refusals.refuse(msg::TypeName<T>::value, absurd(sample))) {
                 if constexpr (std::is_same_v<T, msg::GestureEvent>) {
-                    if (gate.admit(sample.user_id(), std::chrono::steady_clock::now()) && !inbox.push(sample, kGestureLane)) {
+                    if (!gate.admit(sample.user_id(), std::chrono::steady_clock::now())) return;
+                    if (gestures_waiting.fetch_add(1, std::memory_order_relaxed) >= gate_cfg.lane) {
+                        gestures_waiting.fetch_sub(1, std::memory_order_relaxed);
                         gate.lane_full();
+                        return;
                     }
+                    inbox.push(sample);
                 } else {
-                    inbox.push(sample, kOtherLane);
+                    inbox.push(sample);
                 }
             }
         };
@@ -309,7 +318,7 @@ int main(int argc, char** argv)
         spdlog::info("active semantics={} rules={} library={} programs={} robots={} addressed={}", semantics_file, rules,
                      library->file().string(), library->programs().size(), icfg.robots.size(), interp.addressed());
         try {
-            const int sig = run(stop, service, inbox, gate);
+            const int sig = run(stop, service, inbox, gate, gestures_waiting);
             spdlog::info("stopped signal={}", sig);
             if (gate.dropped() > 0) {
                 log_gesture_drops(gate, "stopped overload");
