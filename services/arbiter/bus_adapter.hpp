@@ -17,7 +17,13 @@
 
 namespace pbi::arbiter_service {
 
-using Inbound = std::variant<msg::TaskRequest, msg::PrimitiveStatus, msg::RobotCapabilities, msg::Program>;
+// A task request with its place in arrival order (a Stop handled ahead of older requests
+// makes those void: see pbi-arbiter's run loop).
+struct ArrivedRequest {
+    msg::TaskRequest request;
+    uint64_t seq = 0;
+};
+using Inbound = std::variant<ArrivedRequest, msg::PrimitiveStatus, msg::RobotCapabilities, msg::Program>;
 
 using Inbox = app::Inbox<Inbound>;
 

@@ -4,9 +4,11 @@
 // On exit every robot with a primitive running gets a Stop.
 #include <poll.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -39,12 +41,42 @@ int64_t now_ns()
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-void handle(arbitration::Arbiter& a, arbiter_service::Overload& overload, arbiter_service::Inbound& item)
+// The Stop lane is drained ahead of the others, so a Stop can be handled before requests
+// that arrived earlier. Those would have started before it and been dropped by it (Stop
+// drops every task): an execute request for a robot older than a Stop already handled
+// for it is refused instead, counted and answered, so the robot does not move after the Stop.
+class StopOrder {
+public:
+    void stopped(const msg::TaskRequest& r, uint64_t seq)
+    {
+        auto& s = newest_[r.robot_id()];
+        s = std::max(s, seq);
+    }
+    bool overtaken(const msg::TaskRequest& r, uint64_t seq) const
+    {
+        const auto it = newest_.find(r.robot_id());
+        return it != newest_.end() && seq < it->second;
+    }
+
+private:
+    std::map<std::string, uint64_t> newest_;  // robot -> arrival number of its newest Stop handled
+};
+
+void handle(arbitration::Arbiter& a, arbiter_service::Overload& overload, StopOrder& order,
+            arbiter_service::Inbound& item)
 {
     const int64_t now = now_ns();
-    if (auto* q = std::get_if<msg::TaskRequest>(&item)) {
-        if (overload.admit(*q)) {
-            a.on_request(*q, now);
+    if (auto* q = std::get_if<arbiter_service::ArrivedRequest>(&item)) {
+        const msg::TaskRequest& r = q->request;
+        const bool execute = r.action() == msg::TASK_EXECUTE || r.action() == msg::TASK_EXECUTE_PROGRAM;
+        const bool is_stop = r.action() == msg::TASK_EXECUTE && r.task() == "Stop";
+        if (execute && !is_stop && order.overtaken(r, q->seq)) {
+            overload.refuse(r, arbiter_service::Refusal::kOvertaken);
+            return;
+        }
+        if (is_stop) order.stopped(r, q->seq);
+        if (overload.admit(r)) {
+            a.on_request(r, now);
         }
     } else if (auto* s = std::get_if<msg::PrimitiveStatus>(&item)) {
         a.on_primitive_status(*s, now);
@@ -92,6 +124,7 @@ int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_servic
     pollfd fds[2] = {{stop.fd(), POLLIN, 0}, {inbox.fd(), POLLIN, 0}};
     int64_t next = now_ns();
     const std::size_t stops = lane(arbiter_service::Lane::kStop);
+    StopOrder order;
     for (;;) {
         const int64_t wait = std::max<int64_t>(0, next - now_ns());
         const timespec ts{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
@@ -106,10 +139,10 @@ int run(app::ShutdownSignal& stop, arbitration::Arbiter& arbiter, arbiter_servic
                 // A Stop that arrives while a batch is handled goes before the rest of it.
                 if (inbox.waiting(stops)) {
                     for (auto& s : inbox.drain_lane(stops)) {
-                        handle(arbiter, overload, s);
+                        handle(arbiter, overload, order, s);
                     }
                 }
-                handle(arbiter, overload, item);
+                handle(arbiter, overload, order, item);
             }
         }
         const int64_t now = now_ns();
@@ -200,13 +233,14 @@ int main(int argc, char** argv)
                 inbox.push(sample, lane(arbiter_service::Lane::kService));
             }
         };
+        std::atomic<uint64_t> arrivals{0};  // a request's place in arrival order
         auto requests = participant.subscriber(bus::topics::kTaskRequest, [&](const msg::TaskRequest& s,
                                                                               const bus::SampleInfo& i) {
             if (!i.valid_data) return;
             overload.note_received();
             if (refusals.non_finite(msg::TypeName<msg::TaskRequest>::value, s)) return;
             if (!overload.within_rate(s, std::chrono::steady_clock::now())) return;
-            if (!inbox.push(s, lane(overload.classify(s)))) {
+            if (!inbox.push(arbiter_service::ArrivedRequest{s, ++arrivals}, lane(overload.classify(s)))) {
                 overload.refuse(s, arbiter_service::Refusal::kInboxFull);
             }
         });

@@ -31,6 +31,9 @@ std::string Overload::reason(const Kept& k, const std::string& source) const
         s.append("more than ").append(std::to_string(static_cast<long>(config_.request_rate)));
         s.append(" requests a second from this source (bursts of ");
         s.append(std::to_string(static_cast<long>(config_.request_burst))).append("); a Stop always passes");
+    } else if (k.why == Refusal::kOvertaken) {
+        s.append("a Stop for this robot that arrived later was handled first (it goes ahead of the backlog), "
+                 "and a Stop drops every task that came before it");
     } else if (k.why == Refusal::kInboxFull) {
         s.append("the arbiter's inbox holds ").append(std::to_string(config_.request_lane));
         s.append(" waiting requests; send fewer, or a Stop or a higher priority, which do not wait");
@@ -47,6 +50,7 @@ const char* to_string(Refusal r)
     case Refusal::kInboxFull: return "inbox_full";
     case Refusal::kQueueFull: return "queue_full";
     case Refusal::kRate: return "rate";
+    case Refusal::kOvertaken: return "overtaken";
     }
     return "?";
 }

@@ -42,7 +42,7 @@
 namespace pbi::arbiter_service {
 
 enum class Lane : std::size_t { kStop = 0, kOutranking = 1, kService = 2, kOrdinary = 3 };
-enum class Refusal { kInboxFull, kQueueFull, kRate };
+enum class Refusal { kInboxFull, kQueueFull, kRate, kOvertaken };
 
 struct OverloadConfig {
     std::size_t stop_lane = 1024;       // Stops and cancels waiting in the inbox, at most

@@ -187,29 +187,29 @@ TEST_F(Overload, StopOvertakesTheBacklog)
     ASSERT_TRUE(flood_->wait_for_acknowledgments(20s)) << "the flood did not reach the arbiter";
     ASSERT_TRUE(requests_->write(stop()));
     ASSERT_TRUE(requests_->wait_for_acknowledgments(20s));
-    // Read the log again: the loop goes on, and decides the Stop before the backlog.
+    // Read the log again: the loop goes on and decides the Stop before the backlog; the
+    // flood requests still waiting then, all older than the Stop, are refused ("overtaken":
+    // a Stop drops every task before it), so none of them runs after the Stop.
     std::vector<std::string> lines;
-    std::optional<std::size_t> stop_at, last_at;
-    const std::string last = "request_id=flood-" + std::to_string(kFlood - 1) + " ";
-    while (auto l = arbiter_->read_line(10s)) {
+    std::optional<std::size_t> stop_at;
+    std::size_t flood_before_stop = 0, flood_after_stop = 0;
+    while (auto l = arbiter_->read_line(stop_at ? 3s : 10s)) {
         if (l->find("decision ") != std::string::npos) {
             if (!stop_at && l->find("request_id=stop outcome=override") != std::string::npos) stop_at = lines.size();
-            if (!last_at && l->find(last) != std::string::npos) last_at = lines.size();
+            if (l->find("request_id=flood-") != std::string::npos) ++(stop_at ? flood_after_stop : flood_before_stop);
         }
         lines.push_back(*l);
-        if (stop_at && last_at) break;
     }
     ASSERT_TRUE(stop_at) << "no Stop decision in the log";
-    ASSERT_TRUE(last_at) << "the last flood request was never decided";
-    EXPECT_LT(*stop_at, *last_at) << "the Stop waited behind the backlog";
-    std::size_t flood_before_stop = 0;
-    for (std::size_t i = 0; i < *stop_at; ++i) flood_before_stop += lines[i].find("request_id=flood-") != std::string::npos;
-    EXPECT_LT(flood_before_stop, static_cast<std::size_t>(kFlood) / 2) << "most of the flood came after the Stop";
+    EXPECT_LT(flood_before_stop, static_cast<std::size_t>(kFlood) / 2) << "most of the flood came before the Stop";
+    EXPECT_EQ(flood_after_stop, 0u) << "flood requests older than the Stop were decided after it";
     EXPECT_TRUE(wait_at_rest(10s)) << "the Stop did not stop the robot";
-    // None lost: every request was taken (no bound, no rate limit in this config).
+    // None lost: every request was taken or refused as overtaken (no bound, no rate limit
+    // in this config).
     const std::string line = exit_line();
     EXPECT_EQ(field(line, "received"), kFlood + 2) << line;
-    EXPECT_EQ(field(line, "accepted"), kFlood + 2) << line;
+    EXPECT_EQ(field(line, "accepted") + field(line, "refused"), kFlood + 2) << line;
+    EXPECT_GE(field(line, "refused"), kFlood / 2) << line;
 }
 
 TEST_F(Overload, EveryRequestIsAcceptedRefusedOrDroppedAndCounted)
