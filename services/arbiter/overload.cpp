@@ -60,7 +60,9 @@ Overload::Overload(OverloadConfig config) : config_(config) {}
 Lane Overload::classify(const msg::TaskRequest& r) const
 {
     if (is_stop(r)) return Lane::kStop;
-    if (!is_execute(r)) return Lane::kOrdinary;
+    // Programming control ("program one", "complete") keeps its order with the requests
+    // that follow it, which on an idle robot outrank: the same lane.
+    if (!is_execute(r)) return Lane::kOutranking;
     std::lock_guard lock(mutex_);
     const auto it = top_.find(r.robot_id());
     return it != top_.end() && r.priority() > it->second ? Lane::kOutranking : Lane::kOrdinary;

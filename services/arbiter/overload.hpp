@@ -8,6 +8,7 @@
 //               idle robot has none): it would run at once, so it does not wait behind
 //               requests that would only queue; a robot the arbiter has published no
 //               status for (unknown, or an invented id) is not trusted with this lane;
+//               also programming control (start, stop), in order with the Gotos after it;
 //   kOrdinary   everything else, behind the robot's statuses and capabilities.
 // Every lane is bounded (the Inbox refuses a push onto a full lane); within_rate() limits
 // each source to request_rate requests a second per robot before the inbox (a flood of

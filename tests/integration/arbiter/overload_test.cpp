@@ -140,7 +140,8 @@ TEST(Overload, StopsAndOutrankingRequestsTakeTheirOwnLanes)
     EXPECT_EQ(o.classify(request("c", "", 0, "test", msg::TASK_CANCEL)), Lane::kStop);
     EXPECT_EQ(o.classify(request("g", "Goto", 6)), Lane::kOutranking);
     EXPECT_EQ(o.classify(request("g", "Goto", 5)), Lane::kOrdinary) << "equal priority queues";
-    EXPECT_EQ(o.classify(request("p", "", 9, "test", msg::TASK_START_PROGRAMMING)), Lane::kOrdinary);
+    EXPECT_EQ(o.classify(request("p", "", 9, "test", msg::TASK_START_PROGRAMMING)), Lane::kOutranking)
+        << "in order with the Gotos that follow it";
 }
 
 TEST(Overload, AdmitBoundsTheQueueCountingWhatWasAdmittedSinceTheStatus)
