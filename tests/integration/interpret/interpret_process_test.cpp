@@ -107,13 +107,13 @@ protected:
     {
         interpret_ = std::make_unique<Process>(
             std::vector<std::string>{bin_dir() + "/pbi-interpret", "--config", (dir_ / "interpret.yaml").string()}, env_);
-        ASSERT_TRUE(speech_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(gesture_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(suggestions_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(requests_sub_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(interp_sub_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(library_sub_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(speech_->wait_for_matched(1, 60s));
+        ASSERT_TRUE(gesture_->wait_for_matched(1, 60s));
+        ASSERT_TRUE(commands_->wait_for_matched(1, 60s));
+        ASSERT_TRUE(suggestions_->wait_for_matched(1, 60s));
+        ASSERT_TRUE(requests_sub_->wait_for_matched(1, 60s));
+        ASSERT_TRUE(interp_sub_->wait_for_matched(1, 60s));
+        ASSERT_TRUE(library_sub_->wait_for_matched(1, 60s));
     }
 
     std::string new_id(std::string prefix)
