@@ -68,9 +68,8 @@ void handle(arbitration::Arbiter& a, arbiter_service::Overload& overload, StopOr
     const int64_t now = now_ns();
     if (auto* q = std::get_if<arbiter_service::ArrivedRequest>(&item)) {
         const msg::TaskRequest& r = q->request;
-        const bool execute = r.action() == msg::TASK_EXECUTE || r.action() == msg::TASK_EXECUTE_PROGRAM;
-        const bool is_stop = r.action() == msg::TASK_EXECUTE && r.task() == "Stop";
-        if (execute && !is_stop && order.overtaken(r, q->seq)) {
+        const bool is_stop = arbiter_service::is_stop_task(r);
+        if (arbiter_service::is_execute(r) && !is_stop && order.overtaken(r, q->seq)) {
             overload.refuse(r, arbiter_service::Refusal::kOvertaken);
             return;
         }

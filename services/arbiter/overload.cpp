@@ -4,15 +4,14 @@
 
 namespace pbi::arbiter_service {
 
-namespace {
-bool is_stop(const msg::TaskRequest& r)
-{
-    return r.action() == msg::TASK_CANCEL || (r.action() == msg::TASK_EXECUTE && r.task() == "Stop");
-}
 bool is_execute(const msg::TaskRequest& r)
 {
     return r.action() == msg::TASK_EXECUTE || r.action() == msg::TASK_EXECUTE_PROGRAM;
 }
+bool is_stop_task(const msg::TaskRequest& r) { return r.action() == msg::TASK_EXECUTE && r.task() == "Stop"; }
+
+namespace {
+bool is_stop(const msg::TaskRequest& r) { return r.action() == msg::TASK_CANCEL || is_stop_task(r); }
 }  // namespace
 
 std::string Overload::reason(const Kept& k, const std::string& source) const
