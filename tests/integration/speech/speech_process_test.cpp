@@ -291,11 +291,14 @@ TEST_F(SpeechProcess, PulseAudioMicrophoneHearsCommandsPlayedIntoIt)
     if (!fs::exists(socket)) {
         GTEST_SKIP() << "the test's PulseAudio server did not start (no " << socket << " after 10 s)";
     }
-    // Two commands in one file, 16 kHz mono raw, with their true spans.
+    // Two commands in one file, 16 kHz mono raw, with their true spans. The live tests play
+    // "turn left", not "go there": those two words rendered one by one score 0.4-0.6,
+    // depending on where the 20 ms blocks fall (from a file too), so a live test of them
+    // failed at random; "turn left" scores above 0.95 at every offset tried.
     std::vector<int16_t> audio;
     std::vector<std::vector<st::Span>> truth;
     st::append_silence(audio, 0.5);
-    for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"go", "there"}}) {
+    for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"turn", "left"}}) {
         truth.push_back(st::append_words(audio, words, "slt"));
         st::append_silence(audio, 1.0);
     }
@@ -319,7 +322,7 @@ TEST_F(SpeechProcess, PulseAudioMicrophoneHearsCommandsPlayedIntoIt)
                  env);
     ASSERT_EQ(play.wait(30s), 0) << "paplay failed";
     const int64_t after = now();
-    const std::vector<std::string> parses = {"program", "goto_deictic"};
+    const std::vector<std::string> parses = {"program", "turn"};
     for (size_t u = 0; u < truth.size(); ++u) {
         auto e = events.wait_for_sample(20s);
         ASSERT_TRUE(e) << "no SpeechEvent " << u;
@@ -459,7 +462,7 @@ TEST_F(SpeechProcess, AlsaMicrophoneHearsCommandsThroughTheFilePlugin)
     std::vector<int16_t> audio;
     std::vector<std::vector<st::Span>> truth;
     st::append_silence(audio, 0.5);
-    for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"go", "there"}}) {
+    for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"turn", "left"}}) {
         truth.push_back(st::append_words(audio, words, "slt"));
         st::append_silence(audio, 1.0);
     }
@@ -488,7 +491,7 @@ TEST_F(SpeechProcess, AlsaMicrophoneHearsCommandsThroughTheFilePlugin)
         ASSERT_GT(w, 0) << "writing the FIFO";
         done += static_cast<size_t>(w);
     }
-    const std::vector<std::string> parses = {"program", "goto_deictic"};
+    const std::vector<std::string> parses = {"program", "turn"};
     for (size_t u = 0; u < truth.size(); ++u) {
         auto e = events.wait_for_sample(20s);
         ASSERT_TRUE(e) << "no SpeechEvent " << u;
@@ -533,7 +536,7 @@ TEST_F(SpeechProcess, PulseAudioMicrophoneReconnectsWhenTheServerComesBack)
     ASSERT_TRUE(server) << "the test's PulseAudio server did not start";
     std::vector<int16_t> audio;
     st::append_silence(audio, 0.5);
-    st::append_words(audio, {"go", "there"}, "slt");
+    st::append_words(audio, {"turn", "left"}, "slt");
     st::append_silence(audio, 1.0);
     const std::string raw = (dir_ / "played.raw").string();
     st::write_raw(raw, audio);
@@ -551,7 +554,7 @@ TEST_F(SpeechProcess, PulseAudioMicrophoneReconnectsWhenTheServerComesBack)
     ASSERT_EQ(play(), 0) << "paplay failed";
     auto first = events.wait_for_sample(20s);
     ASSERT_TRUE(first) << "no SpeechEvent before the server went away";
-    EXPECT_EQ(first->parse(), "goto_deictic");
+    EXPECT_EQ(first->parse(), "turn");
 
     server->signal(SIGKILL);
     server->wait(10s);
@@ -566,7 +569,7 @@ TEST_F(SpeechProcess, PulseAudioMicrophoneReconnectsWhenTheServerComesBack)
     auto second = events.wait_for_sample(20s);
     ASSERT_TRUE(second) << "no SpeechEvent after the server came back";
     EXPECT_TRUE(second->accepted());
-    EXPECT_EQ(second->parse(), "goto_deictic");
+    EXPECT_EQ(second->parse(), "turn");
     speech.signal(SIGTERM);
     EXPECT_EQ(speech.wait(10s), 0) << "pbi-speech exits cleanly after the reconnection";
     server->signal(SIGTERM);
