@@ -32,8 +32,7 @@ vad:
   min_speech_db: 30
   onset_s: 0.05
   hangover_s: 0.25         # silence that ends an utterance; the event follows it
-  early_hangover_s: 0      # 0.1: end sooner when the partial hypothesis is a command no word could
-                           # continue; off: through PulseAudio it cut commands below the threshold
+  early_hangover_s: 0.1    # ... when the partial hypothesis is a command no word could continue (0: off)
   early_min_words: 2       # ... of at least this many words ("accept" may be the start of "execute ...")
   preroll_s: 0.2
   max_utterance_s: 10

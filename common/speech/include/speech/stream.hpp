@@ -40,8 +40,7 @@ struct VadConfig {
     double floor_rise_db_per_s = 3.0;  // noise floor adaptation upwards, dB/s
     double onset_s = 0.05;             // loud time that starts an utterance, s
     double hangover_s = 0.25;          // quiet time that ends it, s
-    double early_hangover_s = 0;       // ... when the hypothesis is a final sentence, s (0: off;
-                                       // off by default: on a live microphone it cut commands)
+    double early_hangover_s = 0.1;     // ... when the hypothesis is a final sentence, s (0: off)
     int early_min_words = 2;           // ... of at least this many words
     double preroll_s = 0.2;            // audio kept before the onset, s
     double max_utterance_s = 10.0;     // longer utterances are cut, s
