@@ -41,10 +41,11 @@ int64_t now_ns()
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// The Stop lane is drained ahead of the others, so a Stop can be handled before requests
-// that arrived earlier. Those would have started before it and been dropped by it (Stop
-// drops every task): an execute request for a robot older than a Stop already handled
-// for it is refused instead, counted and answered, so the robot does not move after the Stop.
+// The Stop lane is drained ahead of the others, so a Stop or a cancel can be handled before
+// requests that arrived earlier. Those would have started before it and been dropped by it
+// (both drop every task): an execute request for a robot older than a Stop or cancel
+// already handled for it is refused instead, counted and answered, so the robot does not
+// move after it.
 class StopOrder {
 public:
     void stopped(const msg::TaskRequest& r, uint64_t seq)
@@ -68,12 +69,12 @@ void handle(arbitration::Arbiter& a, arbiter_service::Overload& overload, StopOr
     const int64_t now = now_ns();
     if (auto* q = std::get_if<arbiter_service::ArrivedRequest>(&item)) {
         const msg::TaskRequest& r = q->request;
-        const bool is_stop = arbiter_service::is_stop_task(r);
-        if (arbiter_service::is_execute(r) && !is_stop && order.overtaken(r, q->seq)) {
+        const bool drops_all = arbiter_service::drops_every_task(r);
+        if (arbiter_service::is_execute(r) && !drops_all && order.overtaken(r, q->seq)) {
             overload.refuse(r, arbiter_service::Refusal::kOvertaken);
             return;
         }
-        if (is_stop) order.stopped(r, q->seq);
+        if (drops_all) order.stopped(r, q->seq);
         if (overload.admit(r)) {
             a.on_request(r, now);
         }

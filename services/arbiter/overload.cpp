@@ -9,10 +9,7 @@ bool is_execute(const msg::TaskRequest& r)
     return r.action() == msg::TASK_EXECUTE || r.action() == msg::TASK_EXECUTE_PROGRAM;
 }
 bool is_stop_task(const msg::TaskRequest& r) { return r.action() == msg::TASK_EXECUTE && r.task() == "Stop"; }
-
-namespace {
-bool is_stop(const msg::TaskRequest& r) { return r.action() == msg::TASK_CANCEL || is_stop_task(r); }
-}  // namespace
+bool drops_every_task(const msg::TaskRequest& r) { return r.action() == msg::TASK_CANCEL || is_stop_task(r); }
 
 std::string Overload::reason(const Kept& k, const std::string& source) const
 {
@@ -31,8 +28,8 @@ std::string Overload::reason(const Kept& k, const std::string& source) const
         s.append(" requests a second from this source (bursts of ");
         s.append(std::to_string(static_cast<long>(config_.request_burst))).append("); a Stop always passes");
     } else if (k.why == Refusal::kOvertaken) {
-        s.append("a Stop for this robot that arrived later was handled first (it goes ahead of the backlog), "
-                 "and a Stop drops every task that came before it");
+        s.append("a Stop or cancel for this robot that arrived later was handled first (it goes ahead of the "
+                 "backlog), and it drops every task that came before it");
     } else if (k.why == Refusal::kInboxFull) {
         s.append("the arbiter's inbox holds ").append(std::to_string(config_.request_lane));
         s.append(" waiting requests; send fewer, or a Stop or a higher priority, which do not wait");
@@ -58,7 +55,7 @@ Overload::Overload(OverloadConfig config) : config_(config) {}
 
 Lane Overload::classify(const msg::TaskRequest& r) const
 {
-    if (is_stop(r)) return Lane::kStop;
+    if (drops_every_task(r)) return Lane::kStop;
     // Programming control ("program one", "complete") keeps its order with the requests
     // that follow it, which on an idle robot outrank: the same lane.
     if (!is_execute(r)) return Lane::kOutranking;
@@ -83,7 +80,7 @@ void Overload::note_status(const msg::ArbitrationStatus& s)
 
 bool Overload::admit(const msg::TaskRequest& r)
 {
-    if (!is_execute(r) || is_stop(r)) {
+    if (!is_execute(r) || drops_every_task(r)) {
         ++accepted_;
         return true;
     }
@@ -138,7 +135,7 @@ bool Overload::Bucket::take(double rate, double burst, std::chrono::steady_clock
 
 bool Overload::within_rate(const msg::TaskRequest& r, std::chrono::steady_clock::time_point now)
 {
-    if ((config_.request_rate <= 0 && config_.robot_request_rate <= 0) || is_stop(r)) return true;
+    if ((config_.request_rate <= 0 && config_.robot_request_rate <= 0) || drops_every_task(r)) return true;
     std::lock_guard lock(mutex_);
     Kept* k = kept(r);
     if (!k) return true;  // too many robots: the other bounds still hold

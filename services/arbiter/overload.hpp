@@ -42,9 +42,11 @@
 
 namespace pbi::arbiter_service {
 
-// A TASK_EXECUTE or TASK_EXECUTE_PROGRAM; a TASK_EXECUTE of task "Stop".
+// A TASK_EXECUTE or TASK_EXECUTE_PROGRAM; a TASK_EXECUTE of task "Stop"; a Stop or a
+// TASK_CANCEL (each drops every task of its robot).
 bool is_execute(const msg::TaskRequest& r);
 bool is_stop_task(const msg::TaskRequest& r);
+bool drops_every_task(const msg::TaskRequest& r);
 
 enum class Lane : std::size_t { kStop = 0, kOutranking = 1, kService = 2, kOrdinary = 3 };
 enum class Refusal { kInboxFull, kQueueFull, kRate, kOvertaken };

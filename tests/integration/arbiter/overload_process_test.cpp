@@ -1,9 +1,10 @@
 // Issue 15, overload: pbi-arbiter and pbi-robot in their own processes, flooded with
 // low-priority TaskRequests by this test (a misbehaving publisher).
-//  - StopOvertakesTheBacklog: the arbiter's loop is held (its log pipe full, this test
-//    not reading) while the flood and then a Stop reach its inbox. Let go, it decides the
-//    Stop before the backlog: its log shows the Stop's decision before most of the
-//    flood's (in arrival order the Stop would come last). Ordering only, no clock.
+//  - DropAll.OvertakesTheBacklog...: the arbiter's loop is held (its log pipe full, this
+//    test not reading) while the flood and then a Stop (or a TASK_CANCEL) reach its inbox.
+//    Let go, it decides the Stop before the backlog: its log shows the Stop's decision
+//    before most of the flood's (in arrival order the Stop would come last), and no flood
+//    request decided after it. Ordering only, no clock.
 //  - EveryRequestIsAcceptedRefusedOrDroppedAndCounted: small bounds (4 queued tasks, an
 //    inbox lane of 50, 100 requests/s per source in bursts of 1000); the flood source and a person whose request would only queue are
 //    answered with an "overload:" REJECT on pbi/task/status; the arbiter's exit line
@@ -54,6 +55,13 @@ msg::TaskRequest vacuum(const std::string& id, const std::string& source)
     return request(id, "Vacuum", 1, source, {msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})});
 }
 msg::TaskRequest stop() { return request("stop", "Stop", 10, "person", {}); }
+// A TASK_CANCEL drops every task as a Stop does, and takes the same lane.
+msg::TaskRequest cancel()
+{
+    msg::TaskRequest q = request("stop", "", 10, "person", {});
+    q.action(msg::TASK_CANCEL);
+    return q;
+}
 
 // The N of `key=N` in `line`, -1 when absent.
 long field(const std::string& line, const std::string& key)
@@ -170,7 +178,10 @@ protected:
     std::optional<msg::RobotState> state_;     // guarded by m_
 };
 
-TEST_F(Overload, StopOvertakesTheBacklog)
+class DropAll : public Overload, public ::testing::WithParamInterface<bool> {};
+
+// The parameter: a Stop (true) or a TASK_CANCEL (false), both request id "stop".
+TEST_P(DropAll, OvertakesTheBacklogAndNothingOlderStartsAfterIt)
 {
     // Every decision logged (debug) on a pipe this test stops reading: once the pipe is
     // full, the arbiter's loop blocks in the middle of the flood while its middleware
@@ -185,7 +196,7 @@ TEST_F(Overload, StopOvertakesTheBacklog)
     constexpr int kFlood = 3000;  // ~150 bytes of log each: far more than a pipe holds
     for (int i = 0; i < kFlood; ++i) ASSERT_TRUE(flood_->write(vacuum(std::string("flood-").append(std::to_string(i)), "flooder")));
     ASSERT_TRUE(flood_->wait_for_acknowledgments(20s)) << "the flood did not reach the arbiter";
-    ASSERT_TRUE(requests_->write(stop()));
+    ASSERT_TRUE(requests_->write(GetParam() ? stop() : cancel()));
     ASSERT_TRUE(requests_->wait_for_acknowledgments(20s));
     // Read the log again: the loop goes on and decides the Stop before the backlog; the
     // flood requests still waiting then, all older than the Stop, are refused ("overtaken":
@@ -211,6 +222,8 @@ TEST_F(Overload, StopOvertakesTheBacklog)
     EXPECT_EQ(field(line, "accepted") + field(line, "refused"), kFlood + 2) << line;
     EXPECT_GE(field(line, "refused"), kFlood / 2) << line;
 }
+INSTANTIATE_TEST_SUITE_P(StopOrCancel, DropAll, ::testing::Bool(),
+                         [](const auto& p) { return p.param ? "Stop" : "Cancel"; });
 
 TEST_F(Overload, EveryRequestIsAcceptedRefusedOrDroppedAndCounted)
 {
