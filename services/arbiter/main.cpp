@@ -82,7 +82,7 @@ void handle(arbitration::Arbiter& a, arbiter_service::Overload& overload, StopOr
         a.on_primitive_status(*s, now);
     } else if (auto* c = std::get_if<msg::RobotCapabilities>(&item)) {
         spdlog::info("capabilities robot_id={} kind={} primitives={}", c->robot_id(), c->robot_kind(), c->primitives().size());
-        a.on_capabilities(*c);
+        a.on_capabilities(*c, now);
     } else {
         a.on_program(std::get<msg::Program>(item));
     }

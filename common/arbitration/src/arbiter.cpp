@@ -133,14 +133,22 @@ std::vector<std::string> Arbiter::robots() const
     return v;
 }
 
-void Arbiter::on_capabilities(const msg::RobotCapabilities& caps)
+void Arbiter::on_capabilities(const msg::RobotCapabilities& caps, int64_t now)
 {
     if (caps.robot_id().empty()) {
         return;
     }
     Robot& r = robot(caps.robot_id());
+    const bool restarted = r.caps && caps.stamp() > r.caps->stamp();
     r.caps = caps;
     r.dirty = true;
+    if (restarted && r.running && !r.command_id.empty()) {
+        const Task& t = *r.running;
+        finish_running(r, "task '" + t.request.task() + "' ended: primitive " + std::to_string(t.next) + " (" +
+                              t.primitives[t.next].primitive() + ") was lost: robot '" + r.id +
+                              "' restarted (it announced its capabilities again)",
+                       now);
+    }
 }
 
 void Arbiter::on_program(const msg::Program& program)

@@ -12,8 +12,9 @@
 //     the deadman time, the robot finishes the dead arbiter's primitive instead (found
 //     here; the new arbiter does not know that primitive);
 //   - for the robot: whether pbi-arbiter still runs the task whose primitive died with
-//     pbi-robot (found here: it waits for that primitive's status); a Stop request, as
-//     a person would give, clears it (needed_stop);
+//     pbi-robot (it used to wait for that primitive's status; now the restarted robot's
+//     capabilities end it); if it does, a Stop request, as a person would give, clears
+//     it (needed_stop);
 //   - that pbi up restarts the service (a new pid), and the time until the system runs
 //     programs again (the kill until the re-executed program "one" moves the robot);
 //   - that the re-executed program completes (the arbiter reports its COMPLETE); the
@@ -215,7 +216,8 @@ public:
         // the arbiter; then "one" is executed again and must complete.
         if (!wait_ready(20s, true)) {
             // Still a task running: pbi-arbiter waits for the status of a primitive that
-            // the killed pbi-robot never finished. A person says "stop".
+            // the killed pbi-robot never finished (the restarted robot's capabilities
+            // should have ended it). A person says "stop".
             if (wait_ready(10s, false)) {
                 t.needed_stop = true;
                 stop_request("fault-" + std::to_string(n) + "-stop");

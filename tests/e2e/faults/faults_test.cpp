@@ -42,6 +42,9 @@ TEST(Faults, KilledServicesAreRestartedTheRobotStopsAndTheLibraryIsIntact)
                     t.error.c_str());
         std::fflush(stdout);
         EXPECT_EQ(t.error, "") << service << "\n" << rig.log();
+        if (service == "pbi-robot") {
+            EXPECT_FALSE(t.needed_stop) << "pbi-arbiter still ran the task whose primitive died with pbi-robot";
+        }
         if (service == "pbi-arbiter") {
             EXPECT_GE(t.stop_delay_s, 0.0) << "the robot did not stop after the arbiter died";
             // The deadman's bound holds when the deadman stopped it; otherwise the restarted

@@ -1,5 +1,7 @@
 #include "arbitration/arbiter.hpp"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 #include <pbi_idl/parameters.hpp>
 
@@ -84,7 +86,7 @@ msg::TaskRequest request(const std::string& id, const std::string& task, long pr
 
 class ArbiterTest : public ::testing::Test {
 protected:
-    ArbiterTest() : arbiter_(ArbiterConfig{}, PolicyTree::builtin(), out_) { arbiter_.on_capabilities(caps()); }
+    ArbiterTest() : arbiter_(ArbiterConfig{}, PolicyTree::builtin(), out_) { arbiter_.on_capabilities(caps(), now_); }
 
     // Reports the state of the last command sent.
     void report(msg::PrimitiveState state, const std::string& message = "")
@@ -224,7 +226,7 @@ TEST_F(ArbiterTest, TaskNamingAPrimitiveRunsIt)
 TEST_F(ArbiterTest, BurstOfLowPriorityRequestsLosesNoneAndStopStillActsAtOnce)
 {
     Arbiter a(ArbiterConfig{.heartbeat_period = 0.2, .status_list_limit = 20000}, PolicyTree::builtin(), out_);
-    a.on_capabilities(caps());
+    a.on_capabilities(caps(), 0);
     a.on_request(request("run", "Goto", 5, {call("Goto", {point(1, 0)})}), 1);
     for (int i = 0; i < 10000; ++i) {
         a.on_request(request(std::string("low").append(std::to_string(i)), "P1", 1, {call("P1")}), 2 + i);
@@ -244,7 +246,7 @@ TEST_F(ArbiterTest, BurstOfLowPriorityRequestsLosesNoneAndStopStillActsAtOnce)
 TEST_F(ArbiterTest, StatusListsAreCapped)
 {
     Arbiter a(ArbiterConfig{.heartbeat_period = 0.2, .status_list_limit = 3}, PolicyTree::builtin(), out_);
-    a.on_capabilities(caps());
+    a.on_capabilities(caps(), 0);
     a.on_request(request("run", "P3", 5, {call("P3")}), 1);
     for (int i = 0; i < 6; ++i) {
         a.on_request(request(std::string("r").append(std::to_string(i)), "P1", 1, {call("P1")}), 2 + i);
@@ -302,6 +304,39 @@ TEST_F(ArbiterTest, FailedPrimitiveEndsTheTaskWithTheRobotsReason)
     EXPECT_EQ(s.last_outcome(), msg::ARBITRATION_COMPLETE);
     EXPECT_EQ(s.last_reason(), "task 'program' ended: primitive 0 (P1) failed: stalled");
     EXPECT_EQ(out_.commands.size(), 1u);
+}
+
+// pbi-robot killed and restarted: its new capabilities (a newer stamp) end the task whose
+// primitive died with it, and the suspended task resumes on the new executor. The same
+// announcement again (a late-joining reader's copy) changes nothing.
+TEST_F(ArbiterTest, RestartedRobotEndsTheTaskWhosePrimitiveWasLost)
+{
+    submit(request("long", "program", 3, {call("P1"), call("P3")}));
+    submit(request("urgent", "P5", 5, {call("P5")}));
+    ASSERT_EQ(status().running()[0].request_id(), "urgent");
+    auto again = caps();
+    arbiter_.on_capabilities(again, now_ += 1000);  // the same stamp: not a restart
+    EXPECT_EQ(status().running()[0].request_id(), "urgent");
+    const std::size_t sent = out_.commands.size();
+    again.stamp(5);
+    arbiter_.on_capabilities(again, now_ += 1000);
+    const auto s = status();
+    EXPECT_EQ(s.last_outcome(), msg::ARBITRATION_RESUME);
+    EXPECT_EQ(s.last_request_id(), "long");
+    ASSERT_EQ(out_.commands.size(), sent + 1);
+    EXPECT_EQ(out_.commands.back().call().primitive(), "P1") << "the suspended task resumes at its primitive";
+    const auto ended = std::find_if(out_.decisions.begin(), out_.decisions.end(), [](const auto& d) {
+        return d.first == msg::ARBITRATION_COMPLETE && d.second == "urgent";
+    });
+    EXPECT_NE(ended, out_.decisions.end()) << "the lost task was not ended";
+    // Idle, a restart ends nothing.
+    report(msg::PRIMITIVE_SUCCEEDED);
+    report(msg::PRIMITIVE_SUCCEEDED);
+    ASSERT_TRUE(status().running().empty());
+    const std::size_t decided = out_.decisions.size();
+    again.stamp(9);
+    arbiter_.on_capabilities(again, now_ += 1000);
+    EXPECT_EQ(out_.decisions.size(), decided);
 }
 
 TEST_F(ArbiterTest, LearningRecordsWhatExecutedAndTheProgramRunsLater)
@@ -367,7 +402,7 @@ TEST_F(ArbiterTest, ChangesCoalesceOnlyWhileTheListsAreLong)
 {
     Arbiter a(ArbiterConfig{.heartbeat_period = 0.2, .status_min_period = 0.1, .status_coalesce_above = 2},
               PolicyTree::builtin(), out_);
-    a.on_capabilities(caps());
+    a.on_capabilities(caps(), 0);
     a.tick(0);
     ASSERT_EQ(out_.statuses.size(), 1u);
     a.on_request(request("a", "P3", 5, {call("P3")}), 1'000'000);

@@ -77,7 +77,11 @@ class Arbiter {
 public:
     Arbiter(ArbiterConfig config, PolicyTree policy, Outputs& out);
 
-    void on_capabilities(const msg::RobotCapabilities& caps);
+    // Capabilities with a newer stamp than the robot's last are a restarted executor (it
+    // announces them once, when it starts): the primitive it was running died with the
+    // old one and will report nothing, so the running task ends with that reason and the
+    // next one starts (before, it stayed "running" until a Stop).
+    void on_capabilities(const msg::RobotCapabilities& caps, int64_t now_ns);
     void on_program(const msg::Program& program);
     void on_program_removed(const std::string& name);
     void on_request(const msg::TaskRequest& request, int64_t now_ns);
