@@ -17,6 +17,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -114,6 +115,7 @@ protected:
         ASSERT_TRUE(requests_sub_->wait_for_matched(1, 60s));
         ASSERT_TRUE(interp_sub_->wait_for_matched(1, 60s));
         ASSERT_TRUE(library_sub_->wait_for_matched(1, 60s));
+        std::this_thread::sleep_for(bus::kReaderSideSettle);  // pbi-interpret's readers match ours too
     }
 
     std::string new_id(std::string prefix)
@@ -574,6 +576,24 @@ protected:
                 return n >= 2;
             },
             20s));
+        // Seeing both endpoints is not enough: DDS matches each side on its own, and a
+        // request written before the arbiter's reader has matched pbi-interpret's writer is
+        // lost (a "program one" was, once: no learning status). "stop", harmless on an
+        // idle robot, is said until the arbiter decides one.
+        bool through = false;
+        for (int i = 0; i < 30 && !through; ++i) {
+            say("stop", "stop");
+            if (const auto q = requests_.next(2s)) {
+                const std::string id = q->request_id();
+                through = statuses_.wait([&](const msg::ArbitrationStatus& s) { return s.last_request_id() == id; }, 2s)
+                              .has_value();
+            }
+        }
+        ASSERT_TRUE(through) << "pbi-interpret's requests never reached pbi-arbiter";
+        std::this_thread::sleep_for(1s);  // late answers to the stops said before
+        requests_.skip_all();
+        interpretations_.skip_all();
+        statuses_.skip_all();
     }
     std::optional<msg::ArbitrationStatus> decision(const std::string& id, msg::ArbitrationOutcome o,
                                                    std::chrono::milliseconds timeout = 60s)
