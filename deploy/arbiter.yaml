@@ -23,3 +23,5 @@ inbox_requests: 2048              # ordinary requests waiting in the inbox; beyo
 inbox_urgent: 1024                # Stops / cancels, and requests above every task of their
                                   # robot, waiting (each its own lane, handled first)
 inbox_service: 16384              # robot statuses, capabilities and programs waiting
+unknown_robot_limit: 64           # robots without capabilities that a request named, given a
+                                  # REJECT status of their own; beyond, only logged (invented ids)

@@ -183,6 +183,9 @@ int main(int argc, char** argv)
         file.read("status_list_limit", limit, {.min = 1, .max = 100000});
         cfg.arbiter.status_list_limit = static_cast<std::size_t>(limit);
         file.read("batch_limit", cfg.batch_limit, {.min = 1, .max = 1000000});
+        long unknown = static_cast<long>(cfg.arbiter.unknown_robot_limit);
+        file.read("unknown_robot_limit", unknown, {.min = 0, .max = 100000});
+        cfg.arbiter.unknown_robot_limit = static_cast<std::size_t>(unknown);
         // The statuses list at most status_list_limit tasks: the count admit() sees.
         auto read_size = [&file](const char* key, std::size_t& v, double min, double max) {
             long n = static_cast<long>(v);

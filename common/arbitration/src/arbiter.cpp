@@ -325,6 +325,15 @@ void Arbiter::on_request(const msg::TaskRequest& q, int64_t now)
         out_.decision("", msg::ARBITRATION_REJECT, q.request_id(), "request has an empty robot_id");
         return;
     }
+    if (robots_.count(q.robot_id()) == 0) {
+        const auto unknown = std::count_if(robots_.begin(), robots_.end(), [](const auto& e) { return !e.second.caps; });
+        if (static_cast<std::size_t>(unknown) >= config_.unknown_robot_limit) {
+            out_.decision(q.robot_id(), msg::ARBITRATION_REJECT, q.request_id(),
+                          "robot '" + q.robot_id() + "' has not advertised its RobotCapabilities, and " +
+                              std::to_string(unknown) + " such robots are tracked already (unknown_robot_limit)");
+            return;
+        }
+    }
     Robot& r = robot(q.robot_id());
     const std::string& id = q.request_id();
     switch (q.action()) {

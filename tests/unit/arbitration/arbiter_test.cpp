@@ -256,6 +256,37 @@ TEST_F(ArbiterTest, StatusListsAreCapped)
     EXPECT_EQ(s.queued()[2].request_id(), "r2");  // the oldest three
 }
 
+// Invented robot ids (a flood, typos) are answered while few, then only logged: the
+// arbiter's robots, and its status instances, stay bounded.
+TEST_F(ArbiterTest, UnknownRobotsAreTrackedUpToTheLimit)
+{
+    ArbiterConfig config;
+    config.unknown_robot_limit = 3;
+    Arbiter a(config, PolicyTree::builtin(), out_);
+    a.on_capabilities(caps(), 0);
+    for (int i = 0; i < 10; ++i) {
+        const std::string n = std::to_string(i);  // append, not +: GCC 12's -Wrestrict false positive
+        msg::TaskRequest q = request(std::string("g").append(n), "Goto", 5, {call("Goto", {point(1, 0)})});
+        q.robot_id(std::string("ghost-").append(n));
+        a.on_request(q, 1);
+    }
+    EXPECT_EQ(a.robots().size(), 1u + 3u);
+    EXPECT_TRUE(a.status("ghost-2", 2));
+    EXPECT_FALSE(a.status("ghost-3", 2));
+    ASSERT_EQ(out_.decisions.size(), 10u) << "every request is decided, tracked or not";
+    for (const auto& [outcome, id] : out_.decisions) EXPECT_EQ(outcome, msg::ARBITRATION_REJECT) << id;
+    // A tracked unknown robot that announces itself frees its place; a known one needs none.
+    msg::RobotCapabilities ghost = caps();
+    ghost.robot_id("ghost-0");
+    a.on_capabilities(ghost, 3);
+    msg::TaskRequest late = request("late", "Goto", 5, {call("Goto", {point(1, 0)})});
+    late.robot_id("ghost-7");
+    a.on_request(late, 4);
+    EXPECT_TRUE(a.status("ghost-7", 5));
+    a.on_request(request("known", "Goto", 5, {call("Goto", {point(1, 0)})}), 6);
+    EXPECT_EQ(a.status(kRobot, 7)->last_outcome(), msg::ARBITRATION_START);
+}
+
 TEST_F(ArbiterTest, RefusesWhatTheRobotCannotDo)
 {
     Arbiter a(ArbiterConfig{}, PolicyTree::builtin(), out_);

@@ -60,6 +60,11 @@ struct ArbiterConfig {
                                         // long (a burst of requests costs few big statuses, not one each)
     std::size_t status_coalesce_above = 64;
     std::size_t status_list_limit = 1000;  // at most this many suspended / queued summaries per status
+    // Robots that have not announced capabilities but were named by a request are tracked
+    // (so the requester gets a REJECT status) up to this many; requests for further unknown
+    // robots are rejected in the decision log only, so invented robot ids cannot grow the
+    // arbiter and every status reader without bound.
+    std::size_t unknown_robot_limit = 64;
 };
 
 class Outputs {
