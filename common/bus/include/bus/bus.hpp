@@ -31,7 +31,7 @@ using Clock = std::chrono::steady_clock;
 using Timeout = std::chrono::nanoseconds;
 // DDS matches each side on its own: a writer that has matched a reader may write before
 // that reader has matched it, and a volatile reader drops such samples. A tool that writes
-// right after matching (pbi replay, pbi topic pub) waits this much more.
+// right after matching (pbi replay, pbi topic pub, pbi program) waits this much more.
 inline constexpr Timeout kReaderSideSettle = std::chrono::milliseconds(500);
 
 struct SampleInfo {
