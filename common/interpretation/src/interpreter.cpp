@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <set>
 
 namespace pbi::interpretation {
 
@@ -297,7 +298,7 @@ void Interpreter::execute(const Rule& r, const std::string& robot, std::vector<m
     const std::string summary = describe(prims);
     if (auto x = executions_.find(robot); x != executions_.end() && x->second.active && x->second.seen && r.task != "Stop") {
         for (const auto& c : prims) {
-            x->second.adjustments.emplace_back(x->second.next, c);
+            x->second.adjustments.push_back({x->second.next, c, q.request_id()});
         }
     }
     q.primitives(std::move(prims));
@@ -403,9 +404,9 @@ bool Interpreter::keep_adjustments(const Rule& r, const std::string& robot, cons
     std::vector<msg::PrimitiveCall> prims;
     const auto& old = stored->primitives();
     for (std::size_t k = 0; k <= old.size(); ++k) {
-        for (const auto& [before, call] : x.adjustments) {
-            if (before == k || (k == old.size() && before > k)) {
-                prims.push_back(call);
+        for (const Adjustment& a : x.adjustments) {
+            if (a.before == k || (k == old.size() && a.before > k)) {
+                prims.push_back(a.call);
             }
         }
         if (k < old.size()) {
@@ -432,8 +433,10 @@ void Interpreter::on_task_status(const msg::ArbitrationStatus& s)
     }
     Execution& x = it->second;
     bool present = false;
+    std::set<std::string> shown{s.last_request_id()};  // the requests this status knows of
     for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
         for (const msg::TaskSummary& t : *list) {
+            shown.insert(t.request_id());
             if (t.request_id() == x.request_id) {
                 present = true;
                 x.next = t.next_primitive();
@@ -442,6 +445,12 @@ void Interpreter::on_task_status(const msg::ArbitrationStatus& s)
     }
     if (present) {
         x.seen = true;
+        for (Adjustment& a : x.adjustments) {
+            if (!a.placed && shown.count(a.request_id) > 0) {
+                a.before = x.next;
+                a.placed = true;
+            }
+        }
     } else if (x.seen) {
         x.active = false;  // finished or dropped: later commands are not adjustments
     }

@@ -503,6 +503,50 @@ TEST_F(InterpreterTest, AdjustmentsDuringAProgramAreKeptAsARevisionWhenTheUserSa
     EXPECT_EQ(last_reason(), "'complete program one' while no program is being recorded");
 }
 
+// The waive comes before this service has seen the status of the program's second Goto
+// (statuses and gestures travel on different topics): the adjustment goes where the
+// arbiter's status shows the program when it took the Move, not where it was last seen.
+TEST_F(InterpreterTest, AnAdjustmentIsPlacedWhereTheArbiterTookIt)
+{
+    msg::Program one;
+    one.name("one");
+    one.primitives({msg::primitive_call("Goto", {msg::point_parameter("position", 1, 0)}),
+                    msg::primitive_call("Goto", {msg::point_parameter("position", 4, 0)})});
+    interp_.set_program_lookup([&](const std::string& n) { return n == "one" ? &one : nullptr; });
+    interp_.on_speech(speech("execute_program", "execute program one", 0), at(1));
+    const std::string exec = out_.requests.back().request_id();
+    auto summary = [](const std::string& id, std::size_t next) {
+        msg::TaskSummary t;
+        t.request_id(id);
+        t.next_primitive(static_cast<uint32_t>(next));
+        return t;
+    };
+    msg::ArbitrationStatus first;
+    first.robot_id("cye");
+    first.running({summary(exec, 0)});
+    interp_.on_task_status(first);  // the last this service saw: the first Goto
+    interp_.on_gesture(waive("WVB", 2, 3, 0.2), at(3.1));
+    const std::string move = out_.requests.back().request_id();
+    ASSERT_NE(move, exec);
+    msg::ArbitrationStatus taken;  // the arbiter took the Move during the second Goto
+    taken.robot_id("cye");
+    taken.last_request_id(move);
+    taken.running({summary(move, 0)});
+    taken.suspended({summary(exec, 1)});
+    interp_.on_task_status(taken);
+    msg::ArbitrationStatus resumed;  // later statuses do not move it again
+    resumed.robot_id("cye");
+    resumed.running({summary(exec, 1)});
+    interp_.on_task_status(resumed);
+    interp_.on_speech(speech("complete", "complete program one", 7), at(8));
+    ASSERT_EQ(out_.saved.size(), 1u);
+    const auto& p = out_.saved[0].primitives();
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_EQ(p[0].primitive(), "Goto");
+    EXPECT_EQ(p[1].primitive(), "Move") << "placed where the program was last seen, not where the arbiter took it";
+    EXPECT_EQ(p[2].primitive(), "Goto");
+}
+
 TEST_F(InterpreterTest, AProgramRunWithoutAdjustmentsHasNothingToKeep)
 {
     msg::Program one;

@@ -142,12 +142,22 @@ private:
     std::map<std::string, msg::Suggestion> suggestions_;  // robot -> newest open suggestion
     // A program this interpreter asked to execute, and the commands the user gave while it
     // ran (each with the index of the program primitive it came before).
+    // A command given while the program ran: it goes before program primitive `before`.
+    // That is where the program was when the arbiter took the command, read from the first
+    // status that shows the command (its decision, or it in a list); until then `before`
+    // is where this service last saw the program, which may be a status behind.
+    struct Adjustment {
+        std::size_t before = 0;
+        msg::PrimitiveCall call;
+        std::string request_id;  // of the request that carried it
+        bool placed = false;     // `before` read from a status that shows the request
+    };
     struct Execution {
         std::string program, request_id;
         bool seen = false;    // the arbiter reported it running or suspended
         bool active = true;   // until it is neither (finished, dropped)
         std::size_t next = 0;  // the program primitive running or next
-        std::vector<std::pair<std::size_t, msg::PrimitiveCall>> adjustments;
+        std::vector<Adjustment> adjustments;
     };
     bool keep_adjustments(const Rule& r, const std::string& robot, const msg::SpeechEvent& s, const std::string& name,
                           int64_t now);
