@@ -176,22 +176,16 @@ int main(int argc, char** argv)
         file.read("policy", cfg.policy);
         file.read("heartbeat_period", cfg.arbiter.heartbeat_period, {.min = 0.005, .max = 10});
         file.read("status_min_period", cfg.arbiter.status_min_period, {.min = 0, .max = 1});
-        long coalesce = static_cast<long>(cfg.arbiter.status_coalesce_above);
-        file.read("status_coalesce_above", coalesce, {.min = 0, .max = 1000000});
-        cfg.arbiter.status_coalesce_above = static_cast<std::size_t>(coalesce);
-        long limit = static_cast<long>(cfg.arbiter.status_list_limit);
-        file.read("status_list_limit", limit, {.min = 1, .max = 100000});
-        cfg.arbiter.status_list_limit = static_cast<std::size_t>(limit);
-        file.read("batch_limit", cfg.batch_limit, {.min = 1, .max = 1000000});
-        long unknown = static_cast<long>(cfg.arbiter.unknown_robot_limit);
-        file.read("unknown_robot_limit", unknown, {.min = 0, .max = 100000});
-        cfg.arbiter.unknown_robot_limit = static_cast<std::size_t>(unknown);
-        // The statuses list at most status_list_limit tasks: the count admit() sees.
         auto read_size = [&file](const char* key, std::size_t& v, double min, double max) {
             long n = static_cast<long>(v);
             file.read(key, n, {.min = min, .max = max});
             v = static_cast<std::size_t>(n);
         };
+        read_size("status_coalesce_above", cfg.arbiter.status_coalesce_above, 0, 1000000);
+        read_size("status_list_limit", cfg.arbiter.status_list_limit, 1, 100000);
+        file.read("batch_limit", cfg.batch_limit, {.min = 1, .max = 1000000});
+        read_size("unknown_robot_limit", cfg.arbiter.unknown_robot_limit, 0, 100000);
+        // The statuses list at most status_list_limit tasks: the count admit() sees.
         read_size("max_pending", cfg.overload.max_pending, 0, static_cast<double>(cfg.arbiter.status_list_limit));
         read_size("inbox_requests", cfg.overload.request_lane, 1, 10'000'000);
         read_size("inbox_urgent", cfg.overload.stop_lane, 1, 10'000'000);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <set>
 
 namespace pbi::interpretation {
 
@@ -425,6 +424,20 @@ bool Interpreter::keep_adjustments(const Rule& r, const std::string& robot, cons
     return true;
 }
 
+namespace {
+// Whether `s` knows of request `id`: its last decision, or a task in one of its lists.
+bool shows(const msg::ArbitrationStatus& s, const std::string& id)
+{
+    if (s.last_request_id() == id) return true;
+    for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
+        for (const msg::TaskSummary& t : *list) {
+            if (t.request_id() == id) return true;
+        }
+    }
+    return false;
+}
+}  // namespace
+
 void Interpreter::on_task_status(const msg::ArbitrationStatus& s)
 {
     const auto it = executions_.find(s.robot_id());
@@ -433,10 +446,8 @@ void Interpreter::on_task_status(const msg::ArbitrationStatus& s)
     }
     Execution& x = it->second;
     bool present = false;
-    std::set<std::string> shown{s.last_request_id()};  // the requests this status knows of
     for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
         for (const msg::TaskSummary& t : *list) {
-            shown.insert(t.request_id());
             if (t.request_id() == x.request_id) {
                 present = true;
                 x.next = t.next_primitive();
@@ -446,7 +457,7 @@ void Interpreter::on_task_status(const msg::ArbitrationStatus& s)
     if (present) {
         x.seen = true;
         for (Adjustment& a : x.adjustments) {
-            if (!a.placed && shown.count(a.request_id) > 0) {
+            if (!a.placed && shows(s, a.request_id)) {
                 a.before = x.next;
                 a.placed = true;
             }

@@ -11,9 +11,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <vector>
-
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,11 +1,11 @@
 // Issue 6, done when: a synthesized "program one ... go there ... complete" session is
 // played into pbi-speech (its own process, at real time) and the right SpeechEvents
 // arrive over DDS, with word times inside the audio's true word spans.
-#include <signal.h>
-#include <unistd.h>
-#include <sys/stat.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>

@@ -140,8 +140,6 @@ private:
     std::string addressed_;
     std::map<std::string, std::string> recording_;       // robot -> program
     std::map<std::string, msg::Suggestion> suggestions_;  // robot -> newest open suggestion
-    // A program this interpreter asked to execute, and the commands the user gave while it
-    // ran (each with the index of the program primitive it came before).
     // A command given while the program ran: it goes before program primitive `before`.
     // That is where the program was when the arbiter took the command, read from the first
     // status that shows the command (its decision, or it in a list); until then `before`
@@ -152,6 +150,7 @@ private:
         std::string request_id;  // of the request that carried it
         bool placed = false;     // `before` read from a status that shows the request
     };
+    // A program this interpreter asked to execute, and the commands the user gave while it ran.
     struct Execution {
         std::string program, request_id;
         bool seen = false;    // the arbiter reported it running or suspended
