@@ -15,12 +15,18 @@ std::string shown(const YAML::Node& n)
     return n.IsSequence() ? "a list" : n.IsMap() ? "a map" : "nothing";
 }
 
-void collect_keys(const YAML::Node& node, const std::string& prefix, std::vector<std::pair<std::string, int>>& out)
+// A key that is a list or a map ("? [a, b]: 1") names no setting: refused with its line.
+void collect_keys(const std::string& path, const YAML::Node& node, const std::string& prefix,
+                  std::vector<std::pair<std::string, int>>& out)
 {
     for (const auto& kv : node) {
-        const std::string key = prefix + kv.first.as<std::string>();
+        if (!kv.first.IsScalar()) {
+            throw ConfigError(path + ":" + std::to_string(kv.first.Mark().line + 1) + ": a key must be a name, got " +
+                              shown(kv.first) + (prefix.empty() ? "" : " under '" + prefix.substr(0, prefix.size() - 1) + "'"));
+        }
+        const std::string key = prefix + kv.first.Scalar();
         if (kv.second.IsMap()) {
-            collect_keys(kv.second, key + ".", out);
+            collect_keys(path, kv.second, key + ".", out);
         } else {
             out.emplace_back(key, kv.first.Mark().line + 1);
         }
@@ -153,7 +159,7 @@ void ConfigFile::require(const std::string& key, T& out, Range range)
 void ConfigFile::reject_unknown() const
 {
     std::vector<std::pair<std::string, int>> keys;
-    collect_keys(root_, "", keys);
+    collect_keys(path_, root_, "", keys);
     for (const auto& [key, line] : keys) {
         if (!asked_.contains(key)) {
             std::string known;

@@ -355,6 +355,16 @@ void Reader::scan_data_section()
     t.channel_count = static_cast<uint32_t>(summary_.channels.size());
 }
 
+// Makes room after `got` bytes of decompressed output, doubling up to `limit` (the chunk
+// header's uncompressed size): a damaged header that claims gigabytes then costs only
+// what the data really decompresses to.
+static void grow_toward(std::vector<std::byte>& out, std::size_t got, uint64_t limit)
+{
+    if (got == out.size() && got < limit) {
+        out.resize(static_cast<std::size_t>(std::min<uint64_t>(limit, std::max<uint64_t>(64 * 1024, 2 * uint64_t{got}))));
+    }
+}
+
 bool Reader::chunk_messages(const ChunkIndex& ci, std::vector<Message>& out, std::string& problem)
 {
     const std::string where = path_ + ": offset " + std::to_string(ci.chunk_start_offset) + ": chunk: ";
@@ -362,9 +372,13 @@ bool Reader::chunk_messages(const ChunkIndex& ci, std::vector<Message>& out, std
         problem = where + "implausible length " + std::to_string(ci.chunk_length);
         return false;
     }
+    if (ci.chunk_start_offset > file_size_ || ci.chunk_length > file_size_ - ci.chunk_start_offset) {
+        problem = where + "runs past the end of the file";  // checked before the buffer is made
+        return false;
+    }
     std::vector<std::byte> rec(ci.chunk_length);
     if (!read_at(ci.chunk_start_offset, rec.data(), rec.size())) {
-        problem = where + "runs past the end of the file";
+        problem = where + "cannot be read";
         return false;
     }
     wire::In all(rec.data(), rec.size());
@@ -388,23 +402,36 @@ bool Reader::chunk_messages(const ChunkIndex& ci, std::vector<Message>& out, std
     if (compression.empty()) {
         records.assign(payload.here(), payload.here() + payload.left());
     } else if (compression == "zstd") {
-        records.resize(usize);
-        const std::size_t n = ZSTD_decompress(records.data(), records.size(), payload.here(), payload.left());
-        if (ZSTD_isError(n) || n != usize) {
-            problem = where + "zstd: " + (ZSTD_isError(n) ? ZSTD_getErrorName(n) : "size differs from the header") +
+        ZSTD_DCtx* dctx = ZSTD_createDCtx();
+        ZSTD_inBuffer src{payload.here(), payload.left(), 0};
+        std::size_t got = 0, rc = 1;
+        while (rc != 0 || src.pos < src.size) {  // rc 0: a frame ended; more input: the next frame
+            grow_toward(records, got, usize);
+            ZSTD_outBuffer dst{records.data(), records.size(), got};
+            const std::size_t src_before = src.pos;
+            rc = ZSTD_decompressStream(dctx, &dst, &src);
+            const bool progress = dst.pos != got || src.pos != src_before;  // none: output full or input cut
+            got = dst.pos;
+            if (ZSTD_isError(rc) || !progress) {
+                break;
+            }
+        }
+        ZSTD_freeDCtx(dctx);
+        if (ZSTD_isError(rc) || rc != 0 || src.pos != src.size || got != usize) {
+            problem = where + "zstd: " + (ZSTD_isError(rc) ? ZSTD_getErrorName(rc) : "size differs from the header") +
                       "; chunk skipped";
             return false;
         }
+        records.resize(got);
     } else if (compression == "lz4") {
-        records.resize(usize);
         LZ4F_dctx* dctx = nullptr;
         LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION);
-        std::size_t dst_size = records.size(), src_size = payload.left();
         std::size_t got = 0, used = 0;
         std::size_t rc = 1;
         while (rc != 0 && !LZ4F_isError(rc) && used < payload.left()) {
-            dst_size = records.size() - got;
-            src_size = payload.left() - used;
+            grow_toward(records, got, usize);
+            std::size_t dst_size = records.size() - got;
+            std::size_t src_size = payload.left() - used;
             rc = LZ4F_decompress(dctx, records.data() + got, &dst_size, payload.here() + used, &src_size, nullptr);
             got += dst_size;
             used += src_size;
@@ -418,6 +445,7 @@ bool Reader::chunk_messages(const ChunkIndex& ci, std::vector<Message>& out, std
                       "; chunk skipped";
             return false;
         }
+        records.resize(got);
     } else {
         problem = where + "unknown compression '" + compression + "'; chunk skipped";
         return false;

@@ -64,6 +64,19 @@ TEST(ConfigFile, ErrorsNameFileLineKeyAndValue)
     EXPECT_EQ(error_of([&] { f.require("world", id); }), path + ": key 'world' is required");
 }
 
+// Found by the config fuzz harness: a key that is itself a list or a map made
+// reject_unknown throw yaml-cpp's conversion error, which no service catches.
+TEST(ConfigFile, AKeyThatIsNotANameIsRefusedWithItsLine)
+{
+    const std::string path = write_file("c.yaml", "rate: 5\ntrail:\n  spacing: 1\n  ? [a, b]\n  : 2\n");
+    ConfigFile f(path);
+    int rate = 0;
+    f.read("rate", rate);
+    EXPECT_EQ(error_of([&] { f.reject_unknown(); }), path + ":4: a key must be a name, got a list under 'trail'");
+    const std::string top = write_file("d.yaml", "? {x: 1}\n: 2\n");
+    EXPECT_EQ(error_of([&] { ConfigFile(top).reject_unknown(); }), top + ":1: a key must be a name, got a map");
+}
+
 TEST(ConfigFile, UnreadableOrMalformedFilesAreRefused)
 {
     EXPECT_EQ(error_of([] { ConfigFile("/nonexistent/x.yaml"); }), "/nonexistent/x.yaml: cannot read the config file");

@@ -1,6 +1,10 @@
 // The MCAP writer and reader: the file layout walked byte by byte as the specification
 // lays it out (https://mcap.dev/spec), both CRCs recomputed here, round trips with every
 // compression, and damaged files: truncated, killed before the summary, a flipped byte.
+#include <sys/resource.h>
+
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include "record/mcap.hpp"
@@ -180,6 +184,55 @@ TEST_P(RoundTrip, EveryMessageBackInOrder)
 
 INSTANTIATE_TEST_SUITE_P(Compressions, RoundTrip,
                          ::testing::Values(Compression::kNone, Compression::kZstd, Compression::kLz4));
+
+// Found by the mcap fuzz harness: a compressed chunk whose header claims far more
+// uncompressed bytes than its data holds made the reader allocate them all (1.7 GB there).
+// Now the chunk is skipped and named, and the buffer grows only with what decompresses.
+TEST_P(RoundTrip, ACompressedChunkClaimingAGigabyteIsSkippedWithoutAllocatingIt)
+{
+    if (GetParam() == Compression::kNone) {
+        GTEST_SKIP() << "an uncompressed chunk has no separate size to lie about";
+    }
+    const auto dir = temp_dir("claims");
+    const auto path = write_file(dir, GetParam(), 200, 1000);
+    Status st;
+    const auto chunks = Reader::open(path, st)->summary().chunks;
+    ASSERT_GT(chunks.size(), 2U);
+    auto b = slurp(path);
+    // Chunk record: opcode (1), length (8), start and end time (8 + 8), uncompressed size.
+    const uint64_t size_at = chunks[1].chunk_start_offset + 1 + 8 + 16;
+    const uint64_t claimed = uint64_t{1} << 30;
+    std::memcpy(b.data() + size_at, &claimed, sizeof claimed);
+    spit(path, b);
+    // The peak RSS is measured in a child process of its own (a death test), where no
+    // earlier test has raised it already.
+    EXPECT_EXIT(
+        {
+            rusage before{};
+            ::getrusage(RUSAGE_SELF, &before);
+            Status child_status;
+            auto child = Reader::open(path, child_status);
+            (void)read_all(*child);
+            rusage after{};
+            ::getrusage(RUSAGE_SELF, &after);
+            std::fprintf(stderr, "peak RSS grew by %ld kB\n", after.ru_maxrss - before.ru_maxrss);
+            std::exit(after.ru_maxrss - before.ru_maxrss < 256 * 1024 ? 0 : 1);
+        },
+        ::testing::ExitedWithCode(0), "");
+    auto r = Reader::open(path, st);
+    ASSERT_TRUE(st) << st.message;
+    const auto all = read_all(*r, &st);
+    ASSERT_FALSE(st);
+    EXPECT_NE(st.message.find("offset " + std::to_string(chunks[1].chunk_start_offset) + ": chunk: " +
+                              std::string(to_string(GetParam())) + ": "),
+              std::string::npos)
+        << st.message;
+    uint64_t in_chunk1 = 0;
+    for (const auto& [ch, off] : chunks[1].message_index_offsets) {
+        in_chunk1 += le<uint32_t>(b, off + 11) / 16;
+    }
+    EXPECT_EQ(all.size(), 200U - in_chunk1);
+}
 
 TEST(Mcap, KilledWriterLeavesEveryFinishedChunk)
 {
