@@ -7,10 +7,15 @@ model: /usr/share/pocketsphinx/model/en-us/en-us
 dictionary: /usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict
 phone_lm: /usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin
 phone_beam: 1.0e-20
-# confidence = logistic((grammar - phone loop score, nat/frame) - offset) / scale); accept >= threshold
+# The utterance confidence of deploy/speech.yaml (its features measure how well the grammar
+# explains the audio against a free phone loop, whatever the grammar; fitted there).
 confidence:
-  offset: 0.3            # nat/frame; pbi-bench-speech: flite commands mostly >= 1, non-commands mostly <= 0.4
-  scale: 0.15
+  offset: -1.7500
+  scale: 0.9082
+  weight_min_word: 0.5602
+  weight_word_mean: 0.3551
+  weight_filler: -5.3671
+  weight_phones: -0.6674
   threshold: 0.5
 vad:
   threshold_db: 12         # above the noise floor

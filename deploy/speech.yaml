@@ -11,15 +11,17 @@ phone_beam: 1.0e-20
 #   z = (d - offset) / scale + weight_min_word * min_word + weight_word_mean * word_mean
 #       + weight_filler * filler_excess + weight_phones * (phone_ratio - 1)
 # d: grammar - phone loop score, nat/frame; min_word / word_mean: the lowest / mean word
-# score (word acoustic score - phone loop's over its frames, nat/frame). Fitted by
-# pbi-bench-speech on a training split (common/speech/include/speech/recognizer.hpp).
+# score (word acoustic score - phone loop's over its frames, nat/frame); filler_excess: the
+# share of frames the grammar explains as silence or noise beyond the phone loop's;
+# phone_ratio: phones of the grammar words / speech phones of the phone loop. Fitted by
+# pbi-bench-speech (common/speech/include/speech/recognizer.hpp, tests/bench/speech/README.md).
 confidence:
-  offset: -2.0233
-  scale: 0.6845
-  weight_min_word: 1.255
-  weight_word_mean: -0.168
-  weight_filler: 0
-  weight_phones: 0
+  offset: -1.7500
+  scale: 0.9082
+  weight_min_word: 0.5602
+  weight_word_mean: 0.3551
+  weight_filler: -5.3671
+  weight_phones: -0.6674
   threshold: 0.5
   # Per-word confidence (SpeechEvent words): logistic((word score - word_offset) / word_scale)
   word_offset: -3.5

@@ -680,14 +680,15 @@ double Recognizer::confidence_of(double d) const
     return 1.0 / (1.0 + std::exp(-(d - config_.confidence_offset) / config_.confidence_scale));
 }
 
-double Recognizer::confidence_of(const Features& f) const
+double confidence_of(const RecognizerConfig& c, const Features& f)
 {
-    const double z = (f.score_per_frame - config_.confidence_offset) / config_.confidence_scale +
-                     config_.weight_min_word * f.min_word + config_.weight_word_mean * f.word_mean +
-                     config_.weight_filler * f.filler_excess +
-                     config_.weight_phones * (f.phone_ratio - 1.0);
+    const double z = (f.score_per_frame - c.confidence_offset) / c.confidence_scale + c.weight_min_word * f.min_word +
+                     c.weight_word_mean * f.word_mean + c.weight_filler * f.filler_excess +
+                     c.weight_phones * (f.phone_ratio - 1.0);
     return 1.0 / (1.0 + std::exp(-z));
 }
+
+double Recognizer::confidence_of(const Features& f) const { return speech::confidence_of(config_, f); }
 
 double Recognizer::word_confidence_of(double score) const
 {

@@ -76,6 +76,23 @@ std::vector<std::string> split(const std::string& s)
     return w;
 }
 
+// The words of a sentence as scored: the grammar spells "go to" also as "goto" (the same
+// phones, G OW T UW, and the same parse), so "goto that" for "go to that" is no error.
+std::vector<std::string> scored_words(const std::string& s)
+{
+    std::vector<std::string> out;
+    for (auto& w : split(s)) {
+        if (w == "goto") {
+            out.insert(out.end(), {"go", "to"});
+        } else {
+            out.push_back(std::move(w));
+        }
+    }
+    return out;
+}
+
+bool same_sentence(const std::string& a, const std::string& b) { return scored_words(a) == scored_words(b); }
+
 size_t edit_distance(const std::vector<std::string>& a, const std::vector<std::string>& b)
 {
     std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -152,6 +169,7 @@ struct Item {
 // One decoded item, for fitting and evaluating a rejection model afterwards.
 // Worker processes (--jobs) send these to the parent as text lines (serialize/parse).
 struct Record {
+    std::string voice;
     std::string table_key;
     std::string ref;
     bool command = false;
@@ -163,14 +181,20 @@ struct Record {
     std::vector<std::pair<Features, std::string>> utterances;  // features, text
 };
 
-// The model form of the configured defaults: phone_ratio was measured too and gave
-// nothing on held-out sentences, so it is left out (weight 0). filler_excess (speech the
-// grammar explains as noise) separates the fragments of non-commands the early endpoint
-// cuts off ("... cup of coffee" -> "cye move right" with 45 % filler frames).
-constexpr int kNumFeatures = 5;  // 1, d, min_word, word_mean, filler_excess
+// The model form of RecognizerConfig: 1, d, min_word, word_mean, filler_excess,
+// phone_ratio - 1. `--fit-features` picks which of the last five the fit may use (the
+// others are held at 0).
+constexpr int kNumFeatures = 6;
+const std::array<const char*, kNumFeatures> kFeatureNames = {"1", "d", "min_word", "word_mean", "filler", "phones"};
+std::array<bool, kNumFeatures> g_fit_features = {true, true, true, true, true, true};
 std::array<double, kNumFeatures> feature_vector(const Features& f)
 {
-    return {1.0, f.score_per_frame, f.min_word, f.word_mean, f.filler_excess};
+    std::array<double, kNumFeatures> v = {1.0, f.score_per_frame, f.min_word, f.word_mean, f.filler_excess,
+                                          f.phone_ratio - 1.0};
+    for (size_t k = 0; k < v.size(); ++k) {
+        v[k] = g_fit_features[k] ? v[k] : 0.0;
+    }
+    return v;
 }
 
 double logistic(double z) { return 1.0 / (1.0 + std::exp(-z)); }
@@ -267,6 +291,9 @@ double percentile(std::vector<double> v, double q)
 }
 
 VadConfig g_vad;
+// Every sentence rendered one word at a time with 75 ms of silence between the words (as
+// a person who pauses, and as the unit and process tests' sessions are made).
+bool g_word_by_word = false;
 
 // Streams one item (lead silence, speech, tail silence; noise mixed in) through a
 // StreamRecognizer in 20 ms pushes, as pbi-speech does.
@@ -357,7 +384,7 @@ Record run_item(Recognizer& rec, const Item& item, const std::string& cond, std:
 void serialize(std::ostream& out, const Record& r)
 {
     out.precision(17);
-    out << "R\t" << r.table_key << '\t' << r.ref << '\t' << r.command << '\t' << r.train << '\t' << r.audio_s << '\t'
+    out << "R\t" << r.voice << '\t' << r.table_key << '\t' << r.ref << '\t' << r.command << '\t' << r.train << '\t' << r.audio_s << '\t'
         << r.cpu_s << '\t' << r.delay_ms << '\t' << r.decoded << '\t' << r.accepted << '\t' << r.utterances.size()
         << '\n';
     for (const auto& [f, text] : r.utterances) {
@@ -382,17 +409,18 @@ std::vector<Record> parse_records(std::istream& in)
     std::vector<Record> out;
     for (std::string line; std::getline(in, line);) {
         const auto f = split_tabs(line);
-        if (f[0] == "R" && f.size() == 11) {
+        if (f[0] == "R" && f.size() == 12) {
             Record r;
-            r.table_key = f[1];
-            r.ref = f[2];
-            r.command = f[3] == "1";
-            r.train = f[4] == "1";
-            r.audio_s = std::stod(f[5]);
-            r.cpu_s = std::stod(f[6]);
-            r.delay_ms = f[7] == "nan" || f[7] == "-nan" ? NAN : std::stod(f[7]);
-            r.decoded = f[8];
-            r.accepted = f[9];
+            r.voice = f[1];
+            r.table_key = f[2];
+            r.ref = f[3];
+            r.command = f[4] == "1";
+            r.train = f[5] == "1";
+            r.audio_s = std::stod(f[6]);
+            r.cpu_s = std::stod(f[7]);
+            r.delay_ms = f[8] == "nan" || f[8] == "-nan" ? NAN : std::stod(f[8]);
+            r.decoded = f[9];
+            r.accepted = f[10];
             out.push_back(std::move(r));
         } else if (f[0] == "U" && f.size() == 8 && !out.empty()) {
             Features x;
@@ -404,7 +432,7 @@ std::vector<Record> parse_records(std::istream& in)
             x.snr_db = std::stod(f[6]);
             out.back().utterances.emplace_back(x, f[7]);
         } else {
-            throw std::runtime_error("bench worker output: malformed line '" + line + "'");
+            throw std::runtime_error("bench records: malformed line '" + line + "'");
         }
     }
     return out;
@@ -428,6 +456,10 @@ std::vector<Record> run_task(const RecognizerConfig& rc, const Task& task, size_
         items.push_back({kNonCommands[k], false, k % 2 == 0, {}});
     }
     for (auto& it : items) {
+        if (g_word_by_word) {
+            testing::append_words(it.clean, split(it.ref), task.voice);
+            continue;
+        }
         const auto s = testing::synthesize(it.ref, task.voice);
         const auto [a, b] = testing::loud_span(s, 30.0);
         it.clean.assign(s.begin() + static_cast<std::ptrdiff_t>(a), s.begin() + static_cast<std::ptrdiff_t>(b));
@@ -437,10 +469,12 @@ std::vector<Record> run_task(const RecognizerConfig& rc, const Task& task, size_
     std::vector<uint32_t> s1(1);
     seed.generate(s1.begin(), s1.end());
     std::mt19937 rng(s1[0] ^ static_cast<uint32_t>(std::hash<std::string>{}(task.cond)) ^ 20261213u);
-    const std::string family = task.voice.rfind("espeak:", 0) == 0 ? "espeak" : "flite";
+    const std::string family =
+        std::string(task.voice.rfind("espeak:", 0) == 0 ? "espeak" : "flite") + (g_word_by_word ? "-words" : "");
     std::vector<Record> out;
     for (const auto& it : items) {
         Record r = run_item(rec, it, task.cond, rng, verbose);
+        r.voice = task.voice;
         r.table_key = family + "_" + task.cond;
         out.push_back(std::move(r));
     }
@@ -522,6 +556,8 @@ int main(int argc, char** argv)
     RecognizerConfig rc;
     cli.add_flag("--quick", quick, "one flite voice, 8 commands, 4 non-commands, clean and pink 20 dB (< 1 min)");
     cli.add_flag("--verbose", verbose, "one line per utterance");
+    cli.add_flag("--word-by-word", g_word_by_word,
+                 "synthesize each sentence one word at a time, 75 ms apart (tables flite-words_*, espeak-words_*)");
     cli.add_option("--jobs", jobs, "worker processes, one (voice, condition) at a time each (default 1)");
     cli.add_option("--grammar", grammar, "JSGF grammar");
     cli.add_option("--extra-dictionary", extra, "extra pronunciations");
@@ -544,6 +580,15 @@ int main(int argc, char** argv)
     cli.add_option("--conditions", conds_opt, "comma list of clean, pink20, pink10, white20, white10");
     cli.add_option("--commands", n_cmd_opt, "command sentences per voice");
     cli.add_option("--non-commands", n_non_opt, "non-command sentences per voice");
+    std::string save_records, load_records, fit_voices_opt, fit_features_opt;
+    cli.add_option("--save-records", save_records, "write every utterance's features to this file");
+    cli.add_option("--load-records", load_records,
+                   "decode nothing: take the utterances of a --save-records file (rejection flags apply)")
+        ->check(CLI::ExistingFile);
+    cli.add_option("--fit-voices", fit_voices_opt,
+                   "comma list: fit on every sentence of these voices, hold out the others (default: even/odd sentences)");
+    cli.add_option("--fit-features", fit_features_opt,
+                   "comma list of d, min_word, word_mean, filler, phones the fitted model may use (default: all)");
     CLI11_PARSE(cli, argc, argv);
     const auto list = [](const std::string& s) {
         std::vector<std::string> out;
@@ -580,9 +625,63 @@ int main(int argc, char** argv)
             tasks.push_back({voice, cond});
         }
     }
+    if (!fit_features_opt.empty()) {
+        g_fit_features = {true, false, false, false, false, false};
+        for (const auto& name : list(fit_features_opt)) {
+            const auto at = std::find_if(kFeatureNames.begin() + 1, kFeatureNames.end(),
+                                         [&](const char* n) { return name == n; });
+            if (at == kFeatureNames.end()) {
+                std::fprintf(stderr, "pbi-bench-speech: --fit-features: unknown feature '%s'\n", name.c_str());
+                return 2;
+            }
+            g_fit_features[static_cast<size_t>(at - kFeatureNames.begin())] = true;
+        }
+    }
     const auto wall0 = std::chrono::steady_clock::now();
-    const std::vector<Record> records = run_tasks(rc, tasks, n_cmd, n_non, verbose, std::max(1, jobs));
+    std::vector<Record> records;
+    if (load_records.empty()) {
+        records = run_tasks(rc, tasks, n_cmd, n_non, verbose, std::max(1, jobs));
+    } else {
+        std::ifstream in(load_records);
+        try {
+            records = parse_records(in);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "pbi-bench-speech: %s: %s\n", load_records.c_str(), e.what());
+            return 2;
+        }
+        tasks.clear();
+        // --voices and --conditions choose among the loaded records.
+        std::erase_if(records, [&](const Record& r) {
+            const std::string cond = r.table_key.substr(r.table_key.find('_') + 1);
+            return std::find(voices.begin(), voices.end(), r.voice) == voices.end() ||
+                   std::find(conds.begin(), conds.end(), cond) == conds.end();
+        });
+    }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (!save_records.empty()) {
+        std::ofstream out(save_records);
+        for (const auto& r : records) {
+            serialize(out, r);
+        }
+        if (!out) {
+            std::fprintf(stderr, "pbi-bench-speech: cannot write %s\n", save_records.c_str());
+            return 2;
+        }
+    }
+    // The configured model decides again from the features (the same decision as while
+    // decoding; for loaded records it is the model of this run's flags).
+    const auto fit_voices = list(fit_voices_opt);
+    for (auto& r : records) {
+        r.accepted.clear();
+        for (const auto& [f, text] : r.utterances) {
+            if (!text.empty() && confidence_of(rc, f) >= rc.confidence_threshold) {
+                r.accepted += (r.accepted.empty() ? "" : " ") + text;
+            }
+        }
+        if (!fit_voices.empty()) {
+            r.train = std::find(fit_voices.begin(), fit_voices.end(), r.voice) != fit_voices.end();
+        }
+    }
 
     std::map<std::string, Stats> table;  // "flite_clean", "espeak_pink20", ...
     for (const auto& r : records) {
@@ -598,11 +697,11 @@ int main(int argc, char** argv)
         }
         if (r.command) {
             ++s.commands;
-            s.sentences_right += r.accepted == r.ref;
+            s.sentences_right += same_sentence(r.accepted, r.ref);
             s.false_rejects += r.accepted.empty();
-            const auto ref = split(r.ref);
+            const auto ref = scored_words(r.ref);
             s.ref_words += ref.size();
-            s.word_errors += edit_distance(ref, split(r.decoded));
+            s.word_errors += edit_distance(ref, scored_words(r.decoded));
         } else {
             ++s.non_commands;
             s.false_accepts += !r.accepted.empty();
@@ -618,7 +717,7 @@ int main(int argc, char** argv)
         for (const auto& [f, text] : r.utterances) {
             if (r.train && !text.empty()) {
                 x.push_back(feature_vector(f));
-                y.push_back(r.command && text == r.ref ? 1 : 0);
+                y.push_back(r.command && same_sentence(text, r.ref) ? 1 : 0);
             }
         }
     }
@@ -647,7 +746,7 @@ int main(int argc, char** argv)
         auto& s = table[r.table_key];
         if (r.command) {
             s.fit_fr += accepted.empty();
-            s.fit_right += accepted == r.ref;
+            s.fit_right += same_sentence(accepted, r.ref);
         } else {
             s.fit_fa += !accepted.empty();
         }
@@ -655,8 +754,8 @@ int main(int argc, char** argv)
     std::printf("rejection model fitted on the training split (%zu utterances), in config form:\n", x.size());
     if (b[1] > 0) {
         std::printf("  confidence: {offset: %.4f, scale: %.4f, weight_min_word: %.4f, weight_word_mean: %.4f, "
-                    "weight_filler: %.4f, threshold: 0.5}\n",
-                    -b[0] / b[1], 1.0 / b[1], b[2], b[3], b[4]);
+                    "weight_filler: %.4f, weight_phones: %.4f, threshold: 0.5}\n",
+                    -b[0] / b[1], 1.0 / b[1], b[2], b[3], b[4], b[5]);
     } else {
         std::printf("  (the fitted weight of d is not positive: %.4f; no config form)\n", b[1]);
     }
@@ -678,7 +777,8 @@ int main(int argc, char** argv)
                 "(>= %d words), release %.1f dB\n",
                 tasks.size(), std::max(1, jobs), wall_s, g_vad.hangover_s, g_vad.early_hangover_s, g_vad.early_min_words,
                 g_vad.release_db);
-    std::printf("\nconfigured model on every sentence; held-out (odd sentences): configured and fitted model\n");
+    std::printf("\nconfigured model on every sentence; held-out (%s): configured and fitted model\n",
+                fit_voices.empty() ? "odd sentences" : ("voices other than " + fit_voices_opt).c_str());
     std::printf("%-16s %5s %6s %6s %6s %6s %6s %6s %7s | %4s %6s %6s | %6s %6s\n", "condition", "cmds", "sent%",
                 "word%", "FR%", "FA%", "RTF", "dly50", "dly90", "test", "FR%", "FA%", "fitFR%", "fitFA%");
     int all_tc = 0, all_tn = 0, all_fr = 0, all_fa = 0, all_ffr = 0, all_ffa = 0;

@@ -100,11 +100,14 @@ protected:
 
 TEST_F(SpeechProcess, SessionArrivesAsThreeCommandsWithWordTimesInsideTheTrueSpans)
 {
+    // In flite's awb voice: slt's "go" and "there" rendered one by one score 0.3-0.5 under
+    // the rejection model fitted on the bench's six voices (0.4-0.6 under the one before);
+    // the bench measures such renderings (--word-by-word), this test the events and times.
     std::vector<int16_t> audio;
     std::vector<std::vector<st::Span>> truth;
     st::append_silence(audio, 0.6);
     for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"go", "there"}, {"complete"}}) {
-        truth.push_back(st::append_words(audio, words, "slt"));
+        truth.push_back(st::append_words(audio, words, "awb"));
         st::append_silence(audio, 1.2);
     }
     const std::string raw = (dir_ / "session.raw").string();
@@ -292,7 +295,7 @@ TEST_F(SpeechProcess, PulseAudioMicrophoneHearsCommandsPlayedIntoIt)
         GTEST_SKIP() << "the test's PulseAudio server did not start (no " << socket << " after 10 s)";
     }
     // Two commands in one file, 16 kHz mono raw, with their true spans. The live tests play
-    // "turn left", not "go there": those two words rendered one by one score 0.4-0.6,
+    // "turn left", not "go there": slt's two words rendered one by one score 0.3-0.6,
     // depending on where the 20 ms blocks fall (from a file too), so a live test of them
     // failed at random; "turn left" scores above 0.95 at every offset tried.
     std::vector<int16_t> audio;

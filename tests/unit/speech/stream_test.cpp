@@ -99,12 +99,17 @@ struct Session {
     std::vector<std::vector<testing::Span>> utterances;
 };
 
+// flite's awb: slt's "go" and "there" rendered one by one score 0.3-0.5 under the rejection
+// model fitted on the bench's six voices, at the threshold; these tests are about times and
+// endpoints, the bench measures such renderings (--word-by-word).
+const std::string kVoice = "awb";
+
 Session make_session()
 {
     Session s;
     testing::append_silence(s.audio, 0.5);
     for (const auto& words : std::vector<std::vector<std::string>>{{"program", "one"}, {"go", "there"}, {"complete"}}) {
-        s.utterances.push_back(testing::append_words(s.audio, words));
+        s.utterances.push_back(testing::append_words(s.audio, words, kVoice));
         testing::append_silence(s.audio, 1.0);
     }
     return s;
@@ -278,9 +283,9 @@ TEST_F(StreamTest, AFinalCommandEndsAfterTheEarlyHangoverAnOpenOneDoesNot)
 {
     std::vector<int16_t> a;
     testing::append_silence(a, 0.5);
-    const auto go = testing::append_words(a, {"go"});
+    const auto go = testing::append_words(a, {"go"}, kVoice);
     testing::append_silence(a, 0.15);
-    const auto there = testing::append_words(a, {"there"});
+    const auto there = testing::append_words(a, {"there"}, kVoice);
     testing::append_silence(a, 1.0);
     const size_t speech_end = there.back().end;
     // The sample count at which the final utterance came out of push().

@@ -66,16 +66,18 @@ struct RecognizerConfig {
     // The JSGF grammar file and the public rule decoded (without <> or grammar prefix).
     std::string grammar;
     std::string top_rule = "command";
-    // Confidence: logistic of the per-frame grammar-vs-phone-loop log score difference.
-    // Fitted by pbi-bench-speech (voices slt, kal16, espeak en-us; clean, pink and white
-    // 20 dB; even-numbered sentences): logit = 2.956 + 1.461 d + 1.255 min_word - 0.168 word_mean.
-    double confidence_offset = -2.0233;  // nat/frame at which confidence is 0.5 (other terms 0)
-    double confidence_scale = 0.6845;    // nat/frame, slope of the logistic in d
+    // Confidence: the logistic at the top of this file. Fitted by pbi-bench-speech on every
+    // sentence of its six voices, clean, pink and white 20 dB (1,088 utterances; evaluated
+    // by fitting on three voices and testing on the other three, tests/bench/speech/README.md):
+    // logit = 1.927 + 1.101 d + 0.560 min_word + 0.355 word_mean - 5.367 filler_excess
+    //         - 0.667 (phone_ratio - 1).
+    double confidence_offset = -1.7500;  // nat/frame at which confidence is 0.5 (other terms 0)
+    double confidence_scale = 0.9082;    // nat/frame, slope of the logistic in d
     double confidence_threshold = 0.5;   // accept at or above, 0..1
-    double weight_min_word = 1.255;      // per nat/frame of min_word
-    double weight_word_mean = -0.168;    // per nat/frame of word_mean
-    double weight_filler = 0;            // per unit of filler_excess (measured, no gain: 0)
-    double weight_phones = 0;            // per unit of phone_ratio - 1 (measured, no gain: 0)
+    double weight_min_word = 0.5602;     // per nat/frame of min_word
+    double weight_word_mean = 0.3551;    // per nat/frame of word_mean
+    double weight_filler = -5.3671;      // per unit of filler_excess
+    double weight_phones = -0.6674;      // per unit of phone_ratio - 1
     // Per-word confidence: logistic of the word score.
     double word_offset = -3.5;          // nat/frame at which a word's confidence is 0.5
     double word_scale = 0.5;            // nat/frame
@@ -105,6 +107,10 @@ struct Features {
     double phone_ratio = 1;
     double snr_db = 0;           // 90th - 10th percentile of frame energy, dB (not in the model)
 };
+
+// The utterance confidence of a feature set under a config (the logistic at the top of
+// this file); what Recognizer::confidence_of(Features) gives, without a decoder.
+double confidence_of(const RecognizerConfig& config, const Features& f);
 
 struct Decoded {
     std::vector<WordSpan> words;   // grammar words only (no silence or fillers)
