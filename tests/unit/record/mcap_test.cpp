@@ -145,6 +145,17 @@ TEST(Mcap, MessageIndexOffsetsPointAtTheirMessages)
     }
 }
 
+// The messages of a chunk, counted from its message indexes in the file's bytes (each
+// entry 16 bytes; the index's length field 11 bytes into its record).
+uint64_t messages_in(const ChunkIndex& chunk, const std::vector<unsigned char>& file)
+{
+    uint64_t n = 0;
+    for (const auto& [channel, offset] : chunk.message_index_offsets) {
+        n += le<uint32_t>(file, offset + 11) / 16;
+    }
+    return n;
+}
+
 class RoundTrip : public ::testing::TestWithParam<Compression> {};
 
 TEST_P(RoundTrip, EveryMessageBackInOrder)
@@ -227,11 +238,7 @@ TEST_P(RoundTrip, ACompressedChunkClaimingAGigabyteIsSkippedWithoutAllocatingIt)
                               std::string(to_string(GetParam())) + ": "),
               std::string::npos)
         << st.message;
-    uint64_t in_chunk1 = 0;
-    for (const auto& [ch, off] : chunks[1].message_index_offsets) {
-        in_chunk1 += le<uint32_t>(b, off + 11) / 16;
-    }
-    EXPECT_EQ(all.size(), 200U - in_chunk1);
+    EXPECT_EQ(all.size(), 200U - messages_in(chunks[1], b));
 }
 
 TEST(Mcap, KilledWriterLeavesEveryFinishedChunk)
@@ -265,9 +272,7 @@ TEST(Mcap, TruncatedFileReadsUpToTheLastWholeChunk)
     // Messages in chunks 0..2, counted from the intact file's indexes.
     uint64_t expected = 0;
     for (std::size_t i = 0; i < 3; ++i) {
-        for (const auto& [ch, off] : chunks[i].message_index_offsets) {
-            expected += le<uint32_t>(slurp(path), off + 11) / 16;
-        }
+        expected += messages_in(chunks[i], b);
     }
     auto r = Reader::open(path, st);
     ASSERT_TRUE(st) << st.message;
@@ -307,11 +312,7 @@ TEST(Mcap, CorruptChunkIsSkippedAndNamed)
     EXPECT_NE(st.message.find("offset " + std::to_string(chunks[1].chunk_start_offset) + ": chunk: CRC mismatch"),
               std::string::npos)
         << st.message;
-    uint64_t in_chunk1 = 0;
-    for (const auto& [ch, off] : chunks[1].message_index_offsets) {
-        in_chunk1 += le<uint32_t>(b, off + 11) / 16;
-    }
-    EXPECT_EQ(all.size(), 200U - in_chunk1);
+    EXPECT_EQ(all.size(), 200U - messages_in(chunks[1], b));
 }
 
 TEST(Mcap, CorruptSummaryFallsBackToTheDataSection)
