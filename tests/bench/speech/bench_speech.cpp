@@ -6,11 +6,11 @@
 // plus the real recording goforward.raw. Each utterance is streamed in 20 ms chunks
 // between 0.5 s and 1.0 s of (noisy) silence.
 //
-// Per condition: sentence accuracy (accepted text == reference), word accuracy of the
-// decoded words (1 - (S+D+I)/N, Levenshtein), false-reject rate of commands, false-accept
-// rate of non-commands, real-time factor (decode CPU / audio), and delay from the true end
-// of speech to the event (audio time until the VAD closes plus the compute of that push),
-// median and p90.
+// Per condition: sentence accuracy (accepted text == reference, "goto" read as "go to"),
+// word accuracy of the decoded words (1 - (S+D+I)/N, Levenshtein), false-reject rate of
+// commands, false-accept rate of non-commands, real-time factor (decode CPU / audio), and
+// delay from the true end of speech to the event (audio time until the VAD closes plus the
+// compute of that push), median and p90.
 //
 // Each (voice, condition) is a task with a Recognizer of its own (live CMN starts afresh,
 // as with a new microphone) and its own noise seed; --jobs N runs the tasks in N worker
@@ -19,10 +19,12 @@
 //
 // Rejection: every utterance's confidence features (Recognizer Features) are kept. A
 // logistic regression on them (class-balanced, Newton's method) is fitted on the training
-// split: the even-numbered command and non-command sentences, every voice and condition.
-// FA/FR are reported on the held-out odd-numbered sentences, for the configured model
-// (RecognizerConfig defaults, or --config-free flags) and for the model fitted here; the
-// fitted coefficients are printed in config form (confidence.offset/scale/weight_*).
+// split: the even-numbered command and non-command sentences, every voice and condition,
+// or (--fit-voices) every sentence of some voices. FA/FR are reported on the rest, for the
+// configured model (RecognizerConfig defaults, or the --confidence-*/--weight-* flags) and
+// for the model fitted here; the fitted coefficients are printed in config form
+// (confidence.offset/scale/weight_*). --save-records keeps every utterance's features,
+// --load-records refits and re-scores them without decoding.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -384,9 +386,9 @@ Record run_item(Recognizer& rec, const Item& item, const std::string& cond, std:
 void serialize(std::ostream& out, const Record& r)
 {
     out.precision(17);
-    out << "R\t" << r.voice << '\t' << r.table_key << '\t' << r.ref << '\t' << r.command << '\t' << r.train << '\t' << r.audio_s << '\t'
-        << r.cpu_s << '\t' << r.delay_ms << '\t' << r.decoded << '\t' << r.accepted << '\t' << r.utterances.size()
-        << '\n';
+    out << "R\t" << r.voice << '\t' << r.table_key << '\t' << r.ref << '\t' << r.command << '\t' << r.train << '\t'
+        << r.audio_s << '\t' << r.cpu_s << '\t' << r.delay_ms << '\t' << r.decoded << '\t' << r.accepted << '\t'
+        << r.utterances.size() << '\n';
     for (const auto& [f, text] : r.utterances) {
         out << "U\t" << f.score_per_frame << '\t' << f.min_word << '\t' << f.word_mean << '\t' << f.filler_excess << '\t'
             << f.phone_ratio << '\t' << f.snr_db << '\t' << text << '\n';
