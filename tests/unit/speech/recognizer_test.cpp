@@ -216,7 +216,12 @@ TEST_F(RecognizerTest, A44kHzFileDecodesLikeIts16kHzOriginal)
         EXPECT_NEAR(resampled.words[i].start_sample, original.words[i].start_sample, 1200 + 2 * kSamplesPerFrame);
         EXPECT_NEAR(resampled.words[i].end_sample, original.words[i].end_sample, 1200 + 2 * kSamplesPerFrame);
     }
-    EXPECT_NEAR(resampled.confidence, original.confidence, 0.1);
+    // Compared as log odds: each of the three 75 ms gaps may be taken as filler or as part
+    // of a word (filler_excess 0.16 against 0.04 once), which under the fitted weight moves
+    // the log odds by up to about 0.6, and d moves with it.
+    const auto logit = [](double p) { return std::log(p / (1 - p)); };
+    EXPECT_NEAR(logit(resampled.confidence), logit(original.confidence), 1.0)
+        << resampled.confidence << " against " << original.confidence;
 }
 
 TEST_F(RecognizerTest, SilenceGivesNoAcceptedWords)
