@@ -172,11 +172,14 @@ TEST_F(RobotGate, NonFiniteAndAbsurdSamplesAreRefusedCountedAndTheRobotCarriesOn
     ASSERT_TRUE(line) << "no obstacle refusal logged";
     EXPECT_NE(line->find("x_max = 1e+300 beyond"), std::string::npos) << *line;
 
-    // Nothing ran, nothing moved.
+    // Nothing ran, nothing moved. The refusals can all come back before this reader has
+    // its first RobotState (DDS matches it apart from the command and status readers; a
+    // clean-clone run on Cyclone got here in 0.26 s without one), so it waits for one.
     {
-        std::lock_guard lock(m_);
+        std::unique_lock lock(m_);
+        cv_.wait_for(lock, 20s, [&] { return state_.has_value(); });
         for (const auto& x : status_log_) EXPECT_NE(x.state(), msg::PRIMITIVE_RUNNING) << x.command_id();
-        ASSERT_TRUE(state_);
+        ASSERT_TRUE(state_) << "no RobotState within 20 s";
         EXPECT_LT(std::hypot(state_->pose().x(), state_->pose().y()), 0.01);
     }
 
