@@ -7,15 +7,10 @@ model: /usr/share/pocketsphinx/model/en-us/en-us
 dictionary: /usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict
 phone_lm: /usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin
 phone_beam: 1.0e-20
-# The utterance confidence of deploy/speech.yaml (its features measure how well the grammar
-# explains the audio against a free phone loop, whatever the grammar; fitted there).
+# The utterance confidence is pbi-speech's default model, the one deploy/speech.yaml spells
+# out (its features measure how well the grammar explains the audio against a free phone
+# loop, whatever the grammar).
 confidence:
-  offset: -1.7500
-  scale: 0.9082
-  weight_min_word: 0.5602
-  weight_word_mean: 0.3551
-  weight_filler: -5.3671
-  weight_phones: -0.6674
   threshold: 0.5
 vad:
   threshold_db: 12         # above the noise floor
