@@ -7,11 +7,9 @@ model: /usr/share/pocketsphinx/model/en-us/en-us
 dictionary: /usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict
 phone_lm: /usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin
 phone_beam: 1.0e-20
-# The utterance confidence is pbi-speech's default model, the one deploy/speech.yaml spells
-# out (its features measure how well the grammar explains the audio against a free phone
-# loop, whatever the grammar).
-confidence:
-  threshold: 0.5
+# The utterance confidence (and its threshold) is pbi-speech's default model, the one
+# deploy/speech.yaml spells out (its features measure how well the grammar explains the
+# audio against a free phone loop, whatever the grammar).
 vad:
   threshold_db: 12         # above the noise floor
   min_speech_db: 30

@@ -7,6 +7,7 @@ model: /usr/share/pocketsphinx/model/en-us/en-us
 dictionary: /usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict
 phone_lm: /usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin
 phone_beam: 1.0e-20
+topn: 8                    # Gaussians scored per mixture, both decoders (PocketSphinx's 4 loses words in noise)
 # Utterance confidence = logistic(z), accepted at >= threshold, with
 #   z = (d - offset) / scale + weight_min_word * min_word + weight_word_mean * word_mean
 #       + weight_filler * filler_excess + weight_phones * (phone_ratio - 1)
@@ -16,13 +17,13 @@ phone_beam: 1.0e-20
 # phone_ratio: phones of the grammar words / speech phones of the phone loop. Fitted by
 # pbi-bench-speech (common/speech/include/speech/recognizer.hpp, tests/bench/speech/README.md).
 confidence:
-  offset: -1.7500
-  scale: 0.9082
-  weight_min_word: 0.5602
-  weight_word_mean: 0.3551
-  weight_filler: -5.3671
-  weight_phones: -0.6674
-  threshold: 0.5
+  offset: -1.6946
+  scale: 0.8086
+  weight_min_word: 0.6308
+  weight_word_mean: 0.3283
+  weight_filler: -5.5972
+  weight_phones: -0.9099
+  threshold: 0.42
   # Per-word confidence (SpeechEvent words): logistic((word score - word_offset) / word_scale)
   word_offset: -3.5
   word_scale: 0.5

@@ -338,6 +338,7 @@ int main(int argc, char** argv)
         file.read("dictionary", r.dictionary);
         file.read("phone_lm", r.phone_lm);
         file.read("phone_beam", r.phone_beam, {.min = 1e-80, .max = 1});
+        file.read("topn", r.topn, {.min = 1, .max = 64});
         file.read("confidence.offset", r.confidence_offset, {.min = -100, .max = 100});
         file.read("confidence.scale", r.confidence_scale, {.min = 1e-6, .max = 100});
         file.read("confidence.threshold", r.confidence_threshold, {.min = 0, .max = 1});

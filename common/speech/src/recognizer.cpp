@@ -252,6 +252,9 @@ namespace {
 DecoderPtr make_decoder(const RecognizerConfig& c, bool phone_loop, LogCapture& log)
 {
     std::vector<std::string> args = {"-hmm", c.model, "-dict", c.dictionary, "-remove_silence", "no"};
+    if (c.topn != 0) {
+        args.insert(args.end(), {"-topn", std::to_string(c.topn)});
+    }
     if (phone_loop) {
         char beam[32];
         std::snprintf(beam, sizeof beam, "%g", c.phone_beam);

@@ -571,6 +571,7 @@ int main(int argc, char** argv)
     cli.add_option("--weight-phones", rc.weight_phones, "logit per unit of phone ratio - 1");
     cli.add_option("--threshold", rc.confidence_threshold, "confidence at or above which an utterance is accepted");
     cli.add_option("--phone-beam", rc.phone_beam, "beam of the phone loop");
+    cli.add_option("--topn", rc.topn, "Gaussians scored per mixture, both decoders (0: PocketSphinx's 4)");
     cli.add_option("--grammar-lw", rc.grammar_lw, "language weight of the grammar decoder (0: PocketSphinx's 6.5)");
     cli.add_option("--release-db", g_vad.release_db, "VAD: dB above the noise floor that keep speech going");
     cli.add_option("--hangover", g_vad.hangover_s, "VAD: quiet time that ends an utterance, s");

@@ -67,20 +67,27 @@ struct RecognizerConfig {
     std::string grammar;
     std::string top_rule = "command";
     // Confidence: the logistic at the top of this file. Fitted by pbi-bench-speech on every
-    // sentence of its six voices, clean, pink and white 20 dB (1,088 utterances; evaluated
-    // by fitting on three voices and testing on the other three, tests/bench/speech/README.md):
-    // logit = 1.927 + 1.101 d + 0.560 min_word + 0.355 word_mean - 5.367 filler_excess
-    //         - 0.667 (phone_ratio - 1).
-    double confidence_offset = -1.7500;  // nat/frame at which confidence is 0.5 (other terms 0)
-    double confidence_scale = 0.9082;    // nat/frame, slope of the logistic in d
-    double confidence_threshold = 0.5;   // accept at or above, 0..1
-    double weight_min_word = 0.5602;     // per nat/frame of min_word
-    double weight_word_mean = 0.3551;    // per nat/frame of word_mean
-    double weight_filler = -5.3671;      // per unit of filler_excess
-    double weight_phones = -0.6674;      // per unit of phone_ratio - 1
+    // sentence of its six voices, clean, pink and white 20 dB, decoded with topn 8 (1,090
+    // utterances; evaluated by fitting on three voices and testing on the other three,
+    // tests/bench/speech/README.md):
+    // logit = 2.096 + 1.237 d + 0.631 min_word + 0.328 word_mean - 5.597 filler_excess
+    //         - 0.910 (phone_ratio - 1).
+    // The threshold is below 0.5 (the class-balanced fit's even odds): at 0.42 flite's
+    // commands are rejected less in pink noise, and non-commands still accepted <= 10 %.
+    double confidence_offset = -1.6946;  // nat/frame at which confidence is 0.5 (other terms 0)
+    double confidence_scale = 0.8086;    // nat/frame, slope of the logistic in d
+    double confidence_threshold = 0.42;  // accept at or above, 0..1
+    double weight_min_word = 0.6308;     // per nat/frame of min_word
+    double weight_word_mean = 0.3283;    // per nat/frame of word_mean
+    double weight_filler = -5.5972;      // per unit of filler_excess
+    double weight_phones = -0.9099;      // per unit of phone_ratio - 1
     // Per-word confidence: logistic of the word score.
     double word_offset = -3.5;          // nat/frame at which a word's confidence is 0.5
     double word_scale = 0.5;            // nat/frame
+    // Gaussians scored per mixture (-topn; 0: PocketSphinx's 4), in both decoders so that d
+    // compares like with like. 4 loses words in noise: on flite rms and awb in pink noise at
+    // 20 dB, 8 decodes 94 % of the commands right against 91 % (tests/bench/speech/README.md).
+    int topn = 8;
     // PocketSphinx beams and weights (its defaults when 0).
     double grammar_lw = 0;              // language weight of grammar transitions
     double phone_insertion_penalty = 0;  // -pip of the phone loop
