@@ -606,7 +606,8 @@ int main(int argc, char** argv)
     rc.grammar = grammar;
     rc.extra_dictionary = extra;
 
-    std::vector<std::string> voices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en"};
+    // espeak:en-us+f3 (a female variant) came after the model was fitted on the other six.
+    std::vector<std::string> voices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en-us+f3", "espeak:en"};
     std::vector<std::string> conds = {"clean", "pink20", "pink10", "white20", "white10"};
     size_t n_cmd = kCommands.size(), n_non = kNonCommands.size();
     if (quick) {
