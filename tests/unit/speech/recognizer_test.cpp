@@ -292,6 +292,22 @@ TEST_F(RecognizerTest, ConfidenceIsTheConfiguredLogistic)
     EXPECT_NEAR(rec_->confidence_of(c.confidence_offset - c.confidence_scale), 1 - 0.7310585786, 1e-9);
 }
 
+// topn reaches both decoders: scoring 4 Gaussians per mixture instead of 8 changes the
+// grammar path's score and the phone loop's (d compares them, so both must use the same).
+TEST(RecognizerConfigTest, TopnChangesTheScoresOfBothDecoders)
+{
+    const auto audio = read_audio_file(kGoForward, AudioFormat::kRaw);
+    RecognizerConfig c = deploy_config();
+    c.topn = 8;
+    const auto eight = Recognizer(c).decode(audio);
+    c.topn = 4;
+    const auto four = Recognizer(c).decode(audio);
+    EXPECT_EQ(eight.text, "go forward");
+    EXPECT_EQ(four.text, "go forward");
+    EXPECT_NE(eight.grammar_score, four.grammar_score);
+    EXPECT_NE(eight.phone_score, four.phone_score);
+}
+
 TEST(RecognizerConfidenceTest, FullModelIsTheLogisticOfTheWeightedFeatures)
 {
     // By hand: z = (0.5 - 0) / 1 + 1 * -1 + 2 * 0.25 + 3 * 0.1 + 4 * (1.5 - 1) = 2.3;
