@@ -64,7 +64,7 @@ protected:
         ns_ = "/pbi_test_" + std::to_string(::getpid()) + "_" + std::to_string(++counter_);
         dir_ = fs::temp_directory_path() / ("pbi-ros2-test-" + std::to_string(::getpid()) + "-" + name);
         fs::create_directories(dir_);
-        std::ofstream(dir_ / "robot.yaml") << "robot_id: other\nkind: ros2\nlog_level: warn\ndeadman_timeout: 1.0\n"
+        std::ofstream(dir_ / "robot.yaml") << "robot_id: other\nkind: ros2\nlog_level: info\ndeadman_timeout: 1.0\n"
                                               "ros2:\n  domain_id: " << ros_domain() << "\n  namespace: " << ns_ << "\n  odom_timeout: 1.0\n";
         const std::string part = unique_partition();
         env_ = {part};
@@ -115,7 +115,9 @@ protected:
                                                  }));
         auto caps = participant_->subscriber(bus::topics::kRobotCapabilities);
         auto c = caps.wait_for_sample(60s);  // generous: a loaded 2-core CI machine once took > 20 s
-        ASSERT_TRUE(c) << "no RobotCapabilities from pbi-robot";
+        // (pbi-robot logs at info here: its "active" line shows whether it got that far.)
+        ASSERT_TRUE(c) << "no RobotCapabilities from pbi-robot, which "
+                       << (robot_->wait(std::chrono::milliseconds(0)) ? "has exited" : "is still running");
         caps_ = *c;
         ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
         ASSERT_TRUE(statuses_->wait_for_matched(1, 20s));
