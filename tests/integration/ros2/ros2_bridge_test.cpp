@@ -117,7 +117,7 @@ protected:
         auto c = caps.wait_for_sample(60s);  // generous: a loaded 2-core CI machine once took > 20 s
         // (pbi-robot logs at info here: its "active" line shows whether it got that far.)
         ASSERT_TRUE(c) << "no RobotCapabilities from pbi-robot, which "
-                       << (robot_->wait(std::chrono::milliseconds(0)) ? "has exited" : "is still running");
+                       << (robot_->wait(0ms) ? "has exited" : "is still running");
         caps_ = *c;
         ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
         ASSERT_TRUE(statuses_->wait_for_matched(1, 20s));
