@@ -59,3 +59,18 @@ add_library(pbi::ros2_idl ALIAS pbi_ros2_idl)
 target_include_directories(pbi_ros2_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen PRIVATE ${ros2_gen_dir})
 target_link_libraries(pbi_ros2_idl PUBLIC fastcdr)
 set_target_properties(pbi_ros2_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# pbi::bus_idl: the bus's own readiness topic (bus.idl), used only inside common/bus.
+set(bus_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen/bus_idl)
+add_custom_command(
+  OUTPUT ${bus_gen_dir}/bus.h ${bus_gen_dir}/bus.cxx
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${bus_gen_dir}
+  COMMAND ${FASTDDSGEN} -replace -d ${bus_gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/bus.idl > ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen-bus.log
+  COMMAND ${CMAKE_COMMAND} -E remove ${bus_gen_dir}/busPubSubTypes.h ${bus_gen_dir}/busPubSubTypes.cxx
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bus.idl
+  COMMENT "fastddsgen: the bus's readiness type from bus.idl")
+add_library(pbi_bus_idl STATIC ${bus_gen_dir}/bus.h ${bus_gen_dir}/bus.cxx)
+add_library(pbi::bus_idl ALIAS pbi_bus_idl)
+target_include_directories(pbi_bus_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen PRIVATE ${bus_gen_dir})
+target_link_libraries(pbi_bus_idl PUBLIC fastcdr)
+set_target_properties(pbi_bus_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)

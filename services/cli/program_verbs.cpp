@@ -162,7 +162,6 @@ int change_verb(const bus::BusConfig& config, const Options& o, msg::ProgramActi
                   << " (is it running?)\n";
         return 1;
     }
-    std::this_thread::sleep_for(bus::kReaderSideSettle);  // pbi-interpret's reader matches ours too
     c.stamp(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
     c.action(action);
     msg::Program target;

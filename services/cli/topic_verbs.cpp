@@ -152,8 +152,6 @@ int pub(const bus::BusConfig& config, const TopicEntry& topic, const std::string
     if (!writer->wait_for_matched(static_cast<std::size_t>(subscribers), seconds(wait_s))) {
         std::fprintf(stderr, "pbi topic pub: %s: fewer than %ld subscriber(s) within %.1f s; publishing anyway\n",
                      topic.name.c_str(), subscribers, wait_s);
-    } else if (subscribers > 0) {
-        std::this_thread::sleep_for(bus::kReaderSideSettle);
     }
     const auto period = seconds(rate_hz > 0 ? 1.0 / rate_hz : 0.0);
     auto next = bus::Clock::now();

@@ -19,6 +19,7 @@
 
 #include "backend.hpp"
 #include "discovery_graph.hpp"
+#include "match_board.hpp"
 
 namespace pbi::bus::detail {
 
@@ -399,9 +400,13 @@ public:
 
     ~Core()
     {
+        board_.reset();  // its reader and writer go before the participant
         // Deleting the participant deletes every entity it contains.
         dds_delete(participant_);
     }
+
+    // Readiness on both sides of a match (match_board.hpp), started on first use.
+    MatchBoard& board();
 
     // The topic entity and the sertype Cyclone registered for it (samples written on the
     // topic must carry exactly that sertype).
@@ -481,6 +486,8 @@ private:
     dds_entity_t subscriptions_reader_ = 0;
     std::mutex mutex_;
     std::map<std::string, TopicEntry> topics_;  // guarded by mutex_
+    std::mutex board_mutex_;
+    std::unique_ptr<MatchBoard> board_;  // guarded by board_mutex_ until made
     DiscoveryGraph graph_;                      // participants by GUID
 };
 
@@ -503,6 +510,44 @@ dds_qos_t* make_qos(Intent intent)
     return qos;
 }
 
+std::string guid_of(dds_entity_t entity)
+{
+    dds_guid_t g;
+    if (dds_get_guid(entity, &g) != DDS_RETCODE_OK) {
+        return {};
+    }
+    return guid_hex(g.v);
+}
+
+// The GUIDs of the endpoints matched with `entity` (a writer's readers or a reader's
+// writers), from Cyclone's matched-endpoint data. Not for a listener: it locks the entity.
+std::vector<std::string> matched_guids(dds_entity_t entity, bool writer)
+{
+    std::vector<dds_instance_handle_t> handles(16);
+    for (;;) {
+        const dds_return_t n = writer ? dds_get_matched_subscriptions(entity, handles.data(), handles.size())
+                                      : dds_get_matched_publications(entity, handles.data(), handles.size());
+        if (n < 0) {
+            return {};
+        }
+        if (static_cast<std::size_t>(n) <= handles.size()) {
+            handles.resize(static_cast<std::size_t>(n));
+            break;
+        }
+        handles.resize(static_cast<std::size_t>(n));
+    }
+    std::vector<std::string> guids;
+    for (const dds_instance_handle_t h : handles) {
+        dds_builtintopic_endpoint_t* ep = writer ? dds_get_matched_subscription_data(entity, h)
+                                                 : dds_get_matched_publication_data(entity, h);
+        if (ep != nullptr) {
+            guids.push_back(guid_hex(ep->key.v));
+            dds_builtintopic_free_endpoint(ep);
+        }
+    }
+    return guids;
+}
+
 SampleInfo to_info(const dds_sample_info_t& si)
 {
     char writer[32];
@@ -512,15 +557,21 @@ SampleInfo to_info(const dds_sample_info_t& si)
 
 class CycloneWriter final : public Writer {
 public:
-    CycloneWriter(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops)
-        : core_(std::move(core)), ops_(ops), topic_(topic)
+    // `board`: whether wait_for_matched waits for the readers to announce this writer.
+    CycloneWriter(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops, bool board)
+        : core_(std::move(core)), ops_(ops), topic_(topic),
+          local_(board ? core_->board().add([this] { return matched_guids(writer_, true); }) : nullptr)
     {
         const auto [t, sertype] = core_->topic(topic, ops);
         sertype_ = sertype;
         dds_qos_t* qos = make_qos(intent);
         dds_listener_t* l = dds_create_listener(this);
         dds_lset_publication_matched(l, [](dds_entity_t, const dds_publication_matched_status_t st, void* self) {
-            static_cast<CycloneWriter*>(self)->matched_.set(st.current_count);
+            auto* w = static_cast<CycloneWriter*>(self);
+            w->matched_.set(st.current_count);
+            if (w->local_) {
+                w->core_->board().changed(w->local_);
+            }
         });
         writer_ = dds_create_writer(core_->publisher(), t, qos, l);
         dds_delete_listener(l);
@@ -528,9 +579,15 @@ public:
         if (writer_ < 0) {
             throw ConfigError(std::string("Cyclone DDS refused a writer on '") + topic + "': " + dds_strretcode(writer_));
         }
+        if (local_) {
+            core_->board().set_guid(local_, guid_of(writer_));
+        }
     }
     ~CycloneWriter() override
     {
+        if (local_) {
+            core_->board().remove(local_);
+        }
         dds_set_listener(writer_, nullptr);
         dds_delete(writer_);
     }
@@ -559,7 +616,10 @@ public:
     }
 
     std::size_t matched() const override { return matched_.get(); }
-    bool wait_for_matched(std::size_t count, Timeout timeout) const override { return matched_.wait_for(count, timeout); }
+    bool wait_for_matched(std::size_t count, Timeout timeout) const override
+    {
+        return local_ ? core_->board().wait_confirmed(local_, count, timeout) : matched_.wait_for(count, timeout);
+    }
     bool wait_for_acknowledgments(Timeout timeout) override { return dds_wait_for_acks(writer_, to_dds(timeout)) == DDS_RETCODE_OK; }
 
 private:
@@ -569,13 +629,16 @@ private:
     const ddsi_sertype* sertype_ = nullptr;
     dds_entity_t writer_ = 0;
     MatchCounter matched_;
+    const std::shared_ptr<MatchBoard::Local> local_;
 };
 
 class CycloneReader final : public Reader {
 public:
+    // `board`: whether wait_for_matched waits for the writers to announce this reader.
     CycloneReader(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops,
-                  SampleHandler handler)
-        : core_(std::move(core)), ops_(ops), topic_(topic), handler_(std::move(handler)), scratch_(ops.create())
+                  SampleHandler handler, bool board)
+        : core_(std::move(core)), ops_(ops), topic_(topic), handler_(std::move(handler)), scratch_(ops.create()),
+          local_(board ? core_->board().add([this] { return matched_guids(reader_, false); }) : nullptr)
     {
         const dds_entity_t t = core_->topic(topic, ops).first;
         dds_qos_t* qos = make_qos(intent);
@@ -584,7 +647,11 @@ public:
         }
         dds_listener_t* l = dds_create_listener(this);
         dds_lset_subscription_matched(l, [](dds_entity_t, const dds_subscription_matched_status_t st, void* self) {
-            static_cast<CycloneReader*>(self)->matched_.set(st.current_count);
+            auto* r = static_cast<CycloneReader*>(self);
+            r->matched_.set(st.current_count);
+            if (r->local_) {
+                r->core_->board().changed(r->local_);
+            }
         });
         dds_lset_data_available(l, [](dds_entity_t r, void* self) { static_cast<CycloneReader*>(self)->on_data(r); });
         reader_ = dds_create_reader(core_->subscriber(), t, qos, l);
@@ -594,9 +661,15 @@ public:
             ops_.destroy(scratch_);
             throw ConfigError(std::string("Cyclone DDS refused a reader on '") + topic + "': " + dds_strretcode(reader_));
         }
+        if (local_) {
+            core_->board().set_guid(local_, guid_of(reader_));
+        }
     }
     ~CycloneReader() override
     {
+        if (local_) {
+            core_->board().remove(local_);
+        }
         // Removing the listener waits for a callback in flight to return.
         dds_set_listener(reader_, nullptr);
         dds_delete(reader_);
@@ -613,7 +686,10 @@ public:
     }
 
     std::size_t matched() const override { return matched_.get(); }
-    bool wait_for_matched(std::size_t count, Timeout timeout) const override { return matched_.wait_for(count, timeout); }
+    bool wait_for_matched(std::size_t count, Timeout timeout) const override
+    {
+        return local_ ? core_->board().wait_confirmed(local_, count, timeout) : matched_.wait_for(count, timeout);
+    }
 
 private:
     bool take_from(dds_entity_t reader, void* sample, SampleInfo& info)
@@ -659,6 +735,7 @@ private:
     void* const scratch_;  // the sample push mode hands to the handler
     dds_entity_t reader_ = 0;
     MatchCounter matched_;
+    const std::shared_ptr<MatchBoard::Local> local_;
     std::mutex data_mutex_;
     std::condition_variable data_arrived_;
     uint64_t arrivals_ = 0;  // guarded by data_mutex_
@@ -666,18 +743,35 @@ private:
 
 }  // namespace
 
+MatchBoard& Core::board()
+{
+    std::lock_guard lock(board_mutex_);
+    if (!board_) {
+        // The board's own endpoints must not keep this core alive: it owns them.
+        const std::shared_ptr<Core> self(std::shared_ptr<Core>(), this);
+        auto board = std::make_unique<MatchBoard>();
+        auto announcements =
+            std::make_unique<CycloneWriter>(self, kMatchesTopic, Intent::kState, endpoint_matches_ops(), false);
+        auto remote = std::make_unique<CycloneReader>(self, kMatchesTopic, Intent::kState, endpoint_matches_ops(),
+                                                      board->handler(), false);
+        board->start(std::move(announcements), std::move(remote));
+        board_ = std::move(board);
+    }
+    return *board_;
+}
+
 std::shared_ptr<Core> make_core(const BusConfig& config) { return std::make_shared<Core>(config); }
 
 std::unique_ptr<Writer> make_writer(const std::shared_ptr<Core>& core, const char* topic, Intent intent,
                                     const TypeOps& ops)
 {
-    return std::make_unique<CycloneWriter>(core, topic, intent, ops);
+    return std::make_unique<CycloneWriter>(core, topic, intent, ops, proves_matches(intent));
 }
 
 std::unique_ptr<Reader> make_reader(const std::shared_ptr<Core>& core, const char* topic, Intent intent,
                                     const TypeOps& ops, SampleHandler handler)
 {
-    return std::make_unique<CycloneReader>(core, topic, intent, ops, std::move(handler));
+    return std::make_unique<CycloneReader>(core, topic, intent, ops, std::move(handler), proves_matches(intent));
 }
 
 std::vector<EndpointInfo> endpoints(const Core& core) { return core.graph().endpoints(); }

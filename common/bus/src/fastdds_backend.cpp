@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -25,6 +26,7 @@
 
 #include "backend.hpp"
 #include "discovery_graph.hpp"
+#include "match_board.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace frtps = eprosima::fastdds::rtps;
@@ -40,6 +42,39 @@ std::string to_string(const rtps::GUID_t& guid)
     s << guid;
     return s.str();
 }
+
+std::string guid_hex(const rtps::GUID_t& guid)
+{
+    unsigned char bytes[16];
+    std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), bytes);
+    std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), bytes + 12);
+    return detail::guid_hex(bytes);
+}
+
+// What a listener learns of one match (the peer and whether it came or went), as the set
+// of peers the board asks for.
+class Peers {
+public:
+    void update(const rtps::InstanceHandle_t& peer, int32_t change)
+    {
+        std::lock_guard lock(mutex_);
+        const std::string g = guid_hex(rtps::iHandle2GUID(peer));
+        if (change > 0) {
+            peers_.insert(g);
+        } else if (change < 0) {
+            peers_.erase(g);
+        }
+    }
+    std::vector<std::string> list() const
+    {
+        std::lock_guard lock(mutex_);
+        return {peers_.begin(), peers_.end()};
+    }
+
+private:
+    mutable std::mutex mutex_;
+    std::set<std::string> peers_;  // guarded by mutex_
+};
 
 // One TopicDataType for every PBI type: the CDR bytes come from the fastddsgen types
 // through TypeOps, so this and the Cyclone backend put identical bytes on the wire.
@@ -143,7 +178,14 @@ public:
         }
     }
 
-    ~Core() override { shutdown(); }
+    ~Core() override
+    {
+        board_.reset();  // its reader and writer go before the participant
+        shutdown();
+    }
+
+    // Readiness on both sides of a match (match_board.hpp), started on first use.
+    MatchBoard& board();
 
     // A Fast DDS XML profile decides the transports when the user gave one.
     static bool vendor_profile_given()
@@ -246,6 +288,8 @@ private:
     std::mutex mutex_;
     std::map<std::string, fdds::Topic*> topics_;  // guarded by mutex_
     DiscoveryGraph graph_;                        // participants by GUID prefix
+    std::mutex board_mutex_;
+    std::unique_ptr<MatchBoard> board_;  // guarded by board_mutex_ until made
 };
 
 namespace {
@@ -266,8 +310,10 @@ void apply(const Qos& q, fdds::ReliabilityQosPolicy& reliability, fdds::Durabili
 
 class FastWriter final : public Writer, public fdds::DataWriterListener {
 public:
-    FastWriter(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops)
-        : core_(std::move(core)), ops_(ops)
+    // `board`: whether wait_for_matched waits for the readers to announce this writer.
+    FastWriter(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops, bool board)
+        : core_(std::move(core)), ops_(ops),
+          local_(board ? core_->board().add([this] { return peers_.list(); }) : nullptr)
     {
         fdds::Topic* t = core_->topic(topic, ops);
         fdds::DataWriterQos qos = core_->publisher()->get_default_datawriter_qos();
@@ -280,9 +326,15 @@ public:
         if (writer_ == nullptr) {
             throw ConfigError(std::string("Fast DDS refused to create a writer on '") + topic + "'");
         }
+        if (local_) {
+            core_->board().set_guid(local_, guid_hex(writer_->guid()));
+        }
     }
     ~FastWriter() override
     {
+        if (local_) {
+            core_->board().remove(local_);
+        }
         writer_->set_listener(nullptr);
         core_->publisher()->delete_datawriter(writer_);
     }
@@ -308,7 +360,10 @@ public:
     }
 
     std::size_t matched() const override { return matched_.get(); }
-    bool wait_for_matched(std::size_t count, Timeout timeout) const override { return matched_.wait_for(count, timeout); }
+    bool wait_for_matched(std::size_t count, Timeout timeout) const override
+    {
+        return local_ ? core_->board().wait_confirmed(local_, count, timeout) : matched_.wait_for(count, timeout);
+    }
 
     bool wait_for_acknowledgments(Timeout timeout) override
     {
@@ -321,19 +376,28 @@ public:
     void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override
     {
         matched_.set(status.current_count);
+        if (local_) {
+            peers_.update(status.last_subscription_handle, status.current_count_change);
+            core_->board().changed(local_);
+        }
     }
 
 private:
     const std::shared_ptr<Core> core_;
     const TypeOps& ops_;
+    Peers peers_;
+    const std::shared_ptr<MatchBoard::Local> local_;
     fdds::DataWriter* writer_ = nullptr;
     MatchCounter matched_;
 };
 
 class FastReader final : public Reader, public fdds::DataReaderListener {
 public:
-    FastReader(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops, SampleHandler handler)
-        : core_(std::move(core)), ops_(ops), handler_(std::move(handler)), scratch_(ops.create())
+    // `board`: whether wait_for_matched waits for the writers to announce this reader.
+    FastReader(std::shared_ptr<Core> core, const char* topic, Intent intent, const TypeOps& ops, SampleHandler handler,
+               bool board)
+        : core_(std::move(core)), ops_(ops), handler_(std::move(handler)), scratch_(ops.create()),
+          local_(board ? core_->board().add([this] { return peers_.list(); }) : nullptr)
     {
         fdds::Topic* t = core_->topic(topic, ops);
         fdds::DataReaderQos qos = core_->subscriber()->get_default_datareader_qos();
@@ -345,9 +409,15 @@ public:
             ops_.destroy(scratch_);
             throw ConfigError(std::string("Fast DDS refused to create a reader on '") + topic + "'");
         }
+        if (local_) {
+            core_->board().set_guid(local_, guid_hex(reader_->guid()));
+        }
     }
     ~FastReader() override
     {
+        if (local_) {
+            core_->board().remove(local_);
+        }
         reader_->set_listener(nullptr);
         {
             // Wait for a callback in flight before the handler goes away.
@@ -382,7 +452,10 @@ public:
     }
 
     std::size_t matched() const override { return matched_.get(); }
-    bool wait_for_matched(std::size_t count, Timeout timeout) const override { return matched_.wait_for(count, timeout); }
+    bool wait_for_matched(std::size_t count, Timeout timeout) const override
+    {
+        return local_ ? core_->board().wait_confirmed(local_, count, timeout) : matched_.wait_for(count, timeout);
+    }
 
     void on_data_available(fdds::DataReader* reader) override
     {
@@ -410,6 +483,10 @@ public:
     void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override
     {
         matched_.set(status.current_count);
+        if (local_) {
+            peers_.update(status.last_publication_handle, status.current_count_change);
+            core_->board().changed(local_);
+        }
     }
 
 private:
@@ -426,6 +503,8 @@ private:
     const TypeOps& ops_;
     const SampleHandler handler_;
     void* const scratch_;  // the sample push mode hands to the handler
+    Peers peers_;
+    const std::shared_ptr<MatchBoard::Local> local_;
     fdds::DataReader* reader_ = nullptr;
     MatchCounter matched_;
     std::mutex dispatch_mutex_;  // held while the handler runs
@@ -436,18 +515,34 @@ private:
 
 }  // namespace
 
+MatchBoard& Core::board()
+{
+    std::lock_guard lock(board_mutex_);
+    if (!board_) {
+        // The board's own endpoints must not keep this core alive: it owns them.
+        const std::shared_ptr<Core> self(std::shared_ptr<Core>(), this);
+        auto board = std::make_unique<MatchBoard>();
+        auto announcements = std::make_unique<FastWriter>(self, kMatchesTopic, Intent::kState, endpoint_matches_ops(), false);
+        auto remote = std::make_unique<FastReader>(self, kMatchesTopic, Intent::kState, endpoint_matches_ops(),
+                                                   board->handler(), false);
+        board->start(std::move(announcements), std::move(remote));
+        board_ = std::move(board);
+    }
+    return *board_;
+}
+
 std::shared_ptr<Core> make_core(const BusConfig& config) { return std::make_shared<Core>(config); }
 
 std::unique_ptr<Writer> make_writer(const std::shared_ptr<Core>& core, const char* topic, Intent intent,
                                     const TypeOps& ops)
 {
-    return std::make_unique<FastWriter>(core, topic, intent, ops);
+    return std::make_unique<FastWriter>(core, topic, intent, ops, proves_matches(intent));
 }
 
 std::unique_ptr<Reader> make_reader(const std::shared_ptr<Core>& core, const char* topic, Intent intent,
                                     const TypeOps& ops, SampleHandler handler)
 {
-    return std::make_unique<FastReader>(core, topic, intent, ops, std::move(handler));
+    return std::make_unique<FastReader>(core, topic, intent, ops, std::move(handler), proves_matches(intent));
 }
 
 std::vector<EndpointInfo> endpoints(const Core& core) { return core.graph().endpoints(); }

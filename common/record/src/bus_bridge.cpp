@@ -140,14 +140,10 @@ void BusReplaySink::ready()
     if (waited_) return;
     waited_ = true;
     const auto deadline = bus::Clock::now() + match_wait_;
-    bool any = false;
     for (auto& [id, w] : out_) {
         const auto left =
             std::max(bus::Timeout::zero(), std::chrono::duration_cast<bus::Timeout>(deadline - bus::Clock::now()));
-        any = w->writer->wait_for_matched(1, left) || any;
-    }
-    if (any && match_wait_ > bus::Timeout::zero()) {
-        std::this_thread::sleep_for(bus::kReaderSideSettle);
+        w->writer->wait_for_matched(1, left);
     }
 }
 

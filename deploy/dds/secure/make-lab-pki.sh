@@ -120,6 +120,9 @@ for id in $IDS; do
     rm -f "$id.csr"
     subject=$(openssl x509 -in "$id.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')
     eval "pub=\$pub_$id; sub=\$sub_$id"
+    # Every participant announces its endpoints' matches and reads the others' (the bus's
+    # readiness proof, common/bus/src/match_board.hpp).
+    pub="$pub pbi/bus/matches"; sub="$sub pbi/bus/matches"
     {
         cat <<XML
 <?xml version="1.0" encoding="UTF-8"?>

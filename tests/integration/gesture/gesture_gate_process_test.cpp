@@ -52,11 +52,9 @@ TEST(GestureGate, NonFiniteAndAbsurdSamplesAreRefusedCountedAndSpottingGoesOn)
     ASSERT_TRUE(gesture.wait_for_line("ready", 30s));
     bus::Participant participant(bus::BusConfig::from_env("gesture-gate-test"));
     auto glove = participant.publisher(bus::topics::kGlove);
+    // Matched on both sides: pbi-gesture's reader has announced this writer, so the NaN
+    // sample below is not lost to a reader that has not matched it yet.
     ASSERT_TRUE(glove.wait_for_matched(1, 20s));
-    // pbi/glove is best effort: the writer's match does not mean pbi-gesture's reader has
-    // matched the writer too, and a sample before that is lost (a loaded CI run lost the
-    // NaN sample so). Give discovery a moment on the other side.
-    std::this_thread::sleep_for(1s);
 
     msg::GloveSample nan = sample(1);
     nan.joint_angles()[3] = std::numeric_limits<double>::quiet_NaN();

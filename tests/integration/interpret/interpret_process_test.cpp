@@ -115,7 +115,6 @@ protected:
         ASSERT_TRUE(requests_sub_->wait_for_matched(1, 60s));
         ASSERT_TRUE(interp_sub_->wait_for_matched(1, 60s));
         ASSERT_TRUE(library_sub_->wait_for_matched(1, 60s));
-        std::this_thread::sleep_for(bus::kReaderSideSettle);  // pbi-interpret's readers match ours too
     }
 
     std::string new_id(std::string prefix)

@@ -29,10 +29,6 @@ namespace pbi::bus {
 
 using Clock = std::chrono::steady_clock;
 using Timeout = std::chrono::nanoseconds;
-// DDS matches each side on its own: a writer that has matched a reader may write before
-// that reader has matched it, and a volatile reader drops such samples. A tool that writes
-// right after matching (pbi replay, pbi topic pub, pbi program) waits this much more.
-inline constexpr Timeout kReaderSideSettle = std::chrono::milliseconds(500);
 
 struct SampleInfo {
     int64_t source_timestamp_ns = 0;  // when the writer wrote it
@@ -92,8 +88,11 @@ public:
     Status write(const T& sample) { return writer_->write(&sample); }
     // Removes the sample's instance (its key) from every reader, e.g. a deleted program.
     Status dispose(const T& sample) { return writer_->dispose(&sample); }
+    // Readers matched as this side sees it (the other side may not have matched yet).
     std::size_t matched() const { return writer_->matched(); }
-    // True once at least `count` readers are matched; false at the timeout.
+    // True once at least `count` readers are matched on both sides: each has announced that
+    // it matched this writer (pbi/bus/matches), so what is written now reaches it, volatile
+    // or not. False at the timeout. ROS 2 profiles (kRos2*) count this side's matches only.
     bool wait_for_matched(std::size_t count, Timeout timeout) const { return writer_->wait_for_matched(count, timeout); }
     // Reliable topics: true once every matched reader has acknowledged every sample.
     bool wait_for_acknowledgments(Timeout timeout) { return writer_->wait_for_acknowledgments(timeout); }
@@ -147,7 +146,10 @@ public:
         }
         return all;
     }
+    // Writers matched as this side sees it.
     std::size_t matched() const { return reader_->matched(); }
+    // True once at least `count` writers are matched on both sides (as for a Publisher):
+    // what they write from now on is sent to this reader.
     bool wait_for_matched(std::size_t count, Timeout timeout) const { return reader_->wait_for_matched(count, timeout); }
 
 private:

@@ -56,9 +56,9 @@ public:
     ~BusReplaySink() override;
     Status prepare(const Channel& channel, const Schema& schema) override;
     Status publish(const Channel& channel, const Message& message) override;
-    // Gives every writer's readers the same deadline to match; publishing goes on after
-    // it anyway (a recorder may join later). Once a reader has matched, waits
-    // bus::kReaderSideSettle more (a clean-clone CI run lost a whole --fast replay so).
+    // Gives every writer's readers the same deadline to match on both sides (a clean-clone
+    // CI run once lost a whole --fast replay to a reader that had not matched its writer
+    // yet); publishing goes on after it anyway (a recorder may join later).
     void ready() override;
     std::string state_key(const Channel& channel, const Message& message) override;
     // Waits for reliable writers' acknowledgements (before exiting); false at the timeout.
