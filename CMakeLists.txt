@@ -33,13 +33,26 @@ find_package(CLI11 REQUIRED)
 find_package(Protobuf REQUIRED)
 # The chosen vendor is required; the other one, when installed, is built too for the
 # cross-vendor interop tests and benchmark (services always use the chosen one).
+# In CI (PBI_REQUIRE_ALL, on when CI=true or PBI_REQUIRE_ALL=1) both are required, so the
+# interop tests are never silently left out.
+if("$ENV{CI}" STREQUAL "true" OR "$ENV{PBI_REQUIRE_ALL}" STREQUAL "1")
+  set(pbi_require_all_default ON)
+else()
+  set(pbi_require_all_default OFF)
+endif()
+option(PBI_REQUIRE_ALL "Fail the configure when a vendor or data set a test needs is missing" ${pbi_require_all_default})
+if(PBI_REQUIRE_ALL)
+  set(pbi_other_vendor REQUIRED)
+else()
+  set(pbi_other_vendor QUIET)
+endif()
 find_package(fastcdr REQUIRED)   # both backends carry the CDR bytes of the fastddsgen types
 if(PBI_DDS STREQUAL "fastdds")
   find_package(fastrtps REQUIRED)
-  find_package(CycloneDDS QUIET)
+  find_package(CycloneDDS ${pbi_other_vendor})
 else()
   find_package(CycloneDDS REQUIRED)
-  find_package(fastrtps QUIET)
+  find_package(fastrtps ${pbi_other_vendor})
 endif()
 
 # Warnings for PBI's own targets (generated code is compiled without them).
@@ -85,8 +98,9 @@ if(PBI_BUILD_TESTS)
     if(NOT ARG_TIMEOUT)
       set(ARG_TIMEOUT 120)
     endif()
+    # A GTEST_SKIP shows as skipped in ctest (and test.sh counts it), not as passed.
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30
-      PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+      PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   endfunction()
 endif()
 

@@ -19,6 +19,7 @@
 #include <pbi_idl/parameters.hpp>
 
 #include "bus/bus.hpp"
+#include "capability.hpp"
 #include "process.hpp"
 
 namespace pbi::testing {
@@ -31,12 +32,9 @@ class Browser : public ::testing::Test {
 protected:
     void SetUp() override
     {
-        if (!fs::exists("/usr/bin/chromium")) {
-            GTEST_SKIP() << "no /usr/bin/chromium: run deploy/install-deps.sh";
-        }
-        if (!fs::exists(fs::path(PBI_DISPLAY_JS_DIR) / "node_modules" / "playwright-core")) {
-            GTEST_SKIP() << "no playwright-core in " << PBI_DISPLAY_JS_DIR << ": run deploy/install-deps.sh";
-        }
+        PBI_REQUIRE_CAPABILITY(fs::exists("/usr/bin/chromium")) << "no /usr/bin/chromium: run deploy/install-deps.sh";
+        PBI_REQUIRE_CAPABILITY(fs::exists(fs::path(PBI_DISPLAY_JS_DIR) / "node_modules" / "playwright-core"))
+            << "no playwright-core in " << PBI_DISPLAY_JS_DIR << ": run deploy/install-deps.sh";
         const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
         dir_ = fs::temp_directory_path() / ("pbi-display-test-" + std::to_string(::getpid()) + "-" + name);
         fs::create_directories(dir_);

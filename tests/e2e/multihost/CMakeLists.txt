@@ -11,7 +11,8 @@ foreach(t pbi pbi_store ${multihost_services})
 endforeach()
 if(multihost_have_all)
   pbi_test(multihost_test SOURCES multihost_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 600)
-  target_compile_definitions(multihost_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBI_MULTIHOST_DDS="${PBI_DDS}")
+  target_compile_definitions(multihost_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBI_MULTIHOST_DDS="${PBI_DDS}"
+    $<$<STREQUAL:${PBI_DDS},fastdds>:PBI_MULTIHOST_DISCOVERY_SERVER>)
   # scenario1_checks.hpp: the checks it shares with tests/e2e/scenario1
   target_include_directories(multihost_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../scenario1)
   add_dependencies(multihost_test pbi ${multihost_services})

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "bus/bus.hpp"
+#include "capability.hpp"
 #include "process.hpp"
 #include "scenario1_checks.hpp"
 
@@ -90,9 +91,8 @@ enum class Discovery { kMulticast, kServer };
 
 void run_scenario1(Discovery discovery)
 {
-    if (run(kScript + " check >/dev/null 2>&1") != 0) {
-        GTEST_SKIP() << "network namespaces cannot be created here (needs root / CAP_NET_ADMIN): " << kScript << " check";
-    }
+    PBI_REQUIRE_CAPABILITY(run(kScript + " check >/dev/null 2>&1") == 0)
+        << "network namespaces cannot be created here (needs root / CAP_NET_ADMIN): " << kScript << " check";
     const std::string variant = discovery == Discovery::kServer ? "ds" : "mc";
     const std::string tag = variant + std::to_string(::getpid());
     const fs::path dir = fs::temp_directory_path() / ("pbi-multihost-" + tag);
@@ -176,14 +176,11 @@ void run_scenario1(Discovery discovery)
 
 TEST(Multihost, Scenario1MulticastDiscovery) { run_scenario1(Discovery::kMulticast); }
 
-TEST(Multihost, Scenario1DiscoveryServer)
-{
-    if (!kFastDds) {
-        GTEST_SKIP() << "a discovery server is a Fast DDS feature; this build's bus is " << PBI_MULTIHOST_DDS
-                     << " (multicast discovery is tested in Scenario1MulticastDiscovery)";
-    }
-    run_scenario1(Discovery::kServer);
-}
+// A discovery server is a Fast DDS feature: built on Fast DDS only (multicast discovery is
+// tested on both vendors above).
+#ifdef PBI_MULTIHOST_DISCOVERY_SERVER
+TEST(Multihost, Scenario1DiscoveryServer) { run_scenario1(Discovery::kServer); }
+#endif
 
 }  // namespace
 }  // namespace pbi::testing

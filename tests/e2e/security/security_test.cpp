@@ -21,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include "capability.hpp"
 #include "process.hpp"
 
 namespace pbi::testing {
@@ -254,10 +255,10 @@ const std::string kIp = fs::exists("/usr/sbin/ip") ? "/usr/sbin/ip" : "/sbin/ip"
 // packets "received by filter" but none written.
 TEST_F(Security, TrafficOnTheWireCarriesNoPlaintext)
 {
-    if (::geteuid() != 0) GTEST_SKIP() << "capturing with tcpdump needs root";
-    if (!fs::exists("/usr/bin/tcpdump") && !fs::exists("/usr/sbin/tcpdump")) GTEST_SKIP() << "tcpdump is not installed";
-    if (std::system((kHosts + " check >/dev/null 2>&1").c_str()) != 0)
-        GTEST_SKIP() << "network namespaces cannot be created here (needs CAP_NET_ADMIN): " << kHosts << " check";
+    PBI_REQUIRE_CAPABILITY(::geteuid() == 0) << "capturing with tcpdump needs root";
+    PBI_REQUIRE_CAPABILITY(fs::exists("/usr/bin/tcpdump") || fs::exists("/usr/sbin/tcpdump")) << "tcpdump is not installed";
+    PBI_REQUIRE_CAPABILITY(std::system((kHosts + " check >/dev/null 2>&1").c_str()) == 0)
+        << "network namespaces cannot be created here (needs CAP_NET_ADMIN): " << kHosts << " check";
     const std::string tcpdump = fs::exists("/usr/bin/tcpdump") ? "/usr/bin/tcpdump" : "/usr/sbin/tcpdump";
     const std::string tag = "sec" + std::to_string(::getpid());
     ASSERT_EQ(std::system((kHosts + " up " + tag + " " + std::to_string(::getpid())).c_str()), 0) << kHosts << " up " << tag;

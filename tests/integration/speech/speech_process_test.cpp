@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "bus/bus.hpp"
+#include "capability.hpp"
 #include "process.hpp"
 #include "synth.hpp"
 
@@ -273,10 +274,8 @@ TEST_F(SpeechProcess, AudioChunksAt48kHzAreResampledAndKeepTheirStamps)
 // recording from the monitor with --input pulse:DEVICE.
 TEST_F(SpeechProcess, PulseAudioMicrophoneHearsCommandsPlayedIntoIt)
 {
-    if (!fs::exists("/usr/bin/pulseaudio") || !fs::exists("/usr/bin/paplay")) {
-        GTEST_SKIP() << "pulseaudio or paplay is not installed (deploy/debian-packages.txt: pulseaudio, "
-                        "pulseaudio-utils)";
-    }
+    PBI_REQUIRE_CAPABILITY(fs::exists("/usr/bin/pulseaudio") && fs::exists("/usr/bin/paplay"))
+        << "pulseaudio or paplay is not installed (deploy/debian-packages.txt: pulseaudio, pulseaudio-utils)";
     const fs::path rt = dir_ / "pulse";
     fs::create_directories(rt);
     const std::string socket = (rt / "native").string();
@@ -291,9 +290,7 @@ TEST_F(SpeechProcess, PulseAudioMicrophoneHearsCommandsPlayedIntoIt)
     for (int i = 0; i < 100 && !fs::exists(socket); ++i) {
         std::this_thread::sleep_for(100ms);
     }
-    if (!fs::exists(socket)) {
-        GTEST_SKIP() << "the test's PulseAudio server did not start (no " << socket << " after 10 s)";
-    }
+    ASSERT_TRUE(fs::exists(socket)) << "the test's PulseAudio server did not start (no " << socket << " after 10 s)";
     // Two commands in one file, 16 kHz mono raw, with their true spans. The live tests play
     // "turn left", not "go there": slt's two words rendered one by one score 0.3-0.6,
     // depending on where the 20 ms blocks fall (from a file too), so a live test of them
@@ -530,10 +527,8 @@ TEST_F(SpeechProcess, AMissingAlsaDeviceExitsWithOneLineNamingIt)
 // neither crashes nor exits.
 TEST_F(SpeechProcess, PulseAudioMicrophoneReconnectsWhenTheServerComesBack)
 {
-    if (!fs::exists("/usr/bin/pulseaudio") || !fs::exists("/usr/bin/paplay")) {
-        GTEST_SKIP() << "pulseaudio or paplay is not installed (deploy/debian-packages.txt: pulseaudio, "
-                        "pulseaudio-utils)";
-    }
+    PBI_REQUIRE_CAPABILITY(fs::exists("/usr/bin/pulseaudio") && fs::exists("/usr/bin/paplay"))
+        << "pulseaudio or paplay is not installed (deploy/debian-packages.txt: pulseaudio, pulseaudio-utils)";
     std::vector<std::string> env = env_;
     auto server = start_pulse(dir_ / "pulse", env);
     ASSERT_TRUE(server) << "the test's PulseAudio server did not start";

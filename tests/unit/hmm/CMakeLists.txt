@@ -20,8 +20,9 @@ pbi_test(hmm_test
     isolated_test.cpp
     natops_dtw_test.cpp
   DEPS pbi::hmm pbi_hmm_ghmm_bridge)
-# NATOPS beside the repository (skipped when absent).
+# NATOPS beside the repository (skipped when absent, failing in CI: tests/support/capability.hpp).
 target_compile_definitions(hmm_test PRIVATE PBI_NATOPS_DIR="${PROJECT_SOURCE_DIR}/../shared/data/natops")
+target_include_directories(hmm_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 # The `pbi model` verbs (services/cli/model_verbs.cpp), end to end on a generated dataset.
 pbi_test(hmm_model_verbs_test

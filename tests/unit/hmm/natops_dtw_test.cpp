@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "capability.hpp"
 #include "hmm/uea_ts.hpp"
 
 namespace pbi::hmm {
@@ -26,7 +27,7 @@ double dtw_d(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 
 TEST(NatopsCheck, OneNearestNeighbourDtwReproducesThePublished0883) {
   const std::string dir = PBI_NATOPS_DIR;
-  if (!std::filesystem::exists(dir + "/NATOPS_TRAIN.ts")) GTEST_SKIP() << "no " << dir;
+  PBI_REQUIRE_CAPABILITY(std::filesystem::exists(dir + "/NATOPS_TRAIN.ts")) << "no NATOPS data in " << dir;
   auto train = read_ts(dir + "/NATOPS_TRAIN.ts");
   auto test = read_ts(dir + "/NATOPS_TEST.ts");
   ASSERT_TRUE(train.ok() && test.ok());

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "capability.hpp"
 #include "hmm/uea_ts.hpp"
 
 namespace pbi::hmm {
@@ -166,7 +167,7 @@ TEST(UeaTs, SyntheticRoundTripIsExact) {
 // as printed in the file.
 TEST(UeaTs, NatopsFilesMatchTheArchiveDescription) {
   const std::string dir = PBI_NATOPS_DIR;
-  if (!std::filesystem::exists(dir + "/NATOPS_TRAIN.ts")) GTEST_SKIP() << "no " << dir;
+  PBI_REQUIRE_CAPABILITY(std::filesystem::exists(dir + "/NATOPS_TRAIN.ts")) << "no NATOPS data in " << dir;
   for (const char* split : {"TRAIN", "TEST"}) {
     auto d = read_ts(dir + "/NATOPS_" + split + ".ts");
     ASSERT_TRUE(d.ok()) << d.error().message();

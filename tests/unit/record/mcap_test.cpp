@@ -199,11 +199,12 @@ INSTANTIATE_TEST_SUITE_P(Compressions, RoundTrip,
 // Found by the mcap fuzz harness: a compressed chunk whose header claims far more
 // uncompressed bytes than its data holds made the reader allocate them all (1.7 GB there).
 // Now the chunk is skipped and named, and the buffer grows only with what decompresses.
-TEST_P(RoundTrip, ACompressedChunkClaimingAGigabyteIsSkippedWithoutAllocatingIt)
+// Compressed chunks only: an uncompressed one has no separate size to lie about.
+class CompressedChunk : public RoundTrip {};
+INSTANTIATE_TEST_SUITE_P(Compressions, CompressedChunk, ::testing::Values(Compression::kZstd, Compression::kLz4));
+
+TEST_P(CompressedChunk, ClaimingAGigabyteIsSkippedWithoutAllocatingIt)
 {
-    if (GetParam() == Compression::kNone) {
-        GTEST_SKIP() << "an uncompressed chunk has no separate size to lie about";
-    }
     const auto dir = temp_dir("claims");
     const auto path = write_file(dir, GetParam(), 200, 1000);
     Status st;

@@ -1,5 +1,18 @@
 // QoS by intent: call sites say what a topic is for, this file alone says what
 // that means in DDS terms, for every vendor.
+//
+// Readiness, per intent. DDS matches each side of a reader-writer pair on its own, and a
+// volatile reader drops what a writer sent before the reader had matched it. Where a
+// sample must not be lost so, the writer waits for wait_for_matched, which holds only
+// once the reader has announced the match too (bus.hpp, common/bus/src/match_board.hpp);
+// no one sleeps for it.
+// - kState keeps the last value per key for late joiners (transient local): a reader that
+//   matches late still gets the current state, so state needs no handshake.
+// - kCommand and kEvent stay volatile on purpose: a restarted executor must not replay a
+//   Goto from before its crash, nor a restarted interpreter act again on old gestures. Their
+//   writers wait for the two-sided match before the first sample that must arrive.
+// - kSensorStream is best effort: the next sample follows within milliseconds; only a test
+//   that counts samples from the first waits for the match.
 #pragma once
 
 #include <cstdint>
