@@ -2,18 +2,26 @@
 # Scenario 1 with every service in its own container (deploy/compose.yaml) under podman
 # and podman-compose: builds the image, starts the services, runs the simulated person
 # until the scenario ends, then checks the stored program and where the robot ended.
-# Not part of deploy/test.sh (the image build alone takes longer than CI allows); run as
-# root on Debian 12:  deploy/compose-test.sh   (PBI_JOBS=1: the image build compiles with
-# one job, for a shared machine; default one per CPU)
+# Run as root on Debian 12:
+#   deploy/compose-test.sh                   the whole image (docker/Dockerfile), built from
+#                                            the sources: about 40 min on 2 cores
+#                                            (PBI_JOBS=1: one compile job)
+#   deploy/compose-test.sh --prebuilt build  the runtime image from a tree built outside
+#                                            (Fast DDS, deploy/build.sh): what deploy/test.sh runs
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
+prebuilt=""
+if [ "${1:-}" = --prebuilt ]; then
+  prebuilt=$(cd "${2:?--prebuilt needs the build directory}" && pwd)
+fi
 project=pbi-compose-test
 compose() { podman-compose -p "$project" -f deploy/compose.yaml "$@"; }
 
-# podman, and a debian:bookworm base image made locally (no registry is reachable here).
-command -v podman-compose >/dev/null 2>&1 || {
-  apt-get install -y -qq podman podman-compose runc debootstrap >/dev/null
+# podman (deploy/debian-packages.txt), and a debian:bookworm base image made locally (no
+# registry is reachable here).
+command -v podman-compose >/dev/null 2>&1 || apt-get install -y -qq podman podman-compose runc debootstrap >/dev/null
+[ -f /etc/containers/containers.conf ] || {
   mkdir -p /etc/containers
   printf '[containers]\ndefault_ulimits = ["nofile=4096:4096", "nproc=4096:4096"]\n[engine]\nruntime = "runc"\n' \
     > /etc/containers/containers.conf
@@ -25,10 +33,27 @@ if ! podman image exists docker.io/library/debian:bookworm; then
   tar -C "$rootfs" -c . | podman import - docker.io/library/debian:bookworm >/dev/null
   rm -rf "$rootfs"
 fi
-echo "== building the image" >&2
-# The host's CA bundle, for npm behind a TLS-inspecting proxy (docker/Dockerfile).
-podman build --pull=never -v /etc/ssl/certs:/etc/ssl/host-certs:ro --build-arg PBI_JOBS="${PBI_JOBS:-}" \
-  -t pbi -f docker/Dockerfile .
+if [ -n "$prebuilt" ]; then
+  # The services and the pbi tool of the built tree, with the packages their libraries
+  # come from, in an image at the build stage's paths; the runtime stage takes them.
+  echo "== the runtime image from $prebuilt/bin" >&2
+  stage=$(mktemp -d)
+  mkdir -p "$stage/build/bin"
+  for exe in pbi pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-display pbi-user pbi-glove; do
+    cp "$prebuilt/bin/$exe" "$stage/build/bin/"
+  done
+  docker/runtime-packages.sh "$stage/build/bin" > "$stage/build/runtime-packages.txt"
+  printf 'FROM scratch\nCOPY build/ /build/\n' > "$stage/Dockerfile"
+  podman build --pull=never -q -t pbi-prebuilt -f "$stage/Dockerfile" "$stage" >/dev/null
+  rm -rf "$stage"
+  podman build --pull=never --build-arg PBI_BINARIES=localhost/pbi-prebuilt --target runtime \
+    -t pbi -f docker/Dockerfile .
+else
+  echo "== building the image" >&2
+  # The host's CA bundle, for npm behind a TLS-inspecting proxy (docker/Dockerfile).
+  podman build --pull=never -v /etc/ssl/certs:/etc/ssl/host-certs:ro --build-arg PBI_JOBS="${PBI_JOBS:-}" \
+    -t pbi -f docker/Dockerfile .
+fi
 
 trap 'compose down -v >/dev/null 2>&1 || true' EXIT
 echo "== starting the services and the simulated person" >&2

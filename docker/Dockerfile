@@ -5,6 +5,10 @@
 # other over DDS (same PBI_DOMAIN and PBI_PARTITION). deploy/compose.yaml runs them.
 #   podman build --pull=never -t pbi -f docker/Dockerfile .     (RECIPES: no registry here)
 #   docker build -t pbi -f docker/Dockerfile .                  (a lab with Docker)
+# PBI_BINARIES: the image the runtime stage takes /build/bin and /build/runtime-packages.txt
+# from: the build stage below, or an image holding a tree built outside (deploy/compose-test.sh
+# --prebuilt, which CI runs: the runtime image in minutes instead of a whole build).
+ARG PBI_BINARIES=build
 FROM debian:bookworm AS build
 ENV DEBIAN_FRONTEND=noninteractive
 WORKDIR /src
@@ -25,16 +29,18 @@ RUN if [ -f /etc/ssl/host-certs/ca-certificates.crt ]; then \
     cmake --build /build -j "${PBI_JOBS:-$(nproc)}" && \
     docker/runtime-packages.sh /build/bin > /build/runtime-packages.txt
 
+FROM ${PBI_BINARIES} AS binaries
+
 FROM debian:bookworm AS runtime
 ENV DEBIAN_FRONTEND=noninteractive
-COPY --from=build /build/runtime-packages.txt /tmp/
+COPY --from=binaries /build/runtime-packages.txt /tmp/
 # The libraries the binaries link, plus what they read or run: the speech model
 # (pbi-speech), flite and sox (pbi-user's voice).
 RUN apt-get update -qq && \
     apt-get install -y -qq --no-install-recommends $(cat /tmp/runtime-packages.txt) \
         pocketsphinx-en-us flite sox >/dev/null && \
     rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
-COPY --from=build /build/bin/ /usr/local/bin/
+COPY --from=binaries /build/bin/ /usr/local/bin/
 COPY deploy/ /opt/pbi/deploy/
 WORKDIR /opt/pbi
 ENV PBI_DOMAIN=0 PBI_PARTITION=pbi
