@@ -3,8 +3,10 @@
 pbi_executable(pbi-bench-intention SOURCES intention_bench.cpp DEPS pbi::intention CLI11::CLI11)
 target_compile_definitions(pbi-bench-intention PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(PBI_BUILD_TESTS)
-  # Smoke: the quick run ends with its last figure.
-  add_test(NAME IntentionBenchQuick COMMAND pbi-bench-intention --quick)
-  set_tests_properties(IntentionBenchQuick PROPERTIES TIMEOUT 120 LABELS bench
-    PASS_REGULAR_EXPRESSION "BENCH intention_false_per_min [0-9.]+ /min")
+  # The quick run against the suggestion targets: hand drives of a stored program that get
+  # it suggested >= 90 % (97 % in the full run, common/intention/README.md), first
+  # suggestions naming another program <= 25 %. Step times are printed only.
+  add_test(NAME IntentionBenchQuick COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/bench/expect_figures.py
+    intention_suggested>=90 intention_wrong_first<=25 -- $<TARGET_FILE:pbi-bench-intention> --quick)
+  set_tests_properties(IntentionBenchQuick PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

@@ -18,11 +18,17 @@
 // do not depend on N (RTF and delays do, on a loaded machine).
 //
 // Rejection: every utterance's confidence features (Recognizer Features) are kept. A
-// logistic regression on them (class-balanced, Newton's method) is fitted on the training
-// split: the even-numbered command and non-command sentences, every voice and condition,
-// or (--fit-voices) every sentence of some voices. FA/FR are reported on the rest, for the
-// configured model (RecognizerConfig defaults, or the --confidence-*/--weight-* flags) and
-// for the model fitted here; the fitted coefficients are printed in config form
+// logistic regression on them (class-balanced, Newton's method) is fitted here on the
+// even-numbered command and non-command sentences, every condition, of every voice (the
+// sentence split: tested on the odd sentences of the same voices, so not held out), or
+// with --fit-voices of those voices only, tested on the odd sentences of the other voices:
+// neither the voice nor the sentence of a test record was in the fit, and only these
+// figures are called held out (fitted_heldout_*; the others fitted_sentence_split_*).
+// The configured model (RecognizerConfig defaults, or the --confidence-*/--weight-* flags)
+// is measured on the same test split, each record counted by where it stands to the
+// configured model's own fit (kConfiguredFitVoices): in-sample (insample_*), its voice or
+// its sentence new to it (newvoice_*, newsentence_*), or neither in the fit (heldout_*); a
+// figure with no record is not printed. The fitted coefficients are printed in config form
 // (confidence.offset/scale/weight_*). --save-records keeps every utterance's features,
 // --load-records refits and re-scores them without decoding.
 #include <algorithm>
@@ -95,6 +101,17 @@ std::vector<std::string> scored_words(const std::string& s)
 
 bool same_sentence(const std::string& a, const std::string& b) { return scored_words(a) == scored_words(b); }
 
+// The configured model (RecognizerConfig's confidence defaults, deploy/speech.yaml's
+// `confidence:`, commit 0c4b1a6) was fitted by this bench on every sentence of these six
+// voices, clean, pink and white 20 dB (tests/bench/speech/README.md, "topn 8 and the model
+// refitted on it"): its figures on them are in-sample. Every sentence: the first
+// kConfiguredFitCommands of kCommands and kConfiguredFitNonCommands of kNonCommands (all
+// there were). espeak:en-us+f3 came later: its voice was in no fit, its sentences were.
+// A record counts in a figure called held out for the configured model only when neither
+// its voice nor its sentence is here. Refitting the configured model means updating these.
+const std::vector<std::string> kConfiguredFitVoices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en"};
+constexpr size_t kConfiguredFitCommands = 43, kConfiguredFitNonCommands = 16;
+
 size_t edit_distance(const std::vector<std::string>& a, const std::vector<std::string>& b)
 {
     std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -164,7 +181,7 @@ std::vector<double> noise(size_t n, bool pink, double speech_power, double snr_d
 struct Item {
     std::string ref;
     bool command;
-    bool train;                  // even-numbered sentence: training split
+    bool even;                   // even-numbered sentence (the fit side of the splits)
     std::vector<int16_t> clean;  // trimmed to its loud span
 };
 
@@ -175,13 +192,55 @@ struct Record {
     std::string table_key;
     std::string ref;
     bool command = false;
-    bool train = false;
+    bool even = false;  // even-numbered sentence (the records' "train" column)
     double audio_s = 0, cpu_s = 0;
     double delay_ms = NAN;  // of the first final utterance; NaN without one
     std::string decoded;    // every final utterance's words
     std::string accepted;   // the accepted utterances' words
     std::vector<std::pair<Features, std::string>> utterances;  // features, text
 };
+
+// The position of a record's sentence in kCommands or kNonCommands; -1 when it is in
+// neither (records loaded from a file made with other sentences).
+long sentence_index(const Record& r)
+{
+    const auto& list = r.command ? kCommands : kNonCommands;
+    const auto at = std::find(list.begin(), list.end(), r.ref);
+    return at == list.end() ? -1 : static_cast<long>(at - list.begin());
+}
+
+// An even-numbered sentence: the fit side of both splits (the same sentence text is even
+// for every voice, so the odd ones were in no fit of this run).
+bool even_sentence(const Record& r)
+{
+    const long k = sentence_index(r);
+    return k < 0 ? r.even : k % 2 == 0;
+}
+
+// Where a record stands to the configured model's fit (kConfiguredFitVoices): both its
+// voice and its sentence in it (in-sample), one of them new, or neither (held out).
+enum Sample : size_t { kInSample, kNewVoice, kNewSentence, kHeldOut, kNumSamples };
+// The figure names and the table's column prefixes.
+const std::array<const char*, kNumSamples> kSampleNames = {"insample", "newvoice", "newsentence", "heldout"};
+const std::array<const char*, kNumSamples> kSampleColumns = {"in", "nv", "ns", "ho"};
+const std::array<const char*, kNumSamples> kSampleMeanings = {
+    "voice and sentence in its fit, in-sample", "voice in no fit of it, sentence in its fit",
+    "voice in its fit, sentence in no fit of it", "neither voice nor sentence in a fit of it, held out"};
+// `fit_known` false (a model set by flags): every record counts as in-sample, as nothing
+// says which voices and sentences that model was fitted on. So does a sentence not in the
+// lists (it may have been in the fit).
+Sample configured_sample(const Record& r, bool fit_known)
+{
+    if (!fit_known) {
+        return kInSample;
+    }
+    const bool voice_in =
+        std::find(kConfiguredFitVoices.begin(), kConfiguredFitVoices.end(), r.voice) != kConfiguredFitVoices.end();
+    const long k = sentence_index(r);
+    const bool sentence_in =
+        k < 0 || static_cast<size_t>(k) < (r.command ? kConfiguredFitCommands : kConfiguredFitNonCommands);
+    return voice_in ? (sentence_in ? kInSample : kNewSentence) : (sentence_in ? kNewVoice : kHeldOut);
+}
 
 // The model form of RecognizerConfig: 1, d, min_word, word_mean, filler_excess,
 // phone_ratio - 1. `--fit-features` picks which of the last five the fit may use (the
@@ -273,11 +332,40 @@ std::array<double, kNumFeatures> fit_logistic(const std::vector<std::array<doubl
     return b;
 }
 
+// Rejection on a set of records: commands and how many were rejected, non-commands and
+// how many were accepted.
+struct Counts {
+    int commands = 0, rejected = 0, non_commands = 0, accepted = 0;
+    void add(bool command, bool accepted_any)
+    {
+        if (command) {
+            ++commands;
+            rejected += !accepted_any;
+        } else {
+            ++non_commands;
+            accepted += accepted_any;
+        }
+    }
+    Counts& operator+=(const Counts& o)
+    {
+        commands += o.commands;
+        rejected += o.rejected;
+        non_commands += o.non_commands;
+        accepted += o.accepted;
+        return *this;
+    }
+    double fr() const { return 100.0 * rejected / std::max(1, commands); }
+    double fa() const { return 100.0 * accepted / std::max(1, non_commands); }
+};
+
 struct Stats {
     int commands = 0, sentences_right = 0, false_rejects = 0;
     int non_commands = 0, false_accepts = 0;
-    // Held-out split (odd sentences): configured and fitted model.
-    int test_commands = 0, test_non = 0, test_fr = 0, test_fa = 0, fit_fr = 0, fit_fa = 0, fit_right = 0;
+    // The test split (odd sentences; with --fit-voices, of the other voices): the
+    // configured model by where each record stands to its fit, and the model fitted here.
+    int test = 0, fit_right = 0;
+    std::array<Counts, kNumSamples> configured;
+    Counts fitted;
     size_t ref_words = 0, word_errors = 0;
     double audio_s = 0, cpu_s = 0;
     std::vector<double> delays_ms;
@@ -357,7 +445,7 @@ Record run_item(Recognizer& rec, const Item& item, const std::string& cond, std:
     }
     record.ref = item.ref;
     record.command = item.command;
-    record.train = item.train;
+    record.even = item.even;
     if (verbose) {
         std::string line;
         char buf[512];
@@ -386,7 +474,7 @@ Record run_item(Recognizer& rec, const Item& item, const std::string& cond, std:
 void serialize(std::ostream& out, const Record& r)
 {
     out.precision(17);
-    out << "R\t" << r.voice << '\t' << r.table_key << '\t' << r.ref << '\t' << r.command << '\t' << r.train << '\t'
+    out << "R\t" << r.voice << '\t' << r.table_key << '\t' << r.ref << '\t' << r.command << '\t' << r.even << '\t'
         << r.audio_s << '\t' << r.cpu_s << '\t' << r.delay_ms << '\t' << r.decoded << '\t' << r.accepted << '\t'
         << r.utterances.size() << '\n';
     for (const auto& [f, text] : r.utterances) {
@@ -417,7 +505,7 @@ std::vector<Record> parse_records(std::istream& in)
             r.table_key = f[2];
             r.ref = f[3];
             r.command = f[4] == "1";
-            r.train = f[5] == "1";
+            r.even = f[5] == "1";
             r.audio_s = std::stod(f[6]);
             r.cpu_s = std::stod(f[7]);
             r.delay_ms = f[8] == "nan" || f[8] == "-nan" ? NAN : std::stod(f[8]);
@@ -590,7 +678,8 @@ int main(int argc, char** argv)
                    "decode nothing: take the utterances of a --save-records file (rejection flags apply)")
         ->check(CLI::ExistingFile);
     cli.add_option("--fit-voices", fit_voices_opt,
-                   "comma list: fit on every sentence of these voices, hold out the others (default: even/odd sentences)");
+                   "comma list: fit on the even sentences of these voices, test on the odd sentences of the others "
+                   "(held out; default: the even/odd sentences of every voice, a sentence split)");
     cli.add_option("--fit-features", fit_features_opt,
                    "comma list of d, min_word, word_mean, filler, phones the fitted model may use (default: all)");
     CLI11_PARSE(cli, argc, argv);
@@ -683,10 +772,27 @@ int main(int argc, char** argv)
                 r.accepted += (r.accepted.empty() ? "" : " ") + text;
             }
         }
-        if (!fit_voices.empty()) {
-            r.train = std::find(fit_voices.begin(), fit_voices.end(), r.voice) != fit_voices.end();
-        }
     }
+    // The model fitted here. Default, the sentence split: fitted on the even sentences of
+    // every voice, tested on the odd ones of the same voices (not held out: the voices were
+    // in the fit). --fit-voices, held out: fitted on the even sentences of those voices,
+    // tested on the odd sentences of the other voices, so that neither a test record's voice
+    // nor its sentence was in the fit (odd sentences of the fit voices and even ones of the
+    // others are in neither side).
+    const bool by_voice = !fit_voices.empty();
+    const auto is_fit_voice = [&](const Record& r) {
+        return std::find(fit_voices.begin(), fit_voices.end(), r.voice) != fit_voices.end();
+    };
+    const auto in_fit = [&](const Record& r) { return even_sentence(r) && (!by_voice || is_fit_voice(r)); };
+    const auto in_test = [&](const Record& r) { return !even_sentence(r) && (!by_voice || !is_fit_voice(r)); };
+    const std::string fitted_name = by_voice ? "fitted_heldout" : "fitted_sentence_split";
+    // The configured model's own fit is known (kConfiguredFitVoices) for RecognizerConfig's
+    // weights; the --confidence-*/--weight-* flags make another model, fitted who knows where.
+    const RecognizerConfig defaults;
+    const bool configured_fit_known =
+        rc.confidence_offset == defaults.confidence_offset && rc.confidence_scale == defaults.confidence_scale &&
+        rc.weight_min_word == defaults.weight_min_word && rc.weight_word_mean == defaults.weight_word_mean &&
+        rc.weight_filler == defaults.weight_filler && rc.weight_phones == defaults.weight_phones;
 
     std::map<std::string, Stats> table;  // "flite_clean", "espeak_pink20", ...
     for (const auto& r : records) {
@@ -696,9 +802,9 @@ int main(int argc, char** argv)
         if (!std::isnan(r.delay_ms)) {
             s.delays_ms.push_back(r.delay_ms);
         }
-        if (!r.train) {
-            (r.command ? s.test_commands : s.test_non) += 1;
-            (r.command ? s.test_fr : s.test_fa) += r.command ? r.accepted.empty() : !r.accepted.empty();
+        if (in_test(r)) {
+            ++s.test;
+            s.configured[configured_sample(r, configured_fit_known)].add(r.command, !r.accepted.empty());
         }
         if (r.command) {
             ++s.commands;
@@ -713,19 +819,21 @@ int main(int argc, char** argv)
         }
     }
 
-    // The rejection model fitted on the training split: an utterance should be accepted
-    // when it is a command recognised right, rejected otherwise (non-commands, and
-    // commands heard wrong or cut in two).
+    // The rejection model fitted on the fit side: an utterance should be accepted when it
+    // is a command recognised right, rejected otherwise (non-commands, and commands heard
+    // wrong or cut in two).
     std::vector<std::array<double, kNumFeatures>> x;
     std::vector<int> y;
     for (const auto& r : records) {
         for (const auto& [f, text] : r.utterances) {
-            if (r.train && !text.empty()) {
+            if (in_fit(r) && !text.empty()) {
                 x.push_back(feature_vector(f));
                 y.push_back(r.command && same_sentence(text, r.ref) ? 1 : 0);
             }
         }
     }
+    const auto n_right = static_cast<size_t>(std::count(y.begin(), y.end(), 1));
+    const bool fitted = n_right > 0 && n_right < y.size();  // both classes, or fit_logistic gives 0s
     const auto b = fit_logistic(x, y);
     const auto fitted_accepts = [&](const Features& f, const std::string& text) {
         if (text.empty()) {
@@ -739,7 +847,7 @@ int main(int argc, char** argv)
         return logistic(z) >= 0.5;
     };
     for (const auto& r : records) {
-        if (r.train) {
+        if (!fitted || !in_test(r)) {
             continue;
         }
         std::string accepted;
@@ -749,25 +857,34 @@ int main(int argc, char** argv)
             }
         }
         auto& s = table[r.table_key];
-        if (r.command) {
-            s.fit_fr += accepted.empty();
-            s.fit_right += same_sentence(accepted, r.ref);
-        } else {
-            s.fit_fa += !accepted.empty();
-        }
+        s.fitted.add(r.command, !accepted.empty());
+        s.fit_right += r.command && same_sentence(accepted, r.ref);
     }
-    std::printf("rejection model fitted on the training split (%zu utterances), in config form:\n", x.size());
-    if (b[1] > 0) {
-        std::printf("  confidence: {offset: %.4f, scale: %.4f, weight_min_word: %.4f, weight_word_mean: %.4f, "
-                    "weight_filler: %.4f, weight_phones: %.4f, threshold: 0.5}\n",
-                    -b[0] / b[1], 1.0 / b[1], b[2], b[3], b[4], b[5]);
+    const std::string fit_side =
+        by_voice ? "the even sentences of " + fit_voices_opt : std::string("the even sentences of every voice");
+    const std::string test_side = by_voice ? "the odd sentences of the voices other than " + fit_voices_opt
+                                           : std::string("the odd sentences of every voice");
+    if (fitted) {
+        std::printf("rejection model fitted on %s (%zu utterances), in config form:\n", fit_side.c_str(), x.size());
+        if (b[1] > 0) {
+            std::printf("  confidence: {offset: %.4f, scale: %.4f, weight_min_word: %.4f, weight_word_mean: %.4f, "
+                        "weight_filler: %.4f, weight_phones: %.4f, threshold: 0.5}\n",
+                        -b[0] / b[1], 1.0 / b[1], b[2], b[3], b[4], b[5]);
+        } else {
+            std::printf("  (the fitted weight of d is not positive: %.4f; no config form)\n", b[1]);
+        }
     } else {
-        std::printf("  (the fitted weight of d is not positive: %.4f; no config form)\n", b[1]);
+        std::printf("no rejection model fitted: %s give %zu utterances, %zu of them commands heard right\n",
+                    fit_side.c_str(), x.size(), n_right);
     }
     std::printf("configured: offset %.4f scale %.4f weight_min_word %.4f weight_word_mean %.4f weight_filler %.4f "
                 "weight_phones %.4f threshold %.2f\n",
                 rc.confidence_offset, rc.confidence_scale, rc.weight_min_word, rc.weight_word_mean, rc.weight_filler,
                 rc.weight_phones, rc.confidence_threshold);
+    if (!configured_fit_known) {
+        std::printf("(the configured model is set by flags: the voices and sentences it was fitted on are not known "
+                    "here, so every record counts as in-sample for it)\n");
+    }
 
     // The real recording.
     {
@@ -782,11 +899,53 @@ int main(int argc, char** argv)
                 "(>= %d words), release %.1f dB\n",
                 tasks.size(), std::max(1, jobs), wall_s, g_vad.hangover_s, g_vad.early_hangover_s, g_vad.early_min_words,
                 g_vad.release_db);
-    std::printf("\nconfigured model on every sentence; held-out (%s): configured and fitted model\n",
-                fit_voices.empty() ? "odd sentences" : ("voices other than " + fit_voices_opt).c_str());
-    std::printf("%-16s %5s %6s %6s %6s %6s %6s %6s %7s | %4s %6s %6s | %6s %6s\n", "condition", "cmds", "sent%",
-                "word%", "FR%", "FA%", "RTF", "dly50", "dly90", "test", "FR%", "FA%", "fitFR%", "fitFA%");
-    int all_tc = 0, all_tn = 0, all_fr = 0, all_fa = 0, all_ffr = 0, all_ffa = 0;
+
+    // The configured model's columns: the kinds of record the run has.
+    std::array<bool, kNumSamples> present{};
+    for (const auto& [name, s] : table) {
+        for (size_t c = 0; c < kNumSamples; ++c) {
+            present[c] = present[c] || s.configured[c].commands + s.configured[c].non_commands > 0;
+        }
+    }
+    std::string fit_voice_list;
+    for (const auto& v : kConfiguredFitVoices) {
+        fit_voice_list += (fit_voice_list.empty() ? "" : ",") + v;
+    }
+    std::printf("\nconfigured model on every sentence (FR%%, FA%%; %s)\n",
+                configured_fit_known ? ("in-sample on its fit voices " + fit_voice_list).c_str()
+                                     : "its fit not known: in-sample");
+    std::printf("test split (test): %s; on it\n", test_side.c_str());
+    for (size_t c = 0; c < kNumSamples; ++c) {
+        if (present[c]) {
+            std::printf("  %s: the configured model, %s (%s_*)\n", kSampleColumns[c],
+                        kSampleMeanings[c], kSampleNames[c]);
+        }
+    }
+    std::printf("  fit: the model fitted here on %s (%s_*; %s)\n", fit_side.c_str(), fitted_name.c_str(),
+                by_voice ? "held out: neither voice nor sentence in the fit"
+                         : "sentence split: the same voices, so not held out");
+    std::printf("%-16s %5s %6s %6s %6s %6s %6s %6s %7s | %4s", "condition", "cmds", "sent%", "word%", "FR%", "FA%",
+                "RTF", "dly50", "dly90", "test");
+    for (size_t c = 0; c < kNumSamples; ++c) {
+        if (present[c]) {
+            const std::string col = kSampleColumns[c];
+            std::printf(" %6s %6s", (col + "FR%").c_str(), (col + "FA%").c_str());
+        }
+    }
+    std::printf(" | %6s %6s\n", "fitFR%", "fitFA%");
+    // A percentage of n records, "-" of none.
+    const auto pct = [](int n, double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.1f", v);
+        return n > 0 ? std::string(buf) : std::string("-");
+    };
+    const auto cell = [&](int n, double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%6s", pct(n, v).c_str());
+        return std::string(buf);
+    };
+    std::array<Counts, kNumSamples> all;
+    Counts all_fitted;
     std::string lines;
     for (const auto& [name, s] : table) {
         const double sent = 100.0 * s.sentences_right / std::max(1, s.commands);
@@ -795,41 +954,74 @@ int main(int argc, char** argv)
         const double fa = 100.0 * s.false_accepts / std::max(1, s.non_commands);
         const double rtf = s.cpu_s / s.audio_s;
         const double d50 = percentile(s.delays_ms, 0.5), d90 = percentile(s.delays_ms, 0.9);
-        const double tfr = 100.0 * s.test_fr / std::max(1, s.test_commands);
-        const double tfa = 100.0 * s.test_fa / std::max(1, s.test_non);
-        const double ffr = 100.0 * s.fit_fr / std::max(1, s.test_commands);
-        const double ffa = 100.0 * s.fit_fa / std::max(1, s.test_non);
-        all_tc += s.test_commands;
-        all_tn += s.test_non;
-        all_fr += s.test_fr;
-        all_fa += s.test_fa;
-        all_ffr += s.fit_fr;
-        all_ffa += s.fit_fa;
-        std::printf("%-16s %5d %6.1f %6.1f %6.1f %6.1f %6.3f %6.0f %7.0f | %4d %6.1f %6.1f | %6.1f %6.1f\n",
-                    name.c_str(), s.commands, sent, word, fr, fa, rtf, d50, d90, s.test_commands + s.test_non, tfr,
-                    tfa, ffr, ffa);
-        const auto bench = [&](const char* figure, double value, const char* unit, const char* fmt) {
+        std::printf("%-16s %5d %6.1f %6.1f %6.1f %6.1f %6.3f %6.0f %7.0f | %4d", name.c_str(), s.commands, sent, word,
+                    fr, fa, rtf, d50, d90, s.test);
+        for (size_t c = 0; c < kNumSamples; ++c) {
+            const auto& k = s.configured[c];
+            all[c] += k;
+            if (present[c]) {
+                std::printf(" %s %s", cell(k.commands, k.fr()).c_str(), cell(k.non_commands, k.fa()).c_str());
+            }
+        }
+        all_fitted += s.fitted;
+        std::printf(" | %s %s\n", cell(s.fitted.commands, s.fitted.fr()).c_str(),
+                    cell(s.fitted.non_commands, s.fitted.fa()).c_str());
+        const auto bench = [&](const std::string& figure, double value, const char* unit, const char* fmt) {
             char v[64];
             std::snprintf(v, sizeof v, fmt, value);
             lines += "BENCH speech_" + name + "_" + figure + " " + v + " " + unit + "\n";
+        };
+        // A rejection figure is printed only when it has records to count.
+        const auto bench_rejection = [&](const std::string& prefix, const Counts& k) {
+            if (k.commands > 0) {
+                bench(prefix + "_false_reject", k.fr(), "%", "%.1f");
+            }
+            if (k.non_commands > 0) {
+                bench(prefix + "_false_accept", k.fa(), "%", "%.1f");
+            }
         };
         bench("sentence_accuracy", sent, "%", "%.1f");
         bench("word_accuracy", word, "%", "%.1f");
         bench("false_reject", fr, "%", "%.1f");
         bench("false_accept", fa, "%", "%.1f");
-        bench("heldout_false_reject", tfr, "%", "%.1f");
-        bench("heldout_false_accept", tfa, "%", "%.1f");
-        bench("fitted_heldout_false_reject", ffr, "%", "%.1f");
-        bench("fitted_heldout_false_accept", ffa, "%", "%.1f");
+        for (size_t c = 0; c < kNumSamples; ++c) {
+            bench_rejection(kSampleNames[c], s.configured[c]);
+        }
+        bench_rejection(fitted_name, s.fitted);
         bench("rtf", rtf, "x", "%.3f");
         bench("delay_median", d50, "ms", "%.0f");
         bench("delay_p90", d90, "ms", "%.0f");
     }
-    std::printf("operating point, held-out, all conditions: configured FR %.1f %% FA %.1f %%; fitted FR %.1f %% FA %.1f %%\n\n",
-                100.0 * all_fr / std::max(1, all_tc), 100.0 * all_fa / std::max(1, all_tn),
-                100.0 * all_ffr / std::max(1, all_tc), 100.0 * all_ffa / std::max(1, all_tn));
+    std::string point;
+    for (size_t c = 0; c < kNumSamples; ++c) {
+        const auto& k = all[c];
+        if (k.commands + k.non_commands > 0) {
+            char buf[128];
+            std::snprintf(buf, sizeof buf, "%s%s FR %.1f %% FA %.1f %%", point.empty() ? "" : ", ",
+                          kSampleNames[c], k.fr(), k.fa());
+            point += buf;
+        }
+    }
+    std::string fitted_point = fitted_name + " (no records)";
+    if (!fitted) {
+        fitted_point = "no model fitted";
+    } else if (all_fitted.commands + all_fitted.non_commands > 0) {
+        fitted_point = fitted_name + " FR " + pct(all_fitted.commands, all_fitted.fr()) + " % FA " +
+                       pct(all_fitted.non_commands, all_fitted.fa()) + " %";
+    }
+    std::printf("operating point, test split, all conditions: configured %s; %s\n\n",
+                point.empty() ? "(no records)" : point.c_str(), fitted_point.c_str());
     std::fputs(lines.c_str(), stdout);
-    std::printf("BENCH speech_heldout_false_reject %.1f %%\nBENCH speech_heldout_false_accept %.1f %%\n",
-                100.0 * all_fr / std::max(1, all_tc), 100.0 * all_fa / std::max(1, all_tn));
+    // The overall configured figures (the last lines; the smoke test expects
+    // speech_insample_false_accept of the quick run last).
+    for (size_t c = 0; c < kNumSamples; ++c) {
+        const auto& k = all[c];
+        if (k.commands > 0) {
+            std::printf("BENCH speech_%s_false_reject %.1f %%\n", kSampleNames[c], k.fr());
+        }
+        if (k.non_commands > 0) {
+            std::printf("BENCH speech_%s_false_accept %.1f %%\n", kSampleNames[c], k.fa());
+        }
+    }
     return 0;
 }

@@ -22,7 +22,8 @@
 //                 could only explain as noise;
 //   phone_ratio   phones of the grammar words / speech phones of the phone loop.
 // pbi-bench-speech fits the weights (a logistic regression on a training split of its
-// corpus) and reports rejection on the held-out split.
+// corpus) and reports rejection on the test split (held out only with --fit-voices; its
+// README names which figures are in-sample).
 //
 // Per-word score: over each word's frames, (grammar acoustic score of the word - phone
 // loop acoustic score of the same frames, its phones prorated by overlap) / frames, both
