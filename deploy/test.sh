@@ -91,7 +91,9 @@ capability "NATOPS" '^(NatopsBench\.|NatopsCheck\.|UeaTs\.Natops)'
 echo "==   containers (compose file): $compose" >&2
 case "$compose" in passed*) ;; *) missing=1 ;; esac
 echo "==   vendors: $vendors" >&2
-case " $vendors " in *" fastdds "*" cyclonedds "*) ;; *) missing=1 ;; esac
+for v in fastdds cyclonedds; do
+  case " $vendors " in *" $v "*) ;; *) missing=1 ;; esac
+done
 echo "==   fuzzers: $fuzz" >&2
 [ "$fuzz" = passed ] || missing=1
 for vendor in $vendors; do
