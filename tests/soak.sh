@@ -9,7 +9,8 @@
 #     --runs N     runs per vendor (default 5); odd runs have the CPU hog
 #     --quick      one run, the bus and arbiter process tests only (a few minutes)
 # Ends with BENCH soak_runs (tests x runs), soak_failures, soak_failing_tests and the time,
-# and one line per failing test: "soak: FAILED <vendor> <test> <n> of <runs>".
+# and one line per failing test: "soak: FAILED <vendor> <test> <n> of <runs>". Every run's
+# ctest log (with the failures' output) stays in build/Testing/soak/ (PBI_SOAK_LOGS).
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 runs=5
@@ -24,10 +25,11 @@ while [ $# -gt 0 ]; do
   esac
 done
 export PBI_REQUIRE_ALL="${PBI_REQUIRE_ALL:-1}"
-work=$(mktemp -d)
+work=${PBI_SOAK_LOGS:-$root/build/Testing/soak}
+rm -rf "$work" && mkdir -p "$work"
 hog_pids=""
 stop_hog() { for p in $hog_pids; do kill "$p" 2>/dev/null || true; done; hog_pids=""; }
-trap 'stop_hog; rm -rf "$work"' EXIT INT TERM
+trap 'stop_hog' EXIT INT TERM
 start=$(date +%s)
 total=0
 for vendor in $vendors; do
@@ -43,6 +45,7 @@ for vendor in $vendors; do
     log=$work/$vendor-$run.log
     # shellcheck disable=SC2086
     (cd "$build" && ctest $select -j "$(nproc)" --timeout 900 --output-on-failure) > "$log" 2>&1 || true
+    echo "== soak: log $log" >&2
     stop_hog
     sed -n 's/^ *[0-9]*\/[0-9]* Test *#[0-9]*: \(.*[^ .]\) \.\.*[* ]*\([A-Za-z]*\).*/\2|\1/p' "$log" |
     awk -F'|' '{gsub(/ /, "_", $2); print $1, $2}' |
