@@ -4,6 +4,17 @@
 # PBI_FIXTURES.
 set(PBI_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 add_subdirectory(support)
+# pbi_targets_exist(VAR TARGET...): VAR is ON when every target is in this build (PBI_SKIP
+# may leave some out), so that a test starting those executables is added only then.
+function(pbi_targets_exist var)
+  set(all ON)
+  foreach(t ${ARGN})
+    if(NOT TARGET ${t})
+      set(all OFF)
+    endif()
+  endforeach()
+  set(${var} ${all} PARENT_SCOPE)
+endfunction()
 file(GLOB pbi_test_dirs LIST_DIRECTORIES true
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/integration
   ${CMAKE_CURRENT_SOURCE_DIR}/integration/* ${CMAKE_CURRENT_SOURCE_DIR}/e2e

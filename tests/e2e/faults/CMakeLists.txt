@@ -5,12 +5,7 @@ pbi_test(model_kill_test SOURCES model_kill_test.cpp DEPS pbi::intention pbi_tes
 add_dependencies(model_kill_test pbi-test-model-saver)
 
 set(fault_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter)
-set(have_all ON)
-foreach(t pbi pbi_store ${fault_services})
-  if(NOT TARGET ${t})
-    set(have_all OFF)
-  endif()
-endforeach()
+pbi_targets_exist(have_all pbi pbi_store ${fault_services})
 if(have_all)
   pbi_test(faults_test SOURCES faults_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 300)
   target_compile_definitions(faults_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

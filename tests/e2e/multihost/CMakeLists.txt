@@ -3,12 +3,7 @@
 # discovery server (deploy/dds/). Needs root (CAP_NET_ADMIN); skips otherwise. Only when
 # every service it runs is in the build (PBI_SKIP).
 set(multihost_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
-set(multihost_have_all ON)
-foreach(t pbi pbi_store ${multihost_services})
-  if(NOT TARGET ${t})
-    set(multihost_have_all OFF)
-  endif()
-endforeach()
+pbi_targets_exist(multihost_have_all pbi pbi_store ${multihost_services})
 if(multihost_have_all)
   pbi_test(multihost_test SOURCES multihost_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 600)
   target_compile_definitions(multihost_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBI_MULTIHOST_DDS="${PBI_DDS}"

@@ -2,12 +2,7 @@
 # the simulated person (pbi-user) speaking through pbi-speech and gesturing through
 # pbi-gesture.
 set(scenario1_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
-set(have_all ON)
-foreach(t pbi pbi_store ${scenario1_services})
-  if(NOT TARGET ${t})
-    set(have_all OFF)
-  endif()
-endforeach()
+pbi_targets_exist(have_all pbi pbi_store ${scenario1_services})
 if(have_all)
   pbi_test(scenario1_test SOURCES scenario1_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 420)
   target_compile_definitions(scenario1_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

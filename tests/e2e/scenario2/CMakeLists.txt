@@ -2,12 +2,7 @@
 # `pbi up`, the simulated person marking an area with both hands; pellets checked on the
 # simulation's ground truth (pbi/sim/truth).
 set(scenario2_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
-set(have_all ON)
-foreach(t pbi pbi_store ${scenario2_services})
-  if(NOT TARGET ${t})
-    set(have_all OFF)
-  endif()
-endforeach()
+pbi_targets_exist(have_all pbi pbi_store ${scenario2_services})
 if(have_all)
   pbi_test(scenario2_test SOURCES scenario2_test.cpp DEPS pbi_test_support pbi::bus pbi::store pbi::robot LABELS e2e TIMEOUT 420)
   target_compile_definitions(scenario2_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,12 +2,7 @@
 # temporary directory; pbi-robot and pbi-arbiter with their certificates; `pbi topic`
 # as the other participants (operator, no certificate, a certificate without the
 # permission); a tcpdump capture for the wire (root only, skipped otherwise).
-set(have_all ON)
-foreach(t pbi pbi-robot pbi-arbiter)
-  if(NOT TARGET ${t})
-    set(have_all OFF)
-  endif()
-endforeach()
+pbi_targets_exist(have_all pbi pbi-robot pbi-arbiter)
 if(have_all)
   pbi_test(security_test SOURCES security_test.cpp DEPS pbi_test_support LABELS e2e TIMEOUT 240)
   target_compile_definitions(security_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBI_DDS_VENDOR="${PBI_DDS}")
@@ -19,12 +14,7 @@ endif()
 # (scenario1_checks.hpp), and a participant without a certificate cannot move the robot.
 # Only when every service secure.launch starts is in the build (PBI_SKIP).
 set(secure_launch_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-display pbi-user)
-set(secure_launch_have_all ON)
-foreach(t pbi pbi_store ${secure_launch_services})
-  if(NOT TARGET ${t})
-    set(secure_launch_have_all OFF)
-  endif()
-endforeach()
+pbi_targets_exist(secure_launch_have_all pbi pbi_store ${secure_launch_services})
 if(secure_launch_have_all)
   pbi_test(secure_launch_test SOURCES secure_launch_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 420)
   target_compile_definitions(secure_launch_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,12 +2,7 @@
 # under `pbi up` (deploy/tworobots.launch); poses checked on the simulations' ground
 # truth (pbi/sim/truth).
 set(tworobots_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
-set(have_all ON)
-foreach(t pbi pbi_store ${tworobots_services})
-  if(NOT TARGET ${t})
-    set(have_all OFF)
-  endif()
-endforeach()
+pbi_targets_exist(have_all pbi pbi_store ${tworobots_services})
 if(have_all)
   pbi_test(tworobots_test SOURCES tworobots_test.cpp DEPS pbi_test_support pbi::bus pbi::store LABELS e2e TIMEOUT 420)
   target_compile_definitions(tworobots_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
