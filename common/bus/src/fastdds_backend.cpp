@@ -519,14 +519,7 @@ MatchBoard& Core::board()
 {
     std::lock_guard lock(board_mutex_);
     if (!board_) {
-        // The board's own endpoints must not keep this core alive: it owns them.
-        const std::shared_ptr<Core> self(std::shared_ptr<Core>(), this);
-        auto board = std::make_unique<MatchBoard>();
-        auto announcements = std::make_unique<FastWriter>(self, kMatchesTopic, Intent::kState, endpoint_matches_ops(), false);
-        auto remote = std::make_unique<FastReader>(self, kMatchesTopic, Intent::kState, endpoint_matches_ops(),
-                                                   board->handler(), false);
-        board->start(std::move(announcements), std::move(remote));
-        board_ = std::move(board);
+        board_ = make_match_board<FastWriter, FastReader>(this);
     }
     return *board_;
 }

@@ -88,4 +88,19 @@ private:
     std::thread announcer_;
 };
 
+// A started board for a backend's core: its announcement writer and reader are the
+// backend's own classes (made as (core, topic, intent, ops[, handler], board = false)),
+// holding the core without owning it, since the core owns the board.
+template <class WriterT, class ReaderT, class CoreT>
+std::unique_ptr<MatchBoard> make_match_board(CoreT* core)
+{
+    const std::shared_ptr<CoreT> self(std::shared_ptr<CoreT>(), core);
+    auto board = std::make_unique<MatchBoard>();
+    auto announcements = std::make_unique<WriterT>(self, kMatchesTopic, Intent::kState, endpoint_matches_ops(), false);
+    auto remote = std::make_unique<ReaderT>(self, kMatchesTopic, Intent::kState, endpoint_matches_ops(), board->handler(),
+                                            false);
+    board->start(std::move(announcements), std::move(remote));
+    return board;
+}
+
 }  // namespace pbi::bus::detail
