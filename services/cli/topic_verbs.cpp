@@ -16,6 +16,7 @@
 
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
+#include "bus/matches.hpp"
 #include "topic_table.hpp"
 
 namespace pbi::cli {
@@ -83,6 +84,31 @@ int list(const bus::BusConfig& config, double wait_s, bool all_partitions)
                      config.domain_id, config.partition.c_str(), wait_s);
     }
     return 0;
+}
+
+// Every writer-reader pair of this partition and whether it has matched on both sides, as
+// the endpoints announce it; exit 1 when one has not (what that writer sends is lost to
+// that reader). Pairs that announce nothing (ROS 2 nodes) are listed, not counted. The
+// tool's own endpoints (on pbi/bus/matches only) are left out.
+int matches(const bus::BusConfig& config, double wait_s)
+{
+    bus::Participant bus(config);
+    bus::MatchWatch watch(bus);
+    bus.wait_for_endpoints([](const auto&) { return false; }, seconds(wait_s));
+    int unmatched = 0;
+    std::printf("%-26s %-36s %-36s %s\n", "TOPIC", "WRITER", "READER", "MATCHED");
+    for (const auto& p : watch.pairs()) {
+        if (p.writer.partition != config.partition || p.writer.participant.empty() || p.reader.participant.empty()) {
+            continue;
+        }
+        unmatched += p.matched != bus::Matched::kBoth && p.matched != bus::Matched::kUnannounced;
+        std::printf("%-26s %-36s %-36s %s\n", p.writer.topic.c_str(), p.writer.participant.c_str(),
+                    p.reader.participant.c_str(), bus::to_string(p.matched));
+    }
+    if (unmatched > 0) {
+        std::fprintf(stderr, "pbi topic matches: %d pair(s) not matched on both sides within %.1f s\n", unmatched, wait_s);
+    }
+    return unmatched > 0 ? 1 : 0;
 }
 
 int echo(const bus::BusConfig& config, const TopicEntry& topic, long count, double timeout_s)
@@ -206,6 +232,11 @@ void add_topic_verbs(CLI::App& pbi, bus::BusConfig& config, int& exit_code)
     list_cmd->add_option("--wait", o->list_wait, "Seconds to listen for discovery")->capture_default_str();
     list_cmd->add_flag("--all-partitions", o->all_partitions, "Also show endpoints of other partitions");
     list_cmd->callback([o, &config, &exit_code] { exit_code = list(config, o->list_wait, o->all_partitions); });
+
+    auto* matches_cmd = topic->add_subcommand(
+        "matches", "Every writer-reader pair and whether it has matched on both sides (exit 1 if one has not)");
+    matches_cmd->add_option("--wait", o->list_wait, "Seconds to listen for discovery")->capture_default_str();
+    matches_cmd->callback([o, &config, &exit_code] { exit_code = matches(config, o->list_wait); });
 
     auto* echo_cmd = topic->add_subcommand("echo", "Print every sample of a topic, one JSON line each");
     echo_cmd->add_option("TOPIC", o->topic, "Topic name, e.g. pbi/robot/state")->required();

@@ -158,6 +158,7 @@ int main(int argc, char** argv)
             if (!i.valid_data) return;
             std::lock_guard lock(m);
             user::Observation& o = seen[s.robot_id()];
+            o.arbiter_known = true;
             o.task_running = !s.running().empty();
             o.running_program = s.running().empty() ? std::string() : s.running()[0].program_name();
         });

@@ -108,6 +108,41 @@ TEST_F(BusProcesses, TopicListShowsWhoPublishesWhat)
     EXPECT_EQ(idle.wait(20s), 0);
 }
 
+// Two peers, each with a writer and a reader of pbi/robot/state: every pair, across the two
+// processes and within each, is listed as matched on both sides, and the tool exits 0.
+TEST_F(BusProcesses, TopicMatchesListsEveryPairMatchedOnBothSides)
+{
+    Process a(peer({"idle"}), env_);
+    Process b(peer({"idle"}), env_);
+    ASSERT_TRUE(a.wait_for_line("ready", 20s));
+    ASSERT_TRUE(b.wait_for_line("ready", 20s));
+    Process matches(pbi({"topic", "matches", "--wait", "10"}), env_);
+    std::vector<std::string> lines;
+    while (auto line = matches.read_line(30s)) {
+        lines.push_back(*line);
+    }
+    EXPECT_EQ(matches.wait(10s), 0);
+    auto name = [](const Process& p) {
+        std::string n = std::to_string(p.pid());  // appended, not "a" + b: GCC 12 warns wrongly (-Wrestrict)
+        return n.insert(0, 1, ':').append(1, ' ');
+    };
+    int state_pairs = 0;
+    for (const auto& l : lines) {
+        if (l.rfind("pbi/robot/state ", 0) != 0) continue;
+        ++state_pairs;
+        EXPECT_TRUE(l.ends_with(" both")) << l;
+    }
+    EXPECT_EQ(state_pairs, 4) << "a->a, a->b, b->a, b->b";
+    std::string all;
+    for (const auto& l : lines) all += l + "\n";
+    EXPECT_NE(all.find(name(a)), std::string::npos) << all;
+    EXPECT_NE(all.find(name(b)), std::string::npos) << all;
+    for (Process* p : {&a, &b}) {
+        p->signal(SIGINT);
+        EXPECT_EQ(p->wait(20s), 0);
+    }
+}
+
 // Bad input: one line naming what is wrong, exit 2.
 TEST_F(BusProcesses, TopicPubRefusesBadInputWithExitTwo)
 {

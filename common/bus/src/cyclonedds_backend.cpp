@@ -466,7 +466,8 @@ private:
                                                                  : EndpointInfo::Kind::kSubscriber;
                 graph_.set_endpoint(guid, guid_string(e->participant_key),
                                     EndpointInfo{kind, e->topic_name ? e->topic_name : "",
-                                                 e->type_name ? e->type_name : "", "", guid, partition_of(e->qos)});
+                                                 e->type_name ? e->type_name : "", "", guid_hex(e->key.v),
+                                                 partition_of(e->qos)});
             }
             dds_return_loan(reader, samples, n);
         }

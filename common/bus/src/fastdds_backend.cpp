@@ -236,6 +236,20 @@ public:
         }
     }
 
+#if HAVE_SECURITY
+    // A remote participant that fails DDS-Security authentication matches nothing, silently
+    // but for this line. PBI_BUS_TRACE=1 also reports each one authenticated.
+    void onParticipantAuthentication(fdds::DomainParticipant* self, rtps::ParticipantAuthenticationInfo&& info) override
+    {
+        const bool ok = info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
+        static const bool trace = std::getenv("PBI_BUS_TRACE") != nullptr;
+        if (!ok || trace) {
+            std::fprintf(stderr, "pbi-bus: %s: participant %s %s\n", self->get_qos().name().to_string().c_str(),
+                         to_string(info.guid).c_str(), ok ? "authenticated" : "failed DDS-Security authentication");
+        }
+    }
+#endif
+
     void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override
     {
         const bool present = info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
@@ -267,7 +281,8 @@ private:
         for (const auto& p : partitions) {
             partition += (partition.empty() ? "" : ",") + p;
         }
-        graph_.set_endpoint(id, guid_prefix(id), EndpointInfo{kind, std::move(topic), std::move(type), "", id, partition});
+        graph_.set_endpoint(id, guid_prefix(id),
+                            EndpointInfo{kind, std::move(topic), std::move(type), "", guid_hex(guid), partition});
     }
 
     void shutdown()

@@ -154,7 +154,7 @@ hmm::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::s
 bool holds(const Condition& c, const Observation& o, const Observation& start)
 {
     switch (c.kind) {
-    case Condition::Kind::kIdle: return o.robot_known && !o.task_running;
+    case Condition::Kind::kIdle: return o.robot_known && o.arbiter_known && !o.task_running;
     case Condition::Kind::kMoving: return o.task_running;
     case Condition::Kind::kBumper: return o.bumps > start.bumps;
     case Condition::Kind::kRunning: return o.running_program == c.program;

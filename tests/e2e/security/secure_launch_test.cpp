@@ -280,7 +280,9 @@ TEST(SecureLaunch, Scenario1EndsAsThePlainOneAndAnUnsecuredParticipantCannotMove
     Up up(launch, {part, "PBI_SECURE_DIR=" + pki.string(), "XDG_DATA_HOME=" + data.string()});
     ASSERT_TRUE(up.wait_for_done(300s)) << "the person did not finish scenario 1 within 300 s ("
                                         << (up.ended() ? "pbi up ended" : "pbi up still runs") << "):\n"
-                                        << up.steps() << up.tail();
+                                        << up.steps() << up.tail() << "\nthe arbiter's decisions as the test saw them:\n"
+                                        << e2e::DecisionObserver::trace(decisions.decisions(kRobot))
+                                        << "the robot's true pose changed " << truth.samples(kRobot).size() << " times";
 
     // 1. As the plain scenario 1 ends.
     ASSERT_TRUE(observer.robot_seen()) << "the test's participant (cli identity) saw no RobotState on the secured bus";

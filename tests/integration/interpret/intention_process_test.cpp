@@ -24,6 +24,7 @@
 #include <pbi_idl/parameters.hpp>
 
 #include "bus/bus.hpp"
+#include "bus/matches.hpp"
 #include "process.hpp"
 #include "sample_log.hpp"
 
@@ -75,6 +76,7 @@ protected:
         env_ = {part};
         ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
         participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("intention-process-test"));
+        matches_.emplace(*participant_);
         commands_.emplace(participant_->publisher(bus::topics::kProgramCommand));
         requests_.emplace(participant_->publisher(bus::topics::kTaskRequest));
         responses_.emplace(participant_->publisher(bus::topics::kSuggestionResponse));
@@ -118,6 +120,7 @@ protected:
         request_sub_.reset();
         status_sub_.reset();
         state_sub_.reset();
+        matches_.reset();
         participant_.reset();
         std::error_code ec;
         fs::remove_all(dir_, ec);
@@ -132,19 +135,15 @@ protected:
         ASSERT_TRUE(speech_->wait_for_matched(1, 20s));
         ASSERT_TRUE(suggestion_sub_->wait_for_matched(1, 20s));
         ASSERT_TRUE(trellis_sub_->wait_for_matched(1, 20s));
-        // pbi-interpret hears the robot and the arbiter.
-        ASSERT_TRUE(participant_->wait_for_endpoints(
-            [](const std::vector<bus::EndpointInfo>& eps) {
-                int n = 0;
-                for (const auto& e : eps) {
-                    n += e.participant.rfind("pbi-interpret", 0) == 0 && e.kind == bus::EndpointInfo::Kind::kSubscriber &&
-                         (e.topic == bus::topics::kRobotState.name || e.topic == bus::topics::kTaskStatus.name ||
-                          e.topic == bus::topics::kPrimitiveStatus.name);
-                }
-                return n >= 3;
-            },
-            20s));
-        std::this_thread::sleep_for(500ms);  // the publishers' side of the match
+        // pbi-interpret hears the robot and the arbiter: each pair matched on both sides, so
+        // the first primitive status (volatile) is not lost.
+        if (robot_) {
+            ASSERT_TRUE(matches_->wait_for_pair(bus::topics::kRobotState.name, "pbi-robot", "pbi-interpret", 20s));
+            ASSERT_TRUE(matches_->wait_for_pair(bus::topics::kPrimitiveStatus.name, "pbi-robot", "pbi-interpret", 20s));
+        }
+        if (arbiter_) {
+            ASSERT_TRUE(matches_->wait_for_pair(bus::topics::kTaskStatus.name, "pbi-arbiter", "pbi-interpret", 20s));
+        }
     }
     void start_all()
     {
@@ -155,17 +154,8 @@ protected:
         ASSERT_NO_FATAL_FAILURE(start_interpret());
         ASSERT_TRUE(statuses_.wait([](const msg::ArbitrationStatus& s) { return s.robot_id() == "cye"; }, 30s))
             << "no ArbitrationStatus: the arbiter does not know the robot";
-        ASSERT_TRUE(participant_->wait_for_endpoints(
-            [](const std::vector<bus::EndpointInfo>& eps) {
-                for (const auto& e : eps) {
-                    if (e.topic == bus::topics::kTaskRequest.name && e.participant.rfind("pbi-arbiter", 0) == 0 &&
-                        e.kind == bus::EndpointInfo::Kind::kSubscriber) {
-                        return true;
-                    }
-                }
-                return false;
-            },
-            20s));
+        // The test's requests reach the arbiter (and the test's own reader of them).
+        ASSERT_TRUE(requests_->wait_for_matched(2, 20s));
     }
 
     msg::TaskRequest send(msg::TaskAction action, const std::string& task, std::vector<msg::PrimitiveCall> prims,
@@ -211,8 +201,8 @@ protected:
         p.primitives({go(kPoints[0]), go(kPoints[1]), go(kPoints[2])});
         c.target(p);
         ASSERT_TRUE(commands_->write(c));
+        // pbi-interpret reports the save once the arbiter has acknowledged the program.
         ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }));
-        std::this_thread::sleep_for(500ms);  // the arbiter reads the library topic
         const auto run = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
         ASSERT_TRUE(completes(run.request_id())) << "the program did not run";
         const fs::path models = dir_ / "programs.models.pb";
@@ -291,6 +281,7 @@ protected:
     int seq_ = 0;
     std::string second_;  // request id of the hand-driven second Goto
     std::unique_ptr<bus::Participant> participant_;
+    std::optional<bus::MatchWatch> matches_;
     std::optional<bus::Publisher<msg::ProgramCommand>> commands_;
     std::optional<bus::Publisher<msg::TaskRequest>> requests_;
     std::optional<bus::Publisher<msg::SuggestionResponse>> responses_;
@@ -399,7 +390,6 @@ TEST_F(IntentionProcess, AStoppedRunTeachesNothing)
     c.target(p);
     ASSERT_TRUE(commands_->write(c));
     ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }));
-    std::this_thread::sleep_for(500ms);
     const auto run = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
     ASSERT_TRUE(statuses_.wait([&](const msg::ArbitrationStatus& s) {
         return !s.running().empty() && s.running()[0].request_id() == run.request_id() && s.running()[0].next_primitive() == 1;

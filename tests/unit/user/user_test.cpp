@@ -109,6 +109,8 @@ TEST(Scenario, Conditions)
     Condition idle;
     EXPECT_FALSE(holds(idle, o, start)) << "no robot seen yet";
     o.robot_known = true;
+    EXPECT_FALSE(holds(idle, o, start)) << "the arbiter has not reported on the robot yet";
+    o.arbiter_known = true;
     EXPECT_TRUE(holds(idle, o, start));
     o.task_running = true;
     o.running_program = "one";
@@ -200,6 +202,7 @@ TEST(Person, AWaitOnAnotherRobotAsksTheObserverForThatRobot)
             asked.push_back(robot);
             Observation o;
             o.robot_known = true;
+            o.arbiter_known = true;
             o.task_running = robot != "green";  // only green is idle
             return o;
         },

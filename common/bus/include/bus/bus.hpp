@@ -42,7 +42,7 @@ struct EndpointInfo {
     std::string topic;
     std::string type_name;
     std::string participant;  // participant name, "<program>@<host>:<pid>"
-    std::string guid;
+    std::string guid;  // 32 lower-case hex digits, as pbi/bus/matches names it (bus/matches.hpp)
     std::string partition;
 };
 

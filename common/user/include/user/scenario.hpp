@@ -11,7 +11,10 @@
 //
 // A hand step may say something while it is performed (`after` seconds from its start,
 // default 0.3); `say` speaks with both hands at rest; `wait until` rests the hands until
-// the condition holds (or fails the scenario after `timeout`, default 60 s). `on ROBOT`
+// the condition holds (or fails the scenario after `timeout`, default 60 s). `idle` holds
+// once the robot and the arbiter have both been heard from about it and no task runs: the
+// first `wait until idle` is the proof that a request made now reaches an arbiter that
+// knows the robot (a secure bus may take seconds to authenticate each pair). `on ROBOT`
 // watches that robot (its robot_id) instead of the person's own (pbi-user's robot_id):
 // "wait on green until idle" when two robots share the room.
 #pragma once
@@ -59,6 +62,8 @@ struct Observation {
     bool bumper = false;        // in contact now
     bool vacuum_on = false;     // the robot's vacuum
     long bumps = 0;             // contacts begun so far (a bump lasts a few tens of ms)
+    bool arbiter_known = false;  // an ArbitrationStatus for the robot has arrived: the arbiter
+                                 // has its capabilities and this person hears the arbiter
     bool task_running = false;  // the arbiter runs a task for the robot
     std::string running_program;  // the program it runs, if any
     long suggestions = 0;       // suggestions seen so far
