@@ -20,16 +20,22 @@ export PBI_REQUIRE_ALL="${PBI_REQUIRE_ALL:-1}"
 vendors=${PBI_VENDORS:-fastdds cyclonedds}
 "$root/deploy/install-deps.sh"
 
-# tests/quarantine.txt: one "TestName  reason" per line; those tests are not run.
+# tests/quarantine.txt: one "[VENDOR:]TestName  reason" per line; those tests are not run
+# (on that vendor only, when one is named).
 quarantine=$(grep -v '^[[:space:]]*\(#\|$\)' "$root/tests/quarantine.txt" || true)
-exclude=""
 if [ -n "$quarantine" ]; then
   echo "== quarantined (tests/quarantine.txt), not run:" >&2
   echo "$quarantine" | sed 's/^/==   /' >&2
-  exclude=$(echo "$quarantine" | awk '{printf "%s^%s$", (NR > 1 ? "|" : ""), $1}')
 else
   echo "== quarantine: empty (tests/quarantine.txt)" >&2
 fi
+# The ctest -E expression of the tests quarantined on vendor $1 (empty: none).
+excluded_on() {
+  echo "$quarantine" | awk -v v="$1" '
+    NF { name = $1; if (index(name, ":")) { split(name, p, ":"); if (p[1] != v) next; name = p[2] }
+         out = out (out == "" ? "" : "|") "^" name "$" }
+    END { print out }'
+}
 
 summary=$(mktemp)
 trap 'rm -f "$summary"' EXIT
@@ -41,6 +47,7 @@ for vendor in $vendors; do
   echo "== $vendor: testing" >&2
   mkdir -p "$build/Testing"
   log=$build/Testing/test-sh.log
+  exclude=$(excluded_on "$vendor")
   (cd "$build" && if ctest --output-on-failure -j "$(nproc)" --timeout 600 ${exclude:+-E "$exclude"}; then
      echo 0 > "$log.status"; else echo $? > "$log.status"; fi) 2>&1 | tee "$log"
   [ "$(cat "$log.status")" = 0 ] || status=1
