@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "bus/bus.hpp"
+#include "bus/matches.hpp"
 #include "capability.hpp"
 #include "process.hpp"
 #include "synth.hpp"
@@ -98,6 +99,18 @@ protected:
     fs::path dir_;
     std::vector<std::string> env_;
 };
+
+// Each writer-reader pair of `topic` the bus has seen and how far it matched, for a failure
+// message (which side never matched, or whether the reader was discovered at all).
+std::string pairs_of(const bus::MatchWatch& watch, const std::string& topic)
+{
+    std::string out;
+    for (const auto& p : watch.pairs()) {
+        if (p.writer.topic != topic) continue;
+        out += p.writer.participant + " -> " + p.reader.participant + ": " + bus::to_string(p.matched) + "\n";
+    }
+    return out.empty() ? "no writer-reader pair of " + topic + "\n" : out;
+}
 
 TEST_F(SpeechProcess, SessionArrivesAsThreeCommandsWithWordTimesInsideTheTrueSpans)
 {
@@ -183,8 +196,10 @@ TEST_F(SpeechProcess, AudioChunksOnTheTopicAreRecognizedWithTheirStamps)
     bus::Participant participant(bus::BusConfig::from_env("speech-test"));
     auto events = participant.subscriber(bus::topics::kSpeech);
     auto mic = participant.publisher(bus::topics::kAudio);
+    const bus::MatchWatch watch(participant);
     Process speech({bin_dir() + "/pbi-speech", "--config", (dir_ / "speech.yaml").string(), "--input", "topic"}, env_);
-    ASSERT_TRUE(mic.wait_for_matched(1, 30s)) << "pbi-speech never subscribed to pbi/audio";
+    ASSERT_TRUE(mic.wait_for_matched(1, 30s)) << "pbi-speech never subscribed to pbi/audio; the bus saw:\n"
+                                              << pairs_of(watch, bus::topics::kAudio.name);
     ASSERT_TRUE(events.wait_for_matched(1, 30s));
     const int64_t t0 = 1'800'000'000'000'000'000;  // the microphone's capture clock
     // A rate outside 8..192 kHz first: refused (logged), not decoded.
@@ -237,8 +252,10 @@ TEST_F(SpeechProcess, AudioChunksAt48kHzAreResampledAndKeepTheirStamps)
     bus::Participant participant(bus::BusConfig::from_env("speech-test"));
     auto events = participant.subscriber(bus::topics::kSpeech);
     auto mic = participant.publisher(bus::topics::kAudio);
+    const bus::MatchWatch watch(participant);
     Process speech({bin_dir() + "/pbi-speech", "--config", (dir_ / "speech.yaml").string(), "--input", "topic"}, env_);
-    ASSERT_TRUE(mic.wait_for_matched(1, 30s)) << "pbi-speech never subscribed to pbi/audio";
+    ASSERT_TRUE(mic.wait_for_matched(1, 30s)) << "pbi-speech never subscribed to pbi/audio; the bus saw:\n"
+                                              << pairs_of(watch, bus::topics::kAudio.name);
     ASSERT_TRUE(events.wait_for_matched(1, 30s));
     const int64_t t0 = 1'800'000'000'000'000'000;  // the microphone's capture clock
     // pbi/audio is best effort, newest wins: chunks go out at the microphone's pace (100 ms).
