@@ -39,7 +39,7 @@ public:
     MatchWatch& operator=(const MatchWatch&) = delete;
 
     // Every writer-reader pair of one topic in one partition that discovery has seen
-    // (endpoints of this participant have no participant name), by topic.
+    // (on Fast DDS this participant's own endpoints carry no participant name), by topic.
     std::vector<EndpointPair> pairs() const;
     // True once a writer of `topic` in a participant whose name begins with `writer` and a
     // reader of it in one whose name begins with `reader` have matched on both sides;
