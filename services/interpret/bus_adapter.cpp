@@ -53,11 +53,13 @@ void BusOutputs::program(const msg::Program& p)
 {
     spdlog::info("library program={} revision={} primitives={}", p.name(), p.revision(), p.primitives().size());
     check(library_.write(p), bus::topics::kProgramLibrary.name);
-    // The line that reports the save comes next: once the library's readers (the arbiter)
-    // hold the program, "execute program X" said after that line finds it there.
+}
+
+void BusOutputs::settle()
+{
     constexpr std::chrono::seconds kHeld{2};
     if (library_.matched() > 0 && !library_.wait_for_acknowledgments(kHeld)) {
-        spdlog::warn("library program={} reason=\"not acknowledged by every reader of {} within {} s\"", p.name(),
+        spdlog::warn("library reason=\"not acknowledged by every reader of {} within {} s\"",
                      bus::topics::kProgramLibrary.name, kHeld.count());
     }
 }

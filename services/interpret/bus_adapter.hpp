@@ -29,6 +29,7 @@ public:
     void suggestion_response(const msg::SuggestionResponse& r) override;
     void program(const msg::Program& p) override;
     void program_removed(const std::string& name) override;
+    void settle() override;
     // The interpreter's kept adjustments go to the library keeper through this.
     void save_program(const msg::Program& p) override
     {

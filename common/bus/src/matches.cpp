@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <condition_variable>
-#include <functional>
 #include <map>
 #include <mutex>
 #include <set>
@@ -26,17 +25,12 @@ const char* to_string(Matched m)
     return "?";
 }
 
+using Announced = std::map<std::string, std::set<std::string>>;  // endpoint guid -> its matched peers
+
 struct MatchWatch::State {
     mutable std::mutex m;
     mutable std::condition_variable cv;
-    std::map<std::string, std::set<std::string>> announced;  // endpoint guid -> its matched peers, guarded by m
-
-    bool announces(const std::string& endpoint) const { return announced.contains(endpoint); }
-    bool lists(const std::string& endpoint, const std::string& peer) const
-    {
-        const auto it = announced.find(endpoint);
-        return it != announced.end() && it->second.contains(peer);
-    }
+    Announced announced;  // guarded by m
 };
 
 MatchWatch::MatchWatch(Participant& participant)
@@ -58,22 +52,29 @@ MatchWatch::MatchWatch(Participant& participant)
 MatchWatch::~MatchWatch() = default;
 
 namespace {
-std::vector<EndpointPair> pair_up(const std::vector<EndpointInfo>& endpoints,
-                                  const std::function<bool(const std::string&, const std::string&)>& lists,
-                                  const std::function<bool(const std::string&)>& announces)
+std::vector<EndpointPair> pair_up(const std::vector<EndpointInfo>& endpoints, const Announced& announced)
 {
+    auto lists = [&](const std::string& endpoint, const std::string& peer) {
+        const auto it = announced.find(endpoint);
+        return it != announced.end() && it->second.contains(peer);
+    };
     std::vector<EndpointPair> out;
     for (const auto& w : endpoints) {
         if (w.kind != EndpointInfo::Kind::kPublisher || w.topic == detail::kMatchesTopic) continue;
         for (const auto& r : endpoints) {
             if (r.kind != EndpointInfo::Kind::kSubscriber || r.topic != w.topic || r.partition != w.partition) continue;
             const bool by_writer = lists(w.guid, r.guid), by_reader = lists(r.guid, w.guid);
-            out.push_back({w, r,
-                           by_writer && by_reader          ? Matched::kBoth
-                           : by_writer                     ? Matched::kWriterOnly
-                           : by_reader                     ? Matched::kReaderOnly
-                           : announces(w.guid) || announces(r.guid) ? Matched::kNeither
-                                                                    : Matched::kUnannounced});
+            Matched m = Matched::kUnannounced;
+            if (by_writer && by_reader) {
+                m = Matched::kBoth;
+            } else if (by_writer) {
+                m = Matched::kWriterOnly;
+            } else if (by_reader) {
+                m = Matched::kReaderOnly;
+            } else if (announced.contains(w.guid) || announced.contains(r.guid)) {
+                m = Matched::kNeither;
+            }
+            out.push_back({w, r, m});
         }
     }
     std::sort(out.begin(), out.end(), [](const EndpointPair& a, const EndpointPair& b) {
@@ -88,9 +89,7 @@ std::vector<EndpointPair> MatchWatch::pairs() const
 {
     const auto endpoints = participant_.endpoints();
     std::lock_guard lock(state_->m);
-    return pair_up(
-        endpoints, [&](const std::string& e, const std::string& p) { return state_->lists(e, p); },
-        [&](const std::string& e) { return state_->announces(e); });
+    return pair_up(endpoints, state_->announced);
 }
 
 bool MatchWatch::wait_for_pair(const std::string& topic, const std::string& writer, const std::string& reader,

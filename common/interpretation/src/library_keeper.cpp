@@ -16,6 +16,9 @@ void LibraryKeeper::publish_all()
 
 void LibraryKeeper::answer(const msg::ProgramCommand& c, bool ok, const std::string& text, int64_t now)
 {
+    if (ok) {
+        out_.settle();
+    }
     msg::Interpretation i;
     i.interpretation_id(prefix_ + std::to_string(++seq_));
     i.stamp(now);

@@ -21,7 +21,13 @@ struct Recorder : LibraryOutputs {
     std::vector<msg::Interpretation> answers;
     void program(const msg::Program& p) override { programs.push_back(p); }
     void program_removed(const std::string& n) override { removed.push_back(n); }
-    void interpretation(const msg::Interpretation& i) override { answers.push_back(i); }
+    void interpretation(const msg::Interpretation& i) override
+    {
+        answers.push_back(i);
+        order += 'A';
+    }
+    void settle() override { order += 'S'; }
+    std::string order;  // 'S' for each settle, 'A' for each answer
 };
 
 msg::ProgramCommand command(const std::string& id, msg::ProgramAction a, const std::string& name,
@@ -70,6 +76,24 @@ TEST(LibraryKeeper, SaveDeleteRenameAnswerByCommandId)
     EXPECT_TRUE(store::ProgramLibrary::read(dir / "programs.pb").empty());
     keeper.on_command(command("c6", msg::PROGRAM_SAVE, ""), 600);
     EXPECT_EQ(out.answers.back().reason(), "save: the program has no name");
+    fs::remove_all(dir);
+}
+
+// A change is reported only after the library's writes have settled with its readers;
+// a refused command and the start-up publication wait for nothing.
+TEST(LibraryKeeper, ChangesSettleBeforeTheyAreReported)
+{
+    const fs::path dir = fs::temp_directory_path() / ("pbi-keeper-settle-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    store::ProgramLibrary lib(dir / "programs.pb");
+    Recorder out;
+    LibraryKeeper keeper(lib, out);
+    keeper.on_command(command("c1", msg::PROGRAM_SAVE, "one"), 100);
+    keeper.on_command(command("c2", msg::PROGRAM_RENAME, "one", "two"), 200);
+    keeper.on_command(command("c3", msg::PROGRAM_DELETE, "nope"), 300);
+    keeper.on_command(command("c4", msg::PROGRAM_DELETE, "two"), 400);
+    keeper.publish_all();
+    EXPECT_EQ(out.order, "SASAASA");
     fs::remove_all(dir);
 }
 

@@ -23,6 +23,9 @@ public:
     virtual void program(const msg::Program& p) = 0;          // write on pbi/program/library
     virtual void program_removed(const std::string& name) = 0;  // dispose its instance
     virtual void interpretation(const msg::Interpretation& i) = 0;
+    // Before a change is reported: what was written so far has reached the library's
+    // readers (within a bound), so "execute program X" said after the line finds X.
+    virtual void settle() {}
 };
 
 class LibraryKeeper {
