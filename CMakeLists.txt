@@ -74,6 +74,18 @@ function(pbi_library name)
   pbi_warnings(pbi_${name})
 endfunction()
 
+# pbi_service(NAME SOURCES ... DEPS ... [PRIVATE_DEPS ...]): the logic of the service in
+# services/<name> (its src/ and public include/<name>_service/), as pbi::<name>_service.
+# The service's main.cpp only parses flags and runs it; tests link the library.
+function(pbi_service name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(pbi_${name}_service STATIC ${ARG_SOURCES})
+  add_library(pbi::${name}_service ALIAS pbi_${name}_service)
+  target_include_directories(pbi_${name}_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(pbi_${name}_service PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  pbi_warnings(pbi_${name}_service)
+endfunction()
+
 # pbi_executable(NAME SOURCES ... DEPS ...): a service, tool or benchmark in build/bin.
 function(pbi_executable name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
@@ -107,7 +119,7 @@ endif()
 add_subdirectory(idl)
 # Libraries, one per concern. Each folder is added when it exists, so a library can land
 # on its own.
-foreach(lib app bus hmm hand speech intention robot arbitration store interpretation record web user)
+foreach(lib base app bus hmm hand speech intention robot arbitration store interpretation record web user)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/common/${lib}/CMakeLists.txt AND NOT lib IN_LIST PBI_SKIP)
     add_subdirectory(common/${lib})
   endif()

@@ -18,12 +18,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "base/error.hpp"
+
 namespace pbi::app {
 
-class ConfigError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+using base::ConfigError;  // one type for every configuration error (base/error.hpp)
 
 struct Range {
     double min = -std::numeric_limits<double>::infinity();

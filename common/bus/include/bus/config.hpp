@@ -2,16 +2,14 @@
 // LAN) are kept apart by domain id and partition, never by timing.
 #pragma once
 
-#include <stdexcept>
 #include <string>
+
+#include "base/error.hpp"
 
 namespace pbi::bus {
 
 // Thrown while configuring only; the message is one line naming the setting and value.
-class ConfigError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+using base::ConfigError;
 
 struct BusConfig {
     int domain_id = 0;              // DDS domain, 0..232; env PBI_DOMAIN
