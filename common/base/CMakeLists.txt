@@ -1,4 +1,3 @@
-# pbi::base: what every library shares and nothing else: the error types.
-add_library(pbi_base INTERFACE)
-add_library(pbi::base ALIAS pbi_base)
-target_include_directories(pbi_base INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# pbi::base: what every library shares and nothing else: the error types (base/error.hpp,
+# base/status.hpp) and the file system with its one atomic replace (base/file_system.hpp).
+pbi_library(base SOURCES src/file_system.cpp)

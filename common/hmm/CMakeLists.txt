@@ -19,5 +19,5 @@ pbi_library(hmm
     src/uea_ts.cpp
     src/features.cpp
     src/isolated.cpp
-  DEPS Eigen3::Eigen Threads::Threads
+  DEPS pbi::base Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS pbi_hmm_proto)

@@ -10,5 +10,5 @@ target_include_directories(pbi_intention_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR
 
 pbi_library(intention
   SOURCES src/stats.cpp src/model.cpp src/network.cpp src/monitor.cpp src/store.cpp src/simulate.cpp src/plot.cpp
-  DEPS pbi::idl pbi::robot Eigen3::Eigen
+  DEPS pbi::base pbi::idl pbi::robot Eigen3::Eigen
   PRIVATE_DEPS PNG::PNG pbi_intention_proto)

@@ -17,6 +17,6 @@ add_custom_command(
 pbi_library(record
   SOURCES src/crc32.cpp src/mcap_writer.cpp src/mcap_reader.cpp src/schema.cpp src/recorder.cpp
           src/replayer.cpp src/bus_bridge.cpp src/compare.cpp ${gen_header}
-  DEPS pbi::bus
+  DEPS pbi::base pbi::bus
   PRIVATE_DEPS ${ZSTD_LIBRARIES} ${LZ4_LIBRARIES} Threads::Threads)
 target_include_directories(pbi_record PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen ${ZSTD_INCLUDE_DIRS} ${LZ4_INCLUDE_DIRS})

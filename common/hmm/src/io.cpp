@@ -80,20 +80,6 @@ Expected<std::string> read_all(const std::string& path) {
   return os.str();
 }
 
-Status write_atomic(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error(tmp + ": cannot write: " + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) return Error(tmp + ": write failed: " + std::strerror(errno));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Error(path + ": cannot replace: " + ec.message());
-  return Status::Ok();
-}
 
 template <class Rep>
 Eigen::VectorXd vec(const Rep& r) {
@@ -188,8 +174,8 @@ Expected<ModelSet> parse_models(const std::string& bytes, const std::string& nam
   return ms;
 }
 
-Status save_models(const ModelSet& models, const std::string& path) {
-  return write_atomic(path, serialize_models(models));
+Status save_models(const ModelSet& models, const std::string& path, base::FileSystem& fs) {
+  return base::replace_file(fs, path, serialize_models(models));
 }
 
 Expected<ModelSet> load_models(const std::string& path) {
@@ -246,7 +232,7 @@ Expected<MllrTransform> parse_transform(const std::string& bytes, const std::str
 }
 
 Status save_transform(const MllrTransform& t, const std::string& path) {
-  return write_atomic(path, serialize_transform(t));
+  return base::replace_file(base::posix_file_system(), path, serialize_transform(t));
 }
 
 Expected<MllrTransform> load_transform(const std::string& path) {
@@ -305,7 +291,7 @@ Status write_frames(const Eigen::MatrixXd& frames, const std::string& path) {
     for (Eigen::Index d = 0; d < frames.rows(); ++d) os << (d ? " " : "") << frames(d, t);
     os << '\n';
   }
-  return write_atomic(path, os.str());
+  return base::replace_file(base::posix_file_system(), path, os.str());
 }
 
 Expected<std::vector<ManifestEntry>> read_manifest(const std::string& path) {

@@ -1,5 +1,7 @@
 #include "hmm/uea_ts.hpp"
 
+#include "base/file_system.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -274,17 +276,7 @@ std::string serialize_ts(const TsDataset& data) {
 }
 
 Status write_ts(const TsDataset& data, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error(path + ": cannot write: " + std::strerror(errno));
-    out << serialize_ts(data);
-    if (!out.flush()) return Error(path + ": write failed: " + std::strerror(errno));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Error(path + ": cannot rename from " + tmp + ": " + ec.message());
-  return Status::Ok();
+  return base::replace_file(base::posix_file_system(), path, serialize_ts(data));
 }
 
 std::vector<Sentence> to_sentences(const TsDataset& data, const std::string& name) {

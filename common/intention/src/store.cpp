@@ -47,7 +47,7 @@ std::string err(const std::string& path, const std::string& what) { return path 
 
 }  // namespace
 
-Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models)
+Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models, base::FileSystem& fs)
 {
     proto::ModelFile file;
     file.set_version(kModelFileVersion);
@@ -73,43 +73,8 @@ Expected<bool> save_models(const std::string& path, const std::vector<const Prog
     if (!file.SerializeToString(&bytes)) {
         return Error{path + ": cannot serialise the models"};
     }
-    const std::string tmp = path + ".tmp";
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) {
-        return Error{err(tmp, "cannot create")};
-    }
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (w < 0 && errno == EINTR) {
-            continue;
-        }
-        if (w <= 0) {
-            const std::string e = err(tmp, "cannot write");
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            return Error{e};
-        }
-        done += static_cast<std::size_t>(w);
-    }
-    if (::fsync(fd) != 0) {
-        const std::string e = err(tmp, "cannot fsync");
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        return Error{e};
-    }
-    ::close(fd);
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string e = err(path, "cannot replace");
-        ::unlink(tmp.c_str());
-        return Error{e};
-    }
-    // Make the rename itself durable.
-    const std::string dir = std::filesystem::path(path).parent_path().string();
-    const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dfd >= 0) {
-        ::fsync(dfd);
-        ::close(dfd);
+    if (const base::Status s = base::replace_file(fs, path, bytes); !s) {
+        return Error{s.error().message()};
     }
     return true;
 }

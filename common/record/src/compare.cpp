@@ -184,23 +184,18 @@ std::vector<Observed> read_observed(const std::string& path)
     return out;
 }
 
-void write_observed(const std::string& path, const std::vector<Observed>& observed)
+void write_observed(const std::string& path, const std::vector<Observed>& observed, base::FileSystem& fs)
 {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::trunc);
-        for (const auto& o : observed) {
-            nlohmann::ordered_json j;
-            j["topic"] = o.topic;
-            j["sample"] = o.sample;
-            out << j.dump() << '\n';
-        }
-        if (!out) {
-            throw std::runtime_error(tmp + ": cannot write");
-        }
+    std::string lines;
+    for (const auto& o : observed) {
+        nlohmann::ordered_json j;
+        j["topic"] = o.topic;
+        j["sample"] = o.sample;
+        lines += j.dump();
+        lines += '\n';
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        throw std::runtime_error(path + ": cannot replace");
+    if (const base::Status s = base::replace_file(fs, path, lines); !s) {
+        throw std::runtime_error(s.error().message());
     }
 }
 

@@ -115,22 +115,23 @@ std::map<std::string, msg::Program> ProgramLibrary::decode(const std::string& by
     return out;
 }
 
-std::map<std::string, msg::Program> ProgramLibrary::read(const fs::path& file)
+std::map<std::string, msg::Program> ProgramLibrary::read(const fs::path& file, base::FileSystem& files)
 {
-    bool exists = false;
-    const std::string bytes = read_file(file, exists);
-    if (!exists) {
+    auto bytes = files.read_file(file.string());
+    if (!bytes) {
+        throw StoreError(bytes.error().message());
+    }
+    if (!bytes->has_value()) {
         return {};
     }
-    return decode(bytes, file.string());
+    return decode(**bytes, file.string());
 }
 
-ProgramLibrary::ProgramLibrary(fs::path file) : file_(std::move(file))
+ProgramLibrary::ProgramLibrary(fs::path file, base::FileSystem& files) : file_(std::move(file)), fs_(files)
 {
-    programs_ = read(file_);
-    if (fs::exists(file_.has_parent_path() ? file_.parent_path() : fs::path("."))) {
-        remove_stale_temporaries(file_);
-    }
+    programs_ = read(file_, fs_);
+    // A leftover of a writer that died mid-save; failing to remove it costs only space.
+    (void)base::remove_stale_temporaries(fs_, file_.string());
 }
 
 void ProgramLibrary::write(const std::map<std::string, msg::Program>& next)
@@ -142,7 +143,9 @@ void ProgramLibrary::write(const std::map<std::string, msg::Program>& next)
             throw StoreError(file_.parent_path().string() + ": cannot create directory: " + ec.message());
         }
     }
-    write_file_atomically(file_, encode(next));
+    if (const base::Status s = base::replace_file(fs_, file_.string(), encode(next)); !s) {
+        throw StoreError(s.error().message());
+    }
 }
 
 msg::Program ProgramLibrary::save(msg::Program p, int64_t now_ns)

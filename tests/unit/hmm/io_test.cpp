@@ -44,7 +44,37 @@ TEST_F(IoTest, ModelsRoundTripExactly) {
   ASSERT_EQ(back->words().size(), ms.words().size());
   EXPECT_EQ(back->words().back().units, (std::vector<int>{0, 2}));
   EXPECT_TRUE(back->var_floor().isApprox(ms.var_floor()));
-  EXPECT_FALSE(fs::exists(path("m.pbhmm.tmp")));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);  // no temporary left
+}
+
+// The disk failing at each step of a save (base::FaultyFileSystem): the error names the
+// file and the reason, and the model file stays the one saved before, loadable.
+TEST_F(IoTest, ADiskThatFailsAtAnyStepOfASaveKeepsTheOldModels) {
+  using Fault = base::FaultyFileSystem::Fault;
+  const std::string p = path("m.pbhmm");
+  const ModelSet old = some_models();
+  base::FaultyFileSystem disk;
+  ASSERT_TRUE(save_models(old, p, disk).ok());
+  ModelSet changed = some_models();
+  (void)changed.add_word("V", {"u1"});
+  for (const auto& [fault, reason] : {std::pair{Fault::kShortWrite, ": write failed: No space left on device"},
+                                      std::pair{Fault::kFailedSync, ": fsync failed: Input/output error"},
+                                      std::pair{Fault::kFailedRename, ": rename failed: Invalid cross-device link"}}) {
+    disk.arm(fault);
+    const Status s = save_models(changed, p, disk);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error().message().rfind(p, 0), 0u) << s.error().message();
+    EXPECT_NE(s.error().message().find(reason), std::string::npos) << s.error().message();
+    auto back = load_models(p);
+    ASSERT_TRUE(back.ok()) << back.error().message();
+    EXPECT_EQ(serialize_models(*back), serialize_models(old));
+  }
+  disk.arm(Fault::kCrashBeforeRename);
+  EXPECT_THROW((void)save_models(changed, p, disk), base::FaultyFileSystem::SimulatedCrash);
+  auto back = load_models(p);
+  ASSERT_TRUE(back.ok()) << back.error().message();
+  EXPECT_EQ(serialize_models(*back), serialize_models(old));
+  EXPECT_EQ(disk.fired(), 4u);
 }
 
 TEST_F(IoTest, TruncatedCorruptAndForeignFilesAreRefused) {

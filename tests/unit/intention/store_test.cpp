@@ -46,7 +46,7 @@ TEST_F(IntentionStoreTest, RoundTripKeepsEveryScore)
     const std::string path = (dir / "models.pb").string();
     auto w = save_models(path, {&a, &b});
     ASSERT_TRUE(w) << w.error().message;
-    EXPECT_FALSE(fs::exists(path + ".tmp"));
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // no temporary left
     auto loaded = load_models(path);
     ASSERT_TRUE(loaded) << loaded.error().message;
     ASSERT_EQ(loaded->size(), 2u);
@@ -90,12 +90,42 @@ TEST_F(IntentionStoreTest, FailedSaveLeavesTheOldFile)
     ASSERT_TRUE(save_models(path, {&a}));
     const auto size = fs::file_size(path);
     // The temporary file cannot be made: a directory is in its place.
-    fs::create_directories(path + ".tmp");
+    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+    fs::create_directories(tmp);
     auto w = save_models(path, {&a, &a});
     ASSERT_FALSE(w);
-    EXPECT_EQ(w.error().message.rfind(path + ".tmp: cannot create: ", 0), 0u) << w.error().message;
+    EXPECT_EQ(w.error().message.rfind(tmp + ": cannot create: ", 0), 0u) << w.error().message;
     EXPECT_EQ(fs::file_size(path), size);
     EXPECT_TRUE(load_models(path));
+}
+
+// The disk failing at each step of a save (base::FaultyFileSystem): the error names the
+// file and the reason, and the models on disk stay the ones saved before.
+TEST_F(IntentionStoreTest, ADiskThatFailsAtAnyStepOfASaveKeepsTheOldModels)
+{
+    using Fault = base::FaultyFileSystem::Fault;
+    const ProgramModel a = sample_model("a", 0), b = sample_model("b", 5);
+    const std::string path = (dir / "models.pb").string();
+    base::FaultyFileSystem disk;
+    ASSERT_TRUE(save_models(path, {&a}, disk));
+    for (const auto& [fault, reason] : {std::pair{Fault::kShortWrite, ": write failed: No space left on device"},
+                                        std::pair{Fault::kFailedSync, ": fsync failed: Input/output error"},
+                                        std::pair{Fault::kFailedRename, ": rename failed: Invalid cross-device link"}}) {
+        disk.arm(fault);
+        auto w = save_models(path, {&a, &b}, disk);
+        ASSERT_FALSE(w);
+        EXPECT_NE(w.error().message.find(path), std::string::npos) << w.error().message;
+        EXPECT_NE(w.error().message.find(reason), std::string::npos) << w.error().message;
+        auto loaded = load_models(path);
+        ASSERT_TRUE(loaded) << loaded.error().message;
+        EXPECT_EQ(loaded->size(), 1u);
+    }
+    disk.arm(Fault::kCrashBeforeRename);
+    EXPECT_THROW((void)save_models(path, {&a, &b}, disk), base::FaultyFileSystem::SimulatedCrash);
+    auto loaded = load_models(path);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    EXPECT_EQ(loaded->size(), 1u);
+    EXPECT_EQ(disk.fired(), 4u);
 }
 
 TEST_F(IntentionStoreTest, MonitorRestoresModelsOfUnchangedPrograms)

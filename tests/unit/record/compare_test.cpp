@@ -104,5 +104,37 @@ TEST(ObservedFile, RoundTripsAndNamesTheBadLine)
     std::filesystem::remove(path);
 }
 
+// A fixture's expected.jsonl rewritten on a failing disk (base::FaultyFileSystem): the
+// error names the file and the reason, and the baseline stays the old one.
+TEST(ObservedFile, ADiskThatFailsAtAnyStepOfARewriteKeepsTheOldBaseline)
+{
+    using Fault = base::FaultyFileSystem::Fault;
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("pbi-compare-faults-" + std::to_string(::getpid()) + ".jsonl")).string();
+    base::FaultyFileSystem disk;
+    write_observed(path, {gesture(1.5)}, disk);
+    for (const auto& [fault, reason] : {std::pair{Fault::kShortWrite, ": write failed: No space left on device"},
+                                        std::pair{Fault::kFailedSync, ": fsync failed: Input/output error"},
+                                        std::pair{Fault::kFailedRename, ": rename failed: Invalid cross-device link"}}) {
+        disk.arm(fault);
+        try {
+            write_observed(path, {gesture(2.5), gesture(3.5)}, disk);
+            ADD_FAILURE() << "the rewrite succeeded on a failing disk";
+        } catch (const std::runtime_error& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
+            EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+        }
+        const auto back = read_observed(path);
+        ASSERT_EQ(back.size(), 1u);
+        EXPECT_TRUE(compare_outputs({gesture(1.5)}, back, {}).empty());
+    }
+    disk.arm(Fault::kCrashBeforeRename);
+    EXPECT_THROW(write_observed(path, {gesture(2.5)}, disk), base::FaultyFileSystem::SimulatedCrash);
+    EXPECT_EQ(read_observed(path).size(), 1u);
+    EXPECT_EQ(disk.fired(), 4u);
+    (void)base::remove_stale_temporaries(disk, path);
+    std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace pbi::record

@@ -153,19 +153,37 @@ TEST_F(StoreTest, AFailedWriteLosesNothing)
     EXPECT_EQ(ProgramLibrary::read(file).size(), 1u);
 }
 
-TEST_F(StoreTest, WriteFileAtomicallyReplacesAndLeavesNoTemporary)
+// The disk failing at each step of a save (base::FaultyFileSystem): the save throws a
+// StoreError naming the file, memory and disk keep the library as it was, and a crash
+// before the rename is recovered by the next start.
+TEST_F(StoreTest, ADiskThatFailsAtAnyStepOfASaveLosesNothing)
 {
-    const fs::path file = dir_ / "f.txt";
-    write_file_atomically(file, "first");
-    write_file_atomically(file, "second");
-    bool exists = false;
-    EXPECT_EQ(read_file(file, exists), "second");
-    EXPECT_TRUE(exists);
+    using Fault = base::FaultyFileSystem::Fault;
+    const fs::path file = dir_ / "programs.pb";
+    base::FaultyFileSystem disk;
+    ProgramLibrary lib(file, disk);
+    lib.save(sample("one"), 1);
+    for (const Fault f : {Fault::kShortWrite, Fault::kFailedSync, Fault::kFailedRename}) {
+        disk.arm(f);
+        try {
+            lib.save(sample("two"), 2);
+            ADD_FAILURE() << "the save succeeded on a failing disk";
+        } catch (const StoreError& e) {
+            EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+        }
+        EXPECT_EQ(lib.names(), std::vector<std::string>{"one"});
+        EXPECT_EQ(ProgramLibrary::read(file).size(), 1u);
+    }
+    disk.arm(Fault::kCrashBeforeRename);
+    EXPECT_THROW(lib.rename("one", "kitchen", 3), base::FaultyFileSystem::SimulatedCrash);
+    const ProgramLibrary restarted(file);  // the next start, on the real disk
+    EXPECT_EQ(restarted.names(), std::vector<std::string>{"one"});
     std::size_t entries = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) {
         ++entries;
     }
-    EXPECT_EQ(entries, 1u);
+    EXPECT_EQ(entries, 1u);  // the crash's temporary was removed
+    EXPECT_EQ(disk.fired(), 4u);
 }
 
 // What pbi-store-saver stores at save i (saver.cpp), checked point by point.

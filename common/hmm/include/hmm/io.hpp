@@ -5,7 +5,7 @@
 // format version (uint32, little endian), payload length (uint64), CRC-32 of the payload,
 // then the protobuf payload. A file that is truncated, corrupt, of a newer version, or whose
 // contents fail validation is refused as a whole with one line naming the file and the
-// problem; nothing is half-loaded. Saving writes a temporary file and renames it.
+// problem; nothing is half-loaded. Saving replaces the file atomically (base::replace_file).
 //
 // Data: a frame file has one frame per line, whitespace-separated numbers; blank lines and
 // lines starting with '#' are ignored; every frame must have as many values as the first.
@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "base/file_system.hpp"
 #include "hmm/mllr.hpp"
 #include "hmm/model.hpp"
 #include "hmm/status.hpp"
@@ -30,7 +31,8 @@ inline constexpr unsigned kModelFormatVersion = 1;
 std::string serialize_models(const ModelSet& models);
 // `name` is used in messages (usually the path).
 Expected<ModelSet> parse_models(const std::string& bytes, const std::string& name);
-Status save_models(const ModelSet& models, const std::string& path);
+// Replaced atomically (base::replace_file); `fs` is for tests that make the disk fail.
+Status save_models(const ModelSet& models, const std::string& path, base::FileSystem& fs = base::posix_file_system());
 Expected<ModelSet> load_models(const std::string& path);
 
 std::string serialize_transform(const MllrTransform& t);

@@ -1,20 +1,23 @@
 // Program models on disk (protobuf, common/intention/proto/intention.proto): the arc
 // statistics and counts of every model, so that pbi-interpret keeps what it learnt across
-// restarts. The densities are remade from the statistics on load. Writes are atomic:
-// a temporary file next to the target, fsync, rename; on any failure the old file stays.
+// restarts. The densities are remade from the statistics on load. Writes are atomic
+// (base::replace_file): on any failure the old file stays.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "base/file_system.hpp"
 #include "intention/model.hpp"
 
 namespace pbi::intention {
 
 inline constexpr uint32_t kModelFileVersion = 1;
 
-// Errors name the file and what failed (open, write, fsync, rename).
-Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models);
+// Errors name the file and what failed (create, write, fsync, rename). `fs` is for tests
+// that make the disk fail.
+Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models,
+                           base::FileSystem& fs = base::posix_file_system());
 
 // Errors name the file and, for a bad entry, the program, state and field with its value:
 // missing file, not a model file, a newer version, a primitive that is not valid JSON, a

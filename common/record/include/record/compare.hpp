@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/file_system.hpp"
+
 namespace pbi::record {
 
 struct Observed {
@@ -37,6 +39,8 @@ std::vector<std::string> compare_outputs(const std::vector<Observed>& expected, 
 // expected.jsonl: one {"topic": ..., "sample": {...}} object per line. Reading throws
 // std::runtime_error naming the file and the line.
 std::vector<Observed> read_observed(const std::string& path);
-void write_observed(const std::string& path, const std::vector<Observed>& observed);
+// Replaced atomically (base::replace_file); throws std::runtime_error naming the file.
+void write_observed(const std::string& path, const std::vector<Observed>& observed,
+                    base::FileSystem& fs = base::posix_file_system());
 
 }  // namespace pbi::record

@@ -1,9 +1,10 @@
 // The program library on disk: every Program in one protobuf file (proto/library.proto),
-// replaced atomically (write_file_atomically) on every change, so a crash at any moment
+// replaced atomically (base::replace_file) on every change, so a crash at any moment
 // leaves the library as it was before or after the change, every completed save intact.
 // Memory changes only after the file is written: a failed write loses nothing stored.
 //
 //   store::ProgramLibrary lib("/var/lib/pbi/programs.pb");   // loads; throws StoreError
+//   (a test passes a base::FaultyFileSystem as the second argument to make the disk fail)
 //   auto saved = lib.save(program, now_ns);                  // revision +1 if the name exists
 //   lib.remove("one"); lib.rename("one", "kitchen");
 // Not thread-safe; one process writes a library file.
@@ -12,20 +13,28 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <pbi_idl/pbi.h>
 
-#include "store/atomic_file.hpp"
+#include "base/file_system.hpp"
 
 namespace pbi::store {
+
+// Every store failure; the message names the file and what went wrong.
+class StoreError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 
 class ProgramLibrary {
 public:
     // Loads `file` (absent: an empty library; its directory is created on the first save).
     // A damaged file throws StoreError naming it; it is not overwritten.
-    explicit ProgramLibrary(std::filesystem::path file);
+    // `fs` is borrowed for the library's lifetime.
+    explicit ProgramLibrary(std::filesystem::path file, base::FileSystem& fs = base::posix_file_system());
 
     // Stores `p`: a new name gets revision 1 and created = now; an existing name keeps its
     // created time and gets the stored revision + 1. modified = now. Returns what was stored.
@@ -42,7 +51,8 @@ public:
     const std::filesystem::path& file() const { return file_; }
 
     // The file format on its own (for tools that read a library without owning it).
-    static std::map<std::string, msg::Program> read(const std::filesystem::path& file);
+    static std::map<std::string, msg::Program> read(const std::filesystem::path& file,
+                                                     base::FileSystem& fs = base::posix_file_system());
     static std::string encode(const std::map<std::string, msg::Program>& programs);
     static std::map<std::string, msg::Program> decode(const std::string& bytes, const std::string& origin);
 
@@ -50,6 +60,7 @@ private:
     void write(const std::map<std::string, msg::Program>& next);
 
     std::filesystem::path file_;
+    base::FileSystem& fs_;
     std::map<std::string, msg::Program> programs_;
 };
 
