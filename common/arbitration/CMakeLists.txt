@@ -4,5 +4,5 @@
 find_package(yaml-cpp REQUIRED)
 pbi_library(arbitration
   SOURCES src/policy.cpp src/arbiter.cpp
-  DEPS pbi::idl
+  DEPS pbi::idl pbi::primitive
   PRIVATE_DEPS yaml-cpp)

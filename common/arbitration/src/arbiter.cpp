@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "primitive/validate.hpp"
+
 namespace pbi::arbitration {
 
 namespace {
@@ -16,84 +18,6 @@ const msg::PrimitiveSpec* find_spec(const msg::RobotCapabilities& caps, const st
         }
     }
     return nullptr;
-}
-
-std::string fmt(double v)
-{
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
-const char* kind_name(msg::ParameterKind k)
-{
-    switch (k) {
-    case msg::PARAMETER_SCALAR: return "scalar";
-    case msg::PARAMETER_VECTOR: return "vector";
-    case msg::PARAMETER_POINT: return "point";
-    case msg::PARAMETER_POINTS: return "points";
-    case msg::PARAMETER_WORD: return "word";
-    }
-    return "?";
-}
-
-// Why `call` does not fit the robot's spec: unknown parameter, wrong kind, a value out
-// of bounds or a word not allowed. Missing parameters are left to the executor (it
-// knows which have defaults).
-std::optional<std::string> check_call(const msg::PrimitiveSpec& spec, const msg::PrimitiveCall& call)
-{
-    for (const auto& p : call.parameters()) {
-        const msg::ParameterSpec* ps = nullptr;
-        for (const auto& s : spec.parameters()) {
-            if (s.name() == p.name()) {
-                ps = &s;
-            }
-        }
-        if (!ps) {
-            std::string names;
-            for (const auto& s : spec.parameters()) {
-                names += (names.empty() ? "" : ", ") + s.name();
-            }
-            return call.primitive() + ": no parameter '" + p.name() + "' (it takes: " + (names.empty() ? "none" : names) + ")";
-        }
-        if (ps->kind() != p.kind()) {
-            return call.primitive() + ": parameter '" + p.name() + "' must be a " + kind_name(ps->kind()) + ", got a " +
-                   kind_name(p.kind());
-        }
-        auto bound = [&](double v) -> std::optional<std::string> {
-            if (!std::isfinite(v) || v < ps->min_value() || v > ps->max_value()) {
-                return call.primitive() + ": parameter '" + p.name() + "' = " + fmt(v) + " is outside [" +
-                       fmt(ps->min_value()) + ", " + fmt(ps->max_value()) + "]" + (ps->unit().empty() ? "" : " " + ps->unit());
-            }
-            return std::nullopt;
-        };
-        switch (p.kind()) {
-        case msg::PARAMETER_SCALAR:
-        case msg::PARAMETER_VECTOR:
-            for (double v : p.values()) {
-                if (auto e = bound(v)) return e;
-            }
-            break;
-        case msg::PARAMETER_POINT:
-        case msg::PARAMETER_POINTS:
-            for (const auto& q : p.points()) {
-                if (auto e = bound(q.x())) return e;
-                if (auto e = bound(q.y())) return e;
-            }
-            break;
-        case msg::PARAMETER_WORD:
-            if (!ps->words().empty() &&
-                std::find(ps->words().begin(), ps->words().end(), p.word()) == ps->words().end()) {
-                std::string words;
-                for (const auto& w : ps->words()) {
-                    words += (words.empty() ? "" : ", ") + w;
-                }
-                return call.primitive() + ": parameter '" + p.name() + "' = '" + p.word() + "' is not one of " + words;
-            }
-            break;
-        }
-    }
-    return std::nullopt;
 }
 
 msg::TaskSummary summary(const msg::TaskRequest& q, std::size_t next, std::size_t count)
@@ -207,7 +131,8 @@ std::optional<std::string> Arbiter::check(const Robot& r, const msg::TaskRequest
             return "robot '" + r.id + "' (" + caps.robot_kind() + ") cannot do primitive " + std::to_string(i) + " '" +
                    prims[i].primitive() + "'; it can: " + names;
         }
-        if (auto e = check_call(*spec, prims[i])) {
+        // Missing parameters are left to the executor: it knows which have defaults.
+        if (auto e = primitive::check_call(prims[i], *spec, primitive::any_may_be_omitted)) {
             return "primitive " + std::to_string(i) + " " + *e;
         }
     }

@@ -8,44 +8,13 @@
 #include <set>
 #include <sstream>
 
+#include "primitive/validate.hpp"
 #include "robot/arm_executor.hpp"
 #include "robot/mobile_executor.hpp"
 
 namespace pbi::robot {
 
 namespace {
-
-std::string num(double v)
-{
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
-const char* kind_name(msg::ParameterKind k)
-{
-    switch (k) {
-    case msg::PARAMETER_SCALAR: return "a scalar";
-    case msg::PARAMETER_VECTOR: return "a vector";
-    case msg::PARAMETER_POINT: return "a point";
-    case msg::PARAMETER_POINTS: return "points";
-    case msg::PARAMETER_WORD: return "a word";
-    }
-    return "an unknown kind";
-}
-
-std::optional<std::string> check_value(const std::string& where, const msg::ParameterSpec& spec, double v,
-                                       const std::string& what)
-{
-    if (!std::isfinite(v)) {
-        return where + what + " = " + num(v) + " is not a finite number";
-    }
-    if (v < spec.min_value() || v > spec.max_value()) {
-        return where + what + " = " + num(v) + (spec.unit().empty() ? "" : " " + spec.unit()) + " is outside [" +
-               num(spec.min_value()) + ", " + num(spec.max_value()) + "]";
-    }
-    return std::nullopt;
-}
 
 // Names joined with ", " (written out: GCC 12 warns falsely on `a + ", " + b` here).
 template <class Range, class F>
@@ -63,15 +32,6 @@ std::string join(const Range& items, F name, const char* quote = "")
     return out;
 }
 
-std::string index_text(bool indexed, std::size_t i)
-{
-    char buf[32] = "";
-    if (indexed) {
-        std::snprintf(buf, sizeof buf, "[%zu]", i);
-    }
-    return buf;
-}
-
 }  // namespace
 
 std::optional<std::string> validate_call(const msg::PrimitiveCall& call, const std::vector<PrimitiveDef>& defs,
@@ -79,80 +39,13 @@ std::optional<std::string> validate_call(const msg::PrimitiveCall& call, const s
 {
     const auto def = std::find_if(defs.begin(), defs.end(), [&](const PrimitiveDef& d) { return d.spec.name() == call.primitive(); });
     if (def == defs.end()) {
-        const std::string known = join(defs, [](const PrimitiveDef& d) { return d.spec.name(); });
-        return "unknown primitive '" + call.primitive() + "': this robot (" + robot_kind + ") runs " + known;
+        std::vector<msg::PrimitiveSpec> specs;
+        for (const PrimitiveDef& d : defs) specs.push_back(d.spec);
+        return primitive::check_call(call, specs, robot_kind, primitive::any_may_be_omitted);  // names what it runs
     }
-    const std::string& name = call.primitive();
-    std::set<std::string> seen;
-    for (const msg::Parameter& p : call.parameters()) {
-        const auto& specs = def->spec.parameters();
-        const auto spec = std::find_if(specs.begin(), specs.end(), [&](const msg::ParameterSpec& s) { return s.name() == p.name(); });
-        if (spec == specs.end()) {
-            const std::string known = join(specs, [](const msg::ParameterSpec& x) { return x.name(); });
-            return name + ": unknown parameter '" + p.name() + "'" + (known.empty() ? "; it takes none" : "; it takes " + known);
-        }
-        if (!seen.insert(p.name()).second) {
-            return name + ": parameter '" + p.name() + "' given twice";
-        }
-        const std::string where = name + ": parameter '" + p.name() + "'";
-        if (p.kind() != spec->kind()) {
-            return where + " must be " + kind_name(spec->kind()) + ", got " + kind_name(p.kind());
-        }
-        switch (p.kind()) {
-        case msg::PARAMETER_SCALAR:
-            if (p.values().size() != 1) {
-                return where + " takes one value, got " + std::to_string(p.values().size());
-            }
-            [[fallthrough]];
-        case msg::PARAMETER_VECTOR:
-            for (std::size_t i = 0; i < p.values().size(); ++i) {
-                if (auto e = check_value(where, *spec, p.values()[i],
-                                         index_text(p.kind() != msg::PARAMETER_SCALAR, i))) {
-                    return e;
-                }
-            }
-            break;
-        case msg::PARAMETER_POINT:
-            if (p.points().size() != 1) {
-                return where + " takes one point, got " + std::to_string(p.points().size());
-            }
-            [[fallthrough]];
-        case msg::PARAMETER_POINTS:
-            if (p.points().empty()) {
-                return where + " takes at least one point, got none";
-            }
-            for (std::size_t i = 0; i < p.points().size(); ++i) {
-                const auto& q = p.points()[i];
-                const std::string idx = index_text(p.kind() != msg::PARAMETER_POINT, i);
-                if (auto e = check_value(where, *spec, q.x(), idx + " x")) {
-                    return e;
-                }
-                if (auto e = check_value(where, *spec, q.y(), idx + " y")) {
-                    return e;
-                }
-                if (!std::isfinite(q.z())) {
-                    return where + idx + " z = " + num(q.z()) + " is not a finite number";
-                }
-            }
-            break;
-        case msg::PARAMETER_WORD: {
-            const auto& w = spec->words();
-            if (!w.empty() && std::find(w.begin(), w.end(), p.word()) == w.end()) {
-                const std::string allowed = join(w, [](const std::string& x) { return x; }, "'");
-                return where + " = '" + p.word() + "' is not one of " + allowed;
-            }
-            break;
-        }
-        default: return where + " has an unknown kind " + std::to_string(static_cast<int>(p.kind()));
-        }
-    }
-    for (const auto& s : def->spec.parameters()) {
-        if (!seen.count(s.name()) &&
-            std::find(def->optional.begin(), def->optional.end(), s.name()) == def->optional.end()) {
-            return name + ": parameter '" + s.name() + "' (" + kind_name(s.kind()) + ") is missing";
-        }
-    }
-    return std::nullopt;
+    return primitive::check_call(call, def->spec, [&](const std::string& name) {
+        return std::find(def->optional.begin(), def->optional.end(), name) != def->optional.end();
+    });
 }
 
 const msg::Parameter* find_parameter(const msg::PrimitiveCall& call, const std::string& name)

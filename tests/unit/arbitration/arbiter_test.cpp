@@ -304,17 +304,17 @@ TEST_F(ArbiterTest, RefusesWhatTheRobotCannotDo)
     EXPECT_EQ(reason(request("f", "Fly", 5, {call("Goto"), call("Fly")})),
               "robot 'cye' (mobile-vacuum) cannot do primitive 1 'Fly'; it can: Goto, Move, Stop, Vacuum, P1, P3, P5, P7");
     EXPECT_EQ(reason(request("g", "Goto", 5, {call("Goto", {point(11, 0)})})),
-              "primitive 0 Goto: parameter 'position' = 11 is outside [-10, 10]");
+              "primitive 0 Goto: parameter 'position' x = 11 is outside [-10, 10]");
     EXPECT_EQ(reason(request("g", "Goto", 5, {call("Goto", {scalar("position", 1)})})),
               "primitive 0 Goto: parameter 'position' must be a point, got a scalar");
     EXPECT_EQ(reason(request("g", "Goto", 5, {call("Goto", {scalar("speed", 1)})})),
-              "primitive 0 Goto: no parameter 'speed' (it takes: position)");
+              "primitive 0 Goto: unknown parameter 'speed'; it takes position");
     msg::Parameter w;
     w.name("state");
     w.kind(msg::PARAMETER_WORD);
     w.word("max");
     EXPECT_EQ(reason(request("v", "Vacuum", 5, {call("Vacuum", {w})})),
-              "primitive 0 Vacuum: parameter 'state' = 'max' is not one of on, off");
+              "primitive 0 Vacuum: parameter 'state' = 'max' is not one of 'on', 'off'");
     EXPECT_EQ(reason(request("x", "Dance", 5, {})),
               "task 'Dance' has no primitives and is not a primitive robot 'cye' advertises");
     EXPECT_EQ(reason(request("p", "P1", 5, {call("P1")}, {"sunny"})),

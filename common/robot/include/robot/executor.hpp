@@ -87,10 +87,8 @@ struct PrimitiveDef {
     std::vector<std::string> optional;  // parameter names with a default
 };
 
-// Why `call` does not fit `defs`, or nullopt when it does: an unknown primitive, an
-// unknown, duplicated or missing parameter, the wrong kind or count of values, a
-// non-finite value, a value outside [min_value, max_value], a word not allowed.
-// The reason is one line naming the primitive, the parameter and the value.
+// Why `call` does not fit `defs`, or nullopt when it does: primitive::check_call (the
+// arbiter's check too) with each def's optional parameters the only ones it may omit.
 std::optional<std::string> validate_call(const msg::PrimitiveCall& call, const std::vector<PrimitiveDef>& defs,
                                          const std::string& robot_kind);
 
