@@ -1,6 +1,7 @@
 // A thread-safe log of one topic's samples, filled from a subscriber callback and read by
 // the test with waiting: wait(pred) returns the first sample from the read position on
-// that satisfies pred and moves the position past it.
+// that satisfies pred and moves the position past it; find(pred) searches the whole log
+// and leaves the position alone; last(pred) is the newest match, without waiting.
 #pragma once
 
 #include <chrono>
@@ -38,6 +39,32 @@ public:
             return false;
         });
         return found;
+    }
+    // The first sample ever logged that satisfies pred, waiting for one until the timeout.
+    std::optional<T> find(std::function<bool(const T&)> pred, Timeout timeout = kDefaultTimeout)
+    {
+        std::unique_lock lock(m_);
+        std::optional<T> found;
+        std::size_t from = 0;
+        cv_.wait_for(lock, timeout, [&] {
+            for (; from < items_.size(); ++from) {
+                if (pred(items_[from])) {
+                    found = items_[from];
+                    return true;
+                }
+            }
+            return false;
+        });
+        return found;
+    }
+    // The newest sample that satisfies pred, if any, now.
+    std::optional<T> last(std::function<bool(const T&)> pred)
+    {
+        std::lock_guard lock(m_);
+        for (auto it = items_.rbegin(); it != items_.rend(); ++it) {
+            if (pred(*it)) return *it;
+        }
+        return std::nullopt;
     }
     std::optional<T> next(Timeout timeout = kDefaultTimeout)
     {

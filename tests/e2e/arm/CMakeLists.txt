@@ -1,4 +1,4 @@
-# Issue 14: the simulated arm (kind "arm") in pbi-robot processes.
+# The simulated arm (kind "arm") in pbi-robot processes.
 #   arm_robots_test      the arm and the simulated Cye under one pbi-arbiter (process test)
 #   arm_pick_place_test  a pick-and-place programmed and replayed by speech and pointing,
 #                        every service its own process under `pbi up` (e2e)
@@ -7,8 +7,7 @@ foreach(t pbi-robot pbi-arbiter)
     return()
   endif()
 endforeach()
-pbi_test(arm_robots_test SOURCES arm_robots_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 180)
-target_compile_definitions(arm_robots_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+pbi_test(arm_robots_test SOURCES arm_robots_test.cpp DEPS pbi_service_rig LABELS integration TIMEOUT 180)
 add_dependencies(arm_robots_test pbi-robot pbi-arbiter)
 set(arm_e2e_services pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-user)
 pbi_targets_exist(have_all pbi pbi_store ${arm_e2e_services})

@@ -1,0 +1,71 @@
+// The messages tests, integration tests and benchmarks send, each in one expression, so
+// that no test writes its own builder:
+//   msg::TaskRequest q = testing::task_request("go", "Goto").robot("cye").priority(5)
+//                            .primitives({msg::primitive_call("Goto", {...})});
+//   msg::PrimitiveCommand c = testing::primitive_command("c1", goto_call).robot("cye");
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <pbi_idl/parameters.hpp>
+#include <pbi_idl/pbi.h>
+
+namespace pbi::testing {
+
+// A TaskRequest with the defaults of a test: robot "cye", TASK_EXECUTE, priority 5,
+// source "test"; each setter overrides one field.
+class TaskRequestBuilder {
+public:
+    TaskRequestBuilder(const std::string& id, const std::string& task)
+    {
+        q_.robot_id("cye");
+        q_.request_id(id);
+        q_.action(msg::TASK_EXECUTE);
+        q_.task(task);
+        q_.priority(5);
+        q_.source("test");
+    }
+    TaskRequestBuilder& robot(const std::string& r) { q_.robot_id(r); return *this; }
+    TaskRequestBuilder& action(msg::TaskAction a) { q_.action(a); return *this; }
+    TaskRequestBuilder& priority(int32_t p) { q_.priority(p); return *this; }
+    TaskRequestBuilder& primitives(const std::vector<msg::PrimitiveCall>& p) { q_.primitives(p); return *this; }
+    TaskRequestBuilder& preconditions(const std::vector<std::string>& p) { q_.preconditions(p); return *this; }
+    TaskRequestBuilder& postcondition(const std::string& p) { q_.postcondition(p); return *this; }
+    TaskRequestBuilder& program(const std::string& name) { q_.program_name(name); return *this; }
+    TaskRequestBuilder& source(const std::string& s) { q_.source(s); return *this; }
+    operator msg::TaskRequest() const { return q_; }  // NOLINT: a builder converts implicitly
+    msg::TaskRequest build() const { return q_; }
+
+private:
+    msg::TaskRequest q_;
+};
+
+inline TaskRequestBuilder task_request(const std::string& id, const std::string& task) { return {id, task}; }
+
+// A command of request "test" (the request a test's heartbeat() keeps alive) for `robot`.
+inline msg::PrimitiveCommand primitive_command(const std::string& id, const msg::PrimitiveCall& call,
+                                               const std::string& robot = "cye", const std::string& request = "test")
+{
+    msg::PrimitiveCommand c;
+    c.robot_id(robot);
+    c.command_id(id);
+    c.request_id(request);
+    c.call(call);
+    return c;
+}
+
+// The arbiter's heartbeat for `robot`: its status with `request` running, which keeps the
+// robot's deadman from stopping that request's commands.
+inline msg::ArbitrationStatus heartbeat(const std::string& robot, const std::string& request = "test")
+{
+    msg::ArbitrationStatus s;
+    s.robot_id(robot);
+    msg::TaskSummary task;
+    task.request_id(request);
+    s.running({task});
+    return s;
+}
+
+}  // namespace pbi::testing
