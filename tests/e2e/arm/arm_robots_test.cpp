@@ -13,6 +13,7 @@
 #include <pbi_idl/parameters.hpp>
 
 #include "messages.hpp"
+#include "robot_watch.hpp"
 #include "service_rig.hpp"
 
 namespace pbi::testing {
@@ -55,20 +56,13 @@ protected:
     std::optional<msg::ArbitrationStatus> wait_decision(const std::string& robot, const std::string& id,
                                                         std::chrono::milliseconds timeout = 30s)
     {
-        return statuses_.find([&](const msg::ArbitrationStatus& s) { return s.robot_id() == robot && s.last_request_id() == id; },
-                              timeout);
+        return decision(statuses_, robot, id, timeout);
     }
-    // Whether a state of `robot` published from now on satisfies `pred` (states come at
-    // the robot's rate, so the newest one decides).
     bool wait_state(const std::string& robot, std::function<bool(const msg::RobotState&)> pred, std::chrono::milliseconds timeout)
     {
-        states_.skip_all();
-        return states_.wait([&](const msg::RobotState& s) { return s.robot_id() == robot && pred(s); }, timeout).has_value();
+        return reaches(states_, robot, pred, timeout);
     }
-    msg::RobotState state(const std::string& robot)
-    {
-        return states_.last([&](const msg::RobotState& s) { return s.robot_id() == robot; }).value_or(msg::RobotState{});
-    }
+    msg::RobotState state(const std::string& robot) { return newest(states_, robot); }
     // Runs a program named `name` on `robot`; retries until the arbiter has heard the library.
     std::optional<msg::ArbitrationStatus> execute_program(const msg::Program& p, const std::string& robot)
     {
@@ -91,8 +85,6 @@ protected:
     SampleLog<msg::PrimitiveStatus>& primitives_ = rig_.log(bus::topics::kPrimitiveStatus);
     SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
 };
-
-double distance(const msg::RobotState& s, double x, double y) { return std::hypot(s.pose().x() - x, s.pose().y() - y); }
 
 TEST_F(ArmRobots, EachMovesWhenAddressedAndRefusesWhatItLacks)
 {

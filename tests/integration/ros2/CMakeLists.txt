@@ -9,19 +9,15 @@ pbi_test(ros2_wire_test SOURCES ros2_wire_test.cpp DEPS pbi::bus LABELS integrat
 if(TARGET pbi-robot AND TARGET pbi-ros2-standin)
   pbi_test(ros2_bridge_test SOURCES ros2_bridge_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
   add_dependencies(ros2_bridge_test pbi-robot pbi-ros2-standin)
-  if(TARGET pbi_bus_fastdds AND TARGET pbi_bus_cyclonedds)
-    # The stand-in on each vendor, for the cross-vendor run (bridge on one, robot on the other).
-    foreach(v fastdds cyclonedds)
-      pbi_executable(pbi-ros2-standin-${v} SOURCES ${PROJECT_SOURCE_DIR}/services/robot/ros2_standin.cpp
-        DEPS pbi_bus_${v} pbi::app CLI11::CLI11)
-      add_dependencies(ros2_bridge_test pbi-ros2-standin-${v})
-    endforeach()
+  if(TARGET pbi-ros2-standin-fastdds AND TARGET pbi-ros2-standin-cyclonedds)
+    # The stand-in on each vendor (services/robot), for the cross-vendor run (bridge on one,
+    # robot on the other).
+    add_dependencies(ros2_bridge_test pbi-ros2-standin-fastdds pbi-ros2-standin-cyclonedds)
     target_compile_definitions(ros2_bridge_test PRIVATE PBI_ROS2_CROSS_VENDOR=1)
   endif()
 endif()
 if(TARGET pbi-robot AND TARGET pbi-ros2-standin AND TARGET pbi-arbiter)
   # The ROS 2 robot and the simulated Cye under one pbi-arbiter.
-  pbi_test(ros2_arbiter_test SOURCES ros2_arbiter_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 180)
-  target_compile_definitions(ros2_arbiter_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  pbi_test(ros2_arbiter_test SOURCES ros2_arbiter_test.cpp DEPS pbi_service_rig LABELS integration TIMEOUT 180)
   add_dependencies(ros2_arbiter_test pbi-robot pbi-ros2-standin pbi-arbiter)
 endif()
