@@ -1,44 +1,8 @@
-#include "sources.hpp"
+#include "speech_service/entry_gate.hpp"
 
-#include <poll.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <utility>
 
 namespace pbi::speech_service {
-
-FdStreambuf::int_type FdStreambuf::underflow()
-{
-    if (gptr() < egptr()) {
-        return traits_type::to_int_type(*gptr());
-    }
-    if (stopped_) {
-        return traits_type::eof();
-    }
-    for (;;) {
-        pollfd fds[2] = {{fd_, POLLIN, 0}, {stop_fd_, POLLIN, 0}};
-        if (::poll(fds, 2, -1) < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            return traits_type::eof();
-        }
-        if (fds[1].revents & POLLIN) {
-            stopped_ = true;
-            return traits_type::eof();
-        }
-        const ssize_t n = ::read(fd_, buf_, sizeof buf_);
-        if (n < 0 && errno == EINTR) {
-            continue;
-        }
-        if (n <= 0) {
-            return traits_type::eof();
-        }
-        setg(buf_, buf_, buf_ + n);
-        return traits_type::to_int_type(*gptr());
-    }
-}
 
 std::optional<std::string> absurd_chunk(const msg::AudioChunk& c)
 {
@@ -111,29 +75,6 @@ bool ChunkConverter::convert(const msg::AudioChunk& c, std::vector<int16_t>& out
     r->process(mono.data(), mono.size(), out);
     stamp_ns -= static_cast<int64_t>(held * 1e9 / speech::kSampleRate);
     return true;
-}
-
-msg::SpeechEvent to_event(const speech::Utterance& u, const std::string& source_id, uint64_t seq)
-{
-    msg::SpeechEvent e;
-    e.event_id(source_id + "-" + std::to_string(seq));
-    e.source_id(source_id);
-    e.start_time(u.start_ns);
-    e.end_time(u.end_ns);
-    std::vector<msg::RecognizedWord> words;
-    for (const auto& w : u.words) {
-        msg::RecognizedWord r;
-        r.text(w.text);
-        r.start_time(w.start_ns);
-        r.end_time(w.end_ns);
-        r.confidence(w.confidence);  // the word's own: its score against the phone loop
-        words.push_back(std::move(r));
-    }
-    e.words(std::move(words));
-    e.confidence(u.confidence);
-    e.accepted(u.accepted);
-    e.parse(u.parse);
-    return e;
 }
 
 }  // namespace pbi::speech_service

@@ -2,7 +2,7 @@
 // value, sane chunks pass, and what passes converts (ChunkConverter) without surprise.
 #include <gtest/gtest.h>
 
-#include "sources.hpp"
+#include "speech_service/entry_gate.hpp"
 
 namespace pbi::speech_service {
 namespace {

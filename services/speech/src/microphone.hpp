@@ -1,7 +1,8 @@
 // A live microphone of pbi-speech: 16 kHz mono signed 16-bit samples, read in blocks.
 // Two kinds: PulseAudio (pulse.hpp) and ALSA (alsa.hpp). A read that fails because the
-// sound server or device went away throws speech::SpeechError; pbi-speech then ends the
-// utterance in progress and opens the microphone again until it is back (run_live).
+// sound server or device went away throws speech::SpeechError; the microphone source
+// (microphone_source.cpp) then ends the utterance in progress and opens it again until it
+// is back.
 #pragma once
 
 #include <cstddef>
