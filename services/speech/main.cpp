@@ -33,11 +33,7 @@ int main(int argc, char** argv)
 
     return app::run_service("pbi-speech", [&] {
         const auto config = speech_service::SpeechConfig::load(config_path, flags);
-        try {
-            app::init_logging("pbi-speech", config.log_level);
-        } catch (const std::invalid_argument& e) {  // a bad log level is a bad configuration
-            throw app::ConfigError(e.what());
-        }
+        app::init_logging("pbi-speech", config.log_level);
         const auto recognizer = speech_service::load_recognizer(config);
         bus::Participant participant(bus::BusConfig::from_env("pbi-speech"));
         speech_service::SpeechService service(config, *recognizer, participant);

@@ -33,11 +33,7 @@ int main(int argc, char** argv)
     return app::run_service("pbi-user", [&] {
         auto config = user_service::UserConfig::load(config_path, scenario);
         if (!log_level.empty()) config.log_level = log_level;
-        try {
-            app::init_logging("pbi-user", config.log_level);
-        } catch (const std::invalid_argument& e) {  // a bad log level is a bad configuration
-            throw app::ConfigError(e.what());
-        }
+        app::init_logging("pbi-user", config.log_level);
         bus::Participant participant(bus::BusConfig::from_env("pbi-user"));
         user_service::UserService service(config, participant, stay);
         return service.run(shutdown);

@@ -1,6 +1,6 @@
 #include "app/log.hpp"
 
-#include <stdexcept>
+#include "base/error.hpp"
 
 #include <spdlog/sinks/stdout_sinks.h>
 
@@ -10,8 +10,8 @@ void init_logging(const std::string& service, std::string_view level)
 {
     const auto lvl = spdlog::level::from_str(std::string(level));
     if (lvl == spdlog::level::off && level != "off") {
-        throw std::invalid_argument("log level '" + std::string(level) +
-                                    "': expected trace, debug, info, warn, error or off");
+        throw base::ConfigError("log level '" + std::string(level) +
+                               "': expected trace, debug, info, warn, error or off");
     }
     auto logger = spdlog::stderr_logger_mt(service);
     logger->set_pattern("ts=%Y-%m-%dT%H:%M:%S.%eZ level=%l service=%n %v", spdlog::pattern_time_type::utc);

@@ -14,8 +14,11 @@
 #include <gtest/gtest.h>
 
 #include "app/entry_gate.hpp"
+#include "base/error.hpp"
 #include "app/inbox.hpp"
+#include "app/log.hpp"
 #include "app/service_loop.hpp"
+#include "app/service_main.hpp"
 #include "app/shutdown.hpp"
 
 namespace pbi::app {
@@ -166,6 +169,27 @@ TEST(EntryGate, ChoosesTheLanePerSampleAndReportsAFullOne)
     ASSERT_EQ(all.size(), 2u);
     EXPECT_EQ(all[0].value, 2);  // lane 0 first
     EXPECT_EQ(all[1].value, 1);
+}
+
+TEST(RunService, AConfigurationErrorExitsTwoAnyOtherFailureOneAndANormalEndItsOwnCode)
+{
+    EXPECT_EQ(run_service("pbi-test", [] { return 0; }), 0);
+    EXPECT_EQ(run_service("pbi-test", [] { return 3; }), 3);
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(run_service("pbi-test", []() -> int { throw base::ConfigError("x.yaml:3: key 'rate': expected a number"); }), 2);
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "pbi-test: x.yaml:3: key 'rate': expected a number\n");
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(run_service("pbi-test", []() -> int { throw std::runtime_error("ppoll: Bad file descriptor"); }), 1);
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "pbi-test: ppoll: Bad file descriptor\n");
+    // A bad log level is a bad configuration: exit 2, not 1.
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(run_service("pbi-test", [] {
+                  init_logging("pbi-test", "loud");
+                  return 0;
+              }),
+              2);
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(),
+              "pbi-test: log level 'loud': expected trace, debug, info, warn, error or off\n");
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 namespace pbi::app {
 
 // Installs the default logger for a service. `level` is trace, debug, info, warn, error;
-// throws std::invalid_argument naming the value otherwise.
+// throws base::ConfigError naming the value otherwise (a service exits 2 on it).
 void init_logging(const std::string& service, std::string_view level = "info");
 
 // Quotes a value for a logfmt field when it needs it.
