@@ -2,17 +2,15 @@
 pbi_test(arbiter_process_test SOURCES arbiter_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 180)
 add_dependencies(arbiter_process_test pbi-arbiter pbi-robot)
 target_compile_definitions(arbiter_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Issue 15: non-finite and absurd TaskRequests refused where they enter.
+# Non-finite and absurd TaskRequests refused where they enter.
 pbi_test(refusal_process_test SOURCES refusal_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
 add_dependencies(refusal_process_test pbi-arbiter pbi-robot)
 target_compile_definitions(refusal_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Issue 15, overload: the inbox lanes, pbi-arbiter's Overload (its source compiled in) and
-# pbi-interpret's GestureGate (header-only) without a bus, then pbi-arbiter flooded in its
-# own process.
-pbi_test(arbiter_overload_test SOURCES overload_test.cpp ${PROJECT_SOURCE_DIR}/services/arbiter/overload.cpp
-  DEPS pbi::app pbi::idl LABELS unit TIMEOUT 60)
-target_include_directories(arbiter_overload_test PRIVATE ${PROJECT_SOURCE_DIR}/services/arbiter
-  ${PROJECT_SOURCE_DIR}/services/interpret)
+# Overload: the inbox lanes, pbi-arbiter's Overload (pbi::arbiter_service) and
+# pbi-interpret's GestureGate (header-only: its include folder, not its library) without a
+# bus, then pbi-arbiter flooded in its own process.
+pbi_test(arbiter_overload_test SOURCES overload_test.cpp DEPS pbi::arbiter_service LABELS unit TIMEOUT 60)
+target_include_directories(arbiter_overload_test PRIVATE ${PROJECT_SOURCE_DIR}/services/interpret/include)
 pbi_test(overload_process_test SOURCES overload_process_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
 add_dependencies(overload_process_test pbi-arbiter pbi-robot)
 target_compile_definitions(overload_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,4 +1,4 @@
-// Issue 15, overload, without a bus: app::Inbox's lanes (order, capacity, counts, the
+// Overload, without a bus: app::Inbox's lanes (order, capacity, counts, the
 // wake-up fd), pbi-arbiter's Overload (which lane a request takes, the per-robot task
 // bound, the answers to refused requests and their rate, the once-a-second log) and
 // pbi-interpret's GestureGate (a token bucket per user).
@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "app/inbox.hpp"
-#include "gesture_gate.hpp"
-#include "overload.hpp"
+#include "arbiter_service/overload.hpp"
+#include "interpret_service/gesture_gate.hpp"
 
 namespace pbi::arbiter_service {
 namespace {

@@ -6,19 +6,21 @@
 // publishers (thread-safe writes).
 #pragma once
 
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <variant>
 
 #include "arbitration/arbiter.hpp"
 #include "app/inbox.hpp"
+#include "arbiter_service/overload.hpp"
 #include "bus/bus.hpp"
-#include "overload.hpp"
 
 namespace pbi::arbiter_service {
 
 // A task request with its place in arrival order (a Stop handled ahead of older requests
-// makes those void: see pbi-arbiter's run loop).
+// makes those void: stop_order.hpp).
 struct ArrivedRequest {
     msg::TaskRequest request;
     uint64_t seq = 0;
@@ -26,6 +28,24 @@ struct ArrivedRequest {
 using Inbound = std::variant<ArrivedRequest, msg::PrimitiveStatus, msg::RobotCapabilities, msg::Program>;
 
 using Inbox = app::Inbox<Inbound>;
+
+// Where a task request goes once the entry gate (app::EntryGate, as its Inbox) found it
+// finite: within its source's and its robot's rates (Overload::within_rate; one over them
+// is refused, counted and kept for an answer there) it is numbered in arrival order and
+// queued on the lane the gate chose (Overload::classify). Thread-safe (middleware
+// threads); `overload` and `inbox` are borrowed for this object's lifetime.
+class RequestArrivals {
+public:
+    RequestArrivals(Overload& overload, Inbox& inbox) : overload_(overload), inbox_(inbox) {}
+    // False only when `lane` is full (the gate's on_full answers it); a request refused
+    // for its rate counts as taken, Overload having answered it.
+    bool push(const msg::TaskRequest& r, std::size_t lane);
+
+private:
+    Overload& overload_;
+    Inbox& inbox_;
+    std::atomic<uint64_t> arrivals_{0};  // the newest request's place in arrival order
+};
 
 // The Arbiter's outputs on the bus; each decision is logged (debug). A finished program
 // goes to pbi-interpret, the library's one writer, as a ProgramCommand PROGRAM_SAVE

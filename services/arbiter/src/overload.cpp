@@ -1,4 +1,4 @@
-#include "overload.hpp"
+#include "arbiter_service/overload.hpp"
 
 #include <algorithm>
 

@@ -1,5 +1,5 @@
-// pbi-arbiter under a flood of task requests (issue 15, "Overload"). No DDS: the bus
-// adapter and the loop call it, the tests drive it directly.
+// pbi-arbiter under a flood of task requests. No DDS: the bus adapter and the service
+// loop (service.hpp) call it, the tests drive it directly.
 //
 // Where a request goes: classify() picks its inbox lane on the middleware thread, from
 // the newest status of its robot (note_status()):

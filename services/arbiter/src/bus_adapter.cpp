@@ -1,4 +1,4 @@
-#include "bus_adapter.hpp"
+#include "arbiter_service/bus_adapter.hpp"
 
 #include <unistd.h>
 
@@ -73,6 +73,14 @@ void BusOutputs::decision(const std::string& robot_id, msg::ArbitrationOutcome o
         spdlog::debug("decision robot_id={} request_id={} outcome={} reason=\"{}\"", robot_id, request_id,
                       outcome_name(outcome), reason);
     }
+}
+
+bool RequestArrivals::push(const msg::TaskRequest& r, std::size_t lane)
+{
+    if (!overload_.within_rate(r, std::chrono::steady_clock::now())) {
+        return true;
+    }
+    return inbox_.push(ArrivedRequest{r, ++arrivals_}, lane);
 }
 
 void BusOutputs::flush(std::chrono::milliseconds timeout)
