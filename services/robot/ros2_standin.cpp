@@ -7,7 +7,8 @@
 // exactly; it keeps the last command until a new one comes, as a TurtleBot3 does.
 //
 // stdout, for tests: "READY <odom topic> <cmd_vel topic>" once, "pose x=.. y=.. yaw=.. v=.. w=.."
-// twice a second, "final x=.. y=.. yaw=.." at exit (SIGINT / SIGTERM, exit 0).
+// twice a second, "final x=.. y=.. yaw=.." at exit (SIGINT / SIGTERM, exit 0; a bad domain
+// or name exits 2, app::run_service).
 #include <poll.h>
 
 #include <chrono>
@@ -19,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/service_main.hpp"
 #include "app/shutdown.hpp"
 #include "bus/ros2.hpp"
 
@@ -94,7 +96,7 @@ int main(int argc, char** argv)
     cli.add_option("--max-angular", max_angular, "rad/s, |angular.z| limit")->check(CLI::PositiveNumber);
     CLI11_PARSE(cli, argc, argv);
 
-    try {
+    return app::run_service("pbi-ros2-standin", [&] {
         if (domain < 0) {
             domain = bus::ros2::domain_from_env(0);
         }
@@ -168,12 +170,6 @@ int main(int argc, char** argv)
         }
         std::printf("final x=%.4f y=%.4f yaw=%.4f\n", u.x, u.y, u.yaw);
         std::fflush(stdout);
-    } catch (const bus::ConfigError& e) {
-        std::cerr << "pbi-ros2-standin: " << e.what() << '\n';
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "pbi-ros2-standin: " << e.what() << '\n';
-        return 1;
-    }
-    return 0;
+        return 0;
+    });
 }

@@ -1,10 +1,10 @@
-// Issue 15: non-finite and absurd values are refused where they enter pbi-robot
-// (services/robot/entry_gate.hpp). pbi-robot in its own process: a Goto to NaN, a Move at
-// 1e9 m/s and a Goto to 1e300 are refused at its subscriber (counted, the first refusal of
-// each kind logged with the field path and value) and answered with PRIMITIVE_REJECTED
-// naming the field; an obstacle with a 1e300 corner is refused and never placed; the
-// robot does not move for any of them, then drives a sane Goto to its goal, and its exit
-// line counts every refusal.
+// Non-finite and absurd values are refused where they enter pbi-robot
+// (services/robot/include/robot_service/entry_gate.hpp). pbi-robot in its own process: a
+// Goto to NaN, a Move at 1e9 m/s and a Goto to 1e300 are refused at its subscriber
+// (counted, the first refusal of each kind logged with the field path and value) and
+// answered with PRIMITIVE_REJECTED naming the field; an obstacle with a 1e300 corner is
+// refused and never placed; the robot does not move for any of them, then drives a sane
+// Goto to its goal, and its exit line counts every refusal.
 #include <signal.h>
 #include <stdlib.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "bus_adapter.hpp"
+#include "robot_service/bus_adapter.hpp"
 
 #include <spdlog/spdlog.h>
 

@@ -1,6 +1,9 @@
 // The "ros2" executor kind of pbi-robot: robot::Ros2Executor (common/robot) driven through
-// bus::ros2::Ros2Link (common/bus: ROS 2's own DDS topics, no ROS installation). Registered
-// by a static initializer, so main.cpp does not change; selected by `kind: ros2`.
+// bus::ros2::Ros2Link (common/bus: ROS 2's own DDS topics, no ROS installation).
+#include "robot_service/ros2_kind.hpp"
+
+#include <cmath>
+
 #include <spdlog/spdlog.h>
 
 #include "bus/ros2.hpp"
@@ -98,11 +101,8 @@ std::unique_ptr<robot::Executor> make_ros2_executor(app::ConfigFile& file, const
     return std::make_unique<robot::Ros2Executor>(std::move(port), params);
 }
 
-const bool registered = [] {
-    robot::register_executor("ros2", make_ros2_executor);
-    return true;
-}();
-
 }  // namespace
+
+void register_ros2_kind() { robot::register_executor("ros2", make_ros2_executor); }
 
 }  // namespace pbi::robot_service

@@ -1,7 +1,8 @@
-// pbi-robot's entry gate (issue 15): what arrives on its topics is checked before the node
-// sees it. A sample with a NaN or infinite field is refused by msg::first_non_finite (in
-// main.cpp, through app::Refusals); a finite but absurd one by absurd() here: a number no
-// robot command or simulated obstacle can mean, whatever its unit (m, m/s, rad, s):
+// pbi-robot's entry gate: what arrives on its topics is checked before the node sees it,
+// by an app::EntryGate per topic (service.hpp). A sample with a NaN or infinite field is
+// refused by msg::first_non_finite (in the gate, counted through app::Refusals); a finite
+// but absurd one by absurd() here, the gate's plausibility check: a number no robot
+// command or simulated obstacle can mean, whatever its unit (m, m/s, rad, s):
 //   - a parameter value or point coordinate beyond +-kMaxMagnitude (1e6: a Goto to 1e300,
 //     a velocity of 1e9),
 //   - more than kMaxParameters parameters or kMaxElements values / points in one,
@@ -19,7 +20,6 @@
 #include <spdlog/fmt/fmt.h>
 
 #include <pbi_idl/pbi.h>
-#include <pbi_idl/pbi_finite.hpp>
 
 namespace pbi::robot_service {
 
@@ -82,16 +82,6 @@ inline std::optional<std::string> absurd(const msg::SimObstacle& o)
 
 // The arbiter's status carries no number a robot acts on: only the non-finite check.
 inline std::optional<std::string> absurd(const msg::ArbitrationStatus&) { return std::nullopt; }
-
-// Why a sample is refused: its first non-finite field, else its first absurd one.
-template <class T>
-std::optional<std::string> why_refused(const T& sample)
-{
-    if (std::optional<std::string> path = msg::first_non_finite(sample)) {
-        return "non-finite " + *path;
-    }
-    return absurd(sample);
-}
 
 // The answer to a refused command: REJECTED with the reason, stamped `now_ns` (system clock).
 inline msg::PrimitiveStatus refusal_status(const msg::PrimitiveCommand& c, const std::string& why, int64_t now_ns)
