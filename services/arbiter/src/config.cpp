@@ -55,8 +55,8 @@ ArbiterSetup configure(const std::string& config_path, const std::string& log_le
     } catch (const app::ConfigError&) {
         throw;
     } catch (const std::exception& e) {
-        // A policy file's PolicyError, a log level's std::invalid_argument: configuring
-        // failed, and says where.
+        // A policy file's PolicyError (not a ConfigError): configuring failed, and the
+        // message says where.
         throw app::ConfigError(e.what());
     }
 }

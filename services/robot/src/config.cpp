@@ -50,8 +50,8 @@ RobotSetup configure(const std::string& config_path, const RobotServiceConfig::O
     } catch (const app::ConfigError&) {
         throw;
     } catch (const std::exception& e) {
-        // A world file's error, a log level's std::invalid_argument: configuring failed,
-        // and says where.
+        // Whatever else an executor's factory throws (a world file it cannot read):
+        // configuring failed, and the message says where.
         throw app::ConfigError(e.what());
     }
 }
