@@ -4,21 +4,13 @@
 #include <unistd.h>
 
 #include <cstdlib>
-#include <fstream>
 
 #include <gtest/gtest.h>
 
 namespace pbi::testing {
 
-namespace fs = std::filesystem;
-
-ServiceRig::ServiceRig(const std::string& name) : name_(name)
+ServiceRig::ServiceRig(const std::string& name) : name_(name), dir_(name)
 {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("pbi-" + name + "-" + std::to_string(::getpid()) + "-" + (info != nullptr ? info->name() : "rig"));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     const std::string partition = unique_partition();
     env_ = {partition};
     ::setenv("PBI_PARTITION", partition.substr(partition.find('=') + 1).c_str(), 1);
@@ -30,16 +22,9 @@ ServiceRig::~ServiceRig()
     logs_.clear();  // readers and writers before their participant
     publishers_.clear();
     participant_.reset();
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
 }
 
-std::string ServiceRig::write(const std::string& name, const std::string& text) const
-{
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-}
+std::string ServiceRig::write(const std::string& name, const std::string& text) const { return dir_.write(name, text); }
 
 std::string ServiceRig::deploy(const std::string& relative) { return std::string(PBI_SOURCE_DIR) + "/deploy/" + relative; }
 

@@ -29,6 +29,7 @@
 #include "bus/topics.hpp"
 #include "process.hpp"
 #include "sample_log.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::testing {
 
@@ -40,7 +41,7 @@ public:
     ServiceRig(const ServiceRig&) = delete;
     ServiceRig& operator=(const ServiceRig&) = delete;
 
-    const std::filesystem::path& dir() const { return dir_; }
+    const std::filesystem::path& dir() const { return dir_.path(); }
     // Writes `text` to dir()/name; returns its path.
     std::string write(const std::string& name, const std::string& text) const;
     // A path in the source tree's deploy/ folder, e.g. deploy("worlds/lab.world").
@@ -102,7 +103,7 @@ private:
     };
 
     std::string name_;
-    std::filesystem::path dir_;
+    TempDir dir_;
     std::vector<std::string> env_;
     std::vector<Service> services_;
     std::unique_ptr<bus::Participant> participant_;

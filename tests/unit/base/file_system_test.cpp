@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "base/file_system.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::base {
 namespace {
@@ -19,15 +20,6 @@ using Fault = FaultyFileSystem::Fault;
 
 class FileSystemTest : public ::testing::Test {
 protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() / ("pbi-base-test-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-        file_ = (dir_ / "models.bin").string();
-    }
-    void TearDown() override { fs::remove_all(dir_); }
 
     // Read with the standard library, not with the code under test.
     std::string on_disk() const
@@ -37,16 +29,11 @@ protected:
         s << in.rdbuf();
         return s.str();
     }
-    std::size_t entries() const
-    {
-        std::size_t n = 0;
-        for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++n;
-        return n;
-    }
+    std::size_t entries() const { return dir_.entries(); }
     std::string tmp() const { return file_ + ".tmp." + std::to_string(::getpid()); }
 
-    fs::path dir_;
-    std::string file_;
+    const testing::TempDir dir_{"base"};
+    const std::string file_ = dir_.file("models.bin");
 };
 
 TEST_F(FileSystemTest, ReplaceWritesThenReplacesAndLeavesNoTemporary)
@@ -67,9 +54,9 @@ TEST_F(FileSystemTest, AnAbsentFileIsNoValueAndAnUnreadableOneIsAnErrorNamingIt)
     auto absent = posix_file_system().read_file(file_);
     ASSERT_TRUE(absent);
     EXPECT_FALSE(absent->has_value());
-    auto dir = posix_file_system().read_file(dir_.string());  // a directory cannot be read as a file
+    auto dir = posix_file_system().read_file(dir_.path().string());  // a directory cannot be read as a file
     ASSERT_FALSE(dir);
-    EXPECT_EQ(dir.error().message(), dir_.string() + ": cannot read: Is a directory");
+    EXPECT_EQ(dir.error().message(), dir_.path().string() + ": cannot read: Is a directory");
 }
 
 TEST_F(FileSystemTest, EveryFaultBeforeTheRenameKeepsTheOldContents)
@@ -111,16 +98,16 @@ TEST_F(FileSystemTest, ACrashBeforeTheRenameLeavesTheOldFileAndATemporaryTheNext
         std::string left((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
         EXPECT_EQ(left, "new contents");  // written and synced, never renamed
     }
-    std::ofstream(dir_ / "models.binary.tmp.1") << "not ours";  // another file's prefix
+    std::ofstream(dir_.path() / "models.binary.tmp.1") << "not ours";  // another file's prefix
     ASSERT_TRUE(remove_stale_temporaries(disk, file_));
     EXPECT_FALSE(fs::exists(tmp()));
-    EXPECT_TRUE(fs::exists(dir_ / "models.binary.tmp.1"));
+    EXPECT_TRUE(fs::exists(dir_.path() / "models.binary.tmp.1"));
     EXPECT_EQ(entries(), 2u);
 }
 
 TEST_F(FileSystemTest, AFileInADirectoryThatDoesNotExistFailsNamingTheTemporary)
 {
-    const std::string missing = (dir_ / "no" / "such.bin").string();
+    const std::string missing = (dir_.path() / "no" / "such.bin").string();
     const Status s = replace_file(posix_file_system(), missing, "x");
     ASSERT_FALSE(s);
     EXPECT_EQ(s.error().message(), missing + ".tmp." + std::to_string(::getpid()) + ": cannot create: No such file or directory");

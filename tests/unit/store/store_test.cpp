@@ -16,6 +16,7 @@
 
 #include "process.hpp"
 #include "store/library.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::store {
 namespace {
@@ -33,15 +34,8 @@ using namespace std::chrono_literals;
 
 class StoreTest : public ::testing::Test {
 protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() / ("pbi-store-test-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    fs::path dir_;
+    const testing::TempDir tmp_{"store"};
+    const fs::path& dir_ = tmp_.path();
 };
 
 msg::Program sample(const std::string& name)
@@ -178,11 +172,7 @@ TEST_F(StoreTest, ADiskThatFailsAtAnyStepOfASaveLosesNothing)
     EXPECT_THROW(lib.rename("one", "kitchen", 3), base::FaultyFileSystem::SimulatedCrash);
     const ProgramLibrary restarted(file);  // the next start, on the real disk
     EXPECT_EQ(restarted.names(), std::vector<std::string>{"one"});
-    std::size_t entries = 0;
-    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) {
-        ++entries;
-    }
-    EXPECT_EQ(entries, 1u);  // the crash's temporary was removed
+    EXPECT_EQ(tmp_.entries(), 1u);  // the crash's temporary was removed
     EXPECT_EQ(disk.fired(), 4u);
 }
 
