@@ -1,4 +1,4 @@
-# The ROS 2 bridge (issue 14): the executor against a fake robot (no DDS), the ROS 2
+# The ROS 2 bridge: the executor against a fake robot (no DDS), the ROS 2
 # messages' CDR bytes against a hand encoding, and pbi-robot kind ros2 with
 # pbi-ros2-standin in separate processes, on this build's vendor and across vendors.
 # Each part only when what it tests is in the build (PBI_SKIP).
@@ -7,7 +7,7 @@ if(TARGET pbi_robot)
 endif()
 pbi_test(ros2_wire_test SOURCES ros2_wire_test.cpp DEPS pbi::bus LABELS integration TIMEOUT 60)
 if(TARGET pbi-robot AND TARGET pbi-ros2-standin)
-  pbi_test(ros2_bridge_test SOURCES ros2_bridge_test.cpp DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 120)
+  pbi_test(ros2_bridge_test SOURCES ros2_bridge_test.cpp DEPS pbi_service_rig LABELS integration TIMEOUT 120)
   add_dependencies(ros2_bridge_test pbi-robot pbi-ros2-standin)
   if(TARGET pbi-ros2-standin-fastdds AND TARGET pbi-ros2-standin-cyclonedds)
     # The stand-in on each vendor (services/robot), for the cross-vendor run (bridge on one,

@@ -1,45 +1,38 @@
-// Issue 14, the ROS 2 bridge: pbi-robot with `kind: ros2` and pbi-ros2-standin (a unicycle
-// that speaks ROS 2's own DDS topics) in separate processes. The test drives pbi-robot as
-// the arbiter would (PrimitiveCommand, heartbeats on pbi/task/status) and checks the
+// The ROS 2 bridge: pbi-robot with `kind: ros2` and pbi-ros2-standin (a unicycle that
+// speaks ROS 2's own DDS topics) in separate processes. The test drives pbi-robot as the
+// arbiter would (PrimitiveCommand, heartbeats on pbi/task/status) and checks the
 // stand-in's own pose (its stdout), not the bridge's belief. Each test has its own ROS
 // namespace, so parallel runs never share rt/<ns>/cmd_vel.
 #include <signal.h>
-#include <stdlib.h>
 #include <unistd.h>
 
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <mutex>
+#include <functional>
+#include <optional>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include <pbi_idl/parameters.hpp>
 
-#include "bus/bus.hpp"
 #include "bus/ros2.hpp"
-#include "process.hpp"
+#include "heartbeats.hpp"
+#include "messages.hpp"
+#include "primitive_watch.hpp"
+#include "robot_watch.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
 
 using namespace std::chrono_literals;
-namespace fs = std::filesystem;
 
 constexpr const char* kRobot = "rosbot";
 
 // The ROS side of these tests: a domain away from PBI's (domain 0, busy with every other
 // test), spread by pid; the namespace keeps runs that share a domain apart.
 int ros_domain() { return 150 + static_cast<int>(::getpid() % 80); }
-
-bool terminal(msg::PrimitiveState s)
-{
-    return s == msg::PRIMITIVE_SUCCEEDED || s == msg::PRIMITIVE_FAILED || s == msg::PRIMITIVE_PREEMPTED ||
-           s == msg::PRIMITIVE_REJECTED;
-}
 
 struct StandinPose {
     double x = NAN, y = NAN, yaw = NAN, v = NAN, w = NAN;
@@ -58,115 +51,60 @@ std::optional<StandinPose> parse_pose(const std::string& line)
 
 class Ros2Bridge : public ::testing::Test {
 protected:
-    void SetUp() override
-    {
-        const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-        ns_ = "/pbi_test_" + std::to_string(::getpid()) + "_" + std::to_string(++counter_);
-        dir_ = fs::temp_directory_path() / ("pbi-ros2-test-" + std::to_string(::getpid()) + "-" + name);
-        fs::create_directories(dir_);
-        std::ofstream(dir_ / "robot.yaml") << "robot_id: other\nkind: ros2\nlog_level: info\ndeadman_timeout: 1.0\n"
-                                              "ros2:\n  domain_id: " << ros_domain() << "\n  namespace: " << ns_ << "\n  odom_timeout: 1.0\n";
-        const std::string part = unique_partition();
-        env_ = {part};
-        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-    }
-    void TearDown() override
-    {
-        stop_heartbeats();
-        robot_.reset();
-        standin_.reset();
-        participant_.reset();
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-
     void start_standin(const std::string& program = "pbi-ros2-standin", std::vector<std::string> extra = {})
     {
-        std::vector<std::string> argv{bin_dir() + "/" + program, "--namespace", ns_, "--domain",
-                                      std::to_string(ros_domain()), "--rate", "30"};
-        argv.insert(argv.end(), extra.begin(), extra.end());
-        standin_ = std::make_unique<Process>(argv);
+        std::vector<std::string> args{"--namespace", ns_, "--domain", std::to_string(ros_domain()), "--rate", "30"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        standin_ = &rig_.start(program, args);
         const auto ready = standin_->wait_for_line("READY", 20s);
         ASSERT_TRUE(ready) << program << " did not start";
         EXPECT_NE(ready->find("rt" + ns_ + "/odom"), std::string::npos) << *ready;
     }
 
-    void start_robot()
+    // pbi-robot kind ros2 on the test's namespace; `ros2_keys` are more lines of its ros2: block.
+    void start_robot(const std::string& ros2_keys = "")
     {
-        robot_ = std::make_unique<Process>(std::vector<std::string>{bin_dir() + "/pbi-robot", "--config",
-                                                                    (dir_ / "robot.yaml").string(), "--robot-id", kRobot},
-                                           env_);
-        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("ros2-bridge-test"));
-        commands_.emplace(participant_->publisher(bus::topics::kPrimitiveCommand));
-        heartbeat_.emplace(participant_->publisher(bus::topics::kTaskStatus));
-        statuses_.emplace(participant_->subscriber(bus::topics::kPrimitiveStatus,
-                                                   [this](const msg::PrimitiveStatus& s, const bus::SampleInfo&) {
-                                                       std::lock_guard lock(m_);
-                                                       status_log_.push_back(s);
-                                                       cv_.notify_all();
-                                                   }));
-        states_.emplace(participant_->subscriber(bus::topics::kRobotState,
-                                                 [this](const msg::RobotState& s, const bus::SampleInfo&) {
-                                                     std::lock_guard lock(m_);
-                                                     if (s.robot_id() == kRobot) {
-                                                         state_ = s;
-                                                         ++state_count_;
-                                                     }
-                                                 }));
-        auto caps = participant_->subscriber(bus::topics::kRobotCapabilities);
-        auto c = caps.wait_for_sample(60s);  // generous: a loaded 2-core CI machine once took > 20 s
+        const std::string config = rig_.write("robot.yaml", "robot_id: other\nkind: ros2\nlog_level: info\ndeadman_timeout: 1.0\n"
+                                                            "ros2:\n  domain_id: " + std::to_string(ros_domain()) +
+                                                                "\n  namespace: " + ns_ + "\n  odom_timeout: 1.0\n" + ros2_keys);
+        robot_ = &rig_.start("pbi-robot", {"--config", config, "--robot-id", kRobot});
+        auto c = rig_.log(bus::topics::kRobotCapabilities)
+                     .find([](const msg::RobotCapabilities& x) { return x.robot_id() == kRobot; },
+                           60s);  // generous: a loaded 2-core CI machine once took > 20 s
         // (pbi-robot logs at info here: its "active" line shows whether it got that far.)
         ASSERT_TRUE(c) << "no RobotCapabilities from pbi-robot, which "
                        << (robot_->wait(0ms) ? "has exited" : "is still running");
         caps_ = *c;
-        ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(statuses_->wait_for_matched(1, 20s));
-        start_heartbeats();
+        ASSERT_TRUE(commands_.wait_for_matched(1, 20s));
+        ASSERT_TRUE(status_reader_.wait_for_matched(1, 20s));
+        beats_.emplace(status_, kRobot);
     }
 
     void send(const std::string& id, const std::string& primitive, std::vector<msg::Parameter> params = {})
     {
-        msg::PrimitiveCommand c;
-        c.robot_id(kRobot);
-        c.command_id(id);
-        c.request_id("test");
-        msg::PrimitiveCall call;
-        call.primitive(primitive);
-        call.parameters(std::move(params));
-        c.call(call);
-        ASSERT_TRUE(commands_->write(c));
+        ASSERT_TRUE(commands_.write(primitive_command(id, msg::primitive_call(primitive, std::move(params)), kRobot)));
     }
 
     std::optional<msg::PrimitiveStatus> wait_status(const std::string& id,
-                                                    std::function<bool(const msg::PrimitiveStatus&)> pred,
+                                                    const std::function<bool(const msg::PrimitiveStatus&)>& pred,
                                                     std::chrono::milliseconds timeout)
     {
-        std::unique_lock lock(m_);
-        std::optional<msg::PrimitiveStatus> found;
-        cv_.wait_for(lock, timeout, [&] {
-            for (const auto& s : status_log_) {
-                if (s.command_id() == id && pred(s)) {
-                    found = s;
-                    return true;
-                }
-            }
-            return false;
-        });
-        return found;
+        return primitive_status(statuses_, id, pred, timeout);
     }
     msg::PrimitiveStatus wait_end(const std::string& id, std::chrono::milliseconds timeout = 60s)
     {
-        auto s = wait_status(id, [](const msg::PrimitiveStatus& x) { return terminal(x.state()); }, timeout);
-        if (!s) {
-            msg::PrimitiveStatus none;
-            none.message("no terminal status within the timeout");
-            none.state(msg::PRIMITIVE_RUNNING);
-            return none;
-        }
-        return *s;
+        return primitive_end(statuses_, id, timeout);
     }
     // Sends a motion primitive once the bridge has odometry from the stand-in (before it
     // has, the bridge refuses motion); returns the command id that was accepted.
+    //
+    // This is the one wait here that is still a retry with a pause: nothing outside
+    // pbi-robot shows when its first odometry sample is in. Its RobotState before odometry
+    // (odom_in_world, zero velocity) is the state of a stand-in at rest at the origin, and
+    // ROS 2 endpoints announce no matches on pbi/bus/matches (bus/matches.hpp), so neither
+    // a state nor bus::MatchWatch can prove the rt/<ns>/odom pair; pbi-robot would have to
+    // say so itself (a service change). The bridge's refusal names the reason, so the loop
+    // retries only that refusal.
     std::string send_motion(const std::string& id, const std::string& primitive, std::vector<msg::Parameter> params = {})
     {
         for (int attempt = 0; attempt < 80; ++attempt) {
@@ -181,14 +119,15 @@ protected:
         }
         return id;
     }
-    // Polls until `id` reaches a RUNNING status (the bridge really drives).
+    // Waits until `id` reaches a RUNNING status (the bridge really drives).
     bool wait_running(const std::string& id)
     {
         return wait_status(id, [](const msg::PrimitiveStatus& x) { return x.state() == msg::PRIMITIVE_RUNNING; }, 20s)
             .has_value();
     }
     // The stand-in's next pose line that satisfies `pred`.
-    std::optional<StandinPose> standin_pose(std::function<bool(const StandinPose&)> pred, std::chrono::milliseconds timeout)
+    std::optional<StandinPose> standin_pose(const std::function<bool(const StandinPose&)>& pred,
+                                            std::chrono::milliseconds timeout)
     {
         const auto deadline = std::chrono::steady_clock::now() + timeout;
         for (;;) {
@@ -213,39 +152,6 @@ protected:
         EXPECT_EQ(standin_->wait(10s), 0);
         return p;
     }
-    msg::RobotState state()
-    {
-        std::lock_guard lock(m_);
-        return state_;
-    }
-
-    void start_heartbeats()
-    {
-        beating_ = true;
-        beat_thread_ = std::thread([this] {
-            std::unique_lock lock(beat_m_);
-            while (beating_) {
-                msg::ArbitrationStatus s;
-                s.robot_id(kRobot);
-                msg::TaskSummary task;  // the commands' request: a heartbeat counts only for it
-                task.request_id("test");
-                s.running({task});
-                heartbeat_->write(s);
-                beat_cv_.wait_for(lock, 100ms, [&] { return !beating_; });
-            }
-        });
-    }
-    void stop_heartbeats()
-    {
-        {
-            std::lock_guard lock(beat_m_);
-            beating_ = false;
-        }
-        beat_cv_.notify_all();
-        if (beat_thread_.joinable()) {
-            beat_thread_.join();
-        }
-    }
 
     // Goto a point, then check where the stand-in really is.
     void goto_reaches_its_point()
@@ -255,16 +161,21 @@ protected:
         const auto end = wait_end(id, 40s);
         const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ASSERT_EQ(end.state(), msg::PRIMITIVE_SUCCEEDED) << end.message();
-        // The bridge's state comes from the stand-in's odometry.
-        std::this_thread::sleep_for(200ms);
-        const msg::RobotState s = state();
-        EXPECT_NEAR(s.pose().x(), 0.6, 0.06);
-        EXPECT_NEAR(s.pose().y(), 0.3, 0.06);
         // The end of motion sent a zero Twist: the stand-in stands still.
         const auto still = standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s);
         ASSERT_TRUE(still) << "the stand-in never stopped";
         const auto fin = standin_final();
         ASSERT_TRUE(fin);
+        // The bridge's state comes from the stand-in's odometry: the state that shows where
+        // the stand-in ended (its last odometry; it prints 4 decimals) is the one to judge.
+        const msg::RobotState s = states_
+                                      .find([&](const msg::RobotState& x) {
+                                          return x.robot_id() == kRobot && std::abs(x.pose().x() - fin->x) < 1e-3 &&
+                                                 std::abs(x.pose().y() - fin->y) < 1e-3;
+                                      }, 5s)
+                                      .value_or(newest(states_, kRobot));
+        EXPECT_NEAR(s.pose().x(), 0.6, 0.06);
+        EXPECT_NEAR(s.pose().y(), 0.3, 0.06);
         // The bridge stops within goal_tolerance (0.05 m) on odometry, then the robot coasts
         // at ~0.05 m/s until the zero Twist arrives: 3 cm allow 0.6 s of that on a loaded host.
         EXPECT_LE(std::hypot(fin->x - 0.6, fin->y - 0.3), 0.08);
@@ -275,28 +186,22 @@ protected:
     }
 
     static inline int counter_ = 0;
-    std::string ns_;
-    fs::path dir_;
-    std::vector<std::string> env_;
-    std::unique_ptr<Process> standin_;
-    std::unique_ptr<Process> robot_;
-    std::unique_ptr<bus::Participant> participant_;
-    std::optional<bus::Publisher<msg::PrimitiveCommand>> commands_;
-    std::optional<bus::Publisher<msg::ArbitrationStatus>> heartbeat_;
-    std::optional<bus::Subscriber<msg::PrimitiveStatus>> statuses_;
-    std::optional<bus::Subscriber<msg::RobotState>> states_;
+    const std::string ns_ = "/pbi_test_" + std::to_string(::getpid()) + "_" + std::to_string(++counter_);
+    ServiceRig rig_{"ros2-bridge"};
+    Process* standin_ = nullptr;
+    Process* robot_ = nullptr;
+    bus::Publisher<msg::PrimitiveCommand>& commands_ = rig_.publisher(bus::topics::kPrimitiveCommand);
+    bus::Publisher<msg::ArbitrationStatus>& status_ = rig_.publisher(bus::topics::kTaskStatus);
+    // pbi/primitive/status carries events (a late reader misses them): the test's own reader,
+    // so that start_robot can wait for it to match pbi-robot's writer.
+    SampleLog<msg::PrimitiveStatus> statuses_;
+    bus::Subscriber<msg::PrimitiveStatus> status_reader_ = rig_.bus().subscriber(
+        bus::topics::kPrimitiveStatus, [this](const msg::PrimitiveStatus& s, const bus::SampleInfo& i) {
+            if (i.valid_data) statuses_.add(s);
+        });
+    SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
     msg::RobotCapabilities caps_;
-
-    std::mutex m_;
-    std::condition_variable cv_;
-    std::vector<msg::PrimitiveStatus> status_log_;  // guarded by m_
-    msg::RobotState state_;                         // guarded by m_
-    long state_count_ = 0;                          // guarded by m_
-
-    std::mutex beat_m_;
-    std::condition_variable beat_cv_;
-    bool beating_ = false;  // guarded by beat_m_
-    std::thread beat_thread_;
+    std::optional<Heartbeats> beats_;  // after the rig: it writes on status_
 };
 
 TEST_F(Ros2Bridge, AdvertisesTheRos2PrimitivesAndRefusesMotionWithoutARobot)
@@ -362,9 +267,8 @@ TEST_F(Ros2Bridge, OdometrySilenceHaltsTheBridge)
 // publishes odom best-effort.
 TEST_F(Ros2Bridge, StampedCmdVelAndBestEffortOdometry)
 {
-    std::ofstream(dir_ / "robot.yaml", std::ios::app) << "  cmd_vel_stamped: true\n";
     start_standin("pbi-ros2-standin", {"--stamped", "--odom-qos", "best_effort"});
-    start_robot();
+    start_robot("  cmd_vel_stamped: true\n");
     goto_reaches_its_point();
 }
 
@@ -377,14 +281,14 @@ TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
         send_motion("m1", "Move", {msg::scalar_parameter("velocity", 0.1), msg::scalar_parameter("duration", 30.0)});
     ASSERT_TRUE(wait_running(m1));
     ASSERT_TRUE(standin_pose([](const StandinPose& p) { return p.v > 0.09; }, 5s)) << "the stand-in never moved";
-    stop_heartbeats();
+    beats_.reset();
     const auto end = wait_end(m1, 10s);
     EXPECT_EQ(end.state(), msg::PRIMITIVE_FAILED);
     EXPECT_NE(end.message().find("deadman"), std::string::npos) << end.message();
     EXPECT_TRUE(standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
         << "the stand-in kept driving after the deadman";
 
-    start_heartbeats();
+    beats_.emplace(status_, kRobot);
     const std::string t1 =
         send_motion("t1", "Turn", {msg::scalar_parameter("angular_velocity", 0.5), msg::scalar_parameter("duration", 30.0)});
     ASSERT_TRUE(wait_running(t1));
@@ -399,7 +303,9 @@ TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
 // is refused with the reason, and pbi-robot goes on running.
 TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)
 {
-    start_robot();
+    // A reliable odom reader on the bridge, so that the garbage is proven delivered
+    // (acknowledged) before the Goto goes out, with no pause between the writes.
+    start_robot("  odom_qos: reliable\n");
     bus::Participant fake(bus::ros2::ros2_bus_config(ros_domain(), "ros2-bridge-test-fake-robot"));
     auto odom = bus::ros2::publisher<bus::ros2::Odometry>(fake, bus::ros2::dds_topic_name(ns_, "odom"),
                                                           bus::Intent::kRos2Default);
@@ -409,8 +315,8 @@ TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)
     o.pose().pose().orientation().w(1);
     for (int i = 0; i < 10; ++i) {
         ASSERT_TRUE(odom.write(o));
-        std::this_thread::sleep_for(20ms);
     }
+    ASSERT_TRUE(odom.wait_for_acknowledgments(20s)) << "pbi-robot's odom reader never acknowledged the samples";
     send("g3", "Goto", {msg::point_parameter("position", 1, 0)});
     const auto end = wait_end("g3", 20s);
     EXPECT_EQ(end.state(), msg::PRIMITIVE_REJECTED);
