@@ -21,12 +21,14 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/assets.cpp
   DEPENDS ${web_out}/app.js ${web_src}/index.html ${web_src}/style.css ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake
   COMMENT "pbi-display: embedding the page" VERBATIM)
 
-# The logic without DDS, linked by the unit tests and the benchmark.
-add_library(pbi_display_core STATIC display.cpp ghost.cpp)
-target_include_directories(pbi_display_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pbi_display_core PUBLIC pbi::web pbi::robot pbi::idl)
-pbi_warnings(pbi_display_core)
+# The service (config, core, ghost, bus adapter, DisplayService), linked by the unit tests,
+# the fuzz harness and the benchmark. The page's assets are the executable's: the library
+# takes them as an argument, so that linking it needs no front-end build.
+pbi_service(display
+  SOURCES src/config.cpp src/core.cpp src/ghost.cpp src/bus_adapter.cpp src/service.cpp
+  DEPS pbi::web pbi::robot pbi::idl pbi::app pbi::bus
+  PRIVATE_DEPS spdlog::spdlog)
 
-pbi_executable(pbi-display SOURCES main.cpp bus_adapter.cpp ${CMAKE_CURRENT_BINARY_DIR}/assets.cpp
-  DEPS pbi_display_core pbi::bus pbi::app CLI11::CLI11 spdlog::spdlog)
+pbi_executable(pbi-display SOURCES main.cpp ${CMAKE_CURRENT_BINARY_DIR}/assets.cpp
+  DEPS pbi::display_service CLI11::CLI11)
 target_include_directories(pbi-display PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -19,7 +19,7 @@ set(pbi_fuzz_topic_json pbi::idl)
 set(pbi_fuzz_config pbi::app)
 set(pbi_fuzz_glove pbi::hand)
 set(pbi_fuzz_audio pbi::speech)
-set(pbi_fuzz_display_message pbi_display_core)
+set(pbi_fuzz_display_message pbi::display_service)
 set(pbi_fuzz_grammar pbi::speech)
 set(pbi_fuzz_all semantics world library hmm_models intention_models mcap cdr topic_json config glove audio
     display_message grammar)

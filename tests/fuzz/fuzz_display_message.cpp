@@ -7,12 +7,12 @@
 
 #include <pbi_idl/pbi_finite.hpp>
 
-#include "display.hpp"
+#include "display_service/core.hpp"
 #include "web/hub.hpp"
 
 namespace {
 
-struct Sink : pbi::display::Outputs {
+struct Sink : pbi::display_service::Outputs {
     void task(const pbi::msg::TaskRequest& r) override { check(r); }
     void program(const pbi::msg::ProgramCommand& c) override { check(c); }
     void response(const pbi::msg::SuggestionResponse& r) override { check(r); }
@@ -28,7 +28,7 @@ struct Sink : pbi::display::Outputs {
 int run(const std::uint8_t* data, std::size_t size) {
     static pbi::web::Hub hub;
     static Sink sink;
-    static pbi::display::DisplayCore core({}, hub, sink, [] { return int64_t{1'700'000'000'000'000'000}; }, "fuzz");
+    static pbi::display_service::DisplayCore core({}, hub, sink, [] { return int64_t{1'700'000'000'000'000'000}; }, "fuzz");
     const std::string reply = core.on_client_message("gui-1", pbi::fuzz::text(data, size));
     if (reply.empty()) {
         __builtin_trap();

@@ -1,7 +1,7 @@
 # pbi-bench-display: robot states through pbi-display's core and web server to 20
 # WebSocket clients at once: the update rate each client receives and the delay.
-if(TARGET pbi_display_core)
-  pbi_executable(pbi-bench-display SOURCES display_bench.cpp DEPS pbi_display_core CLI11::CLI11)
+if(TARGET pbi::display_service)
+  pbi_executable(pbi-bench-display SOURCES display_bench.cpp DEPS pbi::display_service CLI11::CLI11)
 endif()
 # Smoke: the quick run ends with its last figure.
 if(TARGET pbi-bench-display AND PBI_BUILD_TESTS)

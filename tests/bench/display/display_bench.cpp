@@ -23,8 +23,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "display.hpp"
-#include "ghost.hpp"
+#include "display_service/core.hpp"
+#include "display_service/ghost.hpp"
 #include <pbi_idl/parameters.hpp>
 #include "web/server.hpp"
 
@@ -41,7 +41,7 @@ int64_t now_ns()
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-struct NoOutputs : display::Outputs {
+struct NoOutputs : display_service::Outputs {
     void task(const msg::TaskRequest&) override {}
     void program(const msg::ProgramCommand&) override {}
     void response(const msg::SuggestionResponse&) override {}
@@ -100,7 +100,7 @@ struct Result {
 };
 
 // Offers states for `seconds`, at `rate_hz` (0: as fast as the core takes them).
-Result run(display::DisplayCore& core, std::vector<std::unique_ptr<Client>>& clients, double seconds, double rate_hz)
+Result run(display_service::DisplayCore& core, std::vector<std::unique_ptr<Client>>& clients, double seconds, double rate_hz)
 {
     for (auto& c : clients) {
         c->delays_ms.clear();
@@ -155,7 +155,7 @@ int main(int argc, char** argv)
     // The ghost of a typical program remainder, on the worker thread in pbi-display.
     const auto g0 = std::chrono::steady_clock::now();
     msg::Pose2 start;
-    const auto ghost = display::simulate_ghost(
+    const auto ghost = display_service::simulate_ghost(
         nullptr, start,
         {msg::primitive_call("Goto", {msg::point_parameter("position", 1.0, 1.0)}),
          msg::primitive_call("AreaCoverage", {msg::point_parameter("p0", 1.0, 1.0), msg::point_parameter("p1", 3.0, 3.0)}),
@@ -167,9 +167,9 @@ int main(int argc, char** argv)
 
     web::Hub hub;
     NoOutputs out;
-    display::DisplayConfig cfg;
+    display_service::DisplayConfig cfg;
     cfg.max_state_rate_hz = 0;  // every sample, so that the figures are the pipeline's own
-    display::DisplayCore core(cfg, hub, out, now_ns, "bench");
+    display_service::DisplayCore core(cfg, hub, out, now_ns, "bench");
     web::ServerConfig sc;
     sc.address = "127.0.0.1";
     sc.port = 0;

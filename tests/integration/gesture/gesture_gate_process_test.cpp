@@ -1,5 +1,5 @@
-// Issue 15: non-finite and absurd glove samples are refused where they enter pbi-gesture
-// (its subscriber: msg::first_non_finite, then gesture::absurd). pbi-gesture in its own
+// Non-finite and absurd glove samples are refused where they enter pbi-gesture (its
+// app::EntryGate: msg::first_non_finite, then gesture_service::absurd). pbi-gesture in its own
 // process gets a NaN joint angle, a wrist at 1e300 m and a joint bent 1e9 rad, from
 // this test's publisher: each is refused with a one-line warning naming the field and
 // value, and counted; then pbi-glove's simulated user points and pbi-gesture still

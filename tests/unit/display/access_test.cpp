@@ -1,13 +1,13 @@
-// The GUI's access token and the validation of every browser message (issue 15): without
+// The GUI's access token and the validation of every browser message: without
 // the token a browser watches but its commands are refused, counted, and nothing reaches
 // the bus; absurd or oversized values are refused with the field named.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
-#include "display.hpp"
+#include "display_service/core.hpp"
 
-namespace pbi::display {
+namespace pbi::display_service {
 namespace {
 
 using json = nlohmann::json;
@@ -115,4 +115,4 @@ TEST_F(Access, AbsurdAndOversizedValuesAreRefusedWithTheField) {
 }
 
 }  // namespace
-}  // namespace pbi::display
+}  // namespace pbi::display_service

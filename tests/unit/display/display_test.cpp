@@ -1,10 +1,10 @@
-#include "display.hpp"
+#include "display_service/core.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <pbi_idl/parameters.hpp>
 
-namespace pbi::display {
+namespace pbi::display_service {
 namespace {
 
 using json = nlohmann::json;
@@ -208,4 +208,4 @@ TEST_F(Core, TrailsKeepAPointPerSpacingAndStatesAreThrottled)
 }
 
 }  // namespace
-}  // namespace pbi::display
+}  // namespace pbi::display_service

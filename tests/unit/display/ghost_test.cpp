@@ -1,11 +1,11 @@
-#include "ghost.hpp"
+#include "display_service/ghost.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 #include <pbi_idl/parameters.hpp>
 
-namespace pbi::display {
+namespace pbi::display_service {
 namespace {
 
 msg::Pose2 pose(double x, double y, double th)
@@ -78,4 +78,4 @@ TEST(Ghost, ARefusedPrimitiveEndsTheRunWithItsReason)
 }
 
 }  // namespace
-}  // namespace pbi::display
+}  // namespace pbi::display_service

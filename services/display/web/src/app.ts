@@ -1,8 +1,8 @@
 // pbi-display's page: a live view of the robots, tasks, feed, programs and intention,
 // and the GUI's controls (click: Goto, drag: Move, Stop, the iconic editor, Accept /
-// Decline). Everything comes from the server's WebSocket frames (see display.hpp for
-// the channels) and every action goes back as one JSON message; the page keeps no state
-// that the frames do not carry.
+// Decline). Everything comes from the server's WebSocket frames (see
+// include/display_service/core.hpp for the channels) and every action goes back as one
+// JSON message; the page keeps no state that the frames do not carry.
 
 type Json = any; // eslint-disable-line @typescript-eslint/no-explicit-any
 

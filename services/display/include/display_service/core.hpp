@@ -11,7 +11,7 @@
 //                                    what was understood or not
 //           pbi/program/library      the programs and their steps
 //           pbi/intention/trellis    the live plot
-//           pbi/intention/suggestion the suggestion, and its ghost (display/ghost.hpp)
+//           pbi/intention/suggestion the suggestion, and its ghost (ghost.hpp)
 //           pbi/intention/response   any answer to the shown suggestion clears it everywhere
 //   writes  pbi/task/request         Goto (click), Move (drag), Stop, program execution;
 //                                    source "gui"
@@ -37,8 +37,8 @@
 // "token":"..." too (the page takes it from its URL, /?token=...); without it, or with a
 // wrong one, the message is refused and counted. Every message is validated: a JSON
 // object under the server's size limit, known op, fields of the right type, strings at
-// most max_text characters, numbers finite and within the limits above, strict
-// PrimitiveCall JSON for the editor. A malformed message changes nothing and is answered
+// most max_text characters, numbers finite and within DisplayConfig's limits
+// (config.hpp), strict PrimitiveCall JSON for the editor. A malformed message changes nothing and is answered
 // with ok=false and the reason.
 //
 // Thread-safe: on_* (bus side) and on_client_message (server side) may run on different
@@ -56,32 +56,11 @@
 
 #include <pbi_idl/pbi.h>
 
-#include "ghost.hpp"
+#include "display_service/config.hpp"
+#include "display_service/ghost.hpp"
 #include "web/hub.hpp"
 
-namespace pbi::display {
-
-struct DisplayConfig {
-    long priority_high = 10;         // Stop (Table 5: High)
-    long priority_medium = 5;        // single primitives: Goto, Move (Table 5: Medium)
-    long priority_low = 3;           // programs (Table 5: Low)
-    double max_state_rate_hz = 25;   // robot/state to browsers at most (per robot); 0: every sample
-    double trail_spacing = 0.05;     // m between trail points
-    std::size_t trail_length = 2000; // points kept per robot
-    double trail_period = 0.5;       // s between trail updates to browsers, at most
-    double max_move_duration = 10;   // s, a Move from the GUI
-    bool run_accepted = false;       // on Accept, also send the remainder as a TaskRequest
-                                     // (source "suggestion"); off when pbi-interpret runs it
-    // Non-empty: every control message (goto, move, stop, run_program, save_program,
-    // respond) must carry it as "token"; a browser without it may only watch.
-    std::string access_token;
-    // Limits on what a browser sends (a message outside them is refused, nothing sent on).
-    std::size_t max_text = 200;         // characters of a robot id, name, suggestion id or tag
-    std::size_t max_primitives = 200;   // primitives in a program saved from the editor
-    double max_coordinate = 1000;       // m, |x| and |y| of a Goto and of editor points
-    double max_velocity = 5;            // m/s, |velocity| of a Move
-    GhostParams ghost;
-};
+namespace pbi::display_service {
 
 // Where the GUI's commands go (the adapter hands them to DDS publishers).
 class Outputs {
@@ -154,4 +133,4 @@ private:
     std::atomic<uint64_t> refused_{0}, unauthorised_{0};
 };
 
-}  // namespace pbi::display
+}  // namespace pbi::display_service

@@ -1,4 +1,4 @@
-#include "ghost.hpp"
+#include "display_service/ghost.hpp"
 
 #include <cmath>
 
@@ -6,7 +6,7 @@
 
 #include "robot/mobile_executor.hpp"
 
-namespace pbi::display {
+namespace pbi::display_service {
 
 namespace {
 std::string state_name(msg::PrimitiveState s)
@@ -103,4 +103,4 @@ GhostRun simulate_ghost(const msg::GridMap* map, const msg::Pose2& start,
     return run;
 }
 
-}  // namespace pbi::display
+}  // namespace pbi::display_service

@@ -11,7 +11,7 @@
 
 #include <pbi_idl/pbi.h>
 
-namespace pbi::display {
+namespace pbi::display_service {
 
 struct GhostParams {
     double max_time = 120;        // s of simulated time for the whole remainder
@@ -39,4 +39,4 @@ struct GhostRun {
 GhostRun simulate_ghost(const msg::GridMap* map, const msg::Pose2& start,
                         const std::vector<msg::PrimitiveCall>& remaining, const GhostParams& params);
 
-}  // namespace pbi::display
+}  // namespace pbi::display_service

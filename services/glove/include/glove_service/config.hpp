@@ -1,23 +1,15 @@
-// pbi-glove's logic, without DDS: its configuration, the source it builds from it, and the
-// loop that paces, checks and hands samples to a sink.
-//
-// Writes pbi/glove (GloveSample, key hand): 60 Hz per hand. Reads nothing. Before the first
-// sample: a simulated source has already calibrated its glove (hand flat) and performed its
-// script; a recording has been opened; a serial device has been opened.
+// pbi-glove's configuration (one YAML file, deploy/glove.yaml; every key optional) and the
+// source it builds from it.
 #pragma once
 
-#include <chrono>
-#include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/config.hpp"
-#include "hand/sample.hpp"
 #include "hand/source.hpp"
 
-namespace pbi::glove {
+namespace pbi::glove_service {
 
 struct GloveConfig {
     std::string source = "simulated";   // simulated | recording | serial
@@ -49,45 +41,18 @@ struct GloveConfig {
     int baud = 115200;
     // every source
     double max_age = 0.5;               // s: a sample older than this when it is sent is dropped
-    std::string log_level = "info";
+    std::string log_level = "info";     // trace, debug, info, warn or error
 
     // Reads every key above; throws app::ConfigError (file:line:key) on a bad value or an
     // unknown key, and on a script step that does not parse.
     static GloveConfig load(app::ConfigFile& file);
+    // Replaces the script with `steps` (pbi-glove --step); throws app::ConfigError
+    // "--step: ..." naming the step that does not parse.
+    void use_script(const std::vector<std::string>& steps);
 };
 
 // The configured source. Throws app::ConfigError with a one-line reason (a missing
 // recording, a device that does not open).
 std::unique_ptr<hand::GloveSource> make_source(const GloveConfig& config, const app::ConfigFile& file);
 
-// Paces the source's samples (TimedSample::offset_ns after the start), stamps them with
-// `now`, drops bad ones (hand::SampleValidator) with a counted warning, and passes the rest
-// to `sink`.
-class GloveStreamer {
-public:
-    using Sink = std::function<std::string(const hand::HandSample&)>;  // error text, empty on success
-    using Now = std::function<std::int64_t()>;                        // ns since the Unix epoch
-    // Waits up to the given time; false when the streamer must stop (a signal).
-    using Wait = std::function<bool(std::chrono::nanoseconds)>;
-
-    GloveStreamer(hand::GloveSource& source, Sink sink, Now now, Wait wait, double max_age);
-    // Until the source ends, fails, or `wait` says stop. Returns why it stopped: "end",
-    // "stopped", or the source's error.
-    std::string run();
-
-    struct Counters {
-        long published = 0, dropped = 0, failed_writes = 0;
-    };
-    const Counters& counters() const { return counters_; }
-    const hand::SampleValidator::Counters& dropped() const { return validator_.counters(); }
-
-private:
-    hand::GloveSource& source_;  // borrowed, outlives the streamer
-    Sink sink_;
-    Now now_;
-    Wait wait_;
-    hand::SampleValidator validator_;
-    Counters counters_;
-};
-
-}  // namespace pbi::glove
+}  // namespace pbi::glove_service

@@ -1,4 +1,4 @@
-#include "display.hpp"
+#include "display_service/core.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,7 +7,7 @@
 #include <pbi_idl/parameters.hpp>
 #include <pbi_idl/pbi_reflect.hpp>
 
-namespace pbi::display {
+namespace pbi::display_service {
 
 using json = nlohmann::ordered_json;
 
@@ -462,4 +462,4 @@ uint64_t DisplayCore::refused_unauthorised() const
     return unauthorised_.load();
 }
 
-}  // namespace pbi::display
+}  // namespace pbi::display_service
