@@ -1,4 +1,4 @@
-// Issue 10, "in the running system": pbi-interpret's intention recognition as its own
+// pbi-interpret's intention recognition in the running system, as its own
 // process, with the real pbi-arbiter and pbi-robot (time_scale 4). A program of three
 // Gotos is stored (ProgramCommand SAVE) and executed once (TaskRequest EXECUTE_PROGRAM),
 // which builds its model; the robot goes home; then the first part of the program is
@@ -342,7 +342,8 @@ TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
     EXPECT_NEAR(end.y(), kPoints[2].second, 0.25);
     // Accepted: not suggested again while it runs (nor after, at the program's end state).
     EXPECT_FALSE(suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s));
-    // One request for the answer, though it reached the seam twice (directly and over the bus).
+    // One request for the answer (the voice's reaches the seam directly; its copy read back
+    // over the bus is passed over).
     EXPECT_FALSE(sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 100ms));
 }
 

@@ -3,3 +3,7 @@ pbi_test(intention_test
   DEPS pbi::intention
   TIMEOUT 300)
 target_compile_definitions(intention_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# intention::MonitorSeam fed as pbi-interpret feeds it (seam_feed.hpp), against a reference
+# Monitor and hand-worked cases.
+pbi_test(intention_seam_test SOURCES monitor_seam_test.cpp DEPS pbi::intention pbi_test_support TIMEOUT 300)
+target_compile_definitions(intention_seam_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,47 +10,12 @@
 #include <stdexcept>
 
 #include "intention/simulate.hpp"
+#include "seam_feed.hpp"
 
 namespace pbi::intention {
 namespace {
 
-constexpr double T1[2] = {5.6, -2.0}, T2[2] = {5.6, -0.2}, T3[2] = {3.2, -0.2};
-constexpr double S1[2] = {1.5, 1.9}, S2[2] = {4.0, 2.0};
-
-std::vector<msg::PrimitiveCall> tour() { return {goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1]), goto_call(T3[0], T3[1])}; }
-std::vector<msg::PrimitiveCall> corner() { return {goto_call(S1[0], S1[1]), goto_call(S2[0], S2[1])}; }
-
-const robot::World& lab()
-{
-    static const robot::World w = [] {
-        auto r = robot::load_world(std::string(PBI_SOURCE_DIR) + "/deploy/worlds/lab.world");
-        if (!r) {
-            throw std::runtime_error(r.error().message);
-        }
-        return *r;
-    }();
-    return w;
-}
-
-// A run at 50 Hz (what pbi/robot/state delivers), times shifted by `t0`.
-Execution run50(const std::vector<msg::PrimitiveCall>& calls, uint64_t seed, double t0)
-{
-    RunOptions o;
-    o.seed = seed;
-    o.sample_period = 0.02;
-    auto e = run_program(lab(), calls, o);
-    if (!e) {
-        throw std::runtime_error(e.error().message);
-    }
-    for (auto& p : e->poses) {
-        p.t += t0;
-    }
-    for (auto& a : e->actions) {
-        a.start += t0;
-        a.end += t0;
-    }
-    return *e;
-}
+using namespace seam_feed;
 
 struct Feed {
     std::size_t ticks = 0;

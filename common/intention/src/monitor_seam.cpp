@@ -1,4 +1,4 @@
-#include "monitor_seam.hpp"
+#include "intention/monitor_seam.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -11,16 +11,11 @@
 #include "app/log.hpp"
 #include "intention/store.hpp"
 
-namespace pbi::interpret_service {
+namespace pbi::intention {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-int64_t wall_ns()
-{
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 std::string fixed(double v, int digits)
 {
@@ -29,7 +24,8 @@ std::string fixed(double v, int digits)
     return buf;
 }
 
-// "<request_id>/<index>.<seq>" -> index, for the given request id.
+}  // namespace
+
 std::optional<std::size_t> primitive_index(const std::string& command_id, const std::string& request_id)
 {
     if (command_id.size() <= request_id.size() + 1 || command_id.compare(0, request_id.size(), request_id) != 0 ||
@@ -48,31 +44,13 @@ std::optional<std::size_t> primitive_index(const std::string& command_id, const 
     return index;
 }
 
-}  // namespace
-
-IntentionConfig read_intention_config(app::ConfigFile& file, const std::string& dir, const std::string& library)
+int64_t MonitorSeam::system_wall_ns()
 {
-    IntentionConfig c;
-    file.read("intention.enable", c.enable);
-    file.read("intention.min_confidence", c.monitor.min_confidence, {.min = 0, .max = 1});
-    file.read("intention.min_steps", c.monitor.min_steps, {.min = 1, .max = 10000});
-    int min_state = static_cast<int>(c.monitor.min_state);
-    file.read("intention.min_state", min_state, {.min = 0, .max = 1000});
-    c.monitor.min_state = static_cast<uint32_t>(min_state);
-    file.read("intention.priority", c.priority, {.min = 0, .max = 100});
-    file.read("intention.reset_jump", c.jump, {.min = 0.01});
-    std::string models;
-    file.read("intention.models", models);
-    if (models.empty()) {
-        fs::path lib(library);
-        c.models_file = (lib.parent_path() / (lib.stem().string() + ".models.pb")).string();
-    } else {
-        c.models_file = (fs::path(dir) / models).string();
-    }
-    return c;
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-MonitorSeam::MonitorSeam(IntentionConfig config, IntentionOutputs& out) : config_(std::move(config)), out_(out)
+MonitorSeam::MonitorSeam(MonitorSeamConfig config, SeamOutputs& out, WallClock wall)
+    : config_(std::move(config)), out_(out), wall_(std::move(wall))
 {
     for (const auto& id : config_.robots) {
         robots_.emplace(id, std::make_unique<Robot>(config_.monitor));
@@ -85,10 +63,16 @@ MonitorSeam::Robot* MonitorSeam::robot(const std::string& id)
     return it == robots_.end() ? nullptr : it->second.get();
 }
 
-const intention::Monitor* MonitorSeam::monitor(const std::string& id) const
+const Monitor* MonitorSeam::monitor(const std::string& id) const
 {
     const auto it = robots_.find(id);
     return it == robots_.end() ? nullptr : &it->second->monitor;
+}
+
+bool MonitorSeam::busy(const std::string& id) const
+{
+    const auto it = robots_.find(id);
+    return it != robots_.end() && it->second->busy;
 }
 
 double MonitorSeam::now_t(const Robot& r, int64_t stamp) const
@@ -99,11 +83,14 @@ double MonitorSeam::now_t(const Robot& r, int64_t stamp) const
 std::size_t MonitorSeam::restore()
 {
     std::error_code ec;
+    if (config_.models_file.empty()) {
+        return 0;
+    }
     if (!fs::exists(config_.models_file, ec)) {
         spdlog::info("intention models file={} models=0 (none yet)", config_.models_file);
         return 0;
     }
-    auto loaded = intention::load_models(config_.models_file);
+    auto loaded = load_models(config_.models_file);
     if (!loaded) {
         const std::string aside = config_.models_file + ".damaged";
         fs::rename(config_.models_file, aside, ec);
@@ -128,13 +115,13 @@ std::size_t MonitorSeam::restore()
 
 void MonitorSeam::save()
 {
-    if (robots_.empty()) {
+    if (robots_.empty() || config_.models_file.empty()) {
         return;
     }
     std::error_code ec;
     fs::create_directories(fs::path(config_.models_file).parent_path(), ec);
     const auto models = robots_.begin()->second->monitor.models();
-    if (auto s = intention::save_models(config_.models_file, models); !s) {
+    if (auto s = save_models(config_.models_file, models); !s) {
         spdlog::error("intention models not saved reason={}", app::quoted(s.error().message));
     } else {
         spdlog::info("intention models saved file={} models={}", config_.models_file, models.size());
@@ -197,7 +184,7 @@ void MonitorSeam::on_task_status(const msg::ArbitrationStatus& s)
             // Ended (completed, failed, dropped by an override or a Stop). Whether every
             // primitive succeeded is known from the primitive statuses, which may arrive
             // after this status: decided now if they have, else by tick() within a second.
-            r->run->ending = wall_ns();
+            r->run->ending = wall_();
             if (r->run->last_done == static_cast<long>(r->run->count) - 1) {
                 ended(s.robot_id(), *r);
             }
@@ -236,7 +223,7 @@ void MonitorSeam::ended(const std::string& robot_id, Robot& r)
         spdlog::warn("intention execution not learnt robot_id={} reason={}", robot_id, app::quoted(ok.error().message));
         return;
     }
-    const intention::ProgramModel* m = r.monitor.model(run.program);
+    const ProgramModel* m = r.monitor.model(run.program);
     if (!m) {
         return;
     }
@@ -308,7 +295,7 @@ void MonitorSeam::on_robot_state(const msg::RobotState& s)
         spdlog::info("intention robot clock went back robot_id={} by_s={}", s.robot_id(), fixed(r->raw_last - raw, 3));
         r->monitor.reset_recognition();
     }
-    const intention::Observation o{raw + r->offset, s.pose().x(), s.pose().y(), s.pose().theta()};
+    const Observation o{raw + r->offset, s.pose().x(), s.pose().y(), s.pose().theta()};
     if (!std::isfinite(o.t) || !std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.theta)) {
         return;
     }
@@ -337,7 +324,7 @@ void MonitorSeam::on_robot_state(const msg::RobotState& s)
     if (!tick->suggestion) {
         return;
     }
-    const intention::Suggestion& g = *tick->suggestion;
+    const Suggestion& g = *tick->suggestion;
     if (r->busy) {
         spdlog::debug("intention suggestion held robot_id={} id={} reason=busy", s.robot_id(), g.id);
         return;
@@ -346,7 +333,7 @@ void MonitorSeam::on_robot_state(const msg::RobotState& s)
     msg::Suggestion m;
     m.robot_id(s.robot_id());
     m.suggestion_id(id);
-    m.stamp(wall_ns());
+    m.stamp(wall_());
     m.program_name(g.program);
     m.state(g.state);
     m.confidence(g.confidence);
@@ -390,7 +377,7 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
 {
     Robot* r = robot(a.robot_id());
     if (!r || !answered_.insert(a.robot_id() + "\n" + a.suggestion_id()).second) {
-        return;  // another robot's, or answered already (the interpreter's own answers come twice)
+        return;  // another robot's, or answered already (a GUI and the voice may both answer)
     }
     const auto it = r->issued.find(a.suggestion_id());
     if (it == r->issued.end()) {
@@ -401,7 +388,7 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
     const msg::Suggestion& g = it->second;
     const std::string monitor_id = r->monitor_id[a.suggestion_id()];
     ++seq_;
-    msg::Interpretation i = line(a.robot_id(), wall_ns());
+    msg::Interpretation i = line(a.robot_id(), wall_());
     if (a.answer() == msg::SUGGESTION_DECLINE) {
         r->monitor.decline(monitor_id);
         i.summary("declined suggestion " + g.suggestion_id() + " (program " + g.program_name() + ", by " + a.responder() +
@@ -413,7 +400,7 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
     msg::TaskRequest q;
     q.robot_id(a.robot_id());
     q.request_id(config_.id_prefix + "s" + std::to_string(seq_));
-    q.stamp(wall_ns());
+    q.stamp(wall_());
     q.action(msg::TASK_EXECUTE);
     q.task("Suggestion");
     q.priority(config_.priority);
@@ -421,6 +408,8 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
     q.source("suggestion");
     r->suggestion_tasks.insert(q.request_id());
     r->busy = true;
+    spdlog::info("suggestion request robot_id={} request_id={} primitives={}", q.robot_id(), q.request_id(),
+                 q.primitives().size());
     out_.request(q);
     i.summary("running the rest of program " + g.program_name() + " (suggestion " + g.suggestion_id() + ", accepted by " +
               a.responder() + "): " + std::to_string(g.remaining().size()) + " primitives from step " +
@@ -429,4 +418,4 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
     out_.interpretation(i);
 }
 
-}  // namespace pbi::interpret_service
+}  // namespace pbi::intention

@@ -1,12 +1,12 @@
-// pbi-interpret under a gesture flood (issue 15, "Overload"): what a misbehaving
-// publisher's GestureEvents may cost. No DDS; the gesture subscriber calls admit() on
-// its middleware thread before the event is queued.
+// pbi-interpret under a gesture flood: what a misbehaving publisher's GestureEvents may
+// cost. No DDS; the gesture subscriber's way into the inbox (bus_adapter.hpp's GestureLane)
+// calls admit() on its middleware thread before the event is queued.
 //
 // Each user_id has a token bucket: `rate` events a second, bursts of up to `burst`. An
 // event beyond it is dropped and counted (a person's gestures come a few a second; the
 // recognizers emit one event per gesture). Users beyond `max_users` share one bucket,
 // so a flood of invented user ids costs one bucket, not one each. At most `lane` gesture
-// events wait in the inbox for the loop (pbi-interpret counts them); the interpreter's fusion
+// events wait in the inbox for the loop (the GestureLane counts them); the interpreter's fusion
 // window (gesture_history seconds) then holds at most rate * history events per user.
 // A summary line is due at the first drop and then at most once a second (log_due()).
 // Thread-safe.
