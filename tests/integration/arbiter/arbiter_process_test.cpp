@@ -1,29 +1,24 @@
-// Issue 9: Figure 11 and Figure 13's three outcomes, Stop, a refusal and scenario 1's
-// execution phase (a program of two Goto, an obstacle, a waive, resume, arrival), with
-// pbi-arbiter and a real pbi-robot (simulated Cye, 4x real time) in their own
-// processes, driven by TaskRequests alone. The test watches pbi/task/status,
-// pbi/primitive/command and pbi/robot/state.
-#include <stdlib.h>
-#include <unistd.h>
-
-#include <cmath>
-#include <condition_variable>
-#include <filesystem>
-#include <fstream>
+// Figure 11 and Figure 13's three outcomes, Stop, a refusal and scenario 1's execution
+// phase (a program of two Goto, an obstacle, a waive, resume, arrival), with pbi-arbiter
+// and a real pbi-robot (simulated Cye, 4x real time) in their own processes, driven by
+// TaskRequests alone. The test watches pbi/task/status, pbi/primitive/command and
+// pbi/robot/state.
+#include <algorithm>
 #include <functional>
-#include <mutex>
 
 #include <gtest/gtest.h>
 
-#include "bus/bus.hpp"
-#include "process.hpp"
 #include <pbi_idl/parameters.hpp>
+
+#include "log_reads.hpp"
+#include "messages.hpp"
+#include "robot_watch.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
 
 using namespace std::chrono_literals;
-namespace fs = std::filesystem;
 
 constexpr const char* kRobot = "yellow";
 
@@ -41,109 +36,36 @@ class ArbiterProcess : public ::testing::Test {
 protected:
     void SetUp() override
     {
-        dir_ = fs::temp_directory_path() / ("pbi-arbiter-test-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir_);
-        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\nbox 2.2 -0.3 2.6 0.3\n";
-        std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\ndeadman_timeout: 0.6\n"
-                                              "map_period: 0.5\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n"
-                                              "executor:\n  max_duration: 3600\n";
-        std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
-                                             << "heartbeat_period: 0.1\nlog_level: warn\nstatus_list_limit: 20000\n"
-                                             // The burst test queues 10,000: no overload bounds (on by default).
-                                             << "max_pending: 0\ninbox_requests: 20000\nrequest_rate: 0\nrobot_request_rate: 0\n";
-        const std::string part = unique_partition();
-        env_ = {part};
-        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-
-        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("arbiter-process-test"));
-        requests_.emplace(participant_->publisher(bus::topics::kTaskRequest));
-        programs_.emplace(participant_->publisher(bus::topics::kProgramLibrary));
-        statuses_.emplace(participant_->subscriber(bus::topics::kTaskStatus,
-                                                   [this](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
-                                                       std::lock_guard lock(m_);
-                                                       if (i.valid_data && s.robot_id() == kRobot) {
-                                                           status_log_.push_back(s);
-                                                       }
-                                                       cv_.notify_all();
-                                                   }));
-        commands_.emplace(participant_->subscriber(bus::topics::kPrimitiveCommand,
-                                                   [this](const msg::PrimitiveCommand& c, const bus::SampleInfo& i) {
-                                                       std::lock_guard lock(m_);
-                                                       if (i.valid_data && c.robot_id() == kRobot) {
-                                                           command_log_.push_back(c);
-                                                       }
-                                                       cv_.notify_all();
-                                                   }));
-        states_.emplace(participant_->subscriber(bus::topics::kRobotState,
-                                                 [this](const msg::RobotState& s, const bus::SampleInfo&) {
-                                                     std::lock_guard lock(m_);
-                                                     if (s.robot_id() == kRobot) {
-                                                         state_ = s;
-                                                         ++state_count_;
-                                                     }
-                                                     cv_.notify_all();
-                                                 }));
-        arbiter_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/pbi-arbiter", "--config", (dir_ / "arbiter.yaml").string()}, env_);
-        robot_ = std::make_unique<Process>(std::vector<std::string>{bin_dir() + "/pbi-robot", "--config",
-                                                                    (dir_ / "robot.yaml").string(), "--robot-id", kRobot},
-                                           env_);
+        rig_.write("test.world", "room -0.6 -2.5 6.4 2.5\nbox 2.2 -0.3 2.6 0.3\n");
+        const std::string robot = rig_.write("robot.yaml", "world: test.world\ntime_scale: 4\ndeadman_timeout: 0.6\n"
+                                                           "map_period: 0.5\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n"
+                                                           "executor:\n  max_duration: 3600\n");
+        const std::string arbiter =
+            rig_.write("arbiter.yaml", "policy: " + ServiceRig::deploy("arbitration-policy.yaml") +
+                                           "\nheartbeat_period: 0.1\nlog_level: warn\nstatus_list_limit: 20000\n"
+                                           // The burst test queues 10,000: no overload bounds (on by default).
+                                           "max_pending: 0\ninbox_requests: 20000\nrequest_rate: 0\nrobot_request_rate: 0\n");
+        rig_.start("pbi-arbiter", {"--config", arbiter});
+        rig_.start("pbi-robot", {"--config", robot, "--robot-id", kRobot});
         // Ready when the arbiter knows the robot (its capabilities arrived: a status for
         // it) and our requests reach the arbiter.
         ASSERT_TRUE(wait_status([](const msg::ArbitrationStatus&) { return true; }, 30s)) << "no ArbitrationStatus";
-        ASSERT_TRUE(requests_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(wait_states(3, 20s));
-    }
-    void TearDown() override
-    {
-        if (arbiter_) {
-            arbiter_->signal(SIGTERM);
-            EXPECT_EQ(arbiter_->wait(10s), std::optional<int>(0));
-        }
-        robot_.reset();
-        arbiter_.reset();
-        commands_.reset();
-        statuses_.reset();
-        states_.reset();
-        requests_.reset();
-        programs_.reset();
-        participant_.reset();
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
+        ASSERT_TRUE(requests_.wait_for_matched(1, 20s));
+        ASSERT_TRUE(next_states(states_, kRobot, 3, 20s));
     }
 
-    void submit(const std::string& id, const std::string& task, long priority, std::vector<msg::PrimitiveCall> prims,
+    void submit(const std::string& id, const std::string& task, int32_t priority, const std::vector<msg::PrimitiveCall>& prims,
                 msg::TaskAction action = msg::TASK_EXECUTE, const std::string& program = "")
     {
-        msg::TaskRequest q;
-        q.robot_id(kRobot);
-        q.request_id(id);
-        q.action(action);
-        q.task(task);
-        q.priority(priority);
-        q.primitives(std::move(prims));
-        q.program_name(program);
-        q.source("test");
-        ASSERT_TRUE(requests_->write(q));
+        ASSERT_TRUE(requests_.write(
+            task_request(id, task).robot(kRobot).action(action).priority(priority).primitives(prims).program(program)));
     }
 
-    // The first status (from now on, or in the log) satisfying `pred`.
-    std::optional<msg::ArbitrationStatus> wait_status(std::function<bool(const msg::ArbitrationStatus&)> pred,
+    // The first status of the robot (from the read position on) satisfying `pred`.
+    std::optional<msg::ArbitrationStatus> wait_status(const std::function<bool(const msg::ArbitrationStatus&)>& pred,
                                                       std::chrono::milliseconds timeout)
     {
-        std::unique_lock lock(m_);
-        std::optional<msg::ArbitrationStatus> found;
-        cv_.wait_for(lock, timeout, [&] {
-            for (; seen_ < status_log_.size(); ++seen_) {
-                if (pred(status_log_[seen_])) {
-                    found = status_log_[seen_++];
-                    return true;
-                }
-            }
-            return false;
-        });
-        return found;
+        return statuses_.wait([&](const msg::ArbitrationStatus& s) { return s.robot_id() == kRobot && pred(s); }, timeout);
     }
     std::optional<msg::ArbitrationStatus> wait_decision(const std::string& id, msg::ArbitrationOutcome o,
                                                         std::chrono::milliseconds timeout = 60s)
@@ -151,54 +73,30 @@ protected:
         return wait_status([&](const msg::ArbitrationStatus& s) { return s.last_request_id() == id && s.last_outcome() == o; },
                            timeout);
     }
-    bool wait_states(int n, std::chrono::milliseconds timeout)
+    bool wait_state(const std::function<bool(const msg::RobotState&)>& pred, std::chrono::milliseconds timeout)
     {
-        std::unique_lock lock(m_);
-        const long target = state_count_ + n;
-        return cv_.wait_for(lock, timeout, [&] { return state_count_ >= target; });
+        return reaches(states_, kRobot, pred, timeout);
     }
-    bool wait_state(std::function<bool(const msg::RobotState&)> pred, std::chrono::milliseconds timeout)
-    {
-        std::unique_lock lock(m_);
-        return cv_.wait_for(lock, timeout, [&] { return state_count_ > 0 && pred(state_); });
-    }
-    msg::RobotState state()
-    {
-        std::lock_guard lock(m_);
-        return state_;
-    }
+    msg::RobotState state() { return newest(states_, kRobot); }
+    // The primitives commanded to the robot so far, in order.
     std::vector<std::string> commanded()
     {
-        std::lock_guard lock(m_);
-        std::vector<std::string> v;
-        for (const auto& c : command_log_) {
-            v.push_back(c.call().primitive());
+        for (const auto& c : take_all(commands_)) {
+            if (c.robot_id() == kRobot) commanded_.push_back(c.call().primitive());
         }
-        return v;
+        return commanded_;
     }
     // Waits until the robot moves at more than `speed` m/s.
     bool wait_moving(double speed = 0.1) { return wait_state([&](const msg::RobotState& s) { return s.velocity().vx() > speed; }, 30s); }
 
-    fs::path dir_;
-    std::vector<std::string> env_;
-    std::unique_ptr<bus::Participant> participant_;
-    std::optional<bus::Publisher<msg::TaskRequest>> requests_;
-    std::optional<bus::Publisher<msg::Program>> programs_;
-    std::optional<bus::Subscriber<msg::ArbitrationStatus>> statuses_;
-    std::optional<bus::Subscriber<msg::PrimitiveCommand>> commands_;
-    std::optional<bus::Subscriber<msg::RobotState>> states_;
-    std::unique_ptr<Process> arbiter_, robot_;
-
-    std::mutex m_;
-    std::condition_variable cv_;
-    std::vector<msg::ArbitrationStatus> status_log_;  // guarded by m_
-    std::size_t seen_ = 0;                            // guarded by m_
-    std::vector<msg::PrimitiveCommand> command_log_;  // guarded by m_
-    msg::RobotState state_;                           // guarded by m_
-    long state_count_ = 0;                            // guarded by m_
+    ServiceRig rig_{"arbiter-process"};
+    bus::Publisher<msg::TaskRequest>& requests_ = rig_.publisher(bus::topics::kTaskRequest);
+    bus::Publisher<msg::Program>& programs_ = rig_.publisher(bus::topics::kProgramLibrary);
+    SampleLog<msg::ArbitrationStatus>& statuses_ = rig_.log(bus::topics::kTaskStatus);
+    SampleLog<msg::PrimitiveCommand>& commands_ = rig_.log(bus::topics::kPrimitiveCommand);
+    SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
+    std::vector<std::string> commanded_;  // what commanded() has read of commands_
 };
-
-double distance(const msg::RobotState& s, double x, double y) { return std::hypot(s.pose().x() - x, s.pose().y() - y); }
 
 // Figure 11: T2 (priority 3; P1 P3 P7 = Vacuum on, Goto, Vacuum off) preempted during
 // P3 by T1 (priority 5, a Turn), then resumed at P3 and completed.
@@ -222,7 +120,7 @@ TEST_F(ArbiterProcess, Figure11PreemptedDuringP3ThenResumed)
     ASSERT_TRUE(done);
     EXPECT_EQ(done->last_reason(), "task 'program' completed (3 primitives)");
     EXPECT_EQ(commanded(), (std::vector<std::string>{"Vacuum", "Goto", "Stop", "Turn", "Goto", "Vacuum"}));
-    ASSERT_TRUE(wait_states(3, 10s));
+    ASSERT_TRUE(next_states(states_, kRobot, 3, 10s));
     EXPECT_LT(distance(state(), 1.2, 1.0), 0.15);
     EXPECT_FALSE(state().vacuum_on());
 }
@@ -238,7 +136,7 @@ TEST_F(ArbiterProcess, Figure13TwoGotoOverride)
     EXPECT_EQ(o->last_reason().rfind("rule same-postcondition:", 0), 0u) << o->last_reason();
     EXPECT_TRUE(o->suspended().empty());
     ASSERT_TRUE(wait_decision("g2", msg::ARBITRATION_COMPLETE));
-    ASSERT_TRUE(wait_states(3, 10s));
+    ASSERT_TRUE(next_states(states_, kRobot, 3, 10s));
     EXPECT_LT(distance(state(), 1.0, -1.0), 0.15);
     EXPECT_EQ(commanded(), (std::vector<std::string>{"Goto", "Stop", "Goto"}));
 }
@@ -254,7 +152,7 @@ TEST_F(ArbiterProcess, Figure13GotoThenGoThisWayPreempts)
     EXPECT_EQ(p->last_reason().rfind("rule different-postcondition:", 0), 0u) << p->last_reason();
     ASSERT_TRUE(wait_decision("g1", msg::ARBITRATION_RESUME));
     ASSERT_TRUE(wait_decision("g1", msg::ARBITRATION_COMPLETE));
-    ASSERT_TRUE(wait_states(3, 10s));
+    ASSERT_TRUE(next_states(states_, kRobot, 3, 10s));
     EXPECT_LT(distance(state(), 1.5, 1.2), 0.15);
     EXPECT_EQ(commanded(), (std::vector<std::string>{"Goto", "Stop", "Move", "Goto"}));
 }
@@ -289,11 +187,14 @@ TEST_F(ArbiterProcess, BurstOfLowPriorityRequestsThenStop)
     }
     const auto q = wait_status([](const msg::ArbitrationStatus& s) { return s.queued().size() == kBurst; }, 60s);
     if (!q) {
-        std::lock_guard lock(m_);
         std::size_t most = 0;
-        for (const auto& x : status_log_) most = std::max(most, x.queued().size());
-        FAIL() << "the 10,000 requests were not all queued: at most " << most << " in " << status_log_.size()
-               << " statuses; last: " << status_log_.back().last_request_id() << " " << status_log_.back().last_reason();
+        statuses_.find([&](const msg::ArbitrationStatus& x) {
+            most = std::max(most, x.queued().size());
+            return false;
+        }, 0ms);
+        const msg::ArbitrationStatus last = statuses_.last().value_or(msg::ArbitrationStatus{});
+        FAIL() << "the 10,000 requests were not all queued: at most " << most << " in " << statuses_.size()
+               << " statuses; last: " << last.last_request_id() << " " << last.last_reason();
     }
     for (int i = 0; i < kBurst; ++i) {
         ASSERT_EQ(q->queued()[static_cast<std::size_t>(i)].request_id(), std::string("low").append(std::to_string(i)));
@@ -334,7 +235,7 @@ TEST_F(ArbiterProcess, Scenario1ProgramObstacleWaiveResumeArrival)
     one.robot_kind("mobile-vacuum");
     one.revision(1);
     one.primitives({go(1.0, 0.0), go(4.0, 0.0)});
-    ASSERT_TRUE(programs_->write(one));
+    ASSERT_TRUE(programs_.write(one));
     // The arbiter hears the library before the request: retry until the program is known.
     std::optional<msg::ArbitrationStatus> started;
     for (int attempt = 0; attempt < 50 && !started; ++attempt) {
@@ -346,7 +247,7 @@ TEST_F(ArbiterProcess, Scenario1ProgramObstacleWaiveResumeArrival)
             started = s;
         } else {
             ASSERT_EQ(s->last_reason().rfind("no program 'one'", 0), 0u) << s->last_reason();
-            programs_->wait_for_matched(1, 100ms);
+            programs_.wait_for_matched(1, 100ms);
         }
     }
     ASSERT_TRUE(started);
@@ -371,7 +272,7 @@ TEST_F(ArbiterProcess, Scenario1ProgramObstacleWaiveResumeArrival)
     const auto done = wait_decision(exec, msg::ARBITRATION_COMPLETE, 120s);
     ASSERT_TRUE(done);
     EXPECT_EQ(done->last_reason(), "task 'one' completed (2 primitives)");
-    ASSERT_TRUE(wait_states(3, 10s));
+    ASSERT_TRUE(next_states(states_, kRobot, 3, 10s));
     EXPECT_LT(distance(state(), 4.0, 0.0), 0.2);
     const auto c = commanded();
     ASSERT_GE(c.size(), 6u);

@@ -1,5 +1,5 @@
-// Issue 15, overload: pbi-arbiter and pbi-robot in their own processes, flooded with
-// low-priority TaskRequests by this test (a misbehaving publisher).
+// Overload: pbi-arbiter and pbi-robot in their own processes, flooded with low-priority
+// TaskRequests by this test (a misbehaving publisher).
 //  - DropAll.OvertakesTheBacklog...: the arbiter's loop is held (its log pipe full, this
 //    test not reading) while the flood and then a Stop (or a TASK_CANCEL) reach its inbox.
 //    Let go, it decides the Stop before the backlog: its log shows the Stop's decision
@@ -11,57 +11,41 @@
 //    counts received = accepted + refused + dropped = what was sent; the Turn that was
 //    accepted still runs and a Stop still stops the robot.
 // Memory under a flood is measured by `pbi bench overload`, not asserted here.
-#include <stdlib.h>
-#include <unistd.h>
+#include <signal.h>
 
-#include <condition_variable>
 #include <functional>
-#include <filesystem>
-#include <fstream>
-#include <mutex>
+#include <optional>
 #include <regex>
 
 #include <gtest/gtest.h>
 
 #include <pbi_idl/parameters.hpp>
 
-#include "bus/bus.hpp"
-#include "process.hpp"
+#include "messages.hpp"
+#include "robot_watch.hpp"
+#include "service_command.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
 
 using namespace std::chrono_literals;
-namespace fs = std::filesystem;
 
 constexpr const char* kRobot = "yellow";
 
-msg::TaskRequest request(const std::string& id, const std::string& task, long priority, const std::string& source,
-                         std::vector<msg::PrimitiveCall> prims)
+msg::TaskRequest request(const std::string& id, const std::string& task, int32_t priority, const std::string& source,
+                         const std::vector<msg::PrimitiveCall>& prims = {})
 {
-    msg::TaskRequest q;
-    q.robot_id(kRobot);
-    q.request_id(id);
-    q.action(msg::TASK_EXECUTE);
-    q.task(task);
-    q.priority(priority);
-    q.primitives(std::move(prims));
-    q.source(source);
-    return q;
+    return task_request(id, task).robot(kRobot).priority(priority).source(source).primitives(prims);
 }
 msg::TaskRequest turn() { return request("turn", "Turn", 5, "person", {msg::primitive_call("Turn", {msg::scalar_parameter("angular_velocity", 1.0), msg::scalar_parameter("duration", 600)})}); }
 msg::TaskRequest vacuum(const std::string& id, const std::string& source)
 {
     return request(id, "Vacuum", 1, source, {msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})});
 }
-msg::TaskRequest stop() { return request("stop", "Stop", 10, "person", {}); }
+msg::TaskRequest stop() { return request("stop", "Stop", 10, "person"); }
 // A TASK_CANCEL drops every task as a Stop does, and takes the same lane.
-msg::TaskRequest cancel()
-{
-    msg::TaskRequest q = request("stop", "", 10, "person", {});
-    q.action(msg::TASK_CANCEL);
-    return q;
-}
+msg::TaskRequest cancel() { return task_request("stop", "").robot(kRobot).priority(10).source("person").action(msg::TASK_CANCEL); }
 
 // The N of `key=N` in `line`, -1 when absent.
 long field(const std::string& line, const std::string& key)
@@ -76,43 +60,19 @@ protected:
     // `deadman`: pbi-robot's deadman_timeout, s.
     void start(const std::string& arbiter_yaml, double deadman = 1)
     {
-        dir_ = fs::temp_directory_path() / ("pbi-overload-test-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir_);
-        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\n";
-        std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\nlog_level: warn\ndeadman_timeout: " << deadman << "\n"
-                                              "map:\n  extent: [-1, -3, 7, 3]\nexecutor:\n  max_duration: 3600\n";
-        std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
-                                             << "heartbeat_period: 0.1\n" << arbiter_yaml;
-        const std::string part = unique_partition();
-        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("overload-process-test"));
-        requests_.emplace(participant_->publisher(bus::topics::kTaskRequest));
-        flood_.emplace(participant_->publisher(bus::topics::kTaskRequest));
-        statuses_.emplace(participant_->subscriber(
-            bus::topics::kTaskStatus, [this](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
-                std::lock_guard lock(m_);
-                if (i.valid_data && s.robot_id() == kRobot) log_.push_back(s);
-                cv_.notify_all();
-            }));
-        states_.emplace(participant_->subscriber(bus::topics::kRobotState,
-                                                 [this](const msg::RobotState& s, const bus::SampleInfo&) {
-                                                     std::lock_guard lock(m_);
-                                                     if (s.robot_id() == kRobot) state_ = s;
-                                                     cv_.notify_all();
-                                                 }));
-        arbiter_ = std::make_unique<Process>(
-            std::vector<std::string>{"/bin/sh", "-c",
-                                     "exec '" + bin_dir() + "/pbi-arbiter' --config '" + (dir_ / "arbiter.yaml").string() +
-                                         "' 2>&1"},
-            std::vector<std::string>{part});
-        robot_ = std::make_unique<Process>(std::vector<std::string>{bin_dir() + "/pbi-robot", "--config",
-                                                                    (dir_ / "robot.yaml").string(), "--robot-id", kRobot},
-                                           std::vector<std::string>{part});
+        rig_.write("test.world", "room -0.6 -2.5 6.4 2.5\n");
+        const std::string robot =
+            rig_.write("robot.yaml", "world: test.world\ntime_scale: 4\nlog_level: warn\ndeadman_timeout: " +
+                                         std::to_string(deadman) + "\nmap:\n  extent: [-1, -3, 7, 3]\nexecutor:\n  max_duration: 3600\n");
+        const std::string arbiter = rig_.write(
+            "arbiter.yaml", "policy: " + ServiceRig::deploy("arbitration-policy.yaml") + "\nheartbeat_period: 0.1\n" + arbiter_yaml);
+        // The arbiter's log (stderr) on the pipe the test reads.
+        arbiter_.emplace(logged_command("pbi-arbiter", {"--config", arbiter}), rig_.env());
+        rig_.start("pbi-robot", {"--config", robot, "--robot-id", kRobot});
         // The arbiter publishes a robot's status once it has its capabilities.
         ASSERT_TRUE(wait_status([](const auto&) { return true; }, 30s)) << "the arbiter never heard the robot";
-        ASSERT_TRUE(requests_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(flood_->wait_for_matched(1, 20s));
+        ASSERT_TRUE(requests_.wait_for_matched(1, 20s));
+        ASSERT_TRUE(flood_.wait_for_matched(1, 20s));
     }
     void TearDown() override
     {
@@ -120,62 +80,33 @@ protected:
             arbiter_->signal(SIGTERM);
             arbiter_->wait(10s);
         }
-        robot_.reset();
-        arbiter_.reset();
-        statuses_.reset();
-        states_.reset();
-        flood_.reset();
-        requests_.reset();
-        participant_.reset();
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
     }
-    // The index in the status log of the first status that `pred` holds for, from `from`.
-    std::optional<std::size_t> wait_status(const std::function<bool(const msg::ArbitrationStatus&)>& pred,
-                                           std::chrono::milliseconds timeout, std::size_t from = 0)
+    // The first status of the robot, in the whole log, that `pred` holds for.
+    std::optional<msg::ArbitrationStatus> wait_status(const std::function<bool(const msg::ArbitrationStatus&)>& pred,
+                                                      std::chrono::milliseconds timeout)
     {
-        std::unique_lock lock(m_);
-        std::optional<std::size_t> at;
-        cv_.wait_for(lock, timeout, [&] {
-            for (std::size_t i = from; i < log_.size(); ++i) {
-                if (pred(log_[i])) {
-                    at = i;
-                    return true;
-                }
-            }
-            return false;
-        });
-        return at;
+        return statuses_.find([&](const msg::ArbitrationStatus& s) { return s.robot_id() == kRobot && pred(s); }, timeout);
     }
     bool wait_at_rest(std::chrono::milliseconds timeout)
     {
-        std::unique_lock lock(m_);
-        return cv_.wait_for(lock, timeout,
-                            [&] { return state_ && state_->velocity().vx() == 0 && state_->velocity().omega() == 0; });
+        return reaches(states_, kRobot, [](const msg::RobotState& s) { return s.velocity().vx() == 0 && s.velocity().omega() == 0; },
+                       timeout);
     }
     // SIGTERM, then the arbiter's exit summary line.
-    std::string exit_line()
+    std::string summary()
     {
-        arbiter_->signal(SIGTERM);
-        std::string summary;
-        while (auto l = arbiter_->read_line(15s)) {
-            if (l->find("stopped overload") != std::string::npos) summary = *l;
-        }
+        const std::string line = exit_line(*arbiter_, "stopped overload", 15s).value_or("");
         EXPECT_EQ(arbiter_->wait(10s), std::optional<int>(0)) << "pbi-arbiter did not exit cleanly";
         arbiter_.reset();
-        return summary;
+        return line;
     }
 
-    fs::path dir_;
-    std::unique_ptr<bus::Participant> participant_;
-    std::optional<bus::Publisher<msg::TaskRequest>> requests_, flood_;
-    std::optional<bus::Subscriber<msg::ArbitrationStatus>> statuses_;
-    std::optional<bus::Subscriber<msg::RobotState>> states_;
-    std::unique_ptr<Process> arbiter_, robot_;
-    std::mutex m_;
-    std::condition_variable cv_;
-    std::vector<msg::ArbitrationStatus> log_;  // guarded by m_
-    std::optional<msg::RobotState> state_;     // guarded by m_
+    ServiceRig rig_{"overload-process"};
+    bus::Publisher<msg::TaskRequest>& requests_ = rig_.publisher(bus::topics::kTaskRequest);
+    bus::Publisher<msg::TaskRequest> flood_ = rig_.bus().publisher(bus::topics::kTaskRequest);  // a writer of its own
+    SampleLog<msg::ArbitrationStatus>& statuses_ = rig_.log(bus::topics::kTaskStatus);
+    SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
+    std::optional<Process> arbiter_;  // after the rig: stopped before the robot
 };
 
 class DropAll : public Overload, public ::testing::WithParamInterface<bool> {};
@@ -189,15 +120,15 @@ TEST_P(DropAll, OvertakesTheBacklogAndNothingOlderStartsAfterIt)
     // The robot's deadman would stop it while the loop is held: long enough here that only
     // the Stop does.
     start("log_level: debug\nmax_pending: 0\ninbox_requests: 100000\nrequest_rate: 0\nrobot_request_rate: 0\n", 60);
-    ASSERT_TRUE(requests_->write(turn()));
+    ASSERT_TRUE(requests_.write(turn()));
     ASSERT_TRUE(wait_status([](const auto& s) { return s.last_request_id() == "turn"; }, 20s));
     while (arbiter_->read_line(200ms)) {
     }
     constexpr int kFlood = 3000;  // ~150 bytes of log each: far more than a pipe holds
-    for (int i = 0; i < kFlood; ++i) ASSERT_TRUE(flood_->write(vacuum(std::string("flood-").append(std::to_string(i)), "flooder")));
-    ASSERT_TRUE(flood_->wait_for_acknowledgments(20s)) << "the flood did not reach the arbiter";
-    ASSERT_TRUE(requests_->write(GetParam() ? stop() : cancel()));
-    ASSERT_TRUE(requests_->wait_for_acknowledgments(20s));
+    for (int i = 0; i < kFlood; ++i) ASSERT_TRUE(flood_.write(vacuum(std::string("flood-").append(std::to_string(i)), "flooder")));
+    ASSERT_TRUE(flood_.wait_for_acknowledgments(20s)) << "the flood did not reach the arbiter";
+    ASSERT_TRUE(requests_.write(GetParam() ? stop() : cancel()));
+    ASSERT_TRUE(requests_.wait_for_acknowledgments(20s));
     // Read the log again: the loop goes on and decides the Stop before the backlog; the
     // flood requests still waiting then, all older than the Stop, are refused ("overtaken":
     // a Stop drops every task before it), so none of them runs after the Stop.
@@ -217,7 +148,7 @@ TEST_P(DropAll, OvertakesTheBacklogAndNothingOlderStartsAfterIt)
     EXPECT_TRUE(wait_at_rest(10s)) << "the Stop did not stop the robot";
     // None lost: every request was taken or refused as overtaken (no bound, no rate limit
     // in this config).
-    const std::string line = exit_line();
+    const std::string line = summary();
     EXPECT_EQ(field(line, "received"), kFlood + 2) << line;
     EXPECT_EQ(field(line, "accepted") + field(line, "refused"), kFlood + 2) << line;
     EXPECT_GE(field(line, "refused"), kFlood / 2) << line;
@@ -228,11 +159,11 @@ INSTANTIATE_TEST_SUITE_P(StopOrCancel, DropAll, ::testing::Bool(),
 TEST_F(Overload, EveryRequestIsAcceptedRefusedOrDroppedAndCounted)
 {
     start("log_level: warn\nmax_pending: 4\ninbox_requests: 50\nrequest_rate: 100\nrequest_burst: 1000\n");
-    ASSERT_TRUE(requests_->write(turn()));
+    ASSERT_TRUE(requests_.write(turn()));
     ASSERT_TRUE(wait_status([](const auto& s) { return s.running().size() == 1 && s.running()[0].request_id() == "turn"; }, 20s));
     constexpr int kFlood = 4000;
-    for (int i = 0; i < kFlood; ++i) ASSERT_TRUE(flood_->write(vacuum(std::string("flood-").append(std::to_string(i)), "flooder")));
-    ASSERT_TRUE(flood_->wait_for_acknowledgments(20s)) << "the flood did not reach the arbiter";
+    for (int i = 0; i < kFlood; ++i) ASSERT_TRUE(flood_.write(vacuum(std::string("flood-").append(std::to_string(i)), "flooder")));
+    ASSERT_TRUE(flood_.wait_for_acknowledgments(20s)) << "the flood did not reach the arbiter";
     // The flooder hears why.
     const auto flood_answer = wait_status(
         [](const auto& s) {
@@ -242,21 +173,18 @@ TEST_F(Overload, EveryRequestIsAcceptedRefusedOrDroppedAndCounted)
         20s);
     ASSERT_TRUE(flood_answer) << "no overload answer to the flood";
     // A person's request that would only queue behind the full queue is refused and answered.
-    ASSERT_TRUE(requests_->write(vacuum("person-vacuum", "person")));
+    ASSERT_TRUE(requests_.write(vacuum("person-vacuum", "person")));
     const auto person = wait_status(
         [](const auto& s) { return s.last_outcome() == msg::ARBITRATION_REJECT && s.last_request_id() == "person-vacuum"; }, 20s);
     ASSERT_TRUE(person) << "the person's refused request got no answer";
-    {
-        std::lock_guard lock(m_);
-        EXPECT_NE(log_[*person].last_reason().find("source 'person'"), std::string::npos) << log_[*person].last_reason();
-        EXPECT_LE(log_[*person].queued().size(), 4u + 1) << "the task bound holds (4, and one admitted before its status)";
-        ASSERT_FALSE(log_[*person].running().empty());
-        EXPECT_EQ(log_[*person].running()[0].request_id(), "turn") << "the accepted Turn still runs";
-    }
-    ASSERT_TRUE(requests_->write(stop()));
+    EXPECT_NE(person->last_reason().find("source 'person'"), std::string::npos) << person->last_reason();
+    EXPECT_LE(person->queued().size(), 4u + 1) << "the task bound holds (4, and one admitted before its status)";
+    ASSERT_FALSE(person->running().empty());
+    EXPECT_EQ(person->running()[0].request_id(), "turn") << "the accepted Turn still runs";
+    ASSERT_TRUE(requests_.write(stop()));
     ASSERT_TRUE(wait_status([](const auto& s) { return s.last_request_id() == "stop"; }, 20s));
     EXPECT_TRUE(wait_at_rest(10s));
-    const std::string line = exit_line();
+    const std::string line = summary();
     ASSERT_FALSE(line.empty()) << "no exit summary";
     const long received = field(line, "received"), accepted = field(line, "accepted");
     const long refused = field(line, "refused"), dropped = field(line, "dropped"), non_finite = field(line, "non_finite");

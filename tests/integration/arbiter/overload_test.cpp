@@ -13,6 +13,7 @@
 #include "app/inbox.hpp"
 #include "arbiter_service/overload.hpp"
 #include "interpret_service/gesture_gate.hpp"
+#include "messages.hpp"
 
 namespace pbi::arbiter_service {
 namespace {
@@ -26,17 +27,11 @@ bool readable(int fd)
     return ::poll(&p, 1, 0) == 1;
 }
 
-msg::TaskRequest request(const std::string& id, const std::string& task, long priority, const std::string& source = "test",
+// A request for robot cye (the builder's default robot).
+msg::TaskRequest request(const std::string& id, const std::string& task, int32_t priority, const std::string& source = "test",
                          msg::TaskAction action = msg::TASK_EXECUTE)
 {
-    msg::TaskRequest q;
-    q.robot_id("cye");
-    q.request_id(id);
-    q.action(action);
-    q.task(task);
-    q.priority(priority);
-    q.source(source);
-    return q;
+    return pbi::testing::task_request(id, task).priority(priority).source(source).action(action);
 }
 
 msg::TaskSummary summary(const std::string& id, long priority)

@@ -1,30 +1,31 @@
-// Issue 7, done when: pbi-robot in its own process takes primitive commands over DDS
-// and is driven through every primitive, including refused ones and a deadman stop.
-// The robot runs 4x faster than real time; heartbeats (ArbitrationStatus on
-// pbi/task/status) come from a thread of this test, as the arbiter's would.
+// pbi-robot in its own process takes primitive commands over DDS and is driven through
+// every primitive, including refused ones and a deadman stop. The robot runs 4x faster
+// than real time; heartbeats (ArbitrationStatus on pbi/task/status) come from a thread of
+// this test (Heartbeats), as the arbiter's would.
 #include <signal.h>
-#include <stdlib.h>
 
-#include <atomic>
 #include <cmath>
-#include <condition_variable>
-#include <filesystem>
-#include <fstream>
+#include <functional>
 #include <limits>
-#include <mutex>
-#include <thread>
+#include <optional>
 
 #include <gtest/gtest.h>
 
-#include "bus/bus.hpp"
-#include "process.hpp"
 #include <pbi_idl/parameters.hpp>
+
+#include "heartbeats.hpp"
+#include "log_reads.hpp"
+#include "messages.hpp"
+#include "primitive_watch.hpp"
+#include "reader_log.hpp"
+#include "robot_watch.hpp"
+#include "service_command.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
 
 using namespace std::chrono_literals;
-namespace fs = std::filesystem;
 
 constexpr const char* kRobot = "yellow";
 
@@ -32,172 +33,62 @@ msg::Parameter point(const std::string& name, double x, double y) { return msg::
 msg::Parameter scalar(const std::string& name, double v) { return msg::scalar_parameter(name, v); }
 msg::Parameter word(const std::string& name, const std::string& w) { return msg::word_parameter(name, w); }
 
-bool terminal(msg::PrimitiveState s)
-{
-    return s == msg::PRIMITIVE_SUCCEEDED || s == msg::PRIMITIVE_FAILED || s == msg::PRIMITIVE_PREEMPTED ||
-           s == msg::PRIMITIVE_REJECTED;
-}
-
 class RobotProcess : public ::testing::Test {
 protected:
     void SetUp() override
     {
-        dir_ = fs::temp_directory_path() / ("pbi-robot-test-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::create_directories(dir_);
-        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\nbox 2.2 -0.3 2.6 0.3\n";
-        std::ofstream(dir_ / "robot.yaml") << "robot_id: cye\nworld: test.world\ntime_scale: 4\n"
-                                              "deadman_timeout: 0.6\nmap_period: 0.2\nlog_level: warn\n"
-                                              "map:\n  extent: [-1, -3, 7, 3]\n";
-        const std::string part = unique_partition();
-        env_ = {part};
-        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-    }
-    void TearDown() override
-    {
-        stop_heartbeats();
-        robot_.reset();
-        participant_.reset();
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
+        rig_.write("test.world", "room -0.6 -2.5 6.4 2.5\nbox 2.2 -0.3 2.6 0.3\n");
+        config_ = rig_.write("robot.yaml", "robot_id: cye\nworld: test.world\ntime_scale: 4\n"
+                                 "deadman_timeout: 0.6\nmap_period: 0.2\nlog_level: warn\n"
+                                 "map:\n  extent: [-1, -3, 7, 3]\n");
     }
 
     // Starts pbi-robot and waits until its capabilities arrive and it hears commands.
     void start_robot()
     {
-        robot_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string(), "--robot-id", kRobot},
-            env_);
-        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("robot-process-test"));
-        commands_.emplace(participant_->publisher(bus::topics::kPrimitiveCommand));
-        heartbeat_.emplace(participant_->publisher(bus::topics::kTaskStatus));
-        statuses_.emplace(participant_->subscriber(bus::topics::kPrimitiveStatus,
-                                                   [this](const msg::PrimitiveStatus& s, const bus::SampleInfo&) {
-                                                       std::lock_guard lock(m_);
-                                                       status_log_.push_back(s);
-                                                       cv_.notify_all();
-                                                   }));
-        states_.emplace(participant_->subscriber(bus::topics::kRobotState,
-                                                 [this](const msg::RobotState& s, const bus::SampleInfo&) {
-                                                     std::lock_guard lock(m_);
-                                                     if (s.robot_id() == kRobot) {
-                                                         state_ = s;
-                                                         ++state_count_;
-                                                     }
-                                                     cv_.notify_all();
-                                                 }));
-        auto caps = participant_->subscriber(bus::topics::kRobotCapabilities);
+        robot_ = &rig_.start("pbi-robot", {"--config", config_, "--robot-id", kRobot});
+        auto caps = rig_.bus().subscriber(bus::topics::kRobotCapabilities);
         auto c = caps.wait_for_sample(20s);
         ASSERT_TRUE(c) << "no RobotCapabilities from pbi-robot";
         caps_ = *c;
-        ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(statuses_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(wait_states(3, 20s));
+        ASSERT_TRUE(commands_.wait_for_matched(1, 20s));
+        ASSERT_TRUE(statuses_.reader.wait_for_matched(1, 20s));
+        ASSERT_TRUE(next_states(states_, kRobot, 3, 20s));
     }
 
     void send(const std::string& id, const std::string& primitive, std::vector<msg::Parameter> params = {})
     {
-        msg::PrimitiveCommand c;
-        c.robot_id(kRobot);
-        c.command_id(id);
-        c.request_id("test");
-        msg::PrimitiveCall call;
-        call.primitive(primitive);
-        call.parameters(std::move(params));
-        c.call(call);
-        ASSERT_TRUE(commands_->write(c));
+        ASSERT_TRUE(commands_.write(primitive_command(id, msg::primitive_call(primitive, std::move(params)), kRobot)));
     }
 
     // The first status of `id` satisfying `pred`, waiting up to `timeout`.
-    std::optional<msg::PrimitiveStatus> wait_status(const std::string& id, std::function<bool(const msg::PrimitiveStatus&)> pred,
+    std::optional<msg::PrimitiveStatus> wait_status(const std::string& id,
+                                                    const std::function<bool(const msg::PrimitiveStatus&)>& pred,
                                                     std::chrono::milliseconds timeout)
     {
-        std::unique_lock lock(m_);
-        std::optional<msg::PrimitiveStatus> found;
-        cv_.wait_for(lock, timeout, [&] {
-            for (const auto& s : status_log_) {
-                if (s.command_id() == id && pred(s)) {
-                    found = s;
-                    return true;
-                }
-            }
-            return false;
-        });
-        return found;
+        return primitive_status(statuses_.log, id, pred, timeout);
     }
     msg::PrimitiveStatus wait_end(const std::string& id, std::chrono::milliseconds timeout = 60s)
     {
-        auto s = wait_status(id, [](const msg::PrimitiveStatus& x) { return terminal(x.state()); }, timeout);
-        if (!s) {
-            msg::PrimitiveStatus none;
-            none.message("no terminal status within the timeout");
-            none.state(msg::PRIMITIVE_RUNNING);
-            return none;
-        }
-        return *s;
+        return primitive_end(statuses_.log, id, timeout);
     }
     // Waits for `n` more RobotState samples; the newest is then in state().
-    bool wait_states(int n, std::chrono::milliseconds timeout)
-    {
-        std::unique_lock lock(m_);
-        const long target = state_count_ + n;
-        return cv_.wait_for(lock, timeout, [&] { return state_count_ >= target; });
-    }
-    msg::RobotState state()
-    {
-        std::lock_guard lock(m_);
-        return state_;
-    }
+    bool wait_states(int n, std::chrono::milliseconds timeout) { return next_states(states_, kRobot, n, timeout); }
+    msg::RobotState state() { return newest(states_, kRobot); }
 
-    // ArbitrationStatus for `robot` every 100 ms, as the arbiter's heartbeat.
-    void start_heartbeats(const std::string& robot = kRobot)
-    {
-        beating_ = true;
-        beat_thread_ = std::thread([this, robot] {
-            std::unique_lock lock(beat_m_);
-            while (beating_) {
-                msg::ArbitrationStatus s;
-                s.robot_id(robot);
-                msg::TaskSummary task;  // the commands' request: a heartbeat counts only for it
-                task.request_id("test");
-                s.running({task});
-                heartbeat_->write(s);
-                beat_cv_.wait_for(lock, 100ms, [&] { return !beating_; });
-            }
-        });
-    }
-    void stop_heartbeats()
-    {
-        {
-            std::lock_guard lock(beat_m_);
-            beating_ = false;
-        }
-        beat_cv_.notify_all();
-        if (beat_thread_.joinable()) {
-            beat_thread_.join();
-        }
-    }
+    // The arbiter's heartbeat for `robot` every 100 ms.
+    void start_heartbeats(const std::string& robot = kRobot) { beats_.emplace(heartbeat_, robot); }
 
-    fs::path dir_;
-    std::vector<std::string> env_;
-    std::unique_ptr<Process> robot_;
-    std::unique_ptr<bus::Participant> participant_;
-    std::optional<bus::Publisher<msg::PrimitiveCommand>> commands_;
-    std::optional<bus::Publisher<msg::ArbitrationStatus>> heartbeat_;
-    std::optional<bus::Subscriber<msg::PrimitiveStatus>> statuses_;
-    std::optional<bus::Subscriber<msg::RobotState>> states_;
+    ServiceRig rig_{"robot-process"};
+    std::string config_;  // robot.yaml
+    Process* robot_ = nullptr;
+    bus::Publisher<msg::PrimitiveCommand>& commands_ = rig_.publisher(bus::topics::kPrimitiveCommand);
+    bus::Publisher<msg::ArbitrationStatus>& heartbeat_ = rig_.publisher(bus::topics::kTaskStatus);
+    // pbi/primitive/status carries events: a reader of the test's own, proven matched.
+    ReaderLog<msg::PrimitiveStatus> statuses_{rig_.bus(), bus::topics::kPrimitiveStatus};
+    SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
     msg::RobotCapabilities caps_;
-
-    std::mutex m_;
-    std::condition_variable cv_;
-    std::vector<msg::PrimitiveStatus> status_log_;  // guarded by m_
-    msg::RobotState state_;                         // guarded by m_
-    long state_count_ = 0;                          // guarded by m_
-
-    std::mutex beat_m_;
-    std::condition_variable beat_cv_;
-    bool beating_ = false;  // guarded by beat_m_
-    std::thread beat_thread_;
+    std::optional<Heartbeats> beats_;  // after the rig: it writes on heartbeat_
 };
 
 TEST_F(RobotProcess, AdvertisesTableSixWithTypedParameters)
@@ -216,7 +107,7 @@ TEST_F(RobotProcess, AdvertisesTableSixWithTypedParameters)
     EXPECT_EQ(vacuum.parameters()[0].words(), (std::vector<std::string>{"on", "off"}));
     EXPECT_EQ(caps_.primitives()[3].parameters()[0].unit(), "m/s");
 
-    auto maps = participant_->subscriber(bus::topics::kRobotMap);
+    auto maps = rig_.bus().subscriber(bus::topics::kRobotMap);
     const auto m = maps.wait_for_sample(20s);
     ASSERT_TRUE(m) << "no GridMap";
     EXPECT_EQ(m->robot_id(), kRobot);
@@ -246,7 +137,7 @@ TEST_F(RobotProcess, RunsEveryPrimitive)
     EXPECT_NEAR(state().pose().y(), 0.2, 0.06);
     {
         // The bump on the box (x 2.2..2.6, y -0.3..0.3) shows in the robot's map.
-        auto maps = participant_->subscriber(bus::topics::kRobotMap);
+        auto maps = rig_.bus().subscriber(bus::topics::kRobotMap);
         int occupied_near_box = 0;
         for (auto m = maps.wait_for_sample(10s); m && occupied_near_box == 0; m = maps.wait_for_sample(3s)) {
             for (uint32_t j = 0; j < m->height(); ++j) {
@@ -377,9 +268,8 @@ TEST_F(RobotProcess, SignalStopsTheRunningPrimitiveAndExitsCleanly)
 
 TEST_F(RobotProcess, BadWorldFileIsRefusedWithItsLine)
 {
-    std::ofstream(dir_ / "bad.world") << "room -1 -1 5 5\nbox 1 1 2\n";
-    std::ofstream(dir_ / "bad.yaml") << "world: bad.world\n";
-    Process p({"/bin/sh", "-c", bin_dir() + "/pbi-robot --config " + (dir_ / "bad.yaml").string() + " 2>&1"}, env_);
+    rig_.write("bad.world", "room -1 -1 5 5\nbox 1 1 2\n");
+    Process p(logged_command("pbi-robot", {"--config", rig_.write("bad.yaml", "world: bad.world\n")}), rig_.env());
     const auto line = p.read_line(20s);
     ASSERT_TRUE(line);
     EXPECT_NE(line->find("bad.world:2: 'box' takes 4 numbers (XMIN YMIN XMAX YMAX), got 3"), std::string::npos) << *line;
@@ -388,8 +278,8 @@ TEST_F(RobotProcess, BadWorldFileIsRefusedWithItsLine)
 
 TEST_F(RobotProcess, KindFlagOverridesTheConfigAndUnknownKindsAreNamed)
 {
-    const std::string exe = bin_dir() + "/pbi-robot --config " + std::string(PBI_SOURCE_DIR);
-    Process unknown({"/bin/sh", "-c", exe + "/deploy/robot.yaml --kind hovercraft 2>&1"}, env_);
+    const std::string config = ServiceRig::deploy("robot.yaml");
+    Process unknown(logged_command("pbi-robot", {"--config", config, "--kind", "hovercraft"}), rig_.env());
     const auto line = unknown.read_line(20s);
     ASSERT_TRUE(line);
     EXPECT_NE(line->find("hovercraft"), std::string::npos) << *line;
@@ -398,7 +288,7 @@ TEST_F(RobotProcess, KindFlagOverridesTheConfigAndUnknownKindsAreNamed)
 
     // The arm's factory reads the arm's keys: the Cye's config has none of them and its
     // world key is not the arm's, so the override is really used.
-    Process arm({"/bin/sh", "-c", exe + "/deploy/robot.yaml --kind arm 2>&1"}, env_);
+    Process arm(logged_command("pbi-robot", {"--config", config, "--kind", "arm"}), rig_.env());
     const auto refused = arm.read_line(20s);
     ASSERT_TRUE(refused);
     EXPECT_NE(refused->find("robot.yaml"), std::string::npos) << *refused;
