@@ -6,7 +6,7 @@ find_package(spdlog REQUIRED)
 pbi_library(robot
   SOURCES src/geometry.cpp src/world.cpp src/sim.cpp src/grid_map.cpp src/planner.cpp src/executor.cpp
           src/mobile_executor.cpp src/node.cpp
-  DEPS pbi::idl pbi::primitive pbi::app spdlog::spdlog)
+  DEPS pbi::base pbi::idl pbi::primitive pbi::app spdlog::spdlog)
 # The simulated manipulator (kind "arm", issue 14): planar 3R kinematics, Eigen for the jog.
 target_sources(pbi_robot PRIVATE src/arm_kinematics.cpp src/arm_executor.cpp)
 target_link_libraries(pbi_robot PRIVATE Eigen3::Eigen)

@@ -129,7 +129,7 @@ Expected<ProgramModel> ProgramModel::build(const std::string& name, std::vector<
     for (std::size_t i = 0; i < executions.size(); ++i) {
         auto s = execution_stats(executions[i], primitives.size(), i);
         if (!s) {
-            return Error{"program '" + name + "': " + s.error().message};
+            return Error{"program '" + name + "': " + s.error().message()};
         }
         if (m.stats_.empty()) {
             m.stats_ = std::move(*s);
@@ -197,7 +197,7 @@ Expected<bool> ProgramModel::update(const Execution& execution)
 {
     auto s = execution_stats(execution, primitives_.size(), executions_);
     if (!s) {
-        return Error{"program '" + name_ + "': " + s.error().message};
+        return Error{"program '" + name_ + "': " + s.error().message()};
     }
     for (std::size_t k = 0; k < stats_.size(); ++k) {
         auto& a = stats_[k];

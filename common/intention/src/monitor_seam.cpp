@@ -94,7 +94,7 @@ std::size_t MonitorSeam::restore()
     if (!loaded) {
         const std::string aside = config_.models_file + ".damaged";
         fs::rename(config_.models_file, aside, ec);
-        spdlog::error("intention models not used reason={} moved_to={}", app::quoted(loaded.error().message), aside);
+        spdlog::error("intention models not used reason={} moved_to={}", app::quoted(loaded.error().message()), aside);
         return 0;
     }
     std::size_t restored = 0;
@@ -102,7 +102,7 @@ std::size_t MonitorSeam::restore()
         bool ok = true;
         for (auto& [id, r] : robots_) {
             if (auto done = r->monitor.restore_model(m); !done) {
-                spdlog::info("intention model not restored program={} reason={}", m.name(), app::quoted(done.error().message));
+                spdlog::info("intention model not restored program={} reason={}", m.name(), app::quoted(done.error().message()));
                 ok = false;
                 break;
             }
@@ -122,7 +122,7 @@ void MonitorSeam::save()
     fs::create_directories(fs::path(config_.models_file).parent_path(), ec);
     const auto models = robots_.begin()->second->monitor.models();
     if (auto s = save_models(config_.models_file, models); !s) {
-        spdlog::error("intention models not saved reason={}", app::quoted(s.error().message));
+        spdlog::error("intention models not saved reason={}", app::quoted(s.error().message()));
     } else {
         spdlog::info("intention models saved file={} models={}", config_.models_file, models.size());
     }
@@ -193,7 +193,7 @@ void MonitorSeam::on_task_status(const msg::ArbitrationStatus& s)
     if (!r->run && program && !s.running().empty() && s.running()[0].request_id() == program->request_id() &&
         !r->finished.count(program->request_id())) {
         if (auto ok = r->monitor.program_started(program->program_name(), t); !ok) {
-            spdlog::warn("intention program not followed robot_id={} reason={}", s.robot_id(), app::quoted(ok.error().message));
+            spdlog::warn("intention program not followed robot_id={} reason={}", s.robot_id(), app::quoted(ok.error().message()));
             r->finished.insert(program->request_id());
             return;
         }
@@ -220,7 +220,7 @@ void MonitorSeam::ended(const std::string& robot_id, Robot& r)
     }
     auto ok = r.monitor.program_ended(run.program, {});
     if (!ok) {
-        spdlog::warn("intention execution not learnt robot_id={} reason={}", robot_id, app::quoted(ok.error().message));
+        spdlog::warn("intention execution not learnt robot_id={} reason={}", robot_id, app::quoted(ok.error().message()));
         return;
     }
     const ProgramModel* m = r.monitor.model(run.program);
@@ -230,7 +230,7 @@ void MonitorSeam::ended(const std::string& robot_id, Robot& r)
     for (auto& [id, other] : robots_) {
         if (other.get() != &r) {
             if (auto done = other->monitor.restore_model(*m); !done) {
-                spdlog::warn("intention model not shared robot_id={} reason={}", id, app::quoted(done.error().message));
+                spdlog::warn("intention model not shared robot_id={} reason={}", id, app::quoted(done.error().message()));
             }
         }
     }
@@ -252,7 +252,7 @@ void MonitorSeam::on_primitive_status(const msg::PrimitiveStatus& p)
     auto start = [&] {
         if (r->run->started.insert(*index).second) {
             if (auto ok = r->monitor.primitive_started(r->run->program, *index, t); !ok) {
-                spdlog::warn("intention span robot_id={} reason={}", p.robot_id(), app::quoted(ok.error().message));
+                spdlog::warn("intention span robot_id={} reason={}", p.robot_id(), app::quoted(ok.error().message()));
             }
         }
     };
@@ -261,7 +261,7 @@ void MonitorSeam::on_primitive_status(const msg::PrimitiveStatus& p)
     } else if (p.state() == msg::PRIMITIVE_SUCCEEDED) {
         start();
         if (auto ok = r->monitor.primitive_ended(r->run->program, *index, t); !ok) {
-            spdlog::warn("intention span robot_id={} reason={}", p.robot_id(), app::quoted(ok.error().message));
+            spdlog::warn("intention span robot_id={} reason={}", p.robot_id(), app::quoted(ok.error().message()));
         }
         r->run->last_done = static_cast<long>(*index);
         if (r->run->ending && *index + 1 == r->run->count) {

@@ -126,7 +126,7 @@ Expected<std::vector<ProgramModel>> load_models(const std::string& path)
         }
         auto m = ProgramModel::from_stats(p.name(), calls, states, p.executions(), o);
         if (!m) {
-            return Error{path + ": " + m.error().message};
+            return Error{path + ": " + m.error().message()};
         }
         out.push_back(std::move(*m));
     }

@@ -558,7 +558,7 @@ std::unique_ptr<Executor> make_arm_executor(app::ConfigFile& f, const std::strin
     }
     auto world = load_table_world(wp.string());
     if (!world) {
-        throw app::ConfigError(f.where("world") + world.error().message);
+        throw app::ConfigError(f.where("world") + world.error().message());
     }
     ArmParams p;
     auto& g = p.geometry;

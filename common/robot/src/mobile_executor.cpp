@@ -55,7 +55,7 @@ public:
         if (mode_ == Mode::kPlan) {
             auto path = plan_path(map_, at_now, goal_, planner());
             if (!path) {
-                message = path.error().message;
+                message = path.error().message();
                 return Outcome::kFailed;
             }
             path_ = std::move(*path);
@@ -614,7 +614,7 @@ std::unique_ptr<Executor> make_mobile_vacuum_executor(app::ConfigFile& f, const 
     }
     auto world = load_world(wp.string());
     if (!world) {
-        throw app::ConfigError(where + world.error().message);
+        throw app::ConfigError(where + world.error().message());
     }
     SimParams sim;
     const Range pos{.min = 0, .max = std::numeric_limits<double>::infinity()};

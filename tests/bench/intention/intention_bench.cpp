@@ -70,7 +70,7 @@ ProgramModel synthetic_program(const std::string& name, int gotos, std::mt19937_
     }
     auto m = ProgramModel::build(name, calls, ex);
     if (!m) {
-        std::fprintf(stderr, "%s\n", m.error().message.c_str());
+        std::fprintf(stderr, "%s\n", m.error().message().c_str());
         std::exit(1);
     }
     return *m;
@@ -175,12 +175,12 @@ void quality(const robot::World& world, int library, int drives, double random_m
                 continue;  // an unreachable goal: that execution is not recorded
             }
             Execution ex = shifted(*e);
-            m.program_started(name, ex.poses.front().t);
+            (void)m.program_started(name, ex.poses.front().t);
             for (const auto& obs : ex.poses) {
                 m.observe(obs);
             }
             if (auto ok = m.program_ended(name, ex); !ok) {
-                std::fprintf(stderr, "%s\n", ok.error().message.c_str());
+                std::fprintf(stderr, "%s\n", ok.error().message().c_str());
             }
         }
     }
@@ -301,7 +301,7 @@ int main(int argc, char** argv)
 
     auto world = robot::load_world(std::string(PBI_SOURCE_DIR) + "/deploy/worlds/lab.world");
     if (!world) {
-        std::fprintf(stderr, "%s\n", world.error().message.c_str());
+        std::fprintf(stderr, "%s\n", world.error().message().c_str());
         return 1;
     }
     Quality q;

@@ -104,7 +104,7 @@ void bench_plan(int trials)
         auto path = plan_path(ex->map(), {0, -2.0}, {5.2, 2.2}, {});
         ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         if (!path) {
-            std::fprintf(stderr, "plan: %s\n", path.error().message.c_str());
+            std::fprintf(stderr, "plan: %s\n", path.error().message().c_str());
         }
     }
     std::printf("BENCH robot_plan_p50 %.3f ms\n", percentile(ms, 0.5));

@@ -49,7 +49,7 @@ TEST(ModelKill, ModelFileSurvivesKillDuringSave)
         }
         if (last == 0 && reported == 0 && !fs::exists(file)) continue;  // killed before any save
         auto models = intention::load_models(file.string());
-        ASSERT_TRUE(models) << "round " << round << ": " << models.error().message;
+        ASSERT_TRUE(models) << "round " << round << ": " << models.error().message();
         ASSERT_EQ(models->size(), 1u) << "round " << round;
         const std::string name = models->front().name();
         ASSERT_EQ(name.rfind("save-", 0), 0u) << name;

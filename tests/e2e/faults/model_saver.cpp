@@ -33,12 +33,12 @@ int main(int argc, char** argv)
         std::vector<intention::Execution> executions(static_cast<std::size_t>(i % 7 + 1), e);
         auto model = intention::ProgramModel::build("save-" + std::to_string(i), prims, executions);
         if (!model) {
-            std::fprintf(stderr, "pbi-test-model-saver: %s\n", model.error().message.c_str());
+            std::fprintf(stderr, "pbi-test-model-saver: %s\n", model.error().message().c_str());
             return 1;
         }
         auto saved = intention::save_models(argv[1], {&*model});
         if (!saved) {
-            std::fprintf(stderr, "pbi-test-model-saver: %s\n", saved.error().message.c_str());
+            std::fprintf(stderr, "pbi-test-model-saver: %s\n", saved.error().message().c_str());
             return 1;
         }
         std::printf("saved %ld\n", i);

@@ -58,7 +58,7 @@ void save(const Image& img, const std::string& name)
 {
     const auto path = artifacts() / name;
     auto r = write_png(path.string(), img);
-    ASSERT_TRUE(r) << r.error().message;
+    ASSERT_TRUE(r) << r.error().message();
     std::printf("PNG %s\n", path.c_str());
 }
 
@@ -74,7 +74,7 @@ const Demo& demo()
         Demo out;
         auto w = robot::load_world(std::string(PBI_SOURCE_DIR) + "/deploy/worlds/lab.world");
         if (!w) {
-            throw std::runtime_error(w.error().message);
+            throw std::runtime_error(w.error().message());
         }
         out.world = *w;
         const std::vector<std::pair<std::string, std::vector<msg::PrimitiveCall>>> programs = {
@@ -88,13 +88,13 @@ const Demo& demo()
                 o.require_success = false;  // a GoHome may miss the station after drift
                 auto e = run_program(out.world, calls, o);
                 if (!e) {
-                    throw std::runtime_error(name + " run " + std::to_string(r) + ": " + e.error().message);
+                    throw std::runtime_error(name + " run " + std::to_string(r) + ": " + e.error().message());
                 }
                 runs.push_back(*e);
             }
             auto m = ProgramModel::build(name, calls, runs);
             if (!m) {
-                throw std::runtime_error(m.error().message);
+                throw std::runtime_error(m.error().message());
             }
             out.models.push_back(*m);
             out.runs[name] = runs;
@@ -248,7 +248,7 @@ TEST(IntentionDemo, Test2Lambda2ThenLambda3)
                          {goto_call(S1[0], S1[1]), goto_call(S2[0], S2[1]), goto_call(T3[0], T3[1]), goto_call(T1[0], T1[1]),
                           goto_call(T2[0], T2[1]), goto_call(T3[0], T3[1])},
                          o);
-    ASSERT_TRUE(e) << e.error().message;
+    ASSERT_TRUE(e) << e.error().message();
     const Result r = recognise(e->poses, "test2");
     // Steps of each part, from the primitive spans.
     auto step_at = [&](double t) {
@@ -296,7 +296,7 @@ TEST(IntentionDemo, Test3RandomTrajectoryIsGarbage)
     o.seed = 4242;
     o.start = {3.0, 0.0, 1.0};  // away from home, where every program starts
     auto e = random_drive(d.world, 60, o);
-    ASSERT_TRUE(e) << e.error().message;
+    ASSERT_TRUE(e) << e.error().message();
     const Result r = recognise(e->poses, "test3");
     EXPECT_GE(fraction(r, ""), 0.8);
 }

@@ -41,7 +41,7 @@ Execution hand_execution(double dx = 0)
 TEST(IntentionProgramModel, ObservationsGoToTheirArcsAndEquation10)
 {
     auto m = ProgramModel::build("p", two_gotos(), {hand_execution()});
-    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_TRUE(m) << m.error().message();
     ASSERT_EQ(m->state_count(), 4u);
     // state 0: t = 0 (before the first action); state 1: t = 1..4 ON, t = 5 OFF;
     // state 2: t = 6..8 ON, t = 9 OFF (after the last action, also the end state's).
@@ -87,7 +87,7 @@ TEST(IntentionProgramModel, UpdateMergesWithOldWeighingLikeNew)
     auto m = ProgramModel::build("p", two_gotos(), {hand_execution(0), hand_execution(0), hand_execution(0)});
     ASSERT_TRUE(m);
     auto r = m->update(hand_execution(2));
-    ASSERT_TRUE(r) << r.error().message;
+    ASSERT_TRUE(r) << r.error().message();
     // n_old := n_new = 4: the mean of action 0 moves half way, from 2.5 to 3.5.
     EXPECT_NEAR(m->stats(1).self.position.mean.x(), 3.5, 1e-12);
     EXPECT_EQ(m->executions(), 4u);
@@ -102,7 +102,7 @@ TEST(IntentionProgramModel, ZeroLengthActionGetsTheNearestSample)
     calls.insert(calls.begin() + 1, msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")}));
     e.actions = {{1, 4}, {4.6, 4.6}, {6, 8}};  // the vacuum switched between samples
     auto m = ProgramModel::build("p", calls, {e});
-    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_TRUE(m) << m.error().message();
     EXPECT_EQ(m->stats(2).on, 1);
     EXPECT_DOUBLE_EQ(m->stats(2).self.position.mean.x(), 4);  // the sample at t = 5
 }
@@ -112,7 +112,7 @@ TEST(IntentionProgramModel, BadExecutionsAreRefusedWithTheirReason)
     auto expect_error = [](const Execution& e, const std::string& text) {
         auto m = ProgramModel::build("p", two_gotos(), {hand_execution(), e});
         ASSERT_FALSE(m);
-        EXPECT_EQ(m.error().message, text);
+        EXPECT_EQ(m.error().message(), text);
     };
     Execution e = hand_execution();
     e.actions.pop_back();
@@ -132,8 +132,8 @@ TEST(IntentionProgramModel, BadExecutionsAreRefusedWithTheirReason)
     e = hand_execution();
     e.poses.clear();
     expect_error(e, "program 'p': execution 1: no observations");
-    EXPECT_EQ(ProgramModel::build("p", {}, {hand_execution()}).error().message, "program 'p': no primitives to model");
-    EXPECT_EQ(ProgramModel::build("p", two_gotos(), {}).error().message,
+    EXPECT_EQ(ProgramModel::build("p", {}, {hand_execution()}).error().message(), "program 'p': no primitives to model");
+    EXPECT_EQ(ProgramModel::build("p", two_gotos(), {}).error().message(),
               "program 'p': no executions to build its model from");
 
     // A failed update leaves the model as it was.

@@ -202,8 +202,8 @@ TEST_F(MonitorSeamTest, TheLastSuccessMayComeAfterTheEndOfTheRun)
     EXPECT_TRUE(seam.monitor("cye")->running("tour"));
     EXPECT_EQ(seam.monitor("cye")->model("tour"), nullptr);
     seam.on_primitive_status(primitive("cye", "r1", 2, msg::PRIMITIVE_SUCCEEDED, *feed_.last));
-    ref_.primitive_ended("tour", 2, seconds(ns(*feed_.last)));
-    ref_.program_ended("tour", {});
+    (void)ref_.primitive_ended("tour", 2, seconds(ns(*feed_.last)));
+    (void)ref_.program_ended("tour", {});
     const ProgramModel* m = seam.monitor("cye")->model("tour");
     ASSERT_NE(m, nullptr);
     EXPECT_EQ(m->stats(3).on, ref_.model("tour")->stats(3).on);
@@ -319,7 +319,7 @@ TEST_F(MonitorSeamTest, NoSuggestionIsPublishedWhileTheRobotRunsAProgram)
 {
     MonitorSeam& seam = trained();
     seam.on_task_status(status("cye", {task("x", "corner", 2)}, {}, {}, "x", msg::ARBITRATION_START, ns(9999)));
-    ref_.program_started("corner", 9999);
+    (void)ref_.program_started("corner", 9999);
     feed_.drive(to_seam(), run50(tour_start(), 77, 10000).poses);
     EXPECT_FALSE(feed_.suggested.empty()) << "the Monitor would suggest tour";
     EXPECT_TRUE(out_.suggestions.empty());

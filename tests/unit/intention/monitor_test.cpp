@@ -64,7 +64,7 @@ protected:
         Execution spans;
         spans.actions = e.actions;
         auto r = mon().program_ended(name, spans);
-        EXPECT_TRUE(r) << (r ? "" : r.error().message);
+        EXPECT_TRUE(r) << (r ? "" : r.error().message());
         clock = e.poses.back().t + 1;
         return f;
     }
@@ -116,8 +116,8 @@ TEST_F(IntentionMonitorTest, BuildsModelsFromExecutionsAndDownsamplesTo5Hz)
     const double on = mon().model("tour")->stats(1).on;
     EXPECT_NEAR(on, (e.actions[0].end - e.actions[0].start) * 5, 3);
     // A second execution updates the model.
-    mon().program_started("tour", 1000);
-    mon().program_ended("tour", run50(tour(), 2, 1000));
+    (void)mon().program_started("tour", 1000);
+    (void)mon().program_ended("tour", run50(tour(), 2, 1000));
     EXPECT_EQ(mon().model("tour")->executions(), 2u);
 }
 
@@ -241,7 +241,7 @@ TEST_F(IntentionMonitorTest, SpansFromPrimitiveNotifications)
     // The same model as from the true spans, within a sample or so per primitive.
     Monitor ref;
     ref.set_library({{"tour", tour()}});
-    ref.program_started("tour", 0);
+    (void)ref.program_started("tour", 0);
     feed(ref, e.poses);
     Execution spans;
     spans.actions = e.actions;
@@ -254,11 +254,11 @@ TEST_F(IntentionMonitorTest, SpansFromPrimitiveNotifications)
     // Notifications for a program that does not run, or a primitive it does not have.
     auto r = mon().primitive_started("tour", 0, 1);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "primitive 0 of program 'tour' started, but that program is not running");
-    mon().program_started("tour", 100);
+    EXPECT_EQ(r.error().message(), "primitive 0 of program 'tour' started, but that program is not running");
+    (void)mon().program_started("tour", 100);
     r = mon().primitive_ended("tour", 7, 101);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "primitive 7 of program 'tour' ended, but it has 3 primitives");
+    EXPECT_EQ(r.error().message(), "primitive 7 of program 'tour' ended, but it has 3 primitives");
     // An aborted run teaches nothing.
     mon().program_aborted("tour");
     EXPECT_FALSE(mon().running("tour"));
@@ -270,15 +270,15 @@ TEST_F(IntentionMonitorTest, BadInputIsRefusedAndChangesNothing)
     train();
     auto r = mon().program_started("nope", 0);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "program 'nope' started, but it is not in the library");
+    EXPECT_EQ(r.error().message(), "program 'nope' started, but it is not in the library");
     const std::size_t before = mon().model("tour")->executions();
     Execution bad;
     bad.poses = {{clock, 0, 0, 0}};
     bad.actions = {{clock, clock + 1}};  // one span for three primitives
-    mon().program_started("tour", clock);
+    (void)mon().program_started("tour", clock);
     r = mon().program_ended("tour", bad);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "program 'tour': execution 2: 1 action spans for a program of 3 primitives");
+    EXPECT_EQ(r.error().message(), "program 'tour': execution 2: 1 action spans for a program of 3 primitives");
     EXPECT_EQ(mon().model("tour")->executions(), before);
     EXPECT_FALSE(mon().running("tour"));
     // Non-finite and backwards poses are ignored.

@@ -50,7 +50,7 @@ inline const robot::World& lab()
     static const robot::World w = [] {
         auto r = robot::load_world(std::string(PBI_SOURCE_DIR) + "/deploy/worlds/lab.world");
         if (!r) {
-            throw std::runtime_error(r.error().message);
+            throw std::runtime_error(r.error().message());
         }
         return *r;
     }();
@@ -65,7 +65,7 @@ inline Execution run50(const std::vector<msg::PrimitiveCall>& calls, uint64_t se
     o.sample_period = 0.02;
     auto e = run_program(lab(), calls, o);
     if (!e) {
-        throw std::runtime_error(e.error().message);
+        throw std::runtime_error(e.error().message());
     }
     for (auto& p : e->poses) {
         p.t += t0;
@@ -196,14 +196,14 @@ struct RobotFeed {
         const double t0 = e.poses.front().t;
         send(status(robot, {task(request_id, program, n)}, {}, {}, request_id, msg::ARBITRATION_START, ns(t0)));
         if (ref) {
-            ref->program_started(program, last ? *last : seconds(ns(t0)));
+            (void)ref->program_started(program, last ? *last : seconds(ns(t0)));
         }
         std::size_t next = 0;
         bool on = false;
         auto started = [&](double t) {
             send(primitive(robot, request_id, next, msg::PRIMITIVE_RUNNING, t));
             if (ref) {
-                ref->primitive_started(program, next, seconds(ns(t)));
+                (void)ref->primitive_started(program, next, seconds(ns(t)));
             }
             on = true;
         };
@@ -211,7 +211,7 @@ struct RobotFeed {
             if (next + 1 < n || last_success) {
                 send(primitive(robot, request_id, next, msg::PRIMITIVE_SUCCEEDED, t));
                 if (ref) {
-                    ref->primitive_ended(program, next, seconds(ns(t)));
+                    (void)ref->primitive_ended(program, next, seconds(ns(t)));
                 }
             }
             on = false;
@@ -234,7 +234,7 @@ struct RobotFeed {
         }
         send(status(robot, {}, {}, {}, request_id, msg::ARBITRATION_COMPLETE, ns(*last)));
         if (ref && last_success) {
-            ref->program_ended(program, {});
+            (void)ref->program_ended(program, {});
         }
     }
 };

@@ -45,10 +45,10 @@ TEST_F(IntentionStoreTest, RoundTripKeepsEveryScore)
     const ProgramModel a = sample_model("a", 0), b = sample_model("b", 5);
     const std::string path = (dir / "models.pb").string();
     auto w = save_models(path, {&a, &b});
-    ASSERT_TRUE(w) << w.error().message;
+    ASSERT_TRUE(w) << w.error().message();
     EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // no temporary left
     auto loaded = load_models(path);
-    ASSERT_TRUE(loaded) << loaded.error().message;
+    ASSERT_TRUE(loaded) << loaded.error().message();
     ASSERT_EQ(loaded->size(), 2u);
     const ProgramModel& a2 = (*loaded)[0];
     EXPECT_EQ(a2.name(), "a");
@@ -70,17 +70,17 @@ TEST_F(IntentionStoreTest, BadFilesAreRefusedWithTheirReason)
     const std::string missing = (dir / "none.pb").string();
     auto r = load_models(missing);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, missing + ": cannot open: No such file or directory");
+    EXPECT_EQ(r.error().message(), missing + ": cannot open: No such file or directory");
     const std::string junk = (dir / "junk.pb").string();
     std::ofstream(junk) << "this is not protobuf \xff\xff\xff";
     r = load_models(junk);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, junk + ": not a program model file (protobuf parse failed)");
+    EXPECT_EQ(r.error().message(), junk + ": not a program model file (protobuf parse failed)");
     const std::string empty = (dir / "empty.pb").string();
     std::ofstream(empty).close();
     r = load_models(empty);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, empty + ": version 0 (this build reads 1..1)");
+    EXPECT_EQ(r.error().message(), empty + ": version 0 (this build reads 1..1)");
 }
 
 TEST_F(IntentionStoreTest, FailedSaveLeavesTheOldFile)
@@ -94,7 +94,7 @@ TEST_F(IntentionStoreTest, FailedSaveLeavesTheOldFile)
     fs::create_directories(tmp);
     auto w = save_models(path, {&a, &a});
     ASSERT_FALSE(w);
-    EXPECT_EQ(w.error().message.rfind(tmp + ": cannot create: ", 0), 0u) << w.error().message;
+    EXPECT_EQ(w.error().message().rfind(tmp + ": cannot create: ", 0), 0u) << w.error().message();
     EXPECT_EQ(fs::file_size(path), size);
     EXPECT_TRUE(load_models(path));
 }
@@ -114,16 +114,16 @@ TEST_F(IntentionStoreTest, ADiskThatFailsAtAnyStepOfASaveKeepsTheOldModels)
         disk.arm(fault);
         auto w = save_models(path, {&a, &b}, disk);
         ASSERT_FALSE(w);
-        EXPECT_NE(w.error().message.find(path), std::string::npos) << w.error().message;
-        EXPECT_NE(w.error().message.find(reason), std::string::npos) << w.error().message;
+        EXPECT_NE(w.error().message().find(path), std::string::npos) << w.error().message();
+        EXPECT_NE(w.error().message().find(reason), std::string::npos) << w.error().message();
         auto loaded = load_models(path);
-        ASSERT_TRUE(loaded) << loaded.error().message;
+        ASSERT_TRUE(loaded) << loaded.error().message();
         EXPECT_EQ(loaded->size(), 1u);
     }
     disk.arm(Fault::kCrashBeforeRename);
     EXPECT_THROW((void)save_models(path, {&a, &b}, disk), base::FaultyFileSystem::SimulatedCrash);
     auto loaded = load_models(path);
-    ASSERT_TRUE(loaded) << loaded.error().message;
+    ASSERT_TRUE(loaded) << loaded.error().message();
     EXPECT_EQ(loaded->size(), 1u);
     EXPECT_EQ(disk.fired(), 4u);
 }
@@ -139,11 +139,11 @@ TEST_F(IntentionStoreTest, MonitorRestoresModelsOfUnchangedPrograms)
     EXPECT_EQ(m.network().state_count(), 1u + 4);
     auto r = m.restore_model(sample_model("b", 0));
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "model of program 'b': the program is not in the library");
+    EXPECT_EQ(r.error().message(), "model of program 'b': the program is not in the library");
     ProgramModel changed = sample_model("c", 0);
     r = m.restore_model(changed);
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "model of program 'c': the program's primitives have changed since (2 modelled, 1 now)");
+    EXPECT_EQ(r.error().message(), "model of program 'c': the program's primitives have changed since (2 modelled, 1 now)");
 }
 
 TEST(IntentionProgramModelFromStats, RefusesInconsistentStatistics)
@@ -157,17 +157,17 @@ TEST(IntentionProgramModelFromStats, RefusesInconsistentStatistics)
     short_list.pop_back();
     auto r = ProgramModel::from_stats("a", a.primitives(), short_list, 1, {});
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "program 'a': 3 states for 2 primitives (expected 4)");
+    EXPECT_EQ(r.error().message(), "program 'a': 3 states for 2 primitives (expected 4)");
     auto nan = st;
     nan[1].self.position.mean.x() = std::nan("");
     r = ProgramModel::from_stats("a", a.primitives(), nan, 1, {});
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "program 'a' state 1: statistics are not finite or out of range");
+    EXPECT_EQ(r.error().message(), "program 'a' state 1: statistics are not finite or out of range");
     auto neg = st;
     neg[2].on = -1;
     r = ProgramModel::from_stats("a", a.primitives(), neg, 1, {});
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "program 'a' state 2: counts on -1, off 6 are not usable");
+    EXPECT_EQ(r.error().message(), "program 'a' state 2: counts on -1, off 6 are not usable");
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ using test::word;
 TableWorld table()
 {
     auto w = parse_table_world("table -0.4 -1.6 1.8 1.6\nobject cup 1.2 0.6\nobject block 0.9 -0.8\n", "test.world");
-    EXPECT_TRUE(w) << w.error().message;
+    EXPECT_TRUE(w) << w.error().message();
     return *w;
 }
 
@@ -242,15 +242,15 @@ TEST(ArmWorld, BadLinesNameTheFileAndLine)
 {
     auto w = parse_table_world("table 0 0 1 1\nobject cup 2 0.5\n", "t.world");
     ASSERT_FALSE(w);
-    EXPECT_NE(w.error().message.find("t.world: object 'cup' at (2, 0.5) is off the table"), std::string::npos)
-        << w.error().message;
+    EXPECT_NE(w.error().message().find("t.world: object 'cup' at (2, 0.5) is off the table"), std::string::npos)
+        << w.error().message();
     w = parse_table_world("# x\ntable 0 0 1 1\nobject cup 0.5 zero\n", "t.world");
     ASSERT_FALSE(w);
-    EXPECT_NE(w.error().message.find("t.world:3: 'zero' is not a number"), std::string::npos) << w.error().message;
+    EXPECT_NE(w.error().message().find("t.world:3: 'zero' is not a number"), std::string::npos) << w.error().message();
     w = parse_table_world("table 0 0 1 1\nlamp 1 2\n", "t.world");
-    EXPECT_NE(w.error().message.find("t.world:2: unknown line 'lamp'"), std::string::npos) << w.error().message;
+    EXPECT_NE(w.error().message().find("t.world:2: unknown line 'lamp'"), std::string::npos) << w.error().message();
     w = parse_table_world("object cup 0 0\n", "t.world");
-    EXPECT_NE(w.error().message.find("no table line"), std::string::npos) << w.error().message;
+    EXPECT_NE(w.error().message().find("no table line"), std::string::npos) << w.error().message();
 }
 
 TEST(ArmConfig, TheShippedConfigBuildsTheArm)

@@ -167,7 +167,7 @@ TEST(AreaCoverage, SweepsAroundAnUnknownObstacle)
 TEST(AreaCoverage, VacuumCollectsThePelletsInTheArea)
 {
     auto w = parse_world("room -0.6 -2.5 6.4 2.5\npellet 1.0 1.0\npellet 1.5 1.3\npellet 2.0 0.9\npellet 4 -2\n", "p.world");
-    ASSERT_TRUE(w.ok()) << w.error().message;
+    ASSERT_TRUE(w.ok()) << w.error().message();
     SimulatedRobot* sim = nullptr;
     auto ex = make_simulated_executor(*w, {}, params_for(*w), &sim);
     EXPECT_EQ(run(*ex, "v", call("Vacuum", {word("state", "on")})).state, msg::PRIMITIVE_SUCCEEDED);

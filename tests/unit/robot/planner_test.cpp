@@ -44,7 +44,7 @@ TEST(Planner, AnEmptyMapGivesTheStraightLine)
 {
     ProbabilityGrid m(spec());
     auto path = plan_path(m, {0, 0}, {3, 1}, {});
-    ASSERT_TRUE(path.ok()) << path.error().message;
+    ASSERT_TRUE(path.ok()) << path.error().message();
     ASSERT_EQ(path->size(), 1u);
     EXPECT_EQ(path->back(), (Vec2{3, 1}));
 }
@@ -59,7 +59,7 @@ TEST(Planner, GoesAroundAKnownWall)
     }
     PlannerParams pp;
     auto path = plan_path(m, {0, 0}, {3, 0}, pp);
-    ASSERT_TRUE(path.ok()) << path.error().message;
+    ASSERT_TRUE(path.ok()) << path.error().message();
     const CostMap cost(m, pp);
     Vec2 prev{0, 0};
     bool above = false;
@@ -85,13 +85,13 @@ TEST(Planner, RefusesWithReasons)
     }
     auto inside = plan_path(m, {0, 0}, {3, 1}, {});
     ASSERT_FALSE(inside.ok());
-    EXPECT_EQ(inside.error().message, "no path from (0, 0) to (3, 1): the obstacles found so far wall it in");
+    EXPECT_EQ(inside.error().message(), "no path from (0, 0) to (3, 1): the obstacles found so far wall it in");
     auto on = plan_path(m, {0, 0}, {3.6, 1}, {});
     ASSERT_FALSE(on.ok());
-    EXPECT_EQ(on.error().message, "goal (3.6, 1) is inside or within the robot's radius of an obstacle it has found");
+    EXPECT_EQ(on.error().message(), "goal (3.6, 1) is inside or within the robot's radius of an obstacle it has found");
     auto off = plan_path(m, {0, 0}, {30, 1}, {});
     ASSERT_FALSE(off.ok());
-    EXPECT_EQ(off.error().message, "goal (30, 1) is outside the robot's map");
+    EXPECT_EQ(off.error().message(), "goal (30, 1) is outside the robot's map");
 }
 
 TEST(Planner, AStartInsideTheGrownObstacleLeavesIt)
@@ -99,7 +99,7 @@ TEST(Planner, AStartInsideTheGrownObstacleLeavesIt)
     ProbabilityGrid m(spec());
     m.observe_occupied({0.22, 0.0});  // just bumped, straight ahead
     auto path = plan_path(m, {0, 0}, {2, 0}, {});
-    ASSERT_TRUE(path.ok()) << path.error().message;
+    ASSERT_TRUE(path.ok()) << path.error().message();
     EXPECT_GE(path->size(), 2u);
     const CostMap cost(m, {});
     EXPECT_TRUE(cost.lethal(Vec2{0, 0}));

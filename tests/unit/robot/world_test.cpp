@@ -11,7 +11,7 @@ namespace {
 TEST(World, ParsesRoomBoxesAndPellets)
 {
     auto w = parse_world("# a comment\nroom -1 -2 5 2   # walls\nbox 1 0.5 2 1.5\n\npellet 3 -1\n", "t.world");
-    ASSERT_TRUE(w.ok()) << w.error().message;
+    ASSERT_TRUE(w.ok()) << w.error().message();
     EXPECT_EQ(w->room.min, (Vec2{-1, -2}));
     EXPECT_EQ(w->room.max, (Vec2{5, 2}));
     ASSERT_EQ(w->obstacles.size(), 1u);
@@ -30,7 +30,7 @@ TEST(World, ParsesRoomBoxesAndPellets)
 TEST(World, PelletsAroundBoxesFollowAppendixA)
 {
     auto w = parse_world("room -1 -3 7 3\nbox 2 0.5 3 1.5\nbox 4 -1.5 5 -0.5\npellets_around_boxes 7 0.197\n", "a.world");
-    ASSERT_TRUE(w.ok()) << w.error().message;
+    ASSERT_TRUE(w.ok()) << w.error().message();
     EXPECT_EQ(w->pellets.size(), 2u * 4u * 35u);
     EXPECT_NEAR(static_cast<double>(w->pellets.size()) * kPelletMassKg, 0.056, 1e-12);
     for (const Vec2& p : w->pellets) {
@@ -51,7 +51,7 @@ TEST_P(WorldErrors, NameTheLineAndTheValue)
 {
     auto w = parse_world(GetParam().text, "lab.world");
     ASSERT_FALSE(w.ok());
-    EXPECT_EQ(w.error().message, GetParam().message);
+    EXPECT_EQ(w.error().message(), GetParam().message);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -76,13 +76,13 @@ TEST(World, UnreadableFileIsNamed)
 {
     auto w = load_world("/nonexistent/lab.world");
     ASSERT_FALSE(w.ok());
-    EXPECT_EQ(w.error().message, "/nonexistent/lab.world: cannot read the world file");
+    EXPECT_EQ(w.error().message(), "/nonexistent/lab.world: cannot read the world file");
 }
 
 TEST(World, TheShippedLabWorldLoads)
 {
     auto w = load_world(std::string(PBI_SOURCE_DIR) + "/deploy/worlds/lab.world");
-    ASSERT_TRUE(w.ok()) << w.error().message;
+    ASSERT_TRUE(w.ok()) << w.error().message();
     EXPECT_EQ(w->obstacles.size(), 2u);
     EXPECT_NEAR(static_cast<double>(w->pellets.size()) * kPelletMassKg, 0.056, 1e-12);
 }
