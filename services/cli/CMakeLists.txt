@@ -1,5 +1,5 @@
 # pbi: the command line tool.
-set(cli_sources main.cpp topic_table.cpp topic_verbs.cpp bench_verbs.cpp up_verb.cpp)
+set(cli_sources topic_table.cpp topic_verbs.cpp bench_verbs.cpp up_verb.cpp)
 set(cli_deps pbi::bus pbi::app CLI11::CLI11)
 # `pbi model` verbs come with the HMM toolkit (common/hmm).
 if(TARGET pbi_hmm AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model_verbs.cpp)
@@ -19,7 +19,13 @@ if(TARGET pbi_interpretation AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/program_verb
   list(APPEND cli_deps pbi::interpretation pbi::store)
   set(have_program_verbs ON)
 endif()
-pbi_executable(pbi SOURCES ${cli_sources} DEPS ${cli_deps})
+# The verbs are a library (the tests link it); main.cpp only registers them.
+add_library(pbi_cli_verbs STATIC ${cli_sources})
+add_library(pbi::cli_verbs ALIAS pbi_cli_verbs)
+target_include_directories(pbi_cli_verbs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pbi_cli_verbs PUBLIC ${cli_deps})
+pbi_warnings(pbi_cli_verbs)
+pbi_executable(pbi SOURCES main.cpp DEPS pbi::cli_verbs)
 if(have_record_verbs)
   target_compile_definitions(pbi PRIVATE PBI_HAVE_RECORD_VERBS)
 endif()

@@ -24,8 +24,5 @@ pbi_test(hmm_test
 target_compile_definitions(hmm_test PRIVATE PBI_NATOPS_DIR="${PROJECT_SOURCE_DIR}/../shared/data/natops")
 target_include_directories(hmm_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
-# The `pbi model` verbs (services/cli/model_verbs.cpp), end to end on a generated dataset.
-pbi_test(hmm_model_verbs_test
-  SOURCES model_verbs_test.cpp model_verbs_ts_test.cpp ${PROJECT_SOURCE_DIR}/services/cli/model_verbs.cpp
-  DEPS pbi::hmm CLI11::CLI11)
-target_include_directories(hmm_model_verbs_test PRIVATE ${PROJECT_SOURCE_DIR}/services/cli)
+# The `pbi model` verbs (pbi::cli_verbs, services/cli/model_verbs.cpp), end to end on a generated dataset.
+pbi_test(hmm_model_verbs_test SOURCES model_verbs_test.cpp model_verbs_ts_test.cpp DEPS pbi::cli_verbs)
