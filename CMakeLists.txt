@@ -119,7 +119,7 @@ endif()
 add_subdirectory(idl)
 # Libraries, one per concern. Each folder is added when it exists, so a library can land
 # on its own.
-foreach(lib base app bus hmm hand speech intention primitive robot arbitration store interpretation record web user)
+foreach(lib base app bus hmm hand glove gesture speech intention primitive robot arbitration store interpretation record web user)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/common/${lib}/CMakeLists.txt AND NOT lib IN_LIST PBI_SKIP)
     add_subdirectory(common/${lib})
   endif()

@@ -2,4 +2,4 @@
 # without DDS; pbi-user (services/user) puts it on the bus.
 pbi_library(user
   SOURCES src/scenario.cpp src/voice.cpp src/person.cpp
-  DEPS pbi::hand)
+  DEPS pbi::hand pbi::base)

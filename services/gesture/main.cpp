@@ -25,7 +25,7 @@ int main(int argc, char** argv)
     cli.add_option("--models", models, "Model file (overrides the config)");
     cli.add_flag("--echo", echo, "Also print every event as a JSON line on stdout");
 
-    hand::CorpusOptions co;
+    gesture::CorpusOptions co;
     std::string out, models_in;
     int threads = 2, user_seed = -1, sentences = 10;
     auto* t = cli.add_subcommand("train", "Train gesture models on simulated training users (thesis 4.2.3)");
@@ -39,7 +39,7 @@ int main(int argc, char** argv)
     c->add_option("--out", out, "Folder to write")->required();
     c->add_option("--sentences", sentences, "Sentences")->check(CLI::Range(1, 1000000));
     c->add_option("--user-seed", user_seed, "A new user's seed (default: the training users)");
-    auto* a = cli.add_subcommand("adapt", "A new simulated user's adaptation (diagonal MLLR, hand/adapt.hpp)");
+    auto* a = cli.add_subcommand("adapt", "A new simulated user's adaptation (diagonal MLLR, gesture/adapt.hpp)");
     a->add_option("--models", models_in, "Base model file")->required();
     a->add_option("--user-seed", user_seed, "The user's seed")->required();
     a->add_option("--sentences", sentences, "Adaptation sentences")->check(CLI::Range(1, 10000));

@@ -1,16 +1,17 @@
-// Glove samples (common/hand): the first byte picks the form. 0: the serial device's byte
-// stream (FrameParser), 1: a recording (one GloveSample as JSON per line, RecordingReader),
-// 2: a sample as JSON through from_msg and the SampleValidator, 3: a simulated user's
-// script step.
+// Glove samples (common/hand, common/glove): the first byte picks the form. 0: the serial
+// device's byte stream (FrameParser), 1: a recording (one GloveSample as JSON per line,
+// RecordingReader), 2: a sample as JSON through from_msg and the SampleValidator, 3: a
+// simulated user's script step.
 #include "harness.hpp"
 
 #include <pbi_idl/json_support.hpp>
 #include <pbi_idl/pbi_reflect.hpp>
 
+#include "glove/recording.hpp"
+#include "glove/serial.hpp"
 #include "hand/msg.hpp"
 #include "hand/sample.hpp"
 #include "hand/script.hpp"
-#include "hand/serial.hpp"
 
 namespace {
 
@@ -22,7 +23,7 @@ int run(const std::uint8_t* data, std::size_t size) {
     const std::size_t n = size - 1;
     switch (data[0] % 4) {
         case 0: {
-            pbi::hand::FrameParser parser;
+            pbi::glove::FrameParser parser;
             // In two pieces, as a serial line delivers them.
             const std::size_t half = n / 2;
             auto a = parser.push(p, half);
@@ -33,7 +34,7 @@ int run(const std::uint8_t* data, std::size_t size) {
             break;
         }
         case 1: {
-            auto reader = pbi::hand::RecordingReader::open(pbi::fuzz::scratch_file("glove", p, n));
+            auto reader = pbi::glove::RecordingReader::open(pbi::fuzz::scratch_file("glove", p, n));
             if (reader.ok()) {
                 for (int i = 0; i < 10000; ++i) {
                     auto next = reader.value().next();
@@ -73,7 +74,7 @@ std::vector<std::string> seeds() {
     s.user_id = "fuzz";
     s.stamp_ns = 1'700'000'000'000'000'000;
     s.seq = 3;
-    const auto frame = pbi::hand::encode_frame(s);
+    const auto frame = pbi::glove::encode_frame(s);
     out.push_back(pbi::fuzz::prefixed(0, std::string(frame.begin(), frame.end()) + std::string(frame.begin(), frame.end())));
     const std::string line = pbi::msg::to_json(pbi::hand::to_msg(s)).dump();
     out.push_back(pbi::fuzz::prefixed(1, line + "\n" + line + "\n"));

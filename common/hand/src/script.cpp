@@ -31,13 +31,13 @@ std::string symbols_list()
 
 }  // namespace
 
-hmm::Expected<ScriptStep> parse_step(const std::string& text)
+base::Expected<ScriptStep> parse_step(const std::string& text)
 {
     ScriptStep st;
     st.text = text;
     std::istringstream in(text);
     std::string word;
-    auto bad = [&](const std::string& why) { return hmm::Error("script step '" + text + "': " + why); };
+    auto bad = [&](const std::string& why) { return base::Error("script step '" + text + "': " + why); };
     if (!(in >> word)) return bad("empty step");
     if (word == "left" || word == "right" || word == "both") {
         st.left = word != "right";
@@ -83,15 +83,15 @@ hmm::Expected<ScriptStep> parse_step(const std::string& text)
     return st;
 }
 
-hmm::Expected<std::vector<ScriptStep>> parse_script(const std::vector<std::string>& steps)
+base::Expected<std::vector<ScriptStep>> parse_script(const std::vector<std::string>& steps)
 {
     std::vector<ScriptStep> out;
     for (size_t i = 0; i < steps.size(); ++i) {
         auto s = parse_step(steps[i]);
-        if (!s) return hmm::Error("step " + std::to_string(i + 1) + ": " + s.error().message());
+        if (!s) return base::Error("step " + std::to_string(i + 1) + ": " + s.error().message());
         out.push_back(std::move(*s));
     }
-    if (out.empty()) return hmm::Error("the script has no steps");
+    if (out.empty()) return base::Error("the script has no steps");
     return out;
 }
 

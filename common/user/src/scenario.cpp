@@ -7,9 +7,9 @@ namespace pbi::user {
 
 namespace {
 
-hmm::Error bad(const std::string& text, const std::string& what)
+base::Error bad(const std::string& text, const std::string& what)
 {
-    return hmm::Error("scenario step '" + text + "': " + what);
+    return base::Error("scenario step '" + text + "': " + what);
 }
 
 // The quoted text at `pos` (which must be a '"'); npos in `end` if unterminated.
@@ -23,7 +23,7 @@ bool number(std::istringstream& in, double& v) { return static_cast<bool>(in >> 
 
 }  // namespace
 
-hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text)
+base::Expected<ScenarioStep> parse_scenario_step(const std::string& text)
 {
     ScenarioStep step;
     step.text = text;
@@ -140,12 +140,12 @@ hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text)
     return step;
 }
 
-hmm::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::string>& steps)
+base::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::string>& steps)
 {
     std::vector<ScenarioStep> out;
     for (std::size_t i = 0; i < steps.size(); ++i) {
         auto s = parse_scenario_step(steps[i]);
-        if (!s) return hmm::Error("step " + std::to_string(i + 1) + ": " + s.error().message());
+        if (!s) return base::Error("step " + std::to_string(i + 1) + ": " + s.error().message());
         out.push_back(std::move(*s));
     }
     return out;

@@ -23,9 +23,9 @@ GestureConfig GestureConfig::load(app::ConfigFile& f)
     return c;
 }
 
-hand::SpotterOptions GestureConfig::spotter_options() const
+gesture::SpotterOptions GestureConfig::spotter_options() const
 {
-    hand::SpotterOptions o;
+    gesture::SpotterOptions o;
     o.beam = beam;
     o.word_insertion_penalty = penalty;
     o.max_delay = max_delay;

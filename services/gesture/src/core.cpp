@@ -2,8 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "gesture/models.hpp"
+#include "gesture/msg.hpp"
 #include "hand/msg.hpp"
-#include "hand/vocabulary.hpp"
 #include "hmm/io.hpp"
 #include "hmm/mllr.hpp"
 
@@ -21,7 +22,7 @@ std::unique_ptr<GestureCore> GestureCore::create(const GestureConfig& config)
         if (!adapted) throw app::ConfigError(config.transform + ": " + adapted.error().message());
         *models = std::move(*adapted);
     }
-    if (hmm::Status s = hand::check_models(*models, config.models); !s) throw app::ConfigError(s.error().message());
+    if (hmm::Status s = gesture::check_models(*models, config.models); !s) throw app::ConfigError(s.error().message());
     return std::unique_ptr<GestureCore>(new GestureCore(config, std::move(models)));
 }
 
@@ -29,23 +30,23 @@ GestureCore::GestureCore(const GestureConfig& config, std::unique_ptr<hmm::Model
     : config_(config), models_(std::move(models)),
       validator_(hand::SampleValidator::Options{.max_age_ns = static_cast<std::int64_t>(config.max_age * 1e9)})
 {
-    auto s = hand::GestureSpotter::create(*models_, config_.spotter_options());
+    auto s = gesture::GestureSpotter::create(*models_, config_.spotter_options());
     if (!s) throw app::ConfigError(config_.models + ": " + s.error().message());
     spotter_ = std::move(*s);
     if (config_.adapt_online) {
-        hand::OnlineAdaptation::Options o;
+        gesture::OnlineAdaptation::Options o;
         o.chunk_frames = static_cast<int>(config_.adapt_chunk * 60.0);
         o.penalty = config_.penalty;
-        online_ = std::make_unique<hand::OnlineAdaptation>(*models_, o);
+        online_ = std::make_unique<gesture::OnlineAdaptation>(*models_, o);
     }
 }
 
-std::vector<msg::GestureEvent> GestureCore::publishable(std::vector<hand::SpottedGesture> gestures)
+std::vector<msg::GestureEvent> GestureCore::publishable(std::vector<gesture::SpottedGesture> gestures)
 {
     std::vector<msg::GestureEvent> out;
-    for (const hand::SpottedGesture& g : gestures) {
+    for (const gesture::SpottedGesture& g : gestures) {
         ++counters_.events;
-        out.push_back(hand::to_msg(g, "gesture-" + std::to_string(g.start_ns) + "-" + std::to_string(counters_.events)));
+        out.push_back(gesture::to_msg(g, "gesture-" + std::to_string(g.start_ns) + "-" + std::to_string(counters_.events)));
     }
     return out;
 }
@@ -64,7 +65,7 @@ std::vector<msg::GestureEvent> GestureCore::on_sample(const msg::GloveSample& m,
         if (n <= 3 || n % 100 == 0) spdlog::warn("dropped a glove sample ({} so far): {}", n, why);
         return {};
     }
-    std::vector<hand::SpottedGesture> out = spotter_->push(*s);
+    std::vector<gesture::SpottedGesture> out = spotter_->push(*s);
     if (online_) {
         if (auto adapted = online_->add(s->side, s->angles)) {
             latest_ = std::move(adapted);
@@ -72,9 +73,9 @@ std::vector<msg::GestureEvent> GestureCore::on_sample(const msg::GloveSample& m,
                          online_->last_transcript().size());
         }
         const int h = s->side == hand::Side::kLeft ? 0 : 1;
-        hand::HandSpotter& spotter = spotter_->hand(s->side);
+        gesture::HandSpotter& spotter = spotter_->hand(s->side);
         if (latest_ && in_use_[h] != latest_ && spotter.in_garbage()) {
-            std::vector<hand::SpottedGesture> decided;
+            std::vector<gesture::SpottedGesture> decided;
             if (hmm::Status st = spotter.set_models(*latest_, decided); st) {
                 in_use_[h] = latest_;
                 ++counters_.model_swaps;

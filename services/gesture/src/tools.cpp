@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "hand/adapt.hpp"
+#include "gesture/adapt.hpp"
 #include "hmm/io.hpp"
 
 namespace pbi::gesture_service {
@@ -20,16 +20,16 @@ int failed(const char* verb, const std::string& why)
 
 }  // namespace
 
-int train(const std::string& out, const hand::CorpusOptions& co, int threads)
+int train(const std::string& out, const gesture::CorpusOptions& co, int threads)
 {
     int isolated = 0;
     std::fprintf(stderr, "simulating %d isolated recordings and %d sentences of %d training users\n", co.bootstrap,
                  co.sentences, co.users);
-    const auto corpus = hand::make_corpus(co, &isolated);
-    hand::TrainPlan plan;
+    const auto corpus = gesture::make_corpus(co, &isolated);
+    gesture::TrainPlan plan;
     plan.bootstrap = isolated;
     plan.threads = threads;
-    auto models = hand::train_models(corpus, plan, [](const std::string& l) { std::fprintf(stderr, "  %s\n", l.c_str()); });
+    auto models = gesture::train_models(corpus, plan, [](const std::string& l) { std::fprintf(stderr, "  %s\n", l.c_str()); });
     if (!models) {
         return failed("train", models.error().message());
     }
@@ -40,18 +40,18 @@ int train(const std::string& out, const hand::CorpusOptions& co, int threads)
     return 0;
 }
 
-std::vector<hmm::Sentence> user_sentences(int user_seed, int sentences, const hand::CorpusOptions& co)
+std::vector<hmm::Sentence> user_sentences(int user_seed, int sentences, const gesture::CorpusOptions& co)
 {
     if (user_seed < 0) {
-        hand::CorpusOptions c = co;
+        gesture::CorpusOptions c = co;
         c.sentences = sentences;
         c.bootstrap = 0;
-        return hand::make_corpus(c);
+        return gesture::make_corpus(c);
     }
     const hand::UserProfile user = hand::UserProfile::random(hmm::numbered("user", user_seed), static_cast<std::uint64_t>(user_seed));
     std::vector<hmm::Sentence> out;
     for (int i = 0; i < sentences; ++i) {
-        out.push_back(hand::to_sentence(
+        out.push_back(gesture::to_sentence(
             hand::simulate_sentence(user, i % 2 ? hand::Side::kLeft : hand::Side::kRight, {},
                                     static_cast<std::uint64_t>(user_seed) * 1000003 + static_cast<std::uint64_t>(i)),
             hmm::numbered("s", i)));
@@ -59,12 +59,12 @@ std::vector<hmm::Sentence> user_sentences(int user_seed, int sentences, const ha
     return out;
 }
 
-int write_corpus(const std::string& dir, int user_seed, int sentences, const hand::CorpusOptions& co)
+int write_corpus(const std::string& dir, int user_seed, int sentences, const gesture::CorpusOptions& co)
 {
     std::filesystem::create_directories(dir);
     std::ofstream manifest(std::filesystem::path(dir) / "manifest.txt");
     std::ofstream dict(std::filesystem::path(dir) / "dict.txt");
-    dict << hand::dictionary_text();
+    dict << gesture::dictionary_text();
     int i = 0;
     for (const hmm::Sentence& s : user_sentences(user_seed, sentences, co)) {
         const std::string file = hmm::numbered("s", i++) + ".txt";
@@ -88,8 +88,8 @@ int adapt(const std::string& models_path, int user_seed, int sentences, const st
     if (!models) {
         return failed("adapt", models.error().message());
     }
-    hand::DiagonalAdaptReport rep;
-    auto t = hand::adapt_diagonal(*models, user_sentences(user_seed, sentences, {}), {}, &rep);
+    gesture::DiagonalAdaptReport rep;
+    auto t = gesture::adapt_diagonal(*models, user_sentences(user_seed, sentences, {}), {}, &rep);
     if (!t) {
         return failed("adapt", t.error().message());
     }

@@ -1,7 +1,7 @@
 #include "glove_service/config.hpp"
 
+#include "glove/serial.hpp"
 #include "hand/script.hpp"
-#include "hand/serial.hpp"
 
 namespace pbi::glove_service {
 
@@ -53,18 +53,18 @@ void GloveConfig::use_script(const std::vector<std::string>& steps)
     script = steps;
 }
 
-std::unique_ptr<hand::GloveSource> make_source(const GloveConfig& c, const app::ConfigFile& f)
+std::unique_ptr<glove::GloveSource> make_source(const GloveConfig& c, const app::ConfigFile& f)
 {
     hand::TransmitterMount mount;
     mount.position = Eigen::Vector3d(c.transmitter[0], c.transmitter[1], c.transmitter[2]);
     mount.yaw = c.transmitter[3];
     if (c.source == "recording") {
-        auto r = hand::RecordingSource::open(c.recording, c.repeat);
+        auto r = glove::RecordingSource::open(c.recording, c.repeat);
         if (!r) throw app::ConfigError(f.where("recording") + r.error().message());
         return std::move(*r);
     }
     if (c.source == "serial") {
-        auto s = hand::SerialGloveSource::open(c.device, c.baud, mount, c.user_id);
+        auto s = glove::SerialGloveSource::open(c.device, c.baud, mount, c.user_id);
         if (!s) throw app::ConfigError(f.where("device") + s.error().message());
         return std::move(*s);
     }
@@ -74,8 +74,8 @@ std::unique_ptr<hand::GloveSource> make_source(const GloveConfig& c, const app::
     world.configured = mount;
     world.transmitter_error = Eigen::Vector3d(c.transmitter_error[0], c.transmitter_error[1], c.transmitter_error[2]);
     hand::UserProfile user = hand::UserProfile::random(c.user_id, static_cast<std::uint64_t>(c.user_seed));
-    return std::make_unique<hand::ScriptSource>(std::move(user), std::move(*steps), world,
-                                                static_cast<std::uint64_t>(c.user_seed), c.repeat);
+    return std::make_unique<glove::ScriptSource>(std::move(user), std::move(*steps), world,
+                                                 static_cast<std::uint64_t>(c.user_seed), c.repeat);
 }
 
 }  // namespace pbi::glove_service

@@ -4,7 +4,7 @@
 
 namespace pbi::glove_service {
 
-GloveStreamer::GloveStreamer(hand::GloveSource& source, Sink sink, Now now, Wait wait, double max_age)
+GloveStreamer::GloveStreamer(glove::GloveSource& source, Sink sink, Now now, Wait wait, double max_age)
     : source_(source), sink_(std::move(sink)), now_(std::move(now)), wait_(std::move(wait)),
       validator_(hand::SampleValidator::Options{.max_age_ns = static_cast<std::int64_t>(max_age * 1e9)})
 {
@@ -17,7 +17,7 @@ std::string GloveStreamer::run()
         auto next = source_.next();
         if (!next) return next.error().message();
         if (!next->has_value()) return "end";
-        hand::TimedSample t = std::move(**next);
+        glove::TimedSample t = std::move(**next);
         if (t.offset_ns >= 0) {
             const std::int64_t due = start + t.offset_ns;
             const std::int64_t left = due - now_();

@@ -1,5 +1,5 @@
-# pbi-bench-gesture: the measured figures of issue 5 on simulated users never used in training.
-pbi_executable(pbi-bench-gesture SOURCES bench_gesture.cpp DEPS pbi::hand CLI11::CLI11)
+# pbi-bench-gesture: the gesture recogniser's figures on simulated users never used in training.
+pbi_executable(pbi-bench-gesture SOURCES bench_gesture.cpp DEPS pbi::gesture CLI11::CLI11)
 if(PBI_BUILD_TESTS)
   # The quick run (300 training sentences, ~20 s) against the target: word accuracy after
   # adaptation on users never used in training >= 97 %.

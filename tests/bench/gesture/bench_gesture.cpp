@@ -28,13 +28,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include "hand/adapt.hpp"
-#include "hand/spotter.hpp"
-#include "hand/training.hpp"
+#include "gesture/adapt.hpp"
+#include "gesture/spotter.hpp"
+#include "gesture/training.hpp"
 #include "hmm/io.hpp"
 #include "hmm/score.hpp"
 
 using namespace pbi;
+using namespace pbi::gesture;
 using namespace pbi::hand;
 
 namespace {

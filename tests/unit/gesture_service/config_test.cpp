@@ -29,7 +29,7 @@ TEST(GestureConfig, ReadsEveryKeyIntoTheSpotterOptions)
                                                      "pair_window: 0.4\nmax_gap: 0.3\nidle_timeout: 2\nmax_age: 0.2\n"
                                                      "user_id: u1\nadapt_online: true\nadapt_chunk: 12\n"));
     const GestureConfig c = GestureConfig::load(f);
-    const hand::SpotterOptions o = c.spotter_options();
+    const gesture::SpotterOptions o = c.spotter_options();
     EXPECT_EQ(o.beam, 250);
     EXPECT_EQ(o.word_insertion_penalty, -7);
     EXPECT_EQ(o.max_delay, 60);

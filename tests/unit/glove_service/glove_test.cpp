@@ -11,14 +11,14 @@
 namespace pbi {
 namespace {
 
-class FakeSource : public hand::GloveSource {
+class FakeSource : public glove::GloveSource {
 public:
-    std::vector<hand::TimedSample> samples;
+    std::vector<glove::TimedSample> samples;
     size_t next_ = 0;
-    hmm::Expected<std::optional<hand::TimedSample>> next() override
+    base::Expected<std::optional<glove::TimedSample>> next() override
     {
-        if (next_ == samples.size()) return std::optional<hand::TimedSample>();
-        return std::optional<hand::TimedSample>(samples[next_++]);
+        if (next_ == samples.size()) return std::optional<glove::TimedSample>();
+        return std::optional<glove::TimedSample>(samples[next_++]);
     }
     std::string describe() const override { return "fake"; }
 };
@@ -27,7 +27,7 @@ TEST(GloveStreamer, PacesStampsAndDropsBadSamples)
 {
     FakeSource src;
     for (int i = 0; i < 4; ++i) {
-        hand::TimedSample t;
+        glove::TimedSample t;
         t.sample.seq = static_cast<std::uint32_t>(i);
         t.offset_ns = i * 16'666'667LL;
         src.samples.push_back(t);

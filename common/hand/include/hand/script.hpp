@@ -19,8 +19,8 @@
 
 #include <Eigen/Core>
 
+#include "base/status.hpp"
 #include "hand/simulator.hpp"
-#include "hmm/status.hpp"
 
 namespace pbi::hand {
 
@@ -37,9 +37,9 @@ struct ScriptStep {
 };
 
 // One step; the error quotes the step and says what was expected.
-hmm::Expected<ScriptStep> parse_step(const std::string& text);
+base::Expected<ScriptStep> parse_step(const std::string& text);
 // Every step; the error names the step's number (1-based).
-hmm::Expected<std::vector<ScriptStep>> parse_script(const std::vector<std::string>& steps);
+base::Expected<std::vector<ScriptStep>> parse_script(const std::vector<std::string>& steps);
 
 // A performed script: per hand, the glove readings (same length for both hands) and the
 // truth.

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "base/status.hpp"
 #include "hand/script.hpp"
-#include "hmm/status.hpp"
 
 namespace pbi::user {
 
@@ -51,9 +51,9 @@ struct ScenarioStep {
 };
 
 // One step; the error quotes it and says what was expected.
-hmm::Expected<ScenarioStep> parse_scenario_step(const std::string& text);
+base::Expected<ScenarioStep> parse_scenario_step(const std::string& text);
 // Every step; the error names the step's number (1-based).
-hmm::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::string>& steps);
+base::Expected<std::vector<ScenarioStep>> parse_scenario(const std::vector<std::string>& steps);
 
 // What the person sees of the system (of one robot), for `wait until`.
 struct Observation {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "hmm/status.hpp"
+#include "base/status.hpp"
 
 namespace pbi::user {
 
@@ -17,7 +17,7 @@ public:
     Voice(std::string voice, std::string scratch);
     // The samples of `text`, rendered once and then cached. An error names the command that
     // failed (flite or sox missing, an unknown voice).
-    hmm::Expected<std::vector<std::int16_t>> say(const std::string& text);
+    base::Expected<std::vector<std::int16_t>> say(const std::string& text);
 
 private:
     std::string voice_, scratch_;

@@ -1,7 +1,7 @@
 // pbi-gesture's logic, without DDS: glove samples in, gesture events out.
 //
 // Reads pbi/glove (GloveSample). Writes pbi/gesture (GestureEvent): one event per spotted
-// gesture, with the parameters of hand/spotter.hpp; two hands pointing together give one
+// gesture, with the parameters of gesture/spotter.hpp; two hands pointing together give one
 // PT2 event whose "corners" are the area's corners. Before the first sample it has loaded
 // and checked its models (and the user's transform, if configured) and publishes nothing.
 // Samples that fail hand::SampleValidator (NaN, angles out of range, stale or repeated
@@ -15,10 +15,10 @@
 
 #include <pbi_idl/pbi.h>
 
+#include "gesture/online.hpp"
+#include "gesture/spotter.hpp"
 #include "gesture_service/config.hpp"
-#include "hand/online.hpp"
 #include "hand/sample.hpp"
-#include "hand/spotter.hpp"
 #include "hmm/model.hpp"
 
 namespace pbi::gesture_service {
@@ -43,12 +43,12 @@ public:
 
 private:
     GestureCore(const GestureConfig& config, std::unique_ptr<hmm::ModelSet> models);
-    std::vector<msg::GestureEvent> publishable(std::vector<hand::SpottedGesture> gestures);
+    std::vector<msg::GestureEvent> publishable(std::vector<gesture::SpottedGesture> gestures);
 
     const GestureConfig config_;
     std::unique_ptr<hmm::ModelSet> models_;  // the spotter borrows it (and online_ as its base)
-    std::unique_ptr<hand::GestureSpotter> spotter_;
-    std::unique_ptr<hand::OnlineAdaptation> online_;   // adapt_online only
+    std::unique_ptr<gesture::GestureSpotter> spotter_;
+    std::unique_ptr<gesture::OnlineAdaptation> online_;  // adapt_online only
     std::shared_ptr<const hmm::ModelSet> latest_;      // newest adapted models
     std::shared_ptr<const hmm::ModelSet> in_use_[2];   // what each hand's spotter borrows now
     hand::SampleValidator validator_;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "app/config.hpp"
-#include "hand/source.hpp"
+#include "glove/source.hpp"
 
 namespace pbi::glove_service {
 
@@ -53,6 +53,6 @@ struct GloveConfig {
 
 // The configured source. Throws app::ConfigError with a one-line reason (a missing
 // recording, a device that does not open).
-std::unique_ptr<hand::GloveSource> make_source(const GloveConfig& config, const app::ConfigFile& file);
+std::unique_ptr<glove::GloveSource> make_source(const GloveConfig& config, const app::ConfigFile& file);
 
 }  // namespace pbi::glove_service

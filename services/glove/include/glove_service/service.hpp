@@ -40,7 +40,7 @@ private:
     const GloveConfig config_;
     const StartWhen start_;
     const GloveStreamer::Now now_;
-    std::unique_ptr<hand::GloveSource> source_;
+    std::unique_ptr<glove::GloveSource> source_;
     bus::Publisher<msg::GloveSample> pub_;
 };
 

@@ -7,8 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "glove/source.hpp"
 #include "hand/sample.hpp"
-#include "hand/source.hpp"
 
 namespace pbi::glove_service {
 
@@ -22,7 +22,7 @@ public:
     // Waits up to the given time; false when the streamer must stop (a signal).
     using Wait = std::function<bool(std::chrono::nanoseconds)>;
 
-    GloveStreamer(hand::GloveSource& source, Sink sink, Now now, Wait wait, double max_age);
+    GloveStreamer(glove::GloveSource& source, Sink sink, Now now, Wait wait, double max_age);
     // Until the source ends, fails, or `wait` says stop. Returns why it stopped: "end",
     // "stopped", or the source's error.
     std::string run();
@@ -34,7 +34,7 @@ public:
     const hand::SampleValidator::Counters& dropped() const { return validator_.counters(); }
 
 private:
-    hand::GloveSource& source_;  // borrowed, outlives the streamer
+    glove::GloveSource& source_;  // borrowed, outlives the streamer
     Sink sink_;
     Now now_;
     Wait wait_;
