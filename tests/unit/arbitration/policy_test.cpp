@@ -2,17 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "thrown.hpp"
+
 namespace pbi::arbitration {
 namespace {
 
 std::string error_of(const std::string& yaml)
 {
-    try {
-        PolicyTree::parse(yaml, "p.yaml");
-    } catch (const PolicyError& e) {
-        return e.what();
-    }
-    return "no error";
+    return testing::thrown<PolicyError>([&] { PolicyTree::parse(yaml, "p.yaml"); });
 }
 
 TEST(PolicyTree, Figure13FromTheBuiltinTree)

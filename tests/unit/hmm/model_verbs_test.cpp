@@ -6,24 +6,13 @@
 #include <fstream>
 #include <regex>
 
-#include "model_verbs.hpp"
+#include "model_verbs_run.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-int run(std::vector<std::string> args) {
-  CLI::App app("pbi");
-  pbi::cli::add_model_verbs(app);
-  std::vector<const char*> argv = {"pbi"};
-  for (auto& a : args) argv.push_back(a.c_str());
-  try {
-    app.parse(static_cast<int>(argv.size()), argv.data());
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return 0;
-}
+using pbi::cli::testing::run;
 
 double accuracy(const std::string& report) {
   std::smatch m;

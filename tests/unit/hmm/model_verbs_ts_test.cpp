@@ -9,25 +9,14 @@
 #include "hmm/io.hpp"
 #include "hmm/synth.hpp"
 #include "hmm/uea_ts.hpp"
-#include "model_verbs.hpp"
+#include "model_verbs_run.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace pbi::hmm;
 
-int run(std::vector<std::string> args) {
-  CLI::App app("pbi");
-  pbi::cli::add_model_verbs(app);
-  std::vector<const char*> argv = {"pbi"};
-  for (auto& a : args) argv.push_back(a.c_str());
-  try {
-    app.parse(static_cast<int>(argv.size()), argv.data());
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return 0;
-}
+using pbi::cli::testing::run;
 
 // Classes "1.0", "2.0", "3.0" drawn from random 3-state models, offset so that the sample
 // mean differs (norm=centre would remove that) but the shape carries the class too.

@@ -82,16 +82,10 @@ msg::GestureEvent point(double start, double end, double x, double y)
 
 msg::GestureEvent two_hands(double start, double end, double x0, double y0, double x1, double y1)
 {
-    msg::Parameter c;
-    c.name("corners");
-    c.kind(msg::PARAMETER_POINTS);
-    msg::Point3 a, b;
-    a.x(x0);
-    a.y(y0);
-    b.x(x1);
-    b.y(y1);
-    c.points({a, b});
-    return gesture("PT2", "Point", start, end, {c});
+    msg::Parameter corners = msg::point_parameter("corners", x0, y0);  // and a second point:
+    corners.kind(msg::PARAMETER_POINTS);
+    corners.points().push_back(msg::point_parameter("corners", x1, y1).points().front());
+    return gesture("PT2", "Point", start, end, {corners});
 }
 
 msg::GestureEvent waive(const std::string& symbol, double start, double end, double speed)

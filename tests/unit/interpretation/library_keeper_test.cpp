@@ -1,19 +1,14 @@
 // The library keeper: saves are revisions, deletes and renames answer by command id,
 // errors name the program and change nothing.
-#include <unistd.h>
-
-#include <filesystem>
-
 #include <gtest/gtest.h>
 
 #include <pbi_idl/parameters.hpp>
 
 #include "interpretation/library_keeper.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::interpretation {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct Recorder : LibraryOutputs {
     std::vector<msg::Program> programs;
@@ -45,13 +40,18 @@ msg::ProgramCommand command(const std::string& id, msg::ProgramAction a, const s
     return c;
 }
 
+// A keeper of the library in a folder of the test's own, and what it emits.
+struct Kept {
+    testing::TempDir dir{"keeper"};
+    store::ProgramLibrary lib{dir.path() / "programs.pb"};
+    Recorder out;
+    LibraryKeeper keeper{lib, out};
+};
+
 TEST(LibraryKeeper, SaveDeleteRenameAnswerByCommandId)
 {
-    const fs::path dir = fs::temp_directory_path() / ("pbi-keeper-test-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    store::ProgramLibrary lib(dir / "programs.pb");
-    Recorder out;
-    LibraryKeeper keeper(lib, out);
+    Kept k;
+    auto& [dir, lib, out, keeper] = k;
     keeper.on_command(command("c1", msg::PROGRAM_SAVE, "one"), 100);
     keeper.on_command(command("c2", msg::PROGRAM_SAVE, "one"), 200);
     ASSERT_EQ(out.answers.size(), 2u);
@@ -62,7 +62,7 @@ TEST(LibraryKeeper, SaveDeleteRenameAnswerByCommandId)
     EXPECT_EQ(out.programs[1].revision(), 2u);
     EXPECT_EQ(out.programs[1].created(), 100);
     EXPECT_EQ(out.programs[1].author(), "arbiter");
-    EXPECT_EQ(store::ProgramLibrary::read(dir / "programs.pb").at("one").revision(), 2u);
+    EXPECT_EQ(store::ProgramLibrary::read(dir.file("programs.pb")).at("one").revision(), 2u);
 
     keeper.on_command(command("c3", msg::PROGRAM_DELETE, "nine"), 300);
     EXPECT_FALSE(out.answers.back().understood());
@@ -73,28 +73,23 @@ TEST(LibraryKeeper, SaveDeleteRenameAnswerByCommandId)
     EXPECT_EQ(out.programs.back().name(), "kitchen");
     keeper.on_command(command("c5", msg::PROGRAM_DELETE, "kitchen"), 500);
     EXPECT_EQ(out.answers.back().summary(), "deleted program kitchen");
-    EXPECT_TRUE(store::ProgramLibrary::read(dir / "programs.pb").empty());
+    EXPECT_TRUE(store::ProgramLibrary::read(dir.file("programs.pb")).empty());
     keeper.on_command(command("c6", msg::PROGRAM_SAVE, ""), 600);
     EXPECT_EQ(out.answers.back().reason(), "save: the program has no name");
-    fs::remove_all(dir);
 }
 
 // A change is reported only after the library's writes have settled with its readers;
 // a refused command and the start-up publication wait for nothing.
 TEST(LibraryKeeper, ChangesSettleBeforeTheyAreReported)
 {
-    const fs::path dir = fs::temp_directory_path() / ("pbi-keeper-settle-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    store::ProgramLibrary lib(dir / "programs.pb");
-    Recorder out;
-    LibraryKeeper keeper(lib, out);
+    Kept k;
+    auto& [dir, lib, out, keeper] = k;
     keeper.on_command(command("c1", msg::PROGRAM_SAVE, "one"), 100);
     keeper.on_command(command("c2", msg::PROGRAM_RENAME, "one", "two"), 200);
     keeper.on_command(command("c3", msg::PROGRAM_DELETE, "nope"), 300);
     keeper.on_command(command("c4", msg::PROGRAM_DELETE, "two"), 400);
     keeper.publish_all();
     EXPECT_EQ(out.order, "SASAASA");
-    fs::remove_all(dir);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "interpretation/semantics.hpp"
+#include "thrown.hpp"
 
 namespace pbi::interpretation {
 namespace {
@@ -72,12 +73,7 @@ TEST(Semantics, EveryParseIsARuleOfTheSpeechGrammar)
 
 std::string error_of(const std::string& xml)
 {
-    try {
-        Semantics::parse(xml, "bad.xml");
-    } catch (const SemanticsError& e) {
-        return e.what();
-    }
-    return "(loaded)";
+    return testing::thrown<SemanticsError>([&] { Semantics::parse(xml, "bad.xml"); });
 }
 
 TEST(Semantics, MalformedDatabasesNameFileLineAndRule)
@@ -111,12 +107,8 @@ TEST(Semantics, MalformedDatabasesNameFileLineAndRule)
               "bad.xml:3: rule 'w': parameter 'velocity' binds from the gesture, but the rule has no <gesture> (put it first)");
     EXPECT_EQ(error_of("<rules/>"), "bad.xml:1: the root element must be <semantics>");
     EXPECT_EQ(error_of("<semantics>\n</semantics>\n"), "bad.xml:1: no <rule>");
-    try {
-        Semantics::load("/nonexistent/semantics.xml");
-        FAIL();
-    } catch (const SemanticsError& e) {
-        EXPECT_STREQ(e.what(), "/nonexistent/semantics.xml:0: cannot read the semantics database");
-    }
+    EXPECT_EQ(testing::thrown<SemanticsError>([] { Semantics::load("/nonexistent/semantics.xml"); }),
+              "/nonexistent/semantics.xml:0: cannot read the semantics database");
 }
 
 }  // namespace

@@ -60,6 +60,27 @@ public:
     std::vector<Seen> seen;
 };
 
+// Passes everything on to a VectorSink and calls `act` once, after the `n`th message
+// (to stop or pause the replayer from inside its own publish).
+class ActAfter final : public ReplaySink {
+public:
+    ActAfter(VectorSink& inner, std::size_t n, std::function<void()> act) : inner_(inner), n_(n), act_(std::move(act)) {}
+    Status prepare(const Channel& c, const Schema& s) override { return inner_.prepare(c, s); }
+    Status publish(const Channel& c, const Message& m) override
+    {
+        inner_.publish(c, m);
+        if (inner_.seen.size() == n_) {
+            act_();
+        }
+        return {};
+    }
+
+private:
+    VectorSink& inner_;
+    const std::size_t n_;
+    const std::function<void()> act_;
+};
+
 // pbi/events every 100 ms from t=0 .. 0.9 s; pbi/state (intent state) at 0.05, 0.15, 0.55 s
 // with keys 'a','b','a'; pbi/refused at 0.
 std::string make_file(const std::filesystem::path& dir)
@@ -97,41 +118,42 @@ struct Fixture {
         Status st;
         reader = Reader::open(path, st);
     }
+    // Replays the file with `o` into `sink` on the fake clock; the replayer's counters.
+    ReplayCounters replay(const ReplayOptions& o)
+    {
+        Replayer r(*reader, o, sink, clock);
+        EXPECT_TRUE(r.run());
+        return r.counters();
+    }
     std::string path;
     std::unique_ptr<Reader> reader;
     FakeClock clock;
+    VectorSink sink{clock};
 };
 
 TEST(Replayer, PacedByLogTimeAndRate)
 {
     for (double rate : {1.0, 2.0, 0.5}) {
         Fixture f("pace");
-        VectorSink sink(f.clock);
-        ReplayOptions o;
-        o.rate = rate;
-        Replayer r(*f.reader, o, sink, f.clock);
-        ASSERT_TRUE(r.run());
-        ASSERT_EQ(sink.seen.size(), 13U);  // refused channel left out
-        const int64_t start = sink.seen[0].at;
-        for (const auto& s : sink.seen) {
-            const double expect = static_cast<double>(s.log_time - sink.seen[0].log_time) / rate;
+        const ReplayCounters counters = f.replay({.topic_filter = {}, .rate = rate});
+        const auto& seen = f.sink.seen;
+        ASSERT_EQ(seen.size(), 13U);  // refused channel left out
+        const int64_t start = seen[0].at;
+        for (const auto& s : seen) {
+            const double expect = static_cast<double>(s.log_time - seen[0].log_time) / rate;
             EXPECT_EQ(s.at - start, static_cast<int64_t>(expect)) << s.topic << " rate " << rate;
         }
-        EXPECT_EQ(sink.seen.back().at - start, static_cast<int64_t>(900'000'000 / rate));
-        EXPECT_EQ(r.counters().by_topic.at("pbi/events"), 10U);
+        EXPECT_EQ(seen.back().at - start, static_cast<int64_t>(900'000'000 / rate));
+        EXPECT_EQ(counters.by_topic.at("pbi/events"), 10U);
     }
 }
 
 TEST(Replayer, AsFastAsPossibleNeverWaits)
 {
     Fixture f("fast");
-    VectorSink sink(f.clock);
-    ReplayOptions o;
-    o.rate = 0;
-    Replayer r(*f.reader, o, sink, f.clock);
-    ASSERT_TRUE(r.run());
-    ASSERT_EQ(sink.seen.size(), 13U);
-    for (const auto& s : sink.seen) {
+    f.replay({.topic_filter = {}, .rate = 0});
+    ASSERT_EQ(f.sink.seen.size(), 13U);
+    for (const auto& s : f.sink.seen) {
         EXPECT_EQ(s.at, 1'000'000'000);
     }
 }
@@ -139,11 +161,8 @@ TEST(Replayer, AsFastAsPossibleNeverWaits)
 TEST(Replayer, OffsetDeliversNewestStatePerKeyFirst)
 {
     Fixture f("offset");
-    VectorSink sink(f.clock);
-    ReplayOptions o;
-    o.start_offset_s = 0.6;
-    Replayer r(*f.reader, o, sink, f.clock);
-    ASSERT_TRUE(r.run());
+    f.replay({.topic_filter = {}, .start_offset_s = 0.6});
+    const auto& sink = f.sink;
     // State: key 'a' newest at 550 ms, key 'b' at 150 ms; then events 600..900 ms.
     ASSERT_EQ(sink.seen.size(), 6U);
     EXPECT_EQ(sink.seen[0].topic, "pbi/state");
@@ -160,49 +179,27 @@ TEST(Replayer, OffsetDeliversNewestStatePerKeyFirst)
 TEST(Replayer, OffsetPastTheEndStillDeliversState)
 {
     Fixture f("past");
-    VectorSink sink(f.clock);
-    ReplayOptions o;
-    o.start_offset_s = 50;
-    Replayer r(*f.reader, o, sink, f.clock);
-    ASSERT_TRUE(r.run());
-    ASSERT_EQ(sink.seen.size(), 2U);
-    EXPECT_EQ(sink.seen[0].topic, "pbi/state");
+    f.replay({.topic_filter = {}, .start_offset_s = 50});
+    ASSERT_EQ(f.sink.seen.size(), 2U);
+    EXPECT_EQ(f.sink.seen[0].topic, "pbi/state");
 }
 
 TEST(Replayer, TopicFilter)
 {
     Fixture f("filter");
-    VectorSink sink(f.clock);
-    ReplayOptions o;
-    o.rate = 0;
-    o.topic_filter = [](const std::string& t) { return t == "pbi/state"; };
-    Replayer r(*f.reader, o, sink, f.clock);
-    ASSERT_TRUE(r.run());
-    EXPECT_EQ(sink.seen.size(), 3U);
+    f.replay({.topic_filter = [](const std::string& t) { return t == "pbi/state"; }, .rate = 0});
+    EXPECT_EQ(f.sink.seen.size(), 3U);
 }
 
 TEST(Replayer, LoopUntilStopped)
 {
     Fixture f("loop");
-    VectorSink sink(f.clock);
+    auto& sink = f.sink;
     ReplayOptions o;
     o.rate = 0;
     o.loop = true;
     Replayer* self = nullptr;
-    struct StopAfter final : public ReplaySink {
-        VectorSink& inner;
-        Replayer*& r;
-        StopAfter(VectorSink& s, Replayer*& rr) : inner(s), r(rr) {}
-        Status prepare(const Channel& c, const Schema& s) override { return inner.prepare(c, s); }
-        Status publish(const Channel& c, const Message& m) override
-        {
-            inner.publish(c, m);
-            if (inner.seen.size() == 30) {
-                r->stop();
-            }
-            return {};
-        }
-    } stopper(sink, self);
+    ActAfter stopper(sink, 30, [&] { self->stop(); });
     Replayer r(*f.reader, o, stopper, f.clock);
     self = &r;
     ASSERT_TRUE(r.run());
@@ -213,26 +210,13 @@ TEST(Replayer, LoopUntilStopped)
 TEST(Replayer, PauseShiftsTheRestOfTheReplay)
 {
     Fixture f("pause");
-    VectorSink sink(f.clock);
+    auto& sink = f.sink;
     Replayer* self = nullptr;
     f.clock.on_block = [&] {
         f.clock.now += 5'000'000'000;  // paused for 5 s
         self->resume();
     };
-    struct PauseAt final : public ReplaySink {
-        VectorSink& inner;
-        Replayer*& r;
-        PauseAt(VectorSink& s, Replayer*& rr) : inner(s), r(rr) {}
-        Status prepare(const Channel& c, const Schema& s) override { return inner.prepare(c, s); }
-        Status publish(const Channel& c, const Message& m) override
-        {
-            inner.publish(c, m);
-            if (inner.seen.size() == 3) {
-                r->pause();
-            }
-            return {};
-        }
-    } pauser(sink, self);
+    ActAfter pauser(sink, 3, [&] { self->pause(); });
     Replayer r(*f.reader, {}, pauser, f.clock);
     self = &r;
     ASSERT_TRUE(r.run());

@@ -13,11 +13,7 @@
 namespace pbi::robot {
 namespace {
 
-using test::call;
-using test::point;
-using test::run;
-using test::scalar;
-using test::word;
+using namespace test;  // the helpers of every robot test (test_util.hpp)
 
 TableWorld table()
 {
@@ -274,20 +270,12 @@ TEST(ArmConfig, BadSettingsNameTheKey)
     const std::string path = ::testing::TempDir() + "arm-bad.yaml";
     std::ofstream(path) << "kind: arm\nworld: " << PBI_SOURCE_DIR << "/deploy/worlds/table.world\nlinks: [0.5, 0.5]\n";
     app::ConfigFile file(path);
-    try {
-        make_executor("arm", file, ::testing::TempDir());
-        FAIL() << "accepted two links";
-    } catch (const app::ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find(":3: key 'links'"), std::string::npos) << e.what();
-    }
+    const std::string links = executor_error("arm", file, ::testing::TempDir());
+    EXPECT_NE(links.find(":3: key 'links'"), std::string::npos) << "two links: " << links;
     std::ofstream(path) << "kind: arm\nworld: " << PBI_SOURCE_DIR << "/deploy/worlds/table.world\nhome: [3.0, 0, 0]\n";
     app::ConfigFile file2(path);
-    try {
-        make_executor("arm", file2, ::testing::TempDir());
-        FAIL() << "accepted a home outside the limits";
-    } catch (const app::ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find("outside the joint limits"), std::string::npos) << e.what();
-    }
+    const std::string home = executor_error("arm", file2, ::testing::TempDir());
+    EXPECT_NE(home.find("outside the joint limits"), std::string::npos) << "a home outside the limits: " << home;
 }
 
 }  // namespace

@@ -9,10 +9,7 @@
 namespace pbi::robot {
 namespace {
 
-using test::call;
-using test::point;
-using test::scalar;
-using test::word;
+using namespace test;  // the helpers of every robot test (test_util.hpp)
 
 std::vector<PrimitiveDef> defs()
 {
@@ -78,18 +75,10 @@ TEST(Registry, MakesTheMobileVacuumAndNamesUnknownKinds)
     const auto kinds = executor_kinds();
     EXPECT_NE(std::find(kinds.begin(), kinds.end(), "mobile-vacuum"), kinds.end());
     app::ConfigFile none;
-    try {
-        make_executor("hovercraft", none, ".");
-        FAIL() << "no error";
-    } catch (const app::ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find("unknown executor kind \"hovercraft\"; known: "), std::string::npos) << e.what();
-    }
-    try {
-        make_executor("mobile-vacuum", none, ".");  // no world
-        FAIL() << "no error";
-    } catch (const app::ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find("world"), std::string::npos) << e.what();
-    }
+    const std::string unknown = executor_error("hovercraft", none, ".");
+    EXPECT_NE(unknown.find("unknown executor kind \"hovercraft\"; known: "), std::string::npos) << unknown;
+    const std::string no_world = executor_error("mobile-vacuum", none, ".");
+    EXPECT_NE(no_world.find("world"), std::string::npos) << no_world;
 }
 
 TEST(Registry, TheShippedConfigBuildsTheSimulatedCye)

@@ -1,5 +1,5 @@
-// The mobile executor in simulated time against the hidden world: the Measured
-// figures of the robot bridge issue.
+// The mobile executor in simulated time against the hidden world: the figures the
+// robot bridge is measured by (Goto success, coverage, the map, GoHome's drift).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,19 +10,7 @@
 namespace pbi::robot {
 namespace {
 
-using test::call;
-using test::point;
-using test::run;
-
-MobileParams map_for(const World& w)
-{
-    MobileParams p;
-    p.map.resolution = 0.05;
-    p.map.origin = {w.room.min.x - 1, w.room.min.y - 1};
-    p.map.width = static_cast<int>(std::ceil((w.room.max.x - w.room.min.x + 2) / 0.05));
-    p.map.height = static_cast<int>(std::ceil((w.room.max.y - w.room.min.y + 2) / 0.05));
-    return p;
-}
+using namespace test;  // the helpers of every robot test (test_util.hpp)
 
 // A goal in the far half of the room with room for the robot around it.
 Vec2 far_goal(const World& w, uint64_t seed, double clearance)
@@ -38,7 +26,7 @@ Vec2 far_goal(const World& w, uint64_t seed, double clearance)
     }
 }
 
-// Issue 7, Measured: Goto reaches targets across a room with unknown obstacles, success
+// Measured: Goto reaches targets across a room with unknown obstacles, success
 // rate over 50 seeded layouts >= 95%. Success: the primitive says SUCCEEDED and the
 // true pose is within 0.2 m of the target (odometry drifts).
 TEST(Goto, ReachesTargetsAcrossRoomsWithUnknownObstacles)
@@ -51,7 +39,7 @@ TEST(Goto, ReachesTargetsAcrossRoomsWithUnknownObstacles)
         SimulatedRobot* sim = nullptr;
         SimParams sp;
         sp.odometry.seed = seed;
-        auto ex = make_simulated_executor(w, sp, map_for(w), &sim);
+        auto ex = make_simulated_executor(w, sp, params_for(w), &sim);
         const auto end = run(*ex, "g", call("Goto", {point("position", goal.x, goal.y)}), 240);
         const double err = distance(sim->true_pose().position(), goal);
         if (end.state == msg::PRIMITIVE_SUCCEEDED && err < 0.2) {
@@ -65,32 +53,11 @@ TEST(Goto, ReachesTargetsAcrossRoomsWithUnknownObstacles)
     EXPECT_GE(reached, 48) << failures;  // >= 95% of 50
 }
 
-}  // namespace
-}  // namespace pbi::robot
-
-namespace pbi::robot {
-namespace {
-
-using test::call;
-using test::point;
-using test::run;
-using test::scalar;
-using test::word;
-
 World coverage_world()
 {
     auto w = parse_world("room -0.6 -2.5 6.4 2.5\nbox 2.4 -0.4 2.9 0.2\n", "coverage.world");
     EXPECT_TRUE(w.ok());
     return *w;
-}
-
-MobileParams params_for(const World& w)
-{
-    MobileParams p;
-    p.map.origin = {w.room.min.x - 1, w.room.min.y - 1};
-    p.map.width = static_cast<int>(std::ceil((w.room.max.x - w.room.min.x + 2) / p.map.resolution));
-    p.map.height = static_cast<int>(std::ceil((w.room.max.y - w.room.min.y + 2) / p.map.resolution));
-    return p;
 }
 
 // Fraction of the rectangle's free area the nozzle swept. Free: the cells where the
@@ -110,7 +77,7 @@ double coverage_of(const SimulatedRobot& sim, const Box& area, double radius)
     return free ? static_cast<double>(swept) / free : 0;
 }
 
-// Issue 7, Measured: AreaCoverage covers >= 95% of the free area of the rectangle.
+// Measured: AreaCoverage covers >= 95% of the free area of the rectangle.
 TEST(AreaCoverage, SweepsAnEmptyRectangle)
 {
     const World w = coverage_world();
@@ -139,7 +106,7 @@ TEST(AreaCoverage, SweepsAroundAnUnknownObstacle)
     EXPECT_GE(c, 0.95) << end.message;
     EXPECT_GT(ex->map_revision(), 0u);
 
-    // Issue 7, Measured: the map after a coverage run agrees with the hidden world on
+    // Measured: the map after a coverage run agrees with the hidden world on
     // >= 90% of the visited (observed) cells: free where the world is free, occupied
     // where an obstacle lies within the cell.
     const ProbabilityGrid& m = ex->map();
@@ -177,7 +144,7 @@ TEST(AreaCoverage, VacuumCollectsThePelletsInTheArea)
     EXPECT_EQ(sim->pellets_left(), 1u);
 }
 
-// Issue 7, Measured: GoHome removes the drift.
+// Measured: GoHome removes the drift.
 TEST(GoHome, DockingRemovesTheOdometryDrift)
 {
     const World w = coverage_world();

@@ -9,10 +9,7 @@
 namespace pbi::robot {
 namespace {
 
-using test::call;
-using test::point;
-using test::scalar;
-using test::word;
+using namespace test;  // the helpers of every robot test (test_util.hpp)
 
 struct Recorder : Outputs {
     std::vector<msg::RobotCapabilities> caps;

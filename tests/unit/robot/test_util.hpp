@@ -1,12 +1,16 @@
-// Helpers for the robot tests: calls built in one line, an executor run to the end
-// of a command in simulated time.
+// Helpers for the robot tests (and pbi-bench-robot): calls built in one line, a map
+// sized for a world, an executor run to the end of a command in simulated time.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/config.hpp"
+#include "robot/executor.hpp"
 #include "robot/mobile_executor.hpp"
+#include "thrown.hpp"
 #include <pbi_idl/parameters.hpp>
 
 namespace pbi::robot::test {
@@ -20,6 +24,23 @@ inline msg::Parameter word(const std::string& name, const std::string& w) { retu
 inline msg::PrimitiveCall call(const std::string& name, std::vector<msg::Parameter> params = {})
 {
     return msg::primitive_call(name, std::move(params));
+}
+
+// The mobile executor's defaults with a map of the world's room and 1 m around it.
+inline MobileParams params_for(const World& w)
+{
+    MobileParams p;
+    p.map.origin = {w.room.min.x - 1, w.room.min.y - 1};
+    p.map.width = static_cast<int>(std::ceil((w.room.max.x - w.room.min.x + 2) / p.map.resolution));
+    p.map.height = static_cast<int>(std::ceil((w.room.max.y - w.room.min.y + 2) / p.map.resolution));
+    return p;
+}
+
+// Why make_executor refuses `kind` with `file` (its app::ConfigError), or
+// testing::kNothingThrown when it builds one.
+inline std::string executor_error(const std::string& kind, app::ConfigFile& file, const std::string& config_dir)
+{
+    return testing::thrown<app::ConfigError>([&] { (void)make_executor(kind, file, config_dir); });
 }
 
 // The last update of `id` among `updates`, if any.

@@ -150,6 +150,17 @@ TEST(Scenario, Conditions)
 // A fake clock: waiting advances it.
 struct FakeTime {
     std::int64_t t = 1'000'000'000'000;
+    Person::Now now()
+    {
+        return [this] { return t; };
+    }
+    Person::WaitUntil wait_until()
+    {
+        return [this](std::int64_t until) {
+            t = std::max(t, until);
+            return true;
+        };
+    }
 };
 
 TEST(Person, StreamsBothHandsAt60HzAndTheMicrophoneAt16kHzWithTheSpeechInside)
@@ -165,11 +176,7 @@ TEST(Person, StreamsBothHandsAt60HzAndTheMicrophoneAt16kHzWithTheSpeechInside)
     Person person(
         options, voice, [&](const hand::HandSample& s) { samples.push_back(s); },
         [&](const std::vector<std::int16_t>& a) { audio.insert(audio.end(), a.begin(), a.end()); },
-        [](const std::string&) { return Observation{}; }, [&] { return clock.t; },
-        [&](std::int64_t t) {
-            clock.t = std::max(clock.t, t);
-            return true;
-        });
+        [](const std::string&) { return Observation{}; }, clock.now(), clock.wait_until());
     auto steps = parse_scenario({"say \"stop\"", "pause 0.5"});
     ASSERT_TRUE(steps);
     ASSERT_EQ(person.run(*steps), "");
@@ -206,11 +213,7 @@ TEST(Person, AWaitOnAnotherRobotAsksTheObserverForThatRobot)
             o.task_running = robot != "green";  // only green is idle
             return o;
         },
-        [&] { return clock.t; },
-        [&](std::int64_t t) {
-            clock.t = std::max(clock.t, t);
-            return true;
-        });
+        clock.now(), clock.wait_until());
     auto steps = parse_scenario({"wait on green until idle timeout 2", "wait until idle timeout 2"});
     ASSERT_TRUE(steps);
     EXPECT_EQ(person.run(*steps), "step 2 'wait until idle timeout 2': not within 2 s");
@@ -226,11 +229,7 @@ TEST(Person, AWaitThatNeverHoldsFailsTheScenarioNamingTheStep)
     Voice voice("slt", ::testing::TempDir() + "/pbi-user-test");
     Person person(
         {}, voice, [](const hand::HandSample&) {}, [](const std::vector<std::int16_t>&) {},
-        [](const std::string&) { return Observation{}; }, [&] { return clock.t; },
-        [&](std::int64_t t) {
-            clock.t = std::max(clock.t, t);
-            return true;
-        });
+        [](const std::string&) { return Observation{}; }, clock.now(), clock.wait_until());
     auto steps = parse_scenario({"wait until bumper timeout 2"});
     ASSERT_TRUE(steps);
     EXPECT_EQ(person.run(*steps), "step 1 'wait until bumper timeout 2': not within 2 s");
