@@ -14,26 +14,6 @@
 
 namespace pbi::robot {
 
-namespace {
-
-// Names joined with ", " (written out: GCC 12 warns falsely on `a + ", " + b` here).
-template <class Range, class F>
-std::string join(const Range& items, F name, const char* quote = "")
-{
-    std::string out;
-    for (const auto& item : items) {
-        if (!out.empty()) {
-            out += ", ";
-        }
-        out += quote;
-        out += name(item);
-        out += quote;
-    }
-    return out;
-}
-
-}  // namespace
-
 std::optional<std::string> validate_call(const msg::PrimitiveCall& call, const std::vector<PrimitiveDef>& defs,
                                          const std::string& robot_kind)
 {
@@ -140,7 +120,11 @@ std::unique_ptr<Executor> make_executor(const std::string& kind, app::ConfigFile
         }
     }
     if (!factory) {
-        const std::string known = join(executor_kinds(), [](const std::string& x) { return x; });
+        std::string known;
+        for (const std::string& k : executor_kinds()) {
+            known += known.empty() ? "" : ", ";
+            known += k;
+        }
         throw app::ConfigError(file.where("kind") + "unknown executor kind \"" + kind + "\"; known: " + known);
     }
     return factory(file, config_dir);

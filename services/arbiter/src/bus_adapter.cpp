@@ -4,6 +4,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "app/log.hpp"
+
 namespace pbi::arbiter_service {
 
 BusOutputs::BusOutputs(bus::Participant& p)
@@ -13,12 +15,6 @@ BusOutputs::BusOutputs(bus::Participant& p)
 }
 
 namespace {
-void check(const bus::Status& s, const char* topic)
-{
-    if (!s) {
-        spdlog::warn("write failed topic={} reason=\"{}\"", topic, s.message);
-    }
-}
 
 const char* outcome_name(msg::ArbitrationOutcome o)
 {
@@ -38,14 +34,14 @@ const char* outcome_name(msg::ArbitrationOutcome o)
 
 void BusOutputs::command(const msg::PrimitiveCommand& c)
 {
-    check(command_.write(c), bus::topics::kPrimitiveCommand.name);
+    app::warn_if_failed(command_.write(c), bus::topics::kPrimitiveCommand.name);
 }
 void BusOutputs::status(const msg::ArbitrationStatus& s)
 {
     if (overload_) {
         overload_->note_status(s);
     }
-    check(status_.write(s), bus::topics::kTaskStatus.name);
+    app::warn_if_failed(status_.write(s), bus::topics::kTaskStatus.name);
 }
 void BusOutputs::program(const msg::Program& p)
 {
@@ -61,7 +57,7 @@ void BusOutputs::program(const msg::Program& p)
                      "arbiter's copy until it exits\"",
                      p.name(), bus::topics::kProgramCommand.name);
     }
-    check(program_.write(c), bus::topics::kProgramCommand.name);
+    app::warn_if_failed(program_.write(c), bus::topics::kProgramCommand.name);
 }
 void BusOutputs::decision(const std::string& robot_id, msg::ArbitrationOutcome outcome, const std::string& request_id,
                           const std::string& reason)

@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/entry_gate.hpp"
+#include "app/log.hpp"
 
 namespace pbi::display_service {
 
@@ -154,32 +155,23 @@ BusOutputs::BusOutputs(bus::Participant& p)
 {
 }
 
-namespace {
-void check(const bus::Status& s, const char* topic)
-{
-    if (!s) {
-        spdlog::warn("write failed topic={} reason=\"{}\"", topic, s.message);
-    }
-}
-}  // namespace
-
 void BusOutputs::task(const msg::TaskRequest& r)
 {
     spdlog::info("task robot_id={} task={} request_id={} priority={}", r.robot_id(), r.task(), r.request_id(), r.priority());
-    check(task_.write(r), bus::topics::kTaskRequest.name);
+    app::warn_if_failed(task_.write(r), bus::topics::kTaskRequest.name);
 }
 
 void BusOutputs::program(const msg::ProgramCommand& c)
 {
     spdlog::info("program command_id={} name={} primitives={}", c.command_id(), c.target().name(), c.target().primitives().size());
-    check(program_.write(c), bus::topics::kProgramCommand.name);
+    app::warn_if_failed(program_.write(c), bus::topics::kProgramCommand.name);
 }
 
 void BusOutputs::response(const msg::SuggestionResponse& r)
 {
     spdlog::info("response robot_id={} suggestion_id={} answer={} responder={}", r.robot_id(), r.suggestion_id(),
                  r.answer() == msg::SUGGESTION_ACCEPT ? "accept" : "decline", r.responder());
-    check(response_.write(r), bus::topics::kSuggestionResponse.name);
+    app::warn_if_failed(response_.write(r), bus::topics::kSuggestionResponse.name);
 }
 
 void BusOutputs::flush(std::chrono::milliseconds timeout)

@@ -12,12 +12,6 @@ namespace pbi::interpret_service {
 
 namespace {
 
-void check(const bus::Status& s, const char* topic)
-{
-    if (!s) {
-        spdlog::warn("write failed topic={} reason={}", topic, app::quoted(s.message));
-    }
-}
 
 template <class T>
 void flush_one(bus::Publisher<T>& p, std::chrono::milliseconds timeout)
@@ -42,7 +36,7 @@ BusOutputs::BusOutputs(bus::Participant& p)
 {
 }
 
-void BusOutputs::request(const msg::TaskRequest& r) { check(requests_.write(r), bus::topics::kTaskRequest.name); }
+void BusOutputs::request(const msg::TaskRequest& r) { app::warn_if_failed(requests_.write(r), bus::topics::kTaskRequest.name); }
 
 void BusOutputs::interpretation(const msg::Interpretation& i)
 {
@@ -53,22 +47,22 @@ void BusOutputs::interpretation(const msg::Interpretation& i)
         spdlog::info("not_understood robot_id={} rule={} reason={} command_id={}", i.robot_id(), i.rule(),
                      app::quoted(i.reason()), i.command_id());
     }
-    check(interpretations_.write(i), bus::topics::kInterpretation.name);
+    app::warn_if_failed(interpretations_.write(i), bus::topics::kInterpretation.name);
 }
 
 void BusOutputs::suggestion_response(const msg::SuggestionResponse& r)
 {
-    check(responses_.write(r), bus::topics::kSuggestionResponse.name);
+    app::warn_if_failed(responses_.write(r), bus::topics::kSuggestionResponse.name);
 }
 
-void BusOutputs::suggestion(const msg::Suggestion& s) { check(suggestions_.write(s), bus::topics::kSuggestion.name); }
+void BusOutputs::suggestion(const msg::Suggestion& s) { app::warn_if_failed(suggestions_.write(s), bus::topics::kSuggestion.name); }
 
-void BusOutputs::trellis(const msg::IntentionTrellis& t) { check(trellis_.write(t), bus::topics::kTrellis.name); }
+void BusOutputs::trellis(const msg::IntentionTrellis& t) { app::warn_if_failed(trellis_.write(t), bus::topics::kTrellis.name); }
 
 void BusOutputs::program(const msg::Program& p)
 {
     spdlog::info("library program={} revision={} primitives={}", p.name(), p.revision(), p.primitives().size());
-    check(library_.write(p), bus::topics::kProgramLibrary.name);
+    app::warn_if_failed(library_.write(p), bus::topics::kProgramLibrary.name);
 }
 
 void BusOutputs::settle()
@@ -85,7 +79,7 @@ void BusOutputs::program_removed(const std::string& name)
     spdlog::info("library removed program={}", name);
     msg::Program key;
     key.name(name);
-    check(library_.dispose(key), bus::topics::kProgramLibrary.name);
+    app::warn_if_failed(library_.dispose(key), bus::topics::kProgramLibrary.name);
 }
 
 void BusOutputs::flush(std::chrono::milliseconds timeout)

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "app/log.hpp"
+
 namespace pbi::robot_service {
 
 BusOutputs::BusOutputs(bus::Participant& p)
@@ -11,23 +13,14 @@ BusOutputs::BusOutputs(bus::Participant& p)
 {
 }
 
-namespace {
-void check(const bus::Status& s, const char* topic)
-{
-    if (!s) {
-        spdlog::warn("write failed topic={} reason=\"{}\"", topic, s.message);
-    }
-}
-}  // namespace
+void BusOutputs::capabilities(const msg::RobotCapabilities& c) { app::warn_if_failed(caps_.write(c), bus::topics::kRobotCapabilities.name); }
+void BusOutputs::state(const msg::RobotState& s) { app::warn_if_failed(state_.write(s), bus::topics::kRobotState.name); }
+void BusOutputs::map(const msg::GridMap& m) { app::warn_if_failed(map_.write(m), bus::topics::kRobotMap.name); }
+void BusOutputs::status(const msg::PrimitiveStatus& s) { app::warn_if_failed(status_.write(s), bus::topics::kPrimitiveStatus.name); }
 
-void BusOutputs::capabilities(const msg::RobotCapabilities& c) { check(caps_.write(c), bus::topics::kRobotCapabilities.name); }
-void BusOutputs::state(const msg::RobotState& s) { check(state_.write(s), bus::topics::kRobotState.name); }
-void BusOutputs::map(const msg::GridMap& m) { check(map_.write(m), bus::topics::kRobotMap.name); }
-void BusOutputs::status(const msg::PrimitiveStatus& s) { check(status_.write(s), bus::topics::kPrimitiveStatus.name); }
+void BusOutputs::truth(const msg::SimTruth& t) { app::warn_if_failed(truth_.write(t), bus::topics::kSimTruth.name); }
 
-void BusOutputs::truth(const msg::SimTruth& t) { check(truth_.write(t), bus::topics::kSimTruth.name); }
-
-void BusOutputs::path(const msg::RobotPath& p) { check(path_.write(p), bus::topics::kRobotPath.name); }
+void BusOutputs::path(const msg::RobotPath& p) { app::warn_if_failed(path_.write(p), bus::topics::kRobotPath.name); }
 
 void BusOutputs::flush(std::chrono::milliseconds timeout)
 {

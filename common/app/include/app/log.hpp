@@ -16,4 +16,15 @@ void init_logging(const std::string& service, std::string_view level = "info");
 // Quotes a value for a logfmt field when it needs it.
 std::string quoted(std::string_view value);
 
+// A write on `topic` that the middleware refused, as one warning line; nothing when `s`
+// is a success. `Status` is bus::Status (anything with `ok` and `message`): the bus is not
+// a dependency of app.
+template <class Status>
+void warn_if_failed(const Status& s, std::string_view topic)
+{
+    if (!s) {
+        spdlog::warn("write failed topic={} reason={}", topic, app::quoted(s.message));
+    }
+}
+
 }  // namespace pbi::app
