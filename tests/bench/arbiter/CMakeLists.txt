@@ -2,7 +2,7 @@
 # (this publisher, pbi-arbiter, pbi-robot), idle and under a flood of low-priority requests.
 pbi_executable(pbi-bench-arbiter SOURCES arbiter_bench.cpp DEPS pbi::bus pbi::app pbi_test_support CLI11::CLI11)
 add_dependencies(pbi-bench-arbiter pbi-arbiter pbi-robot)
-# pbi-bench-overload (issue 15): Stop, memory and an accepted command while a misbehaving
+# pbi-bench-overload: Stop, memory and an accepted command while a misbehaving
 # publisher floods the arbiter with requests and pbi-interpret with gesture events.
 if(TARGET pbi-interpret)
   pbi_executable(pbi-bench-overload SOURCES overload_bench.cpp DEPS pbi::bus pbi::app pbi_test_support CLI11::CLI11)

@@ -8,25 +8,21 @@
 //   BENCH arbiter_flood_rate N req/s          the flood rate achieved
 // Each trial: a Turn task (priority 5) is requested and the robot seen turning; then
 // the Stop (priority 10) is written and the clock runs until a state at rest arrives.
-// Targets (issue 9): p99 <= 2 ms idle, <= 5 ms flooded.
+// Targets: p99 <= 2 ms idle, <= 5 ms flooded.
 #include <signal.h>
-#include <stdlib.h>
-#include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <mutex>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 
 #include "bus/bus.hpp"
+#include "messages.hpp"
 #include "process.hpp"
+#include "scratch.hpp"
+#include "stop_trial.hpp"
 
 using namespace pbi;
 using Clock = std::chrono::steady_clock;
@@ -36,82 +32,28 @@ namespace {
 
 constexpr const char* kRobot = "bench";
 
-double percentile(std::vector<double> v, double q)
+msg::TaskRequest request(const std::string& id, const std::string& task, int priority, std::vector<msg::PrimitiveCall> prims)
 {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-    return v[std::min(i, v.size() - 1)];
+    return testing::task_request(id, task).robot(kRobot).priority(priority).primitives(prims).source("bench");
 }
-
-msg::TaskRequest request(const std::string& id, const std::string& task, long priority, std::vector<msg::PrimitiveCall> prims)
-{
-    msg::TaskRequest q;
-    q.robot_id(kRobot);
-    q.request_id(id);
-    q.action(msg::TASK_EXECUTE);
-    q.task(task);
-    q.priority(priority);
-    q.primitives(std::move(prims));
-    q.source("bench");
-    return q;
-}
-
-msg::PrimitiveCall turn(double w)
-{
-    msg::PrimitiveCall c;
-    c.primitive("Turn");
-    msg::Parameter a, d;
-    a.name("angular_velocity");
-    a.kind(msg::PARAMETER_SCALAR);
-    a.values({w});
-    d.name("duration");
-    d.kind(msg::PARAMETER_SCALAR);
-    d.values({30});
-    c.parameters({a, d});
-    return c;
-}
-
-struct Watch {
-    std::mutex m;
-    std::condition_variable cv;
-    bool turning = false;  // guarded by m
-    Clock::time_point rest_at{};  // guarded by m: arrival of the newest state at rest
-    uint64_t rest_count = 0;  // guarded by m
-};
 
 int run(int trials, double flood_rate)
 {
-    namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("pbi-bench-arbiter-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    std::ofstream(dir / "b.world") << "room -5 -5 5 5\n";
-    std::ofstream(dir / "robot.yaml") << "world: b.world\nlog_level: warn\ntime_scale: 4\n";
-    std::ofstream(dir / "arbiter.yaml") << "log_level: warn\nheartbeat_period: 0.2\n";
-    const std::string part = testing::unique_partition();
-    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-    testing::Process arbiter({testing::bin_dir() + "/pbi-arbiter", "--config", (dir / "arbiter.yaml").string()}, {part});
-    testing::Process robot({testing::bin_dir() + "/pbi-robot", "--config", (dir / "robot.yaml").string(), "--robot-id", kRobot},
-                           {part});
+    const testing::Scratch scratch("bench-arbiter");
+    scratch.write("b.world", "room -5 -5 5 5\n");
+    testing::Process arbiter(
+        {testing::bin_dir() + "/pbi-arbiter", "--config", scratch.write("arbiter.yaml", "log_level: warn\nheartbeat_period: 0.2\n")},
+        scratch.env());
+    testing::Process robot({testing::bin_dir() + "/pbi-robot", "--config",
+                            scratch.write("robot.yaml", "world: b.world\nlog_level: warn\ntime_scale: 4\n"), "--robot-id", kRobot},
+                           scratch.env());
     int code = 0;
     {
         bus::Participant p(bus::BusConfig::from_env("pbi-bench-arbiter"));
         auto requests = p.publisher(bus::topics::kTaskRequest);
-        Watch w;
-        auto states = p.subscriber(bus::topics::kRobotState, [&](const msg::RobotState& s, const bus::SampleInfo&) {
-            const auto t = Clock::now();
-            if (s.robot_id() != kRobot) return;
-            std::lock_guard lock(w.m);
-            const bool rest = s.velocity().vx() == 0 && s.velocity().omega() == 0;
-            w.turning = std::abs(s.velocity().omega()) > 0.2;
-            if (rest) {
-                w.rest_at = t;
-                ++w.rest_count;
-            }
-            w.cv.notify_all();
-        });
+        bench::RobotMotion motion(p, kRobot);
         auto status = p.subscriber(bus::topics::kTaskStatus);
-        bool ready = requests.wait_for_matched(1, 20s) && states.wait_for_matched(1, 20s);
+        bool ready = requests.wait_for_matched(1, 20s) && motion.wait_for_matched(20s);
         // The arbiter knows the robot once it publishes a status for it.
         for (auto deadline = Clock::now() + 20s; ready;) {
             auto s = status.wait_for_sample(1s);
@@ -133,17 +75,12 @@ int run(int trials, double flood_rate)
                     next = Clock::now();
                     continue;
                 }
-                msg::PrimitiveCall vac;
-                vac.primitive("Vacuum");
-                msg::Parameter st;
-                st.name("state");
-                st.kind(msg::PARAMETER_WORD);
-                st.word("off");
-                vac.parameters({st});
                 // Another publisher: its own source (pbi-arbiter's rate is per source).
-                auto q = request("low-" + std::to_string(n++), "Vacuum", 1, {vac});
-                q.source("bench-flood");
-                requests.write(q);
+                requests.write(testing::task_request("low-" + std::to_string(n++), "Vacuum")
+                                   .robot(kRobot)
+                                   .priority(1)
+                                   .primitives({msg::primitive_call("Vacuum", {msg::word_parameter("state", "off")})})
+                                   .source("bench-flood"));
                 flooded++;
                 next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / flood_rate));
                 std::this_thread::sleep_until(next);
@@ -157,30 +94,24 @@ int run(int trials, double flood_rate)
             std::vector<double> us;
             const int warmup = 5;
             for (int i = 0; i < trials + warmup && code == 0; ++i) {
-                requests.write(request("turn-" + std::to_string(i) + (flood_on ? "f" : "i"), "Turn", 5, {turn(i % 2 ? 1.0 : -1.0)}));
-                std::unique_lock lock(w.m);
-                if (!w.cv.wait_for(lock, 10s, [&] { return w.turning; })) {
-                    std::fprintf(stderr, "pbi-bench-arbiter: the robot did not turn (trial %d)\n", i);
-                    code = 1;
-                    break;
-                }
-                const uint64_t rests = w.rest_count;
-                const auto t0 = Clock::now();
-                requests.write(request("stop-" + std::to_string(i) + (flood_on ? "f" : "i"), "Stop", 10, {}));
-                if (!w.cv.wait_for(lock, 10s, [&] { return w.rest_count > rests; })) {
-                    std::fprintf(stderr, "pbi-bench-arbiter: the robot did not stop (trial %d)\n", i);
+                const std::string tag = std::to_string(i) + (flood_on ? "f" : "i");
+                const bench::StopTrial t = motion.stop_trial(requests, request("turn-" + tag, "Turn", 5, {bench::turn_call(i % 2 ? 1.0 : -1.0)}),
+                                                             request("stop-" + tag, "Stop", 10, {}), 10s);
+                if (t.outcome != bench::StopTrial::kStopped) {
+                    std::fprintf(stderr, "pbi-bench-arbiter: the robot did not %s (trial %d)\n",
+                                 t.outcome == bench::StopTrial::kNoTurn ? "turn" : "stop", i);
                     code = 1;
                     break;
                 }
                 if (i >= warmup) {
-                    us.push_back(std::chrono::duration<double, std::micro>(w.rest_at - t0).count());
+                    us.push_back(t.us);
                 }
             }
             const double secs = std::chrono::duration<double>(Clock::now() - f0).count();
             if (code == 0) {
                 const char* mode = flood_on ? "flood" : "idle";
                 std::printf("BENCH arbiter_stop_%s_p50 %.1f us\nBENCH arbiter_stop_%s_p99 %.1f us\n", mode,
-                            percentile(us, 0.5), mode, percentile(us, 0.99));
+                            bench::percentile(us, 0.5), mode, bench::percentile(us, 0.99));
                 if (flood_on) {
                     std::printf("BENCH arbiter_flood_rate %.0f req/s\n", static_cast<double>(flooded - n0) / secs);
                 }
@@ -194,8 +125,6 @@ int run(int trials, double flood_rate)
     arbiter.wait(10s);
     robot.signal(SIGTERM);
     robot.wait(10s);
-    std::error_code ec;
-    fs::remove_all(dir, ec);
     return code;
 }
 

@@ -42,7 +42,10 @@
 #include <CLI/CLI.hpp>
 
 #include "bus/bus.hpp"
+#include "messages.hpp"
 #include "process.hpp"
+#include "scratch.hpp"
+#include "stop_trial.hpp"
 #include <pbi_idl/parameters.hpp>
 
 using namespace pbi;
@@ -53,14 +56,6 @@ namespace {
 
 constexpr const char* kRobot = "cye";
 
-double percentile(std::vector<double> v, double q)
-{
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-    return v[std::min(i, v.size() - 1)];
-}
-
 double rss_mib(int pid)
 {
     std::ifstream in("/proc/" + std::to_string(pid) + "/status");
@@ -70,25 +65,9 @@ double rss_mib(int pid)
     return -1;
 }
 
-msg::TaskRequest request(const std::string& id, const std::string& task, long priority, std::vector<msg::PrimitiveCall> prims)
+msg::TaskRequest request(const std::string& id, const std::string& task, int priority, std::vector<msg::PrimitiveCall> prims)
 {
-    msg::TaskRequest q;
-    q.robot_id(kRobot);
-    q.request_id(id);
-    q.action(msg::TASK_EXECUTE);
-    q.task(task);
-    q.priority(priority);
-    q.primitives(std::move(prims));
-    q.source("overload-bench");
-    return q;
-}
-
-msg::PrimitiveCall call(const std::string& name, std::vector<msg::Parameter> params)
-{
-    msg::PrimitiveCall c;
-    c.primitive(name);
-    c.parameters(std::move(params));
-    return c;
+    return testing::task_request(id, task).robot(kRobot).priority(priority).primitives(prims).source("overload-bench");
 }
 
 // A service whose stderr (its log) is read on a thread for counter lines.
@@ -154,13 +133,11 @@ int main(int argc, char** argv)
     CLI11_PARSE(app, argc, argv);
     if (quick) seconds = 12;
 
-    namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("pbi-bench-overload-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    std::ofstream(dir / "b.world") << "room -5 -5 5 5\n";
-    std::ofstream(dir / "robot.yaml") << "world: b.world\nlog_level: warn\ntime_scale: 4\nmap:\n  extent: [-5, -5, 5, 5]\n";
-    const std::string part = testing::unique_partition();
-    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+    const testing::Scratch scratch("bench-overload");
+    const std::filesystem::path dir = scratch.dir();
+    scratch.write("b.world", "room -5 -5 5 5\n");
+    scratch.write("robot.yaml", "world: b.world\nlog_level: warn\ntime_scale: 4\nmap:\n  extent: [-5, -5, 5, 5]\n");
+    const std::string part = scratch.env().front();
     const std::string bin = testing::bin_dir();
     int code = 0;
     {
@@ -186,31 +163,14 @@ int main(int argc, char** argv)
         auto requests = p.publisher(bus::topics::kTaskRequest);
         auto flood_requests = p.publisher(bus::topics::kTaskRequest);
         auto gestures = p.publisher(bus::topics::kGesture);
+        bench::RobotMotion motion(p, kRobot);
         std::mutex m;
         std::condition_variable cv;
-        bool turning = false, moving = false;
-        Clock::time_point rest_at{};
-        uint64_t rest_count = 0;
         std::vector<std::string> completed;
         // The kept Goto: seen among the robot's tasks, then gone with the robot at its
         // target (coalesced statuses may never show its COMPLETE as the last decision).
         constexpr double kGoalX = 1.5, kGoalY = 0.5;
         bool goto_seen = false, goto_arrived = false;
-        msg::Pose2 pose;
-        auto states = p.subscriber(bus::topics::kRobotState, [&](const msg::RobotState& s, const bus::SampleInfo&) {
-            const auto t = Clock::now();
-            if (s.robot_id() != kRobot) return;
-            std::lock_guard lock(m);
-            const bool rest = s.velocity().vx() == 0 && s.velocity().omega() == 0;
-            pose = s.pose();
-            turning = std::abs(s.velocity().omega()) > 0.2;
-            moving = !rest;
-            if (rest) {
-                rest_at = t;
-                ++rest_count;
-            }
-            cv.notify_all();
-        });
         auto status = p.subscriber(bus::topics::kTaskStatus, [&](const msg::ArbitrationStatus& s, const bus::SampleInfo&) {
             if (s.robot_id() != kRobot) return;
             std::lock_guard lock(m);
@@ -222,16 +182,14 @@ int main(int argc, char** argv)
             if (listed) {
                 goto_seen = true;
             } else if (goto_seen && !goto_arrived) {
+                const msg::Pose2 pose = motion.pose();
                 goto_arrived = std::hypot(pose.x() - kGoalX, pose.y() - kGoalY) < 0.25;
                 goto_seen = false;
             }
             cv.notify_all();
         });
-        bool ready = requests.wait_for_matched(1, 30s) && gestures.wait_for_matched(1, 30s) && states.wait_for_matched(1, 30s);
-        {
-            std::unique_lock lock(m);
-            ready = ready && cv.wait_for(lock, 30s, [&] { return rest_count > 0; });
-        }
+        bool ready = requests.wait_for_matched(1, 30s) && gestures.wait_for_matched(1, 30s) && motion.wait_for_matched(30s);
+        ready = ready && motion.wait_at_rest(30s);
         std::this_thread::sleep_for(3s);  // the arbiter hears the capabilities; the services settle
         if (!ready) {
             std::fprintf(stderr, "pbi-bench-overload: the services did not appear on the bus\n");
@@ -242,26 +200,20 @@ int main(int argc, char** argv)
         auto stop_trials = [&](const std::string& tag, Clock::time_point until, int at_most) {
             std::vector<double> us;
             for (int i = 0; Clock::now() < until && i < at_most; ++i) {
-                requests.write(request("turn-" + tag + std::to_string(i), "Turn", 5,
-                                       {call("Turn", {msg::scalar_parameter("angular_velocity", i % 2 ? 1.0 : -1.0),
-                                                      msg::scalar_parameter("duration", 30)})}));
-                ++trial_requests;
-                std::unique_lock lock(m);
-                if (!cv.wait_for(lock, 5s, [&] { return turning; })) {
+                const bench::StopTrial t =
+                    motion.stop_trial(requests, request("turn-" + tag + std::to_string(i), "Turn", 5, {bench::turn_call(i % 2 ? 1.0 : -1.0)}),
+                                      request("stop-" + tag + std::to_string(i), "Stop", 10, {}), 5s);
+                trial_requests += t.outcome == bench::StopTrial::kNoTurn ? 1 : 2;
+                if (t.outcome == bench::StopTrial::kNoTurn) {
                     std::fprintf(stderr, "pbi-bench-overload: the robot did not turn (%s trial %d)\n", tag.c_str(), i);
                     continue;
                 }
-                const uint64_t rests = rest_count;
-                const auto t0 = Clock::now();
-                requests.write(request("stop-" + tag + std::to_string(i), "Stop", 10, {}));
-                ++trial_requests;
-                if (!cv.wait_for(lock, 10s, [&] { return rest_count > rests; })) {
+                if (t.outcome == bench::StopTrial::kNoStop) {
                     std::fprintf(stderr, "pbi-bench-overload: the robot did not stop (%s trial %d)\n", tag.c_str(), i);
                     code = 1;
                     break;
                 }
-                us.push_back(std::chrono::duration<double, std::micro>(rest_at - t0).count());
-                lock.unlock();
+                us.push_back(t.us);
                 std::this_thread::sleep_for(300ms);
             }
             return us;
@@ -276,7 +228,7 @@ int main(int argc, char** argv)
             msg::Parameter st = msg::word_parameter("state", "off");
             auto next = Clock::now();
             while (!quit) {
-                auto q = request("flood-" + std::to_string(n_req++), "Vacuum", 1, {call("Vacuum", {st})});
+                auto q = request("flood-" + std::to_string(n_req++), "Vacuum", 1, {msg::primitive_call("Vacuum", {st})});
                 q.source("flooder");
                 flood_requests.write(q);
                 if (request_rate > 0) {
@@ -307,7 +259,7 @@ int main(int argc, char** argv)
         const auto f0 = Clock::now();
         const auto half = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds / 2));
         // Phase 1: one accepted Goto must complete.
-        requests.write(request("keep-goto", "Goto", 5, {call("Goto", {msg::point_parameter("position", kGoalX, kGoalY)})}));
+        requests.write(request("keep-goto", "Goto", 5, {msg::primitive_call("Goto", {msg::point_parameter("position", kGoalX, kGoalY)})}));
         bool kept = false;
         {
             std::unique_lock lock(m);
@@ -329,13 +281,13 @@ int main(int argc, char** argv)
         if (us.empty() || idle_us.empty()) code = 1;
         auto print_stop = [](const char* name, const std::vector<double>& v) {
             std::printf("BENCH %s_p50 %.1f us\nBENCH %s_p99 %.1f us\nBENCH %s_max %.1f us\nBENCH %s_trials %zu count\n", name,
-                        percentile(v, 0.5), name, percentile(v, 0.99), name, percentile(v, 1.0), name, v.size());
+                        bench::percentile(v, 0.5), name, bench::percentile(v, 0.99), name, bench::percentile(v, 1.0), name, v.size());
         };
         print_stop("overload_idle_stop", idle_us);
         print_stop("overload_stop", us);
         const auto ratio = [&](double q) {
-            const double idle = percentile(idle_us, q);
-            return idle > 0 ? percentile(us, q) / idle : 0.0;
+            const double idle = bench::percentile(idle_us, q);
+            return idle > 0 ? bench::percentile(us, q) / idle : 0.0;
         };
         std::printf("BENCH overload_stop_p50_ratio %.2f x\nBENCH overload_stop_p99_ratio %.2f x\n", ratio(0.5), ratio(0.99));
         std::printf("BENCH overload_flood_requests_rate %.0f req/s\nBENCH overload_flood_gestures_rate %.0f ev/s\n",
@@ -373,7 +325,5 @@ int main(int argc, char** argv)
         }
         if (!kept) code = 1;
     }
-    std::error_code ec;
-    fs::remove_all(dir, ec);
     return code;
 }

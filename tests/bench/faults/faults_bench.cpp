@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fault_rig.hpp"
+#include "scratch.hpp"
 
 using namespace pbi;
 
@@ -42,8 +43,7 @@ int main(int argc, char** argv)
     app.add_flag("--udp", udp, "every process on deploy/dds/fastdds-udp.xml (Fast DDS without shared memory)");
     CLI11_PARSE(app, argc, argv);
 
-    const std::string part = testing::unique_partition();
-    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+    const testing::Scratch scratch("bench-faults");  // the partition (pbi up inherits it) and the work folder
     std::mt19937 rng(seed ? seed : static_cast<unsigned>(::getpid()));
     std::vector<std::string> order;
     for (int i = 0; i < (quick ? 1 : trials); ++i) {
@@ -52,8 +52,6 @@ int main(int argc, char** argv)
     if (quick && std::find(services.begin(), services.end(), "pbi-arbiter") != services.end()) order.push_back("pbi-arbiter");
     std::shuffle(order.begin(), order.end(), rng);
 
-    const auto dir = std::filesystem::temp_directory_path() / ("pbi-bench-faults-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
     // pbi up restarts each service at most once per trial of it.
     std::vector<std::string> env;
     if (udp) {
@@ -61,7 +59,7 @@ int main(int argc, char** argv)
         ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);  // this process's participant too
         env.push_back("FASTRTPS_DEFAULT_PROFILES_FILE=" + profile);
     }
-    faults::FaultRig rig(PBI_SOURCE_DIR, dir, static_cast<int>(order.size()) + 1, env);
+    faults::FaultRig rig(PBI_SOURCE_DIR, scratch.dir(), static_cast<int>(order.size()) + 1, env);
     if (const std::string error = rig.start(); !error.empty()) {
         std::fprintf(stderr, "pbi-bench-faults: %s\n%s", error.c_str(), rig.log().c_str());
         return 1;
@@ -108,6 +106,5 @@ int main(int argc, char** argv)
     std::printf("BENCH faults_library_intact %d count\n", intact);
     std::printf("BENCH faults_trials %d count\nBENCH faults_failed %d count\nBENCH faults_unexpected_deaths %zu count\n", run,
                 failed, unexpected.size());
-    std::filesystem::remove_all(dir);
     return failed || !unexpected.empty() ? 1 : 0;
 }

@@ -24,6 +24,8 @@
 #include "process.hpp"
 #include "robot/mobile_executor.hpp"
 #include "robot/planner.hpp"
+#include "scratch.hpp"
+#include "test_util.hpp"
 #include <pbi_idl/parameters.hpp>
 
 using namespace pbi;
@@ -32,27 +34,12 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-msg::PrimitiveCall call(const std::string& name, std::vector<msg::Parameter> params = {})
-{
-    return msg::primitive_call(name, std::move(params));
-}
-msg::Parameter point(const std::string& name, double x, double y) { return msg::point_parameter(name, x, y); }
-msg::Parameter scalar(const std::string& name, double v) { return msg::scalar_parameter(name, v); }
-
-MobileParams params_for(const World& w)
-{
-    MobileParams p;
-    p.map.origin = {w.room.min.x - 1, w.room.min.y - 1};
-    p.map.width = static_cast<int>(std::ceil((w.room.max.x - w.room.min.x + 2) / p.map.resolution));
-    p.map.height = static_cast<int>(std::ceil((w.room.max.y - w.room.min.y + 2) / p.map.resolution));
-    return p;
-}
-
-bool terminal(msg::PrimitiveState s)
-{
-    return s == msg::PRIMITIVE_SUCCEEDED || s == msg::PRIMITIVE_FAILED || s == msg::PRIMITIVE_PREEMPTED ||
-           s == msg::PRIMITIVE_REJECTED;
-}
+// The robot unit tests' helpers (tests/unit/robot/test_util.hpp).
+using test::call;
+using test::params_for;
+using test::point;
+using test::scalar;
+using test::terminal;
 
 // Steps until `id` ends; returns the steps taken.
 long run(Executor& ex, const std::string& id, const msg::PrimitiveCall& c, long max_steps, msg::PrimitiveState* end)
@@ -134,14 +121,11 @@ void bench_goto(int layouts)
 
 int bench_stop(int trials)
 {
-    namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("pbi-bench-robot-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    std::ofstream(dir / "b.world") << "room -5 -5 5 5\n";
-    std::ofstream(dir / "b.yaml") << "world: b.world\nlog_level: warn\ndeadman_timeout: 5\n";
-    const std::string part = testing::unique_partition();
-    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-    testing::Process robot({testing::bin_dir() + "/pbi-robot", "--config", (dir / "b.yaml").string()}, {part});
+    const testing::Scratch scratch("bench-robot");
+    scratch.write("b.world", "room -5 -5 5 5\n");
+    testing::Process robot(
+        {testing::bin_dir() + "/pbi-robot", "--config", scratch.write("b.yaml", "world: b.world\nlog_level: warn\ndeadman_timeout: 5\n")},
+        scratch.env());
     int code = 0;
     {
         bus::Participant p(bus::BusConfig::from_env("pbi-bench-robot"));
@@ -196,8 +180,6 @@ int bench_stop(int trials)
     }
     robot.signal(SIGTERM);
     robot.wait(std::chrono::seconds(10));
-    std::error_code ec;
-    fs::remove_all(dir, ec);
     return code;
 }
 
