@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "app/config.hpp"
-#include "scratch.hpp"
 #include "speech_service/audio_source.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::speech_service {
 namespace {
@@ -78,7 +78,7 @@ protected:
         return "(opened)";
     }
 
-    const ScratchDir dir_{"speech_source"};
+    const pbi::testing::TempDir dir_{"speech-source"};
 };
 
 std::vector<int16_t> ramp(size_t n)
@@ -100,7 +100,7 @@ TEST_F(AudioSourceTest, EachInputNameChoosesItsSource)
     EXPECT_EQ(named("pulse:null.monitor"), "pulse|null.monitor");
     EXPECT_EQ(named("alsa"), "alsa|");
     EXPECT_EQ(named("alsa:plughw:1,0"), "alsa|plughw:1,0");
-    const std::string wav = (dir_ / "take.wav").string();
+    const std::string wav = dir_.file("take.wav");
     write_wav(wav, ramp(10), 16000, 1);
     EXPECT_EQ(named(wav), "|" + wav);  // the file source
     // The table lists every source once, the file source last (it takes what is left).
@@ -124,9 +124,9 @@ TEST_F(AudioSourceTest, AnUnknownInputIsRefusedListingTheKnownNames)
 TEST_F(AudioSourceTest, TheFileSourceDeliversAWavsSamplesIn20msBlocksStampedBySampleCount)
 {
     const std::vector<int16_t> samples = ramp(1500);  // 4 blocks of 320 and one of 220
-    write_wav(dir_ / "take.wav", samples, 16000, 1);
+    write_wav(dir_.path() / "take.wav", samples, 16000, 1);
     SpeechConfig config;
-    config.input = (dir_ / "take.wav").string();
+    config.input = dir_.file("take.wav");
     const auto source = open_audio_source(config, {});
     EXPECT_EQ(source->fd(), -1) << "a file is pulled";
     EXPECT_TRUE(source->ends());
@@ -166,9 +166,9 @@ TEST_F(AudioSourceTest, TheConfigsSourceIdNamesTheStreamAndStereoIsMixedDown)
         stereo.push_back(static_cast<int16_t>(2 * i));
         stereo.push_back(static_cast<int16_t>(-4 * i));
     }
-    write_wav(dir_ / "two.wav", stereo, 16000, 2);
+    write_wav(dir_.path() / "two.wav", stereo, 16000, 2);
     SpeechConfig config;
-    config.input = (dir_ / "two.wav").string();
+    config.input = dir_.file("two.wav");
     config.source_id = "desk-mic";
     const auto source = open_audio_source(config, {});
     Recording got;
@@ -185,9 +185,9 @@ TEST_F(AudioSourceTest, TheConfigsSourceIdNamesTheStreamAndStereoIsMixedDown)
 
 TEST_F(AudioSourceTest, AFileThatIsNoWavIsRefusedWhenOpenedNamingIt)
 {
-    std::ofstream(dir_ / "fake.wav") << "RIFF....WAVEjunk";
+    std::ofstream(dir_.path() / "fake.wav") << "RIFF....WAVEjunk";
     SpeechConfig config;
-    config.input = (dir_ / "fake.wav").string();
+    config.input = dir_.file("fake.wav");
     config.format = "wav";
     try {
         open_audio_source(config, {});
@@ -199,11 +199,11 @@ TEST_F(AudioSourceTest, AFileThatIsNoWavIsRefusedWhenOpenedNamingIt)
 
 TEST_F(AudioSourceTest, TheShutdownFdEndsAFileReadAsStopped)
 {
-    write_wav(dir_ / "long.wav", ramp(16000), 16000, 1);  // 32 kB: more than one read buffer
+    write_wav(dir_.path() / "long.wav", ramp(16000), 16000, 1);  // 32 kB: more than one read buffer
     int stop[2];
     ASSERT_EQ(::pipe(stop), 0);
     SpeechConfig config;
-    config.input = (dir_ / "long.wav").string();
+    config.input = dir_.file("long.wav");
     const auto source = open_audio_source(config, {.stop_fd = stop[0]});
     Recording got;
     ASSERT_EQ(source->pump(got).then, Pumped::Then::kAgain);

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "app/config.hpp"
-#include "scratch.hpp"
 #include "speech_service/config.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::speech_service {
 namespace {
@@ -26,7 +26,7 @@ protected:
         return "(loaded)";
     }
 
-    const ScratchDir dir_{"speech_config"};
+    const pbi::testing::TempDir dir_{"speech-config"};
 };
 
 TEST_F(SpeechConfigTest, ReadsEveryKeyAndFindsTheGrammarBesideTheConfig)
@@ -41,8 +41,8 @@ TEST_F(SpeechConfigTest, ReadsEveryKeyAndFindsTheGrammarBesideTheConfig)
                                         "source_id: desk\nwait_subscribers: 2\nwait_timeout: 5\nreconnect_s: 1.5\n"
                                         "log_level: warn\n");
     const SpeechConfig c = SpeechConfig::load(path);
-    EXPECT_EQ(c.rec.grammar, (dir_ / "speech/commands.gram").string());
-    EXPECT_EQ(c.rec.extra_dictionary, (dir_ / "speech/extra.dict").string());
+    EXPECT_EQ(c.rec.grammar, dir_.file("speech/commands.gram"));
+    EXPECT_EQ(c.rec.extra_dictionary, dir_.file("speech/extra.dict"));
     EXPECT_EQ(c.rec.model, "/m");  // model paths are taken as they are
     EXPECT_DOUBLE_EQ(c.rec.confidence_threshold, 0.6);
     EXPECT_DOUBLE_EQ(c.rec.weight_filler, -2);
@@ -84,7 +84,7 @@ TEST_F(SpeechConfigTest, FlagsOverrideTheirKeys)
 
 TEST_F(SpeechConfigTest, ABadKeyIsNamedWithItsFileAndLine)
 {
-    const std::string path = (dir_ / "speech.yaml").string();
+    const std::string path = dir_.file("speech.yaml");
     EXPECT_EQ(refusal("grammar: /g.gram\nvad:\n  onset_s: 5\n"),
               path + ":3: key 'vad.onset_s': value 5 is out of range [0.01, 1]");
     EXPECT_EQ(refusal("grammar: /g.gram\nconfidence:\n  threshold: 2\n"),
@@ -96,8 +96,8 @@ TEST_F(SpeechConfigTest, ABadKeyIsNamedWithItsFileAndLine)
     EXPECT_EQ(refusal("grammar: /g.gram\ninput: mic\n"),
               path + ":2: key 'input': 'mic': a live microphone is 'pulse[:DEVICE]' (PulseAudio source name) or "
                      "'alsa[:DEVICE]' (ALSA PCM)");
-    EXPECT_EQ(refusal("grammar: /g.gram\ninput: " + (dir_ / "missing.wav").string() + "\n"),
-              "input '" + (dir_ / "missing.wav").string() +
+    EXPECT_EQ(refusal("grammar: /g.gram\ninput: " + dir_.file("missing.wav") + "\n"),
+              "input '" + dir_.file("missing.wav") +
                   "': no such file (or '-', 'topic', 'pulse[:DEVICE]', 'alsa[:DEVICE]')");
     EXPECT_THAT(refusal("grammar: /g.gram\nformat: mp3\n"), HasSubstr("mp3"));
 }
@@ -119,13 +119,13 @@ TEST_F(SpeechConfigTest, NoConfigFileIsRefusedSayingWhatToGive)
     } catch (const app::ConfigError& e) {
         EXPECT_STREQ(e.what(), "pbi-speech needs --config FILE (deploy/speech.yaml names the grammar)");
     }
-    EXPECT_THROW(SpeechConfig::load((dir_ / "absent.yaml").string()), app::ConfigError);
+    EXPECT_THROW(SpeechConfig::load(dir_.file("absent.yaml")), app::ConfigError);
 }
 
 TEST_F(SpeechConfigTest, AGrammarThatIsNotThereIsAConfigErrorNamingIt)
 {
     // The model files are there (any existing path passes that check), the grammar is not.
-    const std::string d = dir_.string();
+    const std::string d = dir_.path().string();
     const std::string path = dir_.write(
         "speech.yaml", "grammar: nowhere.gram\nmodel: " + d + "\ndictionary: " + d + "\nphone_lm: " + d + "\n");
     const SpeechConfig c = SpeechConfig::load(path);
@@ -133,7 +133,7 @@ TEST_F(SpeechConfigTest, AGrammarThatIsNotThereIsAConfigErrorNamingIt)
         load_recognizer(c);
         FAIL() << "a recognizer without its grammar";
     } catch (const app::ConfigError& e) {
-        EXPECT_EQ(std::string(e.what()), (dir_ / "nowhere.gram").string() + ": grammar file does not exist");
+        EXPECT_EQ(std::string(e.what()), dir_.file("nowhere.gram") + ": grammar file does not exist");
     }
 }
 
