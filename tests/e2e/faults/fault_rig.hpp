@@ -1,4 +1,4 @@
-// Fault injection on the services of thesis scenario 1 (issue 15), shared by the short
+// Fault injection on the services of thesis scenario 1, shared by the short
 // e2e test (faults_test.cpp) and the long run (`pbi bench faults`, tests/bench/faults).
 //
 // pbi up runs pbi-robot, pbi-gesture, pbi-speech, pbi-interpret and pbi-arbiter from
@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "bus/bus.hpp"
+#include "messages.hpp"
 #include "process.hpp"
 #include "store/library.hpp"
 #include <pbi_idl/parameters.hpp>
@@ -262,36 +263,23 @@ private:
 
     static msg::PrimitiveCall goto_call(double x, double y)
     {
-        msg::PrimitiveCall c;
-        c.primitive("Goto");
-        c.parameters({msg::point_parameter("position", x, y)});
-        return c;
+        return msg::primitive_call("Goto", {msg::point_parameter("position", x, y)});
     }
 
     void stop_request(const std::string& id)
     {
-        msg::TaskRequest r;
-        r.robot_id(kRobot);
-        r.request_id(id);
-        r.action(msg::TASK_EXECUTE);
-        r.task("Stop");
-        r.priority(10);
-        r.source("fault-rig");
-        requests_->write(r);
+        requests_->write(testing::task_request(id, "Stop").robot(kRobot).priority(10).source("fault-rig"));
     }
 
     void execute(const std::string& id)
     {
-        msg::TaskRequest r;
-        r.robot_id(kRobot);
-        r.request_id(id);
-        r.action(msg::TASK_EXECUTE_PROGRAM);
-        r.task("one");
-        r.program_name("one");
-        r.priority(3);
-        r.postcondition("position");
-        r.source("fault-rig");
-        requests_->write(r);
+        requests_->write(testing::task_request(id, "one")
+                             .robot(kRobot)
+                             .action(msg::TASK_EXECUTE_PROGRAM)
+                             .program("one")
+                             .priority(3)
+                             .postcondition("position")
+                             .source("fault-rig"));
     }
 
     // Requests "one" (ids prefix-1, prefix-2, ...) every 2 s until the robot moves, at

@@ -1,4 +1,4 @@
-// Issue 15, faults (short form; `pbi bench faults` runs >= 10 trials per service): the
+// Faults (short form; `pbi bench faults` runs >= 10 trials per service): the
 // services of scenario 1 under pbi up with restart lines (fault_rig.hpp). One trial per
 // service, two for the arbiter: the program "one" runs, the service is SIGKILLed at a
 // random moment while the robot drives, pbi up restarts it, "one" is executed again and
@@ -14,22 +14,20 @@
 #include <gtest/gtest.h>
 
 #include "fault_rig.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
 
 TEST(Faults, KilledServicesAreRestartedTheRobotStopsAndTheLibraryIsIntact)
 {
-    const std::string part = unique_partition();
-    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-    const auto dir = std::filesystem::temp_directory_path() / ("pbi-faults-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
+    ServiceRig folder("faults");  // the partition (pbi up inherits it) and the work folder
     // UDP only (Fast DDS without shared memory): with the default transports, a pbi-arbiter
     // restarted after a SIGKILL once never published a status for the robot (it did not
     // get the robot's capabilities); `pbi-bench-faults` without --udp runs that setup.
-    const std::string profile = std::string(PBI_SOURCE_DIR) + "/deploy/dds/fastdds-udp.xml";
+    const std::string profile = ServiceRig::deploy("dds/fastdds-udp.xml");
     ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
-    faults::FaultRig rig(PBI_SOURCE_DIR, dir, 20, {"FASTRTPS_DEFAULT_PROFILES_FILE=" + profile});
+    faults::FaultRig rig(PBI_SOURCE_DIR, folder.dir() / "work", 20, {"FASTRTPS_DEFAULT_PROFILES_FILE=" + profile});
     const std::string error = rig.start();
     ASSERT_EQ(error, "") << rig.log();
     std::mt19937 rng(static_cast<unsigned>(::getpid()));
@@ -58,7 +56,6 @@ TEST(Faults, KilledServicesAreRestartedTheRobotStopsAndTheLibraryIsIntact)
     const auto unexpected = rig.unexpected_deaths();
     for (const auto& d : unexpected) ADD_FAILURE() << "a death nobody injected: " << d;
     rig.stop();
-    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

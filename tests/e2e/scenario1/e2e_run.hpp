@@ -1,7 +1,8 @@
-// What the end-to-end tests share (tests/e2e/scenario1, scenario2, tworobots): running a
-// launch file under `pbi up` until the simulated person is done, and recording each
-// simulated robot's ground truth (pbi/sim/truth: the true pose, which the robot's own
-// RobotState only believes, and the pellets its vacuum took up).
+// What the end-to-end tests share (tests/e2e/scenario1, scenario2, tworobots, arm,
+// security): running a launch file under `pbi up` until the simulated person is done, a
+// thesis scenario's launch file, and recording each simulated robot's ground truth
+// (pbi/sim/truth: the true pose, which the robot's own RobotState only believes, and the
+// pellets its vacuum took up). For targets made by pbi_e2e_test (PBI_SOURCE_DIR).
 #pragma once
 
 #include <chrono>
@@ -15,6 +16,7 @@
 
 #include "bus/bus.hpp"
 #include "process.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing::e2e {
 
@@ -28,13 +30,14 @@ struct LaunchRun {
 };
 
 // Runs `pbi up LAUNCH` from the source tree (the launch file's relative configs are
-// deploy/...) in partition `partition` ("PBI_PARTITION=..."), until it exits.
+// deploy/...) with `env` ("K=V") added to its environment, e.g. ServiceRig::env() (the
+// test's own partition), until it exits.
 inline LaunchRun run_launch(const std::filesystem::path& launch, const std::string& source_dir,
-                            const std::string& partition, std::chrono::seconds quiet_limit = std::chrono::seconds(300))
+                            const std::vector<std::string>& env, std::chrono::seconds quiet_limit = std::chrono::seconds(300))
 {
     Process up({"/bin/sh", "-c",
                 "cd " + source_dir + " && exec " + bin_dir() + "/pbi up " + launch.string() + " 2>&1"},
-               {partition});
+               env);
     LaunchRun run;
     while (auto line = up.read_line(quiet_limit)) {
         run.log += *line + "\n";
@@ -43,6 +46,32 @@ inline LaunchRun run_launch(const std::filesystem::path& launch, const std::stri
     }
     run.code = up.wait(std::chrono::seconds(30));
     return run;
+}
+
+// The services of a thesis scenario as deploy/embedded.launch starts them without the GUI:
+// each field the arguments of one line after the program's name. A test changes the lines
+// it needs (another robot, grammar or semantics; another person's script).
+struct Scenario {
+    std::string robot = "--config deploy/robot.yaml";
+    std::string gesture = "--config deploy/gesture.yaml --log-level warn";
+    std::string speech = "--config deploy/speech.yaml --log-level warn";
+    std::string interpret = "--config deploy/interpret.yaml";  // the rig's library is added
+    std::string arbiter = "--config deploy/arbiter.yaml --log-level warn";
+    std::string user = "--config deploy/user.yaml";
+};
+
+// Writes `scenario` to rig.dir()/scenario.launch, pbi-interpret keeping its program
+// library in scenario_library(rig), and runs it under pbi up in the rig's partition until
+// the person is done (run_launch).
+inline std::filesystem::path scenario_library(const ServiceRig& rig) { return rig.dir() / "programs.pb"; }
+inline LaunchRun run_scenario(const ServiceRig& rig, const Scenario& scenario)
+{
+    const std::string launch = rig.write("scenario.launch", "pbi-robot " + scenario.robot + "\npbi-gesture " + scenario.gesture +
+                                                                "\npbi-speech " + scenario.speech + "\npbi-interpret " +
+                                                                scenario.interpret + " --library " +
+                                                                scenario_library(rig).string() + "\npbi-arbiter " +
+                                                                scenario.arbiter + "\npbi-user " + scenario.user + "\n");
+    return run_launch(launch, PBI_SOURCE_DIR, rig.env());
 }
 
 // One ground-truth sample as the test received it.

@@ -7,24 +7,18 @@
 // overrides the running program; the program run again completes), the pellets the
 // simulation counts (they grow during the sweep, each taken where the robot truly was in
 // the area) and where the robot truly ends.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "e2e_run.hpp"
 #include "robot/world.hpp"
+#include "service_rig.hpp"
 #include "store/library.hpp"
 
 namespace pbi::testing {
 namespace {
-
-using namespace std::chrono_literals;
-namespace fs = std::filesystem;
 
 // deploy/scenarios/scenario2.yaml: the corners the hands point at.
 constexpr double kXmin = 2.1, kXmax = 3.7, kYmin = 0.0, kYmax = 0.68;
@@ -45,24 +39,13 @@ int pellets_in(const robot::World& world, double xmin, double ymin, double xmax,
 
 TEST(Scenario2, TeachVacuumAreaCoverageThenExecuteStopAndContinue)
 {
-    const fs::path dir = fs::temp_directory_path() / ("pbi-scenario2-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    const fs::path library = dir / "programs.pb";
-    std::ofstream(dir / "scenario2.launch")
-        << "pbi-robot --config deploy/robot.yaml\n"
-        << "pbi-gesture --config deploy/gesture.yaml --log-level warn\n"
-        << "pbi-speech --config deploy/speech.yaml --log-level warn\n"
-        << "pbi-interpret --config deploy/interpret.yaml --library " << library.string() << "\n"
-        << "pbi-arbiter --config deploy/arbiter.yaml --log-level debug\n"
-        << "pbi-user --config deploy/user.yaml --scenario deploy/scenarios/scenario2.yaml\n";
-    const std::string part = unique_partition();
-    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+    ServiceRig rig("scenario2");
+    const auto library = e2e::scenario_library(rig);
+    e2e::TruthObserver truth(rig.bus());
+    e2e::DecisionObserver arbiter(rig.bus());
 
-    bus::Participant participant(bus::BusConfig::from_env("scenario2-test"));
-    e2e::TruthObserver truth(participant);
-    e2e::DecisionObserver arbiter(participant);
-
-    const e2e::LaunchRun run = e2e::run_launch(dir / "scenario2.launch", PBI_SOURCE_DIR, part);
+    const e2e::LaunchRun run = e2e::run_scenario(rig, {.arbiter = "--config deploy/arbiter.yaml --log-level debug",
+                                                       .user = "--config deploy/user.yaml --scenario deploy/scenarios/scenario2.yaml"});
     ASSERT_EQ(run.code, std::optional<int>(0)) << "pbi up (pbi-user's exit ends it):\n" << run.steps << run.tail();
     ASSERT_TRUE(run.done) << run.steps;
 
@@ -142,7 +125,7 @@ TEST(Scenario2, TeachVacuumAreaCoverageThenExecuteStopAndContinue)
     // Counted on the world file: the stripes sweep the whole area, so every pellet in it
     // (bar a few where the robot turns), and none farther than the nozzle's half width and
     // the turns reach (0.3 m) outside it.
-    const auto world = robot::load_world(std::string(PBI_SOURCE_DIR) + "/deploy/worlds/lab.world");
+    const auto world = robot::load_world(ServiceRig::deploy("worlds/lab.world"));
     ASSERT_TRUE(world);
     const int inside = pellets_in(*world, xmin, ymin, xmax, ymax, 0.0);
     const int reach = pellets_in(*world, xmin, ymin, xmax, ymax, 0.3);
@@ -168,7 +151,6 @@ TEST(Scenario2, TeachVacuumAreaCoverageThenExecuteStopAndContinue)
                 "steps), %u left; robot truly at %.3f %.3f, believes %.3f %.3f\n",
                 xmin, ymin, xmax, ymax, inside, reach, end.pellets_collected(), increments, end.pellets_left(), x, y,
                 believed->pose().x(), believed->pose().y());
-    fs::remove_all(dir);
 }
 
 }  // namespace

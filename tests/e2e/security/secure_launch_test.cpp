@@ -35,6 +35,7 @@
 
 #include "bus/bus.hpp"
 #include "e2e_run.hpp"
+#include "messages.hpp"
 #include "process.hpp"
 #include "scenario1_checks.hpp"
 
@@ -198,29 +199,19 @@ std::string pub_json(const T& sample)
     return j.dump();
 }
 
+msg::PrimitiveCall goto_target() { return msg::primitive_call("Goto", {msg::point_parameter("position", kTargetX, kTargetY)}); }
+
 msg::TaskRequest goto_request(const std::string& id)
 {
-    msg::TaskRequest r;
-    r.robot_id(kRobot);
-    r.request_id(id);
-    r.action(msg::TASK_EXECUTE);
-    r.task("Goto");
-    r.priority(5);  // a Goto clicked in the GUI (deploy/display.yaml priority.medium)
-    r.primitives({msg::primitive_call("Goto", {msg::point_parameter("position", kTargetX, kTargetY)})});
-    r.postcondition("position");
-    r.source("secure-launch-test");
-    return r;
+    return task_request(id, "Goto")
+        .robot(kRobot)
+        .priority(5)  // a Goto clicked in the GUI (deploy/display.yaml priority.medium)
+        .primitives({goto_target()})
+        .postcondition("position")
+        .source("secure-launch-test");
 }
 
-msg::PrimitiveCommand goto_command(const std::string& id)
-{
-    msg::PrimitiveCommand c;
-    c.robot_id(kRobot);
-    c.command_id(id);
-    c.request_id(id);
-    c.call(msg::primitive_call("Goto", {msg::point_parameter("position", kTargetX, kTargetY)}));
-    return c;
-}
+msg::PrimitiveCommand goto_command(const std::string& id) { return primitive_command(id, goto_target(), kRobot, id); }
 
 // `pbi topic pub TOPIC JSON ARGS...` with `env`: its exit code and everything it printed
 // (stderr too: whether it found a subscriber).

@@ -4,21 +4,18 @@
 // yellow and a GoHome for green and nothing else; on the simulations' ground truth, each
 // robot moved only while its own command ran (yellow's motion is over before green's
 // begins), yellow truly ends at the pointed place and green at home.
-#include <unistd.h>
-
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "e2e_run.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
-
-namespace fs = std::filesystem;
 
 constexpr double kTargetX = 1.5, kTargetY = -1.0;  // deploy/scenarios/tworobots.yaml
 constexpr double kGreenX = 1.0, kGreenY = 1.2;     // deploy/robot-green.yaml's start
@@ -34,25 +31,20 @@ std::set<std::string> tasks_run(const std::vector<msg::ArbitrationStatus>& decis
 
 TEST(TwoRobots, YellowGoesThereGreenGoesHomeEachLeavesTheOtherStill)
 {
-    const fs::path dir = fs::temp_directory_path() / ("pbi-tworobots-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    ServiceRig rig("tworobots");
     // deploy/tworobots.launch with the test's own program library.
-    std::ifstream in(std::string(PBI_SOURCE_DIR) + "/deploy/tworobots.launch");
+    std::ifstream in(ServiceRig::deploy("tworobots.launch"));
     ASSERT_TRUE(in) << "deploy/tworobots.launch";
-    std::ofstream out(dir / "tworobots.launch");
+    std::ostringstream out;
     for (std::string line; std::getline(in, line);) {
-        if (line.rfind("pbi-interpret ", 0) == 0) line += " --library " + (dir / "programs.pb").string();
+        if (line.rfind("pbi-interpret ", 0) == 0) line += " --library " + (rig.dir() / "programs.pb").string();
         out << line << "\n";
     }
-    out.close();
-    const std::string part = unique_partition();
-    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
+    const std::string launch = rig.write("tworobots.launch", out.str());
+    e2e::TruthObserver truth(rig.bus());
+    e2e::DecisionObserver arbiter(rig.bus());
 
-    bus::Participant participant(bus::BusConfig::from_env("tworobots-test"));
-    e2e::TruthObserver truth(participant);
-    e2e::DecisionObserver arbiter(participant);
-
-    const e2e::LaunchRun run = e2e::run_launch(dir / "tworobots.launch", PBI_SOURCE_DIR, part);
+    const e2e::LaunchRun run = e2e::run_launch(launch, PBI_SOURCE_DIR, rig.env());
     ASSERT_EQ(run.code, std::optional<int>(0)) << "pbi up (pbi-user's exit ends it):\n" << run.steps << run.tail();
     ASSERT_TRUE(run.done) << run.steps;
 
@@ -92,7 +84,6 @@ TEST(TwoRobots, YellowGoesThereGreenGoesHomeEachLeavesTheOtherStill)
         std::printf("tworobots: %s truly at %.3f %.3f, believes %.3f %.3f\n", robot, t->pose().x(), t->pose().y(),
                     believed->pose().x(), believed->pose().y());
     }
-    fs::remove_all(dir);
 }
 
 }  // namespace
