@@ -1,9 +1,10 @@
 // What a benchmark needs around the services it starts: a folder of its own,
 // /tmp/pbi-<name>-<pid> (made empty, removed at the end), and a DDS partition of its own,
 // set in this process (PBI_PARTITION) and given to its children through env(). A test
-// uses ServiceRig instead, which adds the test's participant and its checks.
+// uses ServiceRig (and TempDir, named after the test) instead; both need gtest, which a
+// benchmark does not link.
 //
-//   testing::Scratch scratch("bench-robot");
+//   const testing::Scratch scratch("bench-robot");
 //   testing::Process robot({testing::bin_dir() + "/pbi-robot", "--config", scratch.write("b.yaml", "log_level: warn\n")},
 //                          scratch.env());
 #pragma once
@@ -13,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -24,36 +26,41 @@ namespace pbi::testing {
 class Scratch {
 public:
     explicit Scratch(const std::string& name)
-        : dir_(std::filesystem::temp_directory_path() / ("pbi-" + name + "-" + std::to_string(::getpid())))
+        : dir_(made(std::filesystem::temp_directory_path() / ("pbi-" + name + "-" + std::to_string(::getpid())))),
+          env_{unique_partition()}
     {
-        std::filesystem::remove_all(dir_);
-        std::filesystem::create_directories(dir_);
-        const std::string partition = unique_partition();
-        env_ = {partition};
-        ::setenv("PBI_PARTITION", partition.substr(partition.find('=') + 1).c_str(), 1);
+        ::setenv("PBI_PARTITION", env_[0].substr(env_[0].find('=') + 1).c_str(), 1);
     }
-    ~Scratch()
-    {
-        std::error_code ec;
-        std::filesystem::remove_all(dir_, ec);
-    }
-    Scratch(const Scratch&) = delete;
-    Scratch& operator=(const Scratch&) = delete;
 
-    const std::filesystem::path& dir() const { return dir_; }
+    const std::filesystem::path& dir() const { return *dir_; }
     // Writes `text` to dir()/name; returns its path.
     std::string write(const std::string& name, const std::string& text) const
     {
-        const auto p = dir_ / name;
-        std::ofstream(p) << text;
-        return p.string();
+        std::ofstream(*dir_ / name) << text;
+        return (*dir_ / name).string();
     }
     // {"PBI_PARTITION=..."}
     const std::vector<std::string>& env() const { return env_; }
 
 private:
-    std::filesystem::path dir_;
-    std::vector<std::string> env_;
+    // The folder is removed with its owner (and the Scratch cannot be copied).
+    struct RemoveAll {
+        void operator()(const std::filesystem::path* p) const
+        {
+            std::error_code ec;
+            std::filesystem::remove_all(*p, ec);
+            delete p;
+        }
+    };
+    static std::unique_ptr<const std::filesystem::path, RemoveAll> made(const std::filesystem::path& p)
+    {
+        std::filesystem::remove_all(p);
+        std::filesystem::create_directories(p);
+        return std::unique_ptr<const std::filesystem::path, RemoveAll>(new std::filesystem::path(p));
+    }
+
+    const std::unique_ptr<const std::filesystem::path, RemoveAll> dir_;
+    const std::vector<std::string> env_;
 };
 
 }  // namespace pbi::testing
