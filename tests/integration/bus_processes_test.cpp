@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "process.hpp"
+#include "service_command.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::testing {
 namespace {
@@ -15,16 +17,11 @@ using namespace std::chrono_literals;
 
 class BusProcesses : public ::testing::Test {
 protected:
-    std::vector<std::string> peer(std::vector<std::string> args)
+    static std::vector<std::string> peer(const std::vector<std::string>& args)
     {
-        args.insert(args.begin(), bin_dir() + "/pbi-test-bus-peer");
-        return args;
+        return service_command("pbi-test-bus-peer", args);
     }
-    std::vector<std::string> pbi(std::vector<std::string> args)
-    {
-        args.insert(args.begin(), bin_dir() + "/pbi");
-        return args;
-    }
+    static std::vector<std::string> pbi(const std::vector<std::string>& args) { return service_command("pbi", args); }
     const std::vector<std::string> env_{unique_partition()};
 };
 
@@ -159,8 +156,9 @@ TEST_F(BusProcesses, TopicPubRefusesBadInputWithExitTwo)
         {{"topic", "pub", "pbi/robot/state", R"({"pose":)"}, "pbi topic pub: pbi/robot/state: fields are not JSON"},
         {{"topic", "echo", "pbi/nope"}, "pbi topic: unknown topic 'pbi/nope'"},
     };
+    const TempDir tmp("bus-processes");
     for (const auto& c : cases) {
-        const std::string log = ::testing::TempDir() + "/pbi_stderr.txt";
+        const std::string log = tmp.file("stderr.txt");
         std::vector<std::string> argv = {"/bin/sh", "-c", "\"$0\" \"$@\" 2>" + log, bin_dir() + "/pbi"};
         argv.insert(argv.end(), c.args.begin(), c.args.end());
         Process p(argv, env_);

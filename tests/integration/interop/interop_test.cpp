@@ -7,6 +7,7 @@
 #include <bus/topics.hpp>
 
 #include "process.hpp"
+#include "service_command.hpp"
 
 namespace pbi::testing {
 namespace {
@@ -16,8 +17,8 @@ using namespace std::chrono_literals;
 void exchange(const std::string& sender, const std::string& receiver)
 {
     const std::vector<std::string> env{unique_partition()};
-    Process rx({bin_dir() + "/pbi-test-interop-peer-" + receiver, "receive"}, env);
-    Process tx({bin_dir() + "/pbi-test-interop-peer-" + sender, "send"}, env);
+    Process rx(service_command("pbi-test-interop-peer-" + receiver, {"receive"}), env);
+    Process tx(service_command("pbi-test-interop-peer-" + sender, {"send"}), env);
     ASSERT_EQ(rx.read_line(60s).value_or("timeout"), "ready");
     ASSERT_EQ(tx.read_line(60s).value_or("timeout"), "matched");
     tx.write("go\n");

@@ -9,26 +9,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bus/bus.hpp"
+#include "cdr_bytes.hpp"
 #include "process.hpp"
 #include "record/recorder.hpp"
 #include "record/schema.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::testing {
 namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
-
-template <class T>
-std::vector<std::byte> bytes_of(uint32_t seed)
-{
-    const T s = msg::make_example<T>(seed);
-    const auto& ops = bus::type_ops<T>();
-    std::vector<std::byte> b(bus::encoded_size(ops, &s));
-    b.resize(bus::encode(ops, &s, reinterpret_cast<char*>(b.data()), b.size()));
-    return b;
-}
 
 std::string hex(const std::vector<std::byte>& b)
 {
@@ -58,8 +49,8 @@ nlohmann::json write_recording(const fs::path& path, record::Compression c)
     std::map<std::size_t, uint32_t> seq;
     for (uint32_t i = 0; i < 150; ++i) {
         const std::size_t t = i % 3 == 0 ? req : i % 3 == 1 ? map : glove;
-        auto data = t == req ? bytes_of<msg::TaskRequest>(i) : t == map ? bytes_of<msg::GridMap>(i)
-                                                                        : bytes_of<msg::GloveSample>(i);
+        auto data = t == req ? example_bytes<msg::TaskRequest>(i) : t == map ? example_bytes<msg::GridMap>(i)
+                                                                        : example_bytes<msg::GloveSample>(i);
         const uint64_t log = 1'700'000'000'000'000'000ULL + 16'666'667ULL * i;
         expected.push_back({{"topic", t == req ? "pbi/task/request" : t == map ? "pbi/robot/map" : "pbi/glove"},
                             {"schema", t == req   ? "pbi::msg::TaskRequest"
@@ -104,8 +95,8 @@ class McapCore : public ::testing::TestWithParam<record::Compression> {};
 
 TEST_P(McapCore, ReadsEveryMessageOfOurFiles)
 {
-    const auto dir = fs::temp_directory_path() / ("pbi-record-js-" + std::to_string(getpid()));
-    fs::create_directories(dir);
+    const TempDir tmp("record-js");
+    const fs::path& dir = tmp.path();
     const auto file = dir / ("rec_" + std::string(record::to_string(GetParam())) + ".mcap");
     const auto exp = dir / ("rec_" + std::string(record::to_string(GetParam())) + ".json");
     std::ofstream(exp) << write_recording(file, GetParam()).dump();
@@ -122,10 +113,9 @@ INSTANTIATE_TEST_SUITE_P(Compressions, McapCore,
 
 TEST(McapCoreCheck, FailsOnACorruptChunk)
 {
-    const auto dir = fs::temp_directory_path() / ("pbi-record-js-bad-" + std::to_string(getpid()));
-    fs::create_directories(dir);
-    const auto file = dir / "bad.mcap";
-    const auto exp = dir / "bad.json";
+    const TempDir tmp("record-js");
+    const auto file = tmp.path() / "bad.mcap";
+    const auto exp = tmp.path() / "bad.json";
     std::ofstream(exp) << write_recording(file, record::Compression::kNone).dump();
     record::Status st;
     auto r = record::Reader::open(file.string(), st);

@@ -1,21 +1,22 @@
-// Issue 12: `pbi record` of a publisher process, `pbi replay` of that file into a second
-// `pbi record`, each in its own process over DDS; the recorded bytes are checked against
-// the CDR bytes of the samples the publisher made (msg::make_example, encoded here), and
-// the replayed bytes against the recorded ones. SIGINT leaves an indexed file, SIGKILL a
-// file readable up to its last chunk; `pbi record info` on a file that is not MCAP.
+// `pbi record` of a publisher process, `pbi replay` of that file into a second `pbi
+// record`, each in its own process over DDS; the recorded bytes are checked against the CDR
+// bytes of the samples the publisher made (msg::make_example, encoded here), and the
+// replayed bytes against the recorded ones. SIGINT leaves an indexed file, SIGKILL a file
+// readable up to its last chunk; `pbi record info` on a file that is not MCAP.
 #include <signal.h>
 
 #include <algorithm>
-
 #include <filesystem>
 #include <fstream>
 #include <map>
 
 #include <gtest/gtest.h>
 
-#include "bus/bus.hpp"
+#include "cdr_bytes.hpp"
 #include "process.hpp"
 #include "record/mcap.hpp"
+#include "service_command.hpp"
+#include "temp_dir.hpp"
 
 namespace pbi::testing {
 namespace {
@@ -24,24 +25,6 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 constexpr long kCount = 40;
-
-fs::path temp_dir(const std::string& name)
-{
-    auto d = fs::temp_directory_path() / ("pbi-record-it-" + name + "-" + std::to_string(getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
-
-template <class T>
-std::vector<std::byte> bytes_of(uint32_t seed)
-{
-    const T s = msg::make_example<T>(seed);
-    const auto& ops = bus::type_ops<T>();
-    std::vector<std::byte> b(bus::encoded_size(ops, &s));
-    b.resize(bus::encode(ops, &s, reinterpret_cast<char*>(b.data()), b.size()));
-    return b;
-}
 
 // topic -> messages' bytes in log-time order.
 std::map<std::string, std::vector<std::vector<std::byte>>> read_topics(const fs::path& path, bool expect_intact)
@@ -69,26 +52,28 @@ std::map<std::string, std::vector<std::vector<std::byte>>> read_topics(const fs:
 
 class RecordProcesses : public ::testing::Test {
 protected:
-    std::vector<std::string> env_{unique_partition()};
     std::vector<std::string> record_args(const fs::path& out, std::vector<std::string> more = {})
     {
-        std::vector<std::string> a = {bin_dir() + "/pbi", "record", "-o", out.string(), "-t", "pbi/task/request",
+        std::vector<std::string> a = {"record", "-o", out.string(), "-t", "pbi/task/request",
                                       "-t", "pbi/primitive/status", "-t", "pbi/robot/map"};
         a.insert(a.end(), more.begin(), more.end());
-        return a;
+        return service_command("pbi", a);
     }
     void publish()
     {
-        Process pub({bin_dir() + "/pbi-test-record-pub", std::to_string(kCount)}, env_);
+        Process pub(service_command("pbi-test-record-pub", {std::to_string(kCount)}), env_);
         ASSERT_TRUE(pub.wait_for_line("published", 60s));
         ASSERT_EQ(pub.wait(20s), 0);
     }
+
+    const std::vector<std::string> env_{unique_partition()};
+    const TempDir tmp_{"record-it"};
+    const fs::path& dir_ = tmp_.path();
 };
 
 TEST_F(RecordProcesses, RecordThenReplayIsByteExact)
 {
-    const auto dir = temp_dir("exact");
-    const auto a = dir / "a.mcap", b = dir / "b.mcap";
+    const auto a = dir_ / "a.mcap", b = dir_ / "b.mcap";
     {
         Process rec(record_args(a), env_);
         ASSERT_TRUE(rec.wait_for_line("recording 3 topics", 20s));
@@ -100,20 +85,20 @@ TEST_F(RecordProcesses, RecordThenReplayIsByteExact)
     ASSERT_EQ(got["pbi/task/request"].size(), static_cast<std::size_t>(kCount));
     ASSERT_EQ(got["pbi/primitive/status"].size(), static_cast<std::size_t>(kCount));
     for (uint32_t i = 0; i < kCount; ++i) {
-        ASSERT_EQ(got["pbi/task/request"][i], bytes_of<msg::TaskRequest>(i)) << "request " << i;
-        ASSERT_EQ(got["pbi/primitive/status"][i], bytes_of<msg::PrimitiveStatus>(i)) << "status " << i;
+        ASSERT_EQ(got["pbi/task/request"][i], example_bytes<msg::TaskRequest>(i)) << "request " << i;
+        ASSERT_EQ(got["pbi/primitive/status"][i], example_bytes<msg::PrimitiveStatus>(i)) << "status " << i;
     }
     // A state topic keeps the newest per key: the last sample always arrives (each sample
     // is its own instance here, and a reader may take several instances in key order, so
     // not necessarily last).
     const auto& maps = got["pbi/robot/map"];
     ASSERT_FALSE(maps.empty());
-    EXPECT_NE(std::find(maps.begin(), maps.end(), bytes_of<msg::GridMap>(kCount - 1)), maps.end());
+    EXPECT_NE(std::find(maps.begin(), maps.end(), example_bytes<msg::GridMap>(kCount - 1)), maps.end());
 
     {
         Process rec(record_args(b), env_);
         ASSERT_TRUE(rec.wait_for_line("recording 3 topics", 20s));
-        Process rep({bin_dir() + "/pbi", "replay", a.string(), "--fast", "--wait", "20"}, env_);
+        Process rep(service_command("pbi", {"replay", a.string(), "--fast", "--wait", "20"}), env_);
         ASSERT_EQ(rep.wait(60s), 0);
         rec.signal(SIGINT);
         ASSERT_EQ(rec.wait(20s), 0);
@@ -123,7 +108,7 @@ TEST_F(RecordProcesses, RecordThenReplayIsByteExact)
     EXPECT_EQ(again["pbi/primitive/status"], got["pbi/primitive/status"]);
     const auto& replayed = again["pbi/robot/map"];
     ASSERT_FALSE(replayed.empty());
-    EXPECT_NE(std::find(replayed.begin(), replayed.end(), bytes_of<msg::GridMap>(kCount - 1)), replayed.end());
+    EXPECT_NE(std::find(replayed.begin(), replayed.end(), example_bytes<msg::GridMap>(kCount - 1)), replayed.end());
     for (const auto& m : replayed) {
         EXPECT_NE(std::find(maps.begin(), maps.end(), m), maps.end()) << "a replayed map that was not recorded";
     }
@@ -131,8 +116,7 @@ TEST_F(RecordProcesses, RecordThenReplayIsByteExact)
 
 TEST_F(RecordProcesses, KilledRecorderLeavesEveryWrittenChunk)
 {
-    const auto dir = temp_dir("kill");
-    const auto a = dir / "a.mcap";
+    const auto a = dir_ / "a.mcap";
     Process rec(record_args(a, {"--chunk-size", "256", "--compression", "lz4", "--progress"}), env_);
     ASSERT_TRUE(rec.wait_for_line("recording 3 topics", 20s));
     publish();
@@ -145,10 +129,10 @@ TEST_F(RecordProcesses, KilledRecorderLeavesEveryWrittenChunk)
     const auto& req = got.count("pbi/task/request") ? got.at("pbi/task/request") : std::vector<std::vector<std::byte>>{};
     ASSERT_FALSE(got.empty());
     for (uint32_t i = 0; i < req.size(); ++i) {
-        ASSERT_EQ(req[i], bytes_of<msg::TaskRequest>(i)) << "a prefix of what was published";
+        ASSERT_EQ(req[i], example_bytes<msg::TaskRequest>(i)) << "a prefix of what was published";
     }
     // `pbi record info` says the file is not indexed and exits 1.
-    Process info({"/bin/sh", "-c", "\"$0\" record info \"$1\" 2>&1", bin_dir() + "/pbi", a.string()}, env_);
+    Process info(logged_command("pbi", {"record", "info", a.string()}), env_);
     bool not_indexed = false, named = false;
     while (auto l = info.read_line(10s)) {
         not_indexed = not_indexed || l->find("indexed:   no") != std::string::npos;
@@ -161,16 +145,15 @@ TEST_F(RecordProcesses, KilledRecorderLeavesEveryWrittenChunk)
 
 TEST_F(RecordProcesses, InfoOnAFileThatIsNotMcap)
 {
-    const auto dir = temp_dir("notmcap");
-    const auto bad = dir / "notes.txt";
+    const auto bad = dir_ / "notes.txt";
     std::ofstream(bad) << "not a recording\n";
-    Process info({"/bin/sh", "-c", "\"$0\" record info \"$1\" 2>&1", bin_dir() + "/pbi", bad.string()}, env_);
+    Process info(logged_command("pbi", {"record", "info", bad.string()}), env_);
     const auto l = info.read_line(10s);
     ASSERT_TRUE(l);
     EXPECT_EQ(*l, "pbi record info: " + bad.string() +
                       ": offset 0: not an MCAP file (no MCAP magic); is it a recording?");
     EXPECT_EQ(info.wait(10s), 2);
-    Process rep({"/bin/sh", "-c", "\"$0\" record -t pbi/nope 2>&1", bin_dir() + "/pbi"}, env_);
+    Process rep(logged_command("pbi", {"record", "-t", "pbi/nope"}), env_);
     const auto r = rep.read_line(10s);
     ASSERT_TRUE(r);
     EXPECT_NE(r->find("--topic 'pbi/nope' is not a PBI topic"), std::string::npos) << *r;
