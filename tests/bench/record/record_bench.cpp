@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bus/type_support.hpp"
+#include "cdr_bytes.hpp"
 #include "record/recorder.hpp"
 #include "record/replayer.hpp"
 #include "record/schema.hpp"
@@ -21,15 +22,6 @@ namespace {
 
 using namespace pbi;
 using Clock = std::chrono::steady_clock;
-
-template <class T>
-std::vector<std::byte> encode(const T& s)
-{
-    const auto& ops = bus::type_ops<T>();
-    std::vector<std::byte> b(bus::encoded_size(ops, &s));
-    b.resize(bus::encode(ops, &s, reinterpret_cast<char*>(b.data()), b.size()));
-    return b;
-}
 
 struct DecodingSink final : public record::ReplaySink {
     explicit DecodingSink(const bus::TypeOps& o) : ops(o), sample(o.create()) {}
@@ -117,7 +109,7 @@ int main(int argc, char** argv)
         for (auto& a : g.joint_angles()) {
             a = angle(rng);
         }
-        gloves.push_back(encode(g));
+        gloves.push_back(testing::cdr_bytes(g));
     }
     std::vector<std::vector<std::byte>> maps;
     std::uniform_real_distribution<float> p(0.0F, 1.0F);
@@ -132,7 +124,7 @@ int main(int argc, char** argv)
             occ[k] = p(rng);  // partly explored: compressible, not trivially
         }
         m.occupancy(occ);
-        maps.push_back(encode(m));
+        maps.push_back(testing::cdr_bytes(m));
     }
     run("glove", bus::type_ops<msg::GloveSample>(), gloves, quick ? 100'000 : 2'000'000, dir);
     run("map", bus::type_ops<msg::GridMap>(), maps, quick ? 200 : 3'000, dir);
