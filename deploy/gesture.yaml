@@ -5,7 +5,7 @@ models: deploy/models/gesture.hmm
 beam: 300
 penalty: -10
 decision_margin: 5     # decide once the hypotheses within 5 log units agree (gesture/decoder.hpp)
-max_delay: 120         # only with decision_margin <= 0 (common/hmm's recogniser)
+max_delay: 120         # only with decision_margin <= 0 (common/hmm's recognizer)
 pair_window: 0.5
 max_gap: 0.25
 idle_timeout: 1.0

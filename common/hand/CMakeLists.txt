@@ -4,7 +4,7 @@
 # common/glove) needs this library and must know nothing of gesture recognition.
 # The vocabulary stays here because the simulator performs its words; the part of it that
 # needed common/hmm only for a type (ModelShape, make_models, check_models, and the
-# training dictionary that goes with them) builds and checks recogniser models, so it is
+# training dictionary that goes with them) builds and checks recognizer models, so it is
 # common/gesture's (gesture/models.hpp).
 pbi_library(hand
   SOURCES

@@ -11,7 +11,7 @@ pbi_library(hmm
     src/emission.cpp
     src/chain.cpp
     src/train.cpp
-    src/recogniser.cpp
+    src/recognizer.cpp
     src/mllr.cpp
     src/score.cpp
     src/io.cpp

@@ -13,7 +13,7 @@
 #include "hmm/io.hpp"
 #include "hmm/isolated.hpp"
 #include "hmm/mllr.hpp"
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 #include "hmm/score.hpp"
 #include "hmm/synth.hpp"
 #include "hmm/train.hpp"
@@ -173,7 +173,7 @@ void adapt(const AdaptArgs& a) {
   o.adapt_variances = !a.no_variances;
   MllrAdapter ad(base, o);
   const Network net = need(v, Network::word_loop(base));
-  RecogniserOptions ro;
+  RecognizerOptions ro;
   ro.word_insertion_penalty = a.penalty;
   for (int pass = 0; pass < a.passes; ++pass) {
     ad.restart();
@@ -211,7 +211,7 @@ void recognise_verb(const RecogniseArgs& a) {
   const Network net = need(v, Network::word_loop(ms));
   const FeatureOptions front_end = ms.front_end().empty() ? FeatureOptions{}
                                                           : need(v, parse_features(ms.front_end()));
-  RecogniserOptions ro;
+  RecognizerOptions ro;
   ro.word_insertion_penalty = a.penalty;
   ro.beam = a.beam;
   std::ostringstream out;

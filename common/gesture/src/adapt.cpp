@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 
 namespace pbi::gesture {
 

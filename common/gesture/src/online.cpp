@@ -1,7 +1,7 @@
 #include "gesture/online.hpp"
 
 #include "gesture/features.hpp"
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 
 namespace pbi::gesture {
 
@@ -19,7 +19,7 @@ std::shared_ptr<const hmm::ModelSet> OnlineAdaptation::add(hand::Side side, cons
     buf.clear();
     auto net = hmm::Network::word_loop(*current_);
     if (!net) return nullptr;
-    hmm::RecogniserOptions ro;
+    hmm::RecognizerOptions ro;
     ro.word_insertion_penalty = options_.penalty;
     auto words = hmm::recognise(*current_, *net, chunk.frames, ro);
     if (!words || words->empty()) return nullptr;

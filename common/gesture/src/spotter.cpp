@@ -87,11 +87,11 @@ base::Expected<std::unique_ptr<HandSpotter>> HandSpotter::create(const hmm::Mode
     } else {
         auto net = hmm::Network::word_loop(models);
         if (!net) return net.error();
-        hmm::RecogniserOptions ro;
+        hmm::RecognizerOptions ro;
         ro.beam = options.beam;
         ro.word_insertion_penalty = options.word_insertion_penalty;
         ro.max_delay = options.max_delay;
-        auto rec = hmm::Recogniser::create(models, *net, ro);
+        auto rec = hmm::Recognizer::create(models, *net, ro);
         if (!rec) return rec.error();
         h->rec_.emplace(std::move(*rec));
     }

@@ -158,7 +158,7 @@ Status MllrAdapter::add(const Sentence& s) {
 
 Expected<std::vector<RecognisedWord>> MllrAdapter::add_unsupervised(const Eigen::MatrixXd& frames,
                                                                    const Network& network,
-                                                                   const RecogniserOptions& options) {
+                                                                   const RecognizerOptions& options) {
   auto words = recognise(current_, network, frames, options);
   if (!words) return words.error();
   Sentence s{"unsupervised", frames, {}};

@@ -106,7 +106,7 @@ int UserService::run(app::ShutdownSignal& stop)
             const std::int64_t d = t - wall_ns();
             return stop.wait_for(std::chrono::nanoseconds(std::max<std::int64_t>(d, 0))) == 0;
         });
-    // Nobody hears a person before the recognisers listen: wait for a reader of each stream.
+    // Nobody hears a person before the recognizers listen: wait for a reader of each stream.
     const auto listen = std::chrono::duration_cast<bus::Timeout>(std::chrono::duration<double>(config_.listen_timeout));
     if (config_.listen_timeout > 0 && (!glove.wait_for_matched(1, listen) || !audio.wait_for_matched(1, listen))) {
         std::cerr << "pbi-user: nobody listens on pbi/glove and pbi/audio within " << config_.listen_timeout

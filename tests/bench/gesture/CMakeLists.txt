@@ -1,4 +1,4 @@
-# pbi-bench-gesture: the gesture recogniser's figures on simulated users never used in training.
+# pbi-bench-gesture: the gesture recognizer's figures on simulated users never used in training.
 pbi_executable(pbi-bench-gesture SOURCES bench_gesture.cpp DEPS pbi::gesture CLI11::CLI11)
 if(PBI_BUILD_TESTS)
   # The quick run (300 training sentences, ~20 s) against the target: word accuracy after

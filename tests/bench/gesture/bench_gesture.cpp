@@ -151,8 +151,8 @@ int main(int argc, char** argv)
     app.add_option("--test-sentences", test_sentences, "Test sentences per user (default 100, quick 15)");
     app.add_option("--penalty", so.word_insertion_penalty, "Word insertion penalty");
     app.add_option("--beam", so.beam, "Beam");
-    app.add_option("--max-delay", so.max_delay, "Frames (hmm::Recogniser)");
-    app.add_option("--margin", so.decision_margin, "Decision margin, log units (<= 0: hmm::Recogniser decides)");
+    app.add_option("--max-delay", so.max_delay, "Frames (hmm::Recognizer)");
+    app.add_option("--margin", so.decision_margin, "Decision margin, log units (<= 0: hmm::Recognizer decides)");
     AdaptPlan aplan;
     app.add_option("--mllr-classes", aplan.mllr.max_classes, "MLLR regression classes");
     app.add_option("--mllr-occupancy", aplan.mllr.min_occupancy, "MLLR min occupancy");

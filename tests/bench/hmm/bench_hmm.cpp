@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "ghmm_bridge.hpp"
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 #include "hmm/synth.hpp"
 #include "hmm/train.hpp"
 
@@ -147,9 +147,9 @@ int main(int argc, char** argv) {
     }
   }
   auto net = Network::word_loop(truth);
-  RecogniserOptions ro;
+  RecognizerOptions ro;
   ro.word_insertion_penalty = -20;
-  auto rec = Recogniser::create(truth, *net, ro);
+  auto rec = Recognizer::create(truth, *net, ro);
   if (!rec) return 1;
   std::vector<std::string> got;
   t0 = now();

@@ -638,7 +638,7 @@ std::vector<Record> run_tasks(const RecognizerConfig& rc, const std::vector<Task
 
 int main(int argc, char** argv)
 {
-    CLI::App cli{"pbi-bench-speech: accuracy, rejection, real-time factor and delay of pbi-speech's recogniser"};
+    CLI::App cli{"pbi-bench-speech: accuracy, rejection, real-time factor and delay of pbi-speech's recognizer"};
     bool quick = false, verbose = false;
     int jobs = 1;
     std::string grammar = std::string(PBI_SOURCE_DIR) + "/deploy/speech/commands.gram";

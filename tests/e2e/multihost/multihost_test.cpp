@@ -1,7 +1,7 @@
 // Thesis scenario 1 across several hosts: network namespaces joined by veth links to a
 // bridge (hosts.sh), one `pbi up` per host with its own launch file, DDS over UDP only
 // (deploy/dds/). h1 runs the robot and the arbiter (and the test's observer, and the
-// discovery server), h2 the interpretation and the recognisers, h3 the simulated person.
+// discovery server), h2 the interpretation and the recognizers, h3 the simulated person.
 // Once with multicast discovery, once with a Fast DDS discovery server (skipped on
 // Cyclone DDS, which has none). The checks are scenario1_test's (tests/e2e/scenario1/scenario1_checks.hpp).
 #include <fcntl.h>

@@ -4,7 +4,7 @@
 #include <random>
 
 #include "gesture/decoder.hpp"
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 #include "hmm/synth.hpp"
 
 namespace pbi::gesture {
@@ -28,7 +28,7 @@ std::vector<std::string> names(const std::vector<hmm::RecognisedWord>& w)
 // With a margin no hypothesis gap can meet, a word is decided early only when every token
 // agrees on it (common/hmm's rule), so what is decided early and what finish() gives add up
 // to the best path, and that is common/hmm's (an independent implementation of the search).
-TEST(SpottingDecoder, BestPathEqualsHmmRecogniser)
+TEST(SpottingDecoder, BestPathEqualsHmmRecognizer)
 {
     std::mt19937_64 rng(17);
     const hmm::ModelSet ms = models(rng, 0.8);
@@ -40,7 +40,7 @@ TEST(SpottingDecoder, BestPathEqualsHmmRecogniser)
             std::vector<std::string> labels;
             for (int k = 0; k < 5; ++k) labels.push_back(ms.words()[static_cast<size_t>(pick(rng))].name);
             const hmm::Sample s = hmm::sample(ms, labels, rng);
-            hmm::RecogniserOptions ro;
+            hmm::RecognizerOptions ro;
             ro.beam = 0;
             ro.word_insertion_penalty = penalty;
             auto want = hmm::recognise(ms, *net, s.sentence.frames, ro);

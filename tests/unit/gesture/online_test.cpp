@@ -3,7 +3,7 @@
 #include "gesture/online.hpp"
 #include "gesture/training.hpp"
 #include "hmm/io.hpp"
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 
 namespace pbi::gesture {
 namespace {

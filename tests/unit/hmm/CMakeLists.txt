@@ -11,7 +11,7 @@ pbi_test(hmm_test
     chain_test.cpp
     train_test.cpp
     ghmm_test.cpp
-    recogniser_test.cpp
+    recognizer_test.cpp
     score_test.cpp
     io_test.cpp
     mllr_test.cpp

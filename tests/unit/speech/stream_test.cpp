@@ -174,7 +174,7 @@ TEST_F(StreamTest, SessionGivesThreeCommandsWithWordTimesInsideTheTrueSpans)
     const std::vector<std::string> parses = {"program", "goto_deictic", "complete"};
     const auto ns = [&](size_t sample) { return base + static_cast<int64_t>(sample) * 1'000'000'000 / kSampleRate; };
     // The true spans are where each word's audio is loud; a word that starts with a stop
-    // (g, k, p, t) begins with its silent closure, which the recogniser rightly counts as
+    // (g, k, p, t) begins with its silent closure, which the recognizer rightly counts as
     // part of the word. So: the recognised word's middle lies inside its true span, most
     // of it overlaps the span, and its edges are within a closure (120 ms) of the span's.
     const int64_t tolerance = 120'000'000;

@@ -1,7 +1,7 @@
 // A streaming token-passing decoder for the spotting network (Figure 9: any word, looped)
 // that decides a gesture as soon as every likely hypothesis agrees it happened and ended.
 //
-// Why not hmm::Recogniser: it decides a word when every surviving token descends from the
+// Why not hmm::Recognizer: it decides a word when every surviving token descends from the
 // same word link, i.e. when even the exact last frame of the word is agreed by every token
 // within the (wide) pruning beam; or it forces a decision max_delay frames after the word's
 // end and drops the disagreeing tokens, garbage words included, which deletes gestures whose
@@ -28,7 +28,7 @@
 #include "hmm/chain.hpp"
 #include "hmm/emission.hpp"
 #include "hmm/model.hpp"
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 
 namespace pbi::gesture {
 

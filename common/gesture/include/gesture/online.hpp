@@ -1,4 +1,4 @@
-// Unsupervised adaptation while running (thesis 4.2.3): the recogniser's own transcript of
+// Unsupervised adaptation while running (thesis 4.2.3): the recognizer's own transcript of
 // what the user just did is the label sequence for adapting to them.
 //
 // Each hand's calibrated angles are collected in chunks (30 s by default). A full chunk is

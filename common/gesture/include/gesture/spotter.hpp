@@ -1,8 +1,8 @@
 // Gesture spotting (thesis 4.2.4, Figure 9) and parameter extraction (4.2.5).
 //
 // Per hand, glove samples become 44-dimensional features (features.hpp) that run through a
-// token-passing recogniser over the spotting network: any gesture or garbage, looped. When
-// the recogniser decides a word that is not garbage, its parameters are extracted from the
+// token-passing recognizer over the spotting network: any gesture or garbage, looped. When
+// the recognizer decides a word that is not garbage, its parameters are extracted from the
 // samples it spans:
 //   every gesture   "class"     WORD    Point, Grasp, Waive, Turn or Open
 //   pointing        "target"    POINT   where the index finger's ray meets the floor (the
@@ -38,7 +38,7 @@
 #include "hand/kinematics.hpp"
 #include "hand/sample.hpp"
 #include "hand/vocabulary.hpp"
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 
 namespace pbi::gesture {
 
@@ -71,12 +71,12 @@ struct SpotterOptions {
     double beam = 300.0;                  // log units (narrower beams prune the right path during preparations)
     double word_insertion_penalty = -10;  // log, on entering any word
     int max_delay = 120;                  // frames: a word is decided at the latest this long after its end
-                                          // (hmm::Recogniser only)
+                                          // (hmm::Recognizer only)
     // > 0: decide with SpottingDecoder (decoder.hpp) once the hypotheses within this many log
-    // units of the best agree; <= 0: with hmm::Recogniser's rule (every token agrees).
+    // units of the best agree; <= 0: with hmm::Recognizer's rule (every token agrees).
     double decision_margin = 5.0;
     double pair_window = 0.5;             // s: how long a hand's pointing or fist waits for the other's
-    double max_gap = 0.25;                // s: a longer gap between samples' stamps restarts the hand's recogniser
+    double max_gap = 0.25;                // s: a longer gap between samples' stamps restarts the hand's recognizer
     double idle_timeout = 1.0;            // s: a hand silent this long (idle()) is finished
     double point_tail = 0.5;              // last fraction of a pointing gesture used for the target
     double max_range = 12.0;              // m: pointing targets further away are not reported
@@ -93,7 +93,7 @@ public:
                                                                const SpotterOptions& options = {});
     // A validated sample (SampleValidator) of this hand. Returns the gestures it decided.
     std::vector<SpottedGesture> push(const hand::HandSample& sample);
-    // Everything not decided yet (end of input); the recogniser starts afresh.
+    // Everything not decided yet (end of input); the recognizer starts afresh.
     std::vector<SpottedGesture> finish();
     // Uses other models from the next frame on: the current hypothesis is finished (its
     // gestures returned in `decided`), the feature stream goes on undisturbed.
@@ -103,7 +103,7 @@ public:
     std::int64_t last_stamp() const { return last_stamp_; }
     bool open() const { return frames_ > rec_origin_; }
     // Nothing would be lost by set_models() now: the best hypothesis is in garbage with no
-    // undecided gesture (always false with hmm::Recogniser, which cannot tell).
+    // undecided gesture (always false with hmm::Recognizer, which cannot tell).
     bool in_garbage() const { return dec_ && dec_->in_garbage(30); }
     // Every decided word including garbage, for scoring: symbol and frames.
     const std::vector<hmm::RecognisedWord>& last_words() const { return last_words_; }
@@ -118,13 +118,13 @@ private:
     const hmm::ModelSet* models_;
     const hand::Side side_;
     const SpotterOptions options_;
-    std::optional<hmm::Recogniser> rec_;   // one of the two
+    std::optional<hmm::Recognizer> rec_;   // one of the two
     std::optional<SpottingDecoder> dec_;
     FeatureStream stream_;
     std::deque<hand::HandSample> history_;  // samples frames_-history_.size() .. frames_-1
     long frames_ = 0;       // samples pushed
-    long rec_origin_ = 0;   // sample index of the recogniser's frame 0
-    long fed_ = 0;          // feature frames given to the recogniser since rec_origin_
+    long rec_origin_ = 0;   // sample index of the recognizer's frame 0
+    long fed_ = 0;          // feature frames given to the recognizer since rec_origin_
     std::int64_t last_stamp_ = 0;
     std::vector<hmm::RecognisedWord> last_words_;
 };

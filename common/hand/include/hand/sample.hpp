@@ -21,7 +21,7 @@ struct HandSample {
     Eigen::Isometry3d wrist = Eigen::Isometry3d::Identity();  // palm frame in the world
 };
 
-// Drops samples that must not reach a recogniser or a robot: a NaN or infinite value, an
+// Drops samples that must not reach a recognizer or a robot: a NaN or infinite value, an
 // angle outside joint_range(), a non-unit wrist orientation, or a stale time stamp (older
 // than max_age before `now`, more than max_future after it, or not after the previous
 // sample of the same hand). Counts what it dropped, per reason. Not thread-safe.

@@ -93,7 +93,7 @@ public:
     void perform(const GestureRequest& request);
     // Random non-gesture motion for `seconds`, one GBG word.
     void garbage(double seconds);
-    // The hand relaxes and rests for `seconds` (GBG for the recogniser).
+    // The hand relaxes and rests for `seconds` (GBG for the recognizer).
     void rest(double seconds);
     // Keeps the current posture for `seconds` (a pause, part of the previous word).
     void hold(double seconds);

@@ -1,5 +1,5 @@
 // The gesture vocabulary of thesis Table 2, in the one place that the simulated users, the
-// trainer and the recogniser all read.
+// trainer and the recognizer all read.
 //
 // A gesture is a word made of units ("phonemes"): WVF = wvf1 wvf2 sp. What a unit is as a
 // hidden Markov model (its states, the tee short pause sp, the garbage unit's mixtures, the

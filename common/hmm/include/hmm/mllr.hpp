@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "hmm/model.hpp"
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 #include "hmm/status.hpp"
 #include "hmm/train.hpp"
 
@@ -62,7 +62,7 @@ class MllrAdapter {
   // them with the recognised labels. Returns what was recognised.
   Expected<std::vector<RecognisedWord>> add_unsupervised(const Eigen::MatrixXd& frames,
                                                         const Network& network,
-                                                        const RecogniserOptions& options = {});
+                                                        const RecognizerOptions& options = {});
   // Transform from all statistics so far (identity for classes without enough data).
   MllrTransform estimate() const;
   // Incremental: current models := apply(base, estimate()). Statistics are kept.

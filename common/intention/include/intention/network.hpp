@@ -1,4 +1,4 @@
-// lambda_net and its recogniser (thesis 6.1.1 Figure 15, 6.2 Figure 16).
+// lambda_net and its recognizer (thesis 6.1.1 Figure 15, 6.2 Figure 16).
 //
 // The network joins the program models at one shared garbage state s00 (state 0). From
 // s00 there are P + 1 arcs, its self-loop and one into each program's start state, all

@@ -15,9 +15,9 @@ struct GestureConfig {
     double beam = 300;            // gesture::SpotterOptions, log units
     double penalty = -10;         // word insertion penalty, log
     int max_delay = 120;          // frames (decision_margin <= 0 only)
-    double decision_margin = 5;   // log units; <= 0: common/hmm's recogniser decides (slower, see gesture/decoder.hpp)
+    double decision_margin = 5;   // log units; <= 0: common/hmm's recognizer decides (slower, see gesture/decoder.hpp)
     double pair_window = 0.5;     // s: how long one hand's pointing or fist waits for the other's
-    double max_gap = 0.25;        // s: a longer gap between a hand's sample stamps restarts its recogniser
+    double max_gap = 0.25;        // s: a longer gap between a hand's sample stamps restarts its recognizer
     double idle_timeout = 1.0;    // s: a hand that sent nothing this long is finished (its last gesture reported)
     double max_age = 0.5;         // s: samples older than this on arrival are dropped
     bool adapt_online = false;    // unsupervised adaptation while running (gesture/online.hpp)

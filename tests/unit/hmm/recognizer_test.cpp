@@ -5,7 +5,7 @@
 #include <limits>
 #include <random>
 
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 #include "hmm/synth.hpp"
 #include "test_util.hpp"
 
@@ -27,7 +27,7 @@ double viterbi_of(const ModelSet& ms, const std::vector<int>& words, const Eigen
   return viterbi(c, ll).log_likelihood;
 }
 
-TEST(Recogniser, EqualsExhaustiveSearchOverWordSequences) {
+TEST(Recognizer, EqualsExhaustiveSearchOverWordSequences) {
   std::mt19937_64 rng(41);
   ModelSet ms(2);
   ms.add_unit("a", Topology{.num_states = 1, .self_loop = 0.5});
@@ -61,7 +61,7 @@ TEST(Recogniser, EqualsExhaustiveSearchOverWordSequences) {
         }
       };
       rec();
-      RecogniserOptions o;
+      RecognizerOptions o;
       o.beam = 0;
       o.word_insertion_penalty = penalty;
       auto words = recognise(ms, *net, f, o);
@@ -95,7 +95,7 @@ struct Streamed {
   std::vector<int> decided_at;
 };
 
-Streamed stream(Recogniser& r, const Eigen::MatrixXd& f) {
+Streamed stream(Recognizer& r, const Eigen::MatrixXd& f) {
   Streamed s;
   for (Eigen::Index t = 0; t < f.cols(); ++t) {
     auto w = r.push(f.col(t));
@@ -112,7 +112,7 @@ Streamed stream(Recogniser& r, const Eigen::MatrixXd& f) {
   return s;
 }
 
-TEST(Recogniser, StreamingDecidesWithBoundedDelayAndMatchesTheTruth) {
+TEST(Recognizer, StreamingDecidesWithBoundedDelayAndMatchesTheTruth) {
   std::mt19937_64 rng(43);
   const ModelSet ms = word_set(3, 3.0, rng);
   std::vector<std::string> labels;
@@ -122,10 +122,10 @@ TEST(Recogniser, StreamingDecidesWithBoundedDelayAndMatchesTheTruth) {
   auto net = Network::word_loop(ms);
   ASSERT_TRUE(net.ok());
   for (int delay : {1000, 8}) {
-    RecogniserOptions o;
+    RecognizerOptions o;
     o.max_delay = delay;
     o.word_insertion_penalty = -5;
-    auto rec = Recogniser::create(ms, *net, o);
+    auto rec = Recognizer::create(ms, *net, o);
     ASSERT_TRUE(rec.ok());
     const Streamed s = stream(*rec, truth.sentence.frames);
     std::vector<std::string> got;
@@ -154,7 +154,7 @@ TEST(Recogniser, StreamingDecidesWithBoundedDelayAndMatchesTheTruth) {
   }
 }
 
-TEST(Recogniser, OptionalWordsAndInsertionPenalty) {
+TEST(Recognizer, OptionalWordsAndInsertionPenalty) {
   std::mt19937_64 rng(47);
   const ModelSet ms = word_set(2, 4.0, rng);
   auto net = Network::sequence(ms, {"u0", "u1", "u2"}, {false, true, false});
@@ -173,27 +173,27 @@ TEST(Recogniser, OptionalWordsAndInsertionPenalty) {
   EXPECT_EQ(names(*b), (std::vector<std::string>{"u0", "u2"}));
   // A prohibitive insertion penalty in a loop yields the fewest words that fit.
   auto loop = Network::word_loop(ms);
-  RecogniserOptions o;
+  RecognizerOptions o;
   o.word_insertion_penalty = -1e6;
   auto c = recognise(ms, *loop, with.sentence.frames, o);
   ASSERT_TRUE(c.ok());
   EXPECT_EQ(c->size(), 1u);
 }
 
-TEST(Recogniser, RefusesBadFramesAndNetworks) {
+TEST(Recognizer, RefusesBadFramesAndNetworks) {
   std::mt19937_64 rng(53);
   ModelSet ms = word_set(2, 2.0, rng);
   auto net = Network::word_loop(ms);
-  auto rec = Recogniser::create(ms, *net);
+  auto rec = Recognizer::create(ms, *net);
   ASSERT_TRUE(rec.ok());
   Eigen::VectorXd f(2);
   f << 0.5, std::numeric_limits<double>::infinity();
   auto r = rec->push(f);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message(), "recogniser: frame 1 channel 2 is inf; frame ignored");
+  EXPECT_EQ(r.error().message(), "recognizer: frame 1 channel 2 is inf; frame ignored");
   auto r2 = rec->push(Eigen::VectorXd::Zero(3));
   ASSERT_FALSE(r2.ok());
-  EXPECT_EQ(r2.error().message(), "recogniser: frame 1 has 3 values, the models 2");
+  EXPECT_EQ(r2.error().message(), "recognizer: frame 1 has 3 values, the models 2");
   EXPECT_TRUE(rec->push(Eigen::VectorXd::Zero(2)).ok());
   EXPECT_EQ(rec->frames(), 1);
 
@@ -201,7 +201,7 @@ TEST(Recogniser, RefusesBadFramesAndNetworks) {
   ASSERT_TRUE(ms.add_word("SIL", {"sp"}).ok());
   auto bad = Network::word_loop(ms);
   ASSERT_TRUE(bad.ok());
-  auto rb = Recogniser::create(ms, *bad);
+  auto rb = Recognizer::create(ms, *bad);
   ASSERT_FALSE(rb.ok());
   EXPECT_EQ(rb.error().message(),
             "network: word 'SIL' can be passed without a frame (all its units are tees); give it an emitting unit");

@@ -11,7 +11,7 @@
 // when every surviving token descends from it (no later frame can change it), or, at the
 // latest, max_delay frames after it ended (then tokens that disagree are dropped).
 // finish() returns the rest of the best hypothesis. Borrowed: the ModelSet must outlive the
-// Recogniser and not change while it runs. Not thread-safe.
+// Recognizer and not change while it runs. Not thread-safe.
 #pragma once
 
 #include <Eigen/Core>
@@ -59,7 +59,7 @@ class Network {
   int start_ = -1, end_ = -1;
 };
 
-struct RecogniserOptions {
+struct RecognizerOptions {
   double beam = 300.0;                 // log units below the best token; <= 0: no pruning
   double word_insertion_penalty = 0.0; // log, added on entering a word (negative: fewer words)
   int max_delay = 120;                 // frames after its end by which a word is decided (>= 1)
@@ -73,11 +73,11 @@ struct RecognisedWord {
   double score = 0;   // log likelihood of the word's frames (penalty not included)
 };
 
-class Recogniser {
+class Recognizer {
  public:
   // Validates the network; errors name the offending word or node.
-  static Expected<Recogniser> create(const ModelSet& models, const Network& network,
-                                     const RecogniserOptions& options = {});
+  static Expected<Recognizer> create(const ModelSet& models, const Network& network,
+                                     const RecognizerOptions& options = {});
 
   // One frame of models.dim() values. Returns the words decided by this frame, or an error
   // for a frame of the wrong size or with a non-finite value (the frame is then ignored).
@@ -90,7 +90,7 @@ class Recogniser {
   int active_tokens() const { return active_; }
 
  private:
-  Recogniser(const ModelSet& models, const Network& network, const RecogniserOptions& options);
+  Recognizer(const ModelSet& models, const Network& network, const RecognizerOptions& options);
 
   struct Link {
     int word, start, end;
@@ -112,7 +112,7 @@ class Recogniser {
 
   const ModelSet* models_;
   Network net_;
-  RecogniserOptions opt_;
+  RecognizerOptions opt_;
   EmissionTable table_;
   std::vector<Chain> chains_;    // per instance
   std::vector<Inst> insts_;
@@ -146,6 +146,6 @@ Expected<Alignment> force_align(const ModelSet& models, const std::vector<std::s
 // Whole-utterance recognition: push every frame, then finish().
 Expected<std::vector<RecognisedWord>> recognise(const ModelSet& models, const Network& network,
                                                 const Eigen::MatrixXd& frames,
-                                                const RecogniserOptions& options = {});
+                                                const RecognizerOptions& options = {});
 
 }  // namespace pbi::hmm

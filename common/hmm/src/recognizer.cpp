@@ -1,4 +1,4 @@
-#include "hmm/recogniser.hpp"
+#include "hmm/recognizer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -120,15 +120,15 @@ Status Network::validate(const ModelSet& models) const {
   return Status::Ok();
 }
 
-Expected<Recogniser> Recogniser::create(const ModelSet& models, const Network& network,
-                                        const RecogniserOptions& options) {
+Expected<Recognizer> Recognizer::create(const ModelSet& models, const Network& network,
+                                        const RecognizerOptions& options) {
   if (Status st = models.validate(); !st) return st.error();
   if (Status st = network.validate(models); !st) return st.error();
-  if (options.max_delay < 1) return Error("recogniser: max_delay " + std::to_string(options.max_delay) + " must be >= 1");
-  return Recogniser(models, network, options);
+  if (options.max_delay < 1) return Error("recognizer: max_delay " + std::to_string(options.max_delay) + " must be >= 1");
+  return Recognizer(models, network, options);
 }
 
-Recogniser::Recogniser(const ModelSet& models, const Network& network, const RecogniserOptions& options)
+Recognizer::Recognizer(const ModelSet& models, const Network& network, const RecognizerOptions& options)
     : models_(&models), net_(network), opt_(options), table_(models) {
   const int nn = static_cast<int>(net_.nodes().size());
   inst_of_node_.assign(nn, -1);
@@ -179,7 +179,7 @@ Recogniser::Recogniser(const ModelSet& models, const Network& network, const Rec
   reset();
 }
 
-void Recogniser::reset() {
+void Recognizer::reset() {
   std::fill(score_.begin(), score_.end(), kLogZero);
   links_.clear();
   decided_depth_ = 0;
@@ -193,7 +193,7 @@ namespace {
 inline bool alive(double s) { return s > -1.0e299; }
 }  // namespace
 
-void Recogniser::start_tokens() {
+void Recognizer::start_tokens() {
   std::fill(node_score_.begin(), node_score_.end(), kLogZero);
   std::fill(node_hist_.begin(), node_hist_.end(), -1);
   node_score_[net_.start()] = 0.0;
@@ -236,7 +236,7 @@ void Recogniser::start_tokens() {
   for (double s : score_) active_ += alive(s);
 }
 
-int Recogniser::new_link(int inst, int word_start, int hist, double score) {
+int Recognizer::new_link(int inst, int word_start, int hist, double score) {
   Link l;
   l.word = insts_[inst].word;
   l.start = word_start;
@@ -249,15 +249,15 @@ int Recogniser::new_link(int inst, int word_start, int hist, double score) {
   return static_cast<int>(links_.size()) - 1;
 }
 
-Expected<std::vector<RecognisedWord>> Recogniser::push(const Eigen::Ref<const Eigen::VectorXd>& x) {
+Expected<std::vector<RecognisedWord>> Recognizer::push(const Eigen::Ref<const Eigen::VectorXd>& x) {
   if (x.size() != models_->dim()) {
-    return Error("recogniser: frame " + std::to_string(t_ + 1) + " has " + std::to_string(x.size()) +
+    return Error("recognizer: frame " + std::to_string(t_ + 1) + " has " + std::to_string(x.size()) +
                  " values, the models " + std::to_string(models_->dim()));
   }
   for (Eigen::Index d = 0; d < x.size(); ++d) {
     if (!std::isfinite(x(d))) {
       std::ostringstream os;
-      os << "recogniser: frame " << t_ + 1 << " channel " << d + 1 << " is " << x(d) << "; frame ignored";
+      os << "recognizer: frame " << t_ + 1 << " channel " << d + 1 << " is " << x(d) << "; frame ignored";
       return Error(os.str());
     }
   }
@@ -359,7 +359,7 @@ Expected<std::vector<RecognisedWord>> Recogniser::push(const Eigen::Ref<const Ei
   return out;
 }
 
-void Recogniser::emit_chain(int link, std::vector<RecognisedWord>& out) {
+void Recognizer::emit_chain(int link, std::vector<RecognisedWord>& out) {
   std::vector<int> chain;
   for (int l = link; l >= 0 && links_[l].depth > decided_depth_; l = links_[l].prev) chain.push_back(l);
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
@@ -370,7 +370,7 @@ void Recogniser::emit_chain(int link, std::vector<RecognisedWord>& out) {
   if (!chain.empty()) decided_depth_ = links_[link].depth;
 }
 
-void Recogniser::decide(std::vector<RecognisedWord>& out) {
+void Recognizer::decide(std::vector<RecognisedWord>& out) {
   const int total = static_cast<int>(score_.size());
   // Common ancestor of every surviving token's history.
   std::vector<int> h;
@@ -430,7 +430,7 @@ void Recogniser::decide(std::vector<RecognisedWord>& out) {
   }
 }
 
-void Recogniser::compact() {
+void Recognizer::compact() {
   std::vector<int> remap(links_.size(), -1);
   auto mark = [&](int l) {
     for (; l >= 0 && remap[l] < 0; l = links_[l].prev) remap[l] = 0;
@@ -449,7 +449,7 @@ void Recogniser::compact() {
   links_.swap(kept);
 }
 
-std::vector<RecognisedWord> Recogniser::finish() {
+std::vector<RecognisedWord> Recognizer::finish() {
   std::vector<RecognisedWord> out;
   if (t_ > 0 && alive(end_score_)) {
     emit_chain(end_hist_, out);
@@ -497,8 +497,8 @@ Expected<Alignment> force_align(const ModelSet& models, const std::vector<std::s
 
 Expected<std::vector<RecognisedWord>> recognise(const ModelSet& models, const Network& network,
                                                 const Eigen::MatrixXd& frames,
-                                                const RecogniserOptions& options) {
-  auto rec = Recogniser::create(models, network, options);
+                                                const RecognizerOptions& options) {
+  auto rec = Recognizer::create(models, network, options);
   if (!rec) return rec.error();
   std::vector<RecognisedWord> out;
   for (Eigen::Index t = 0; t < frames.cols(); ++t) {
