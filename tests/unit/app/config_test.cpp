@@ -1,32 +1,21 @@
-#include <fstream>
+#include <functional>
 
 #include <gtest/gtest.h>
 
 #include "app/config.hpp"
+#include "temp_dir.hpp"
+#include "thrown.hpp"
 
 namespace pbi::app {
 namespace {
 
-std::string write_file(const std::string& name, const std::string& text)
-{
-    const std::string path = ::testing::TempDir() + "/" + name;
-    std::ofstream(path) << text;
-    return path;
-}
-
-std::string error_of(const std::function<void()>& f)
-{
-    try {
-        f();
-    } catch (const ConfigError& e) {
-        return e.what();
-    }
-    return "no error";
-}
+// The message of the ConfigError that `f` throws.
+std::string error_of(const std::function<void()>& f) { return pbi::testing::thrown<ConfigError>(f); }
 
 TEST(ConfigFile, ReadsTypedValuesAndNestedKeysKeepingDefaults)
 {
-    ConfigFile f(write_file("a.yaml", "robot_id: yellow\nmax_speed: 0.5\nplanner:\n  resolution: 0.05\n"
+    const pbi::testing::TempDir dir("app-config");
+    ConfigFile f(dir.write("a.yaml", "robot_id: yellow\nmax_speed: 0.5\nplanner:\n  resolution: 0.05\n"
                                       "corners: [1, 2.5]\nvacuum: true\n"));
     std::string id = "x";
     double speed = 0, resolution = 0, absent = 7;
@@ -49,7 +38,8 @@ TEST(ConfigFile, ReadsTypedValuesAndNestedKeysKeepingDefaults)
 
 TEST(ConfigFile, ErrorsNameFileLineKeyAndValue)
 {
-    const std::string path = write_file("b.yaml", "robot_id: yellow\nmax_speed: fast\nrate: 900\nspeeed: 1\n");
+    const pbi::testing::TempDir dir("app-config");
+    const std::string path = dir.write("b.yaml", "robot_id: yellow\nmax_speed: fast\nrate: 900\nspeeed: 1\n");
     ConfigFile f(path);
     double speed = 0;
     int rate = 0;
@@ -68,21 +58,23 @@ TEST(ConfigFile, ErrorsNameFileLineKeyAndValue)
 // reject_unknown throw yaml-cpp's conversion error, which no service catches.
 TEST(ConfigFile, AKeyThatIsNotANameIsRefusedWithItsLine)
 {
-    const std::string path = write_file("c.yaml", "rate: 5\ntrail:\n  spacing: 1\n  ? [a, b]\n  : 2\n");
+    const pbi::testing::TempDir dir("app-config");
+    const std::string path = dir.write("c.yaml", "rate: 5\ntrail:\n  spacing: 1\n  ? [a, b]\n  : 2\n");
     ConfigFile f(path);
     int rate = 0;
     f.read("rate", rate);
     EXPECT_EQ(error_of([&] { f.reject_unknown(); }), path + ":4: a key must be a name, got a list under 'trail'");
-    const std::string top = write_file("d.yaml", "? {x: 1}\n: 2\n");
+    const std::string top = dir.write("d.yaml", "? {x: 1}\n: 2\n");
     EXPECT_EQ(error_of([&] { ConfigFile(top).reject_unknown(); }), top + ":1: a key must be a name, got a map");
 }
 
 TEST(ConfigFile, UnreadableOrMalformedFilesAreRefused)
 {
+    const pbi::testing::TempDir dir("app-config");
     EXPECT_EQ(error_of([] { ConfigFile("/nonexistent/x.yaml"); }), "/nonexistent/x.yaml: cannot read the config file");
-    const std::string bad = write_file("c.yaml", "a: 1\nb: [1, 2\n");
+    const std::string bad = dir.write("c.yaml", "a: 1\nb: [1, 2\n");
     EXPECT_EQ(error_of([&] { ConfigFile{bad}; }).rfind(bad + ":", 0), 0u);
-    const std::string list = write_file("d.yaml", "- 1\n- 2\n");
+    const std::string list = dir.write("d.yaml", "- 1\n- 2\n");
     EXPECT_EQ(error_of([&] { ConfigFile{list}; }), list + ":1: expected a map of settings, got a list");
 }
 

@@ -3,17 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "arbiter_service/stop_order.hpp"
+#include "messages.hpp"
 
 namespace pbi::arbiter_service {
 namespace {
 
 msg::TaskRequest request(const std::string& robot, msg::TaskAction action, const std::string& task = "Goto")
 {
-    msg::TaskRequest r;
-    r.robot_id(robot);
-    r.action(action);
-    r.task(task);
-    return r;
+    return pbi::testing::task_request("r", task).robot(robot).action(action);
 }
 
 msg::TaskRequest go(const std::string& robot) { return request(robot, msg::TASK_EXECUTE); }

@@ -1,8 +1,6 @@
 // RobotServiceConfig::load and configure(): the service's keys with their ranges and the
 // flags over them; a missing --config and an empty robot id refused as pbi-robot always
 // refused them; the executor built from the same file, its kind among the known ones.
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 
@@ -12,6 +10,7 @@
 #include "robot/executor.hpp"
 #include "robot_service/config.hpp"
 #include "stub_executor.hpp"
+#include "config_text.hpp"
 
 namespace pbi::robot_service {
 namespace {
@@ -19,16 +18,6 @@ namespace {
 using ::testing::StartsWith;
 using ::testing::StrEq;
 using ::testing::ThrowsMessage;
-
-// A folder of its own, so that a path in a message can be written out by hand.
-std::string write_file(const std::string& name, const std::string& text)
-{
-    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "robot_service_config";
-    std::filesystem::create_directories(dir);
-    const std::string path = (dir / name).string();
-    std::ofstream(path) << text;
-    return path;
-}
 
 // Kind "unit-stub": reads one key of its own, as every factory reads its keys from the file.
 void register_stub()
@@ -40,11 +29,17 @@ void register_stub()
     });
 }
 
+// The message configure() throws for a file holding `text`, its path shown as FILE.
+std::string configure_error(const std::string& text)
+{
+    return pbi::testing::config_error<app::ConfigError>(text, [](const std::string& path) { configure(path, {}); });
+}
+
 TEST(RobotServiceConfig, ReadsTheServiceKeysAndTheFlagsWin)
 {
-    app::ConfigFile file(write_file("keys.yaml",
-                                    "robot_id: yellow\nkind: arm\nlog_level: warn\ncontrol_rate_hz: 100\n"
-                                    "time_scale: 2\ndeadman_timeout: 0.5\nmap_period: 3\n"));
+    app::ConfigFile file = pbi::testing::from_config_text(
+        "robot_id: yellow\nkind: arm\nlog_level: warn\ncontrol_rate_hz: 100\ntime_scale: 2\ndeadman_timeout: 0.5\nmap_period: 3\n",
+        [](const std::string& path) { return app::ConfigFile(path); });
     const RobotServiceConfig c = RobotServiceConfig::load(file, {});
     EXPECT_EQ(c.node.robot_id, "yellow");
     EXPECT_EQ(c.kind, "arm");
@@ -63,13 +58,12 @@ TEST(RobotServiceConfig, ReadsTheServiceKeysAndTheFlagsWin)
 
 TEST(RobotServiceConfig, AValueOutOfRangeNamesTheFileTheLineAndTheKey)
 {
-    const std::string path = write_file("rate.yaml", "robot_id: cye\ncontrol_rate_hz: 10\n");
-    EXPECT_THAT(
-        [&] {
-            app::ConfigFile f(path);
-            RobotServiceConfig::load(f, {});
-        },
-        ThrowsMessage<app::ConfigError>(StrEq(path + ":2: key 'control_rate_hz': value 10 is out of range [20, 1000]")));
+    EXPECT_EQ(pbi::testing::config_error<app::ConfigError>("robot_id: cye\ncontrol_rate_hz: 10\n",
+                                                           [](const std::string& path) {
+                                                               app::ConfigFile f(path);
+                                                               RobotServiceConfig::load(f, {});
+                                                           }),
+              "FILE:2: key 'control_rate_hz': value 10 is out of range [20, 1000]");
 }
 
 TEST(RobotServiceConfigure, WithoutAConfigFileItIsRefused)
@@ -83,26 +77,21 @@ TEST(RobotServiceConfigure, WithoutAConfigFileItIsRefused)
 TEST(RobotServiceConfigure, AnEmptyRobotIdIsRefusedWithItsLine)
 {
     register_stub();
-    const std::string path = write_file("empty_id.yaml", "kind: unit-stub\nrobot_id: \"\"\nstub:\n  x: 1\n");
-    EXPECT_THAT([&] { configure(path, {}); },
-                ThrowsMessage<app::ConfigError>(StrEq(path + ":2: key 'robot_id': the robot id must not be empty")));
+    EXPECT_EQ(configure_error("kind: unit-stub\nrobot_id: \"\"\nstub:\n  x: 1\n"),
+              "FILE:2: key 'robot_id': the robot id must not be empty");
 }
 
 TEST(RobotServiceConfigure, TheExecutorsKeysAreKnownOthersAreNot)
 {
     register_stub();
-    const std::string path = write_file("unknown.yaml", "kind: unit-stub\nstub:\n  x: 1\n  y: 2\n");
-    EXPECT_THAT([&] { configure(path, {}); },
-                ThrowsMessage<app::ConfigError>(StartsWith(path + ":4: unknown key 'stub.y' (known: ")));
+    EXPECT_THAT(configure_error("kind: unit-stub\nstub:\n  x: 1\n  y: 2\n"), StartsWith("FILE:4: unknown key 'stub.y' (known: "));
 }
 
 TEST(RobotServiceConfigure, AnUnknownKindNamesTheKnownOnesRos2Among)
 {
     register_stub();
-    const std::string path = write_file("kind.yaml", "robot_id: cye\nkind: hovercraft\n");
-    EXPECT_THAT([&] { configure(path, {}); },
-                ThrowsMessage<app::ConfigError>(StrEq(
-                    path + ":2: key 'kind': unknown executor kind \"hovercraft\"; known: arm, mobile-vacuum, ros2, unit-stub")));
+    EXPECT_EQ(configure_error("robot_id: cye\nkind: hovercraft\n"),
+              "FILE:2: key 'kind': unknown executor kind \"hovercraft\"; known: arm, mobile-vacuum, ros2, unit-stub");
 }
 
 }  // namespace

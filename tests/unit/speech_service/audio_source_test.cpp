@@ -15,6 +15,7 @@
 #include "app/config.hpp"
 #include "speech_service/audio_source.hpp"
 #include "temp_dir.hpp"
+#include "thrown.hpp"
 
 namespace pbi::speech_service {
 namespace {
@@ -65,17 +66,12 @@ struct Recording : AudioSink {
 
 class AudioSourceTest : public ::testing::Test {
 protected:
-    // The message open_audio_source throws for `input`, or "(opened)".
+    // The message open_audio_source throws for `input`.
     static std::string refusal(const std::string& input)
     {
         SpeechConfig config;
         config.input = input;
-        try {
-            open_audio_source(config, {});
-        } catch (const app::ConfigError& e) {
-            return e.what();
-        }
-        return "(opened)";
+        return pbi::testing::thrown<app::ConfigError>([&] { open_audio_source(config, {}); });
     }
 
     const pbi::testing::TempDir dir_{"speech-source"};
@@ -189,12 +185,7 @@ TEST_F(AudioSourceTest, AFileThatIsNoWavIsRefusedWhenOpenedNamingIt)
     SpeechConfig config;
     config.input = dir_.file("fake.wav");
     config.format = "wav";
-    try {
-        open_audio_source(config, {});
-        FAIL() << "opened a file that is no WAV";
-    } catch (const app::ConfigError& e) {
-        EXPECT_THAT(e.what(), HasSubstr("fake.wav"));
-    }
+    EXPECT_THAT(pbi::testing::thrown<app::ConfigError>([&] { open_audio_source(config, {}); }), HasSubstr("fake.wav"));
 }
 
 TEST_F(AudioSourceTest, TheShutdownFdEndsAFileReadAsStopped)

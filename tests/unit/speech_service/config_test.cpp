@@ -6,6 +6,7 @@
 #include "app/config.hpp"
 #include "speech_service/config.hpp"
 #include "temp_dir.hpp"
+#include "thrown.hpp"
 
 namespace pbi::speech_service {
 namespace {
@@ -14,16 +15,11 @@ using ::testing::HasSubstr;
 
 class SpeechConfigTest : public ::testing::Test {
 protected:
-    // The message load() throws for `text`, or "(loaded)".
+    // The message load() throws for `text`, or testing::kNothingThrown.
     std::string refusal(const std::string& text, const SpeechFlags& flags = {})
     {
         const std::string path = dir_.write("speech.yaml", text);
-        try {
-            SpeechConfig::load(path, flags);
-        } catch (const app::ConfigError& e) {
-            return e.what();
-        }
-        return "(loaded)";
+        return pbi::testing::thrown<app::ConfigError>([&] { SpeechConfig::load(path, flags); });
     }
 
     const pbi::testing::TempDir dir_{"speech-config"};
@@ -108,17 +104,13 @@ TEST_F(SpeechConfigTest, ARateFlagOutsideTheResamplersRangeIsRefused)
     flags.raw_rate = 7999;
     EXPECT_EQ(refusal("grammar: /g.gram\n", flags), "--rate 7999: outside 8000..192000 Hz");
     flags.raw_rate = 192000;
-    EXPECT_EQ(refusal("grammar: /g.gram\n", flags), "(loaded)");
+    EXPECT_EQ(refusal("grammar: /g.gram\n", flags), pbi::testing::kNothingThrown);
 }
 
 TEST_F(SpeechConfigTest, NoConfigFileIsRefusedSayingWhatToGive)
 {
-    try {
-        SpeechConfig::load("");
-        FAIL() << "loaded without a file";
-    } catch (const app::ConfigError& e) {
-        EXPECT_STREQ(e.what(), "pbi-speech needs --config FILE (deploy/speech.yaml names the grammar)");
-    }
+    EXPECT_EQ(pbi::testing::thrown<app::ConfigError>([] { SpeechConfig::load(""); }),
+              "pbi-speech needs --config FILE (deploy/speech.yaml names the grammar)");
     EXPECT_THROW(SpeechConfig::load(dir_.file("absent.yaml")), app::ConfigError);
 }
 
@@ -129,12 +121,8 @@ TEST_F(SpeechConfigTest, AGrammarThatIsNotThereIsAConfigErrorNamingIt)
     const std::string path = dir_.write(
         "speech.yaml", "grammar: nowhere.gram\nmodel: " + d + "\ndictionary: " + d + "\nphone_lm: " + d + "\n");
     const SpeechConfig c = SpeechConfig::load(path);
-    try {
-        load_recognizer(c);
-        FAIL() << "a recognizer without its grammar";
-    } catch (const app::ConfigError& e) {
-        EXPECT_EQ(std::string(e.what()), dir_.file("nowhere.gram") + ": grammar file does not exist");
-    }
+    EXPECT_EQ(pbi::testing::thrown<app::ConfigError>([&] { load_recognizer(c); }),
+              dir_.file("nowhere.gram") + ": grammar file does not exist");
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "process.hpp"
 #include "store/library.hpp"
 #include "temp_dir.hpp"
+#include "thrown.hpp"
 
 namespace pbi::store {
 namespace {
@@ -105,18 +106,8 @@ TEST_F(StoreTest, ErrorsNameTheProgramAndChangeNothing)
     ProgramLibrary lib(dir_ / "programs.pb");
     lib.save(sample("one"), 1);
     lib.save(sample("two"), 2);
-    try {
-        lib.remove("three");
-        FAIL();
-    } catch (const StoreError& e) {
-        EXPECT_STREQ(e.what(), "no program 'three'");
-    }
-    try {
-        lib.rename("one", "two", 3);
-        FAIL();
-    } catch (const StoreError& e) {
-        EXPECT_STREQ(e.what(), "rename 'one': a program 'two' exists");
-    }
+    EXPECT_EQ(testing::thrown<StoreError>([&] { lib.remove("three"); }), "no program 'three'");
+    EXPECT_EQ(testing::thrown<StoreError>([&] { lib.rename("one", "two", 3); }), "rename 'one': a program 'two' exists");
     EXPECT_EQ(ProgramLibrary::read(dir_ / "programs.pb").size(), 2u);
 }
 
@@ -125,12 +116,8 @@ TEST_F(StoreTest, ADamagedFileIsRefusedAndLeftAlone)
     const fs::path file = dir_ / "programs.pb";
     std::ofstream(file) << "this is not protobuf \xff\xff\xff";
     const auto before = fs::file_size(file);
-    try {
-        ProgramLibrary lib(file);
-        FAIL();
-    } catch (const StoreError& e) {
-        EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
-    }
+    const std::string refused = testing::thrown<StoreError>([&] { ProgramLibrary lib(file); });
+    EXPECT_NE(refused.find(file.string()), std::string::npos) << refused;
     EXPECT_EQ(fs::file_size(file), before);
 }
 
@@ -159,12 +146,8 @@ TEST_F(StoreTest, ADiskThatFailsAtAnyStepOfASaveLosesNothing)
     lib.save(sample("one"), 1);
     for (const Fault f : {Fault::kShortWrite, Fault::kFailedSync, Fault::kFailedRename}) {
         disk.arm(f);
-        try {
-            lib.save(sample("two"), 2);
-            ADD_FAILURE() << "the save succeeded on a failing disk";
-        } catch (const StoreError& e) {
-            EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
-        }
+        const std::string refused = testing::thrown<StoreError>([&] { lib.save(sample("two"), 2); });
+        EXPECT_NE(refused.find(file.string()), std::string::npos) << "the save on a failing disk: " << refused;
         EXPECT_EQ(lib.names(), std::vector<std::string>{"one"});
         EXPECT_EQ(ProgramLibrary::read(file).size(), 1u);
     }

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "app/config.hpp"
+#include "temp_dir.hpp"
+#include "thrown.hpp"
 #include "user_service/config.hpp"
 
 namespace pbi::user_service {
@@ -20,32 +22,22 @@ class UserConfigTest : public ::testing::Test {
 protected:
     void SetUp() override
     {
-        root_ = fs::path(::testing::TempDir()) /
-                ("user_config_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(root_);
         fs::create_directories(root_ / "deploy");
         fs::create_directories(root_ / "work");
-        cwd_ = fs::current_path();
         fs::current_path(root_ / "work");
     }
-    void TearDown() override
-    {
-        fs::current_path(cwd_);
-        fs::remove_all(root_);
-    }
+    void TearDown() override { fs::current_path(cwd_); }
     static void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
     std::string refusal(const std::string& config, const std::string& scenario_override = "")
     {
         write(root_ / "deploy/user.yaml", config);
-        try {
-            UserConfig::load((root_ / "deploy/user.yaml").string(), scenario_override);
-        } catch (const app::ConfigError& e) {
-            return e.what();
-        }
-        return "(loaded)";
+        return pbi::testing::thrown<app::ConfigError>(
+            [&] { UserConfig::load((root_ / "deploy/user.yaml").string(), scenario_override); });
     }
 
-    fs::path root_, cwd_;
+    const pbi::testing::TempDir tmp_{"user-config"};
+    const fs::path& root_ = tmp_.path();
+    const fs::path cwd_ = fs::current_path();
 };
 
 TEST_F(UserConfigTest, ReadsEveryKeyAndParsesTheScenariosSteps)
