@@ -132,7 +132,12 @@ void Process::write(const std::string& text)
     }
 }
 
-void Process::signal(int sig) { ::kill(pid_, sig); }
+void Process::signal(int sig)
+{
+    if (!status_) {  // once reaped, the pid may belong to another process
+        ::kill(pid_, sig);
+    }
+}
 
 std::optional<int> Process::wait(std::chrono::milliseconds timeout)
 {

@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -19,8 +20,9 @@ public:
     explicit TempDir(const std::string& prefix)
     {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = std::filesystem::temp_directory_path() /
-                ("pbi-" + prefix + "-" + std::to_string(::getpid()) + "-" + (info != nullptr ? info->name() : "suite"));
+        std::string test = info != nullptr ? info->name() : "suite";
+        std::replace(test.begin(), test.end(), '/', '_');  // a parameterised test's name has one
+        path_ = std::filesystem::temp_directory_path() / ("pbi-" + prefix + "-" + std::to_string(::getpid()) + "-" + test);
         std::filesystem::remove_all(path_);
         std::filesystem::create_directories(path_);
     }
