@@ -10,6 +10,23 @@ constexpr double kNone = hmm::kLogZero;
 bool alive(double s) { return s > -1e299; }
 }  // namespace
 
+const SpottingDecoder::Token& SpottingDecoder::through_non_emitting(Word& x)
+{
+    const hmm::Chain& c = x.chain;
+    x.pre[0] = Token{kNone, 0, -1};
+    for (int n = 1; n < c.num_nodes(); ++n) {
+        if (c.emitting(n)) continue;
+        Token best{kNone, 0, -1};
+        for (const int* a = c.in_begin(n); a != c.in_end(n); ++a) {
+            const hmm::ChainArc& arc = c.arcs()[static_cast<size_t>(*a)];
+            const Token& src = c.emitting(arc.from) ? x.tok[static_cast<size_t>(arc.from)] : x.pre[static_cast<size_t>(arc.from)];
+            if (alive(src.score) && src.score + arc.logp > best.score) best = Token{src.score + arc.logp, src.start, src.link};
+        }
+        x.pre[static_cast<size_t>(n)] = best;
+    }
+    return x.pre[static_cast<size_t>(c.exit_node())];
+}
+
 base::Expected<SpottingDecoder> SpottingDecoder::create(const hmm::ModelSet& models, const DecoderOptions& options)
 {
     if (models.words().empty()) return base::Error("spotting decoder: the model set has no words");
@@ -67,20 +84,7 @@ base::Expected<std::vector<hmm::RecognisedWord>> SpottingDecoder::push(const Eig
         start.score = 0.0;
     } else {
         for (int w = 0; w < static_cast<int>(words_.size()); ++w) {
-            Word& x = words_[static_cast<size_t>(w)];
-            const hmm::Chain& c = x.chain;
-            x.pre[0] = Token{kNone, 0, -1};
-            for (int n = 1; n < c.num_nodes(); ++n) {
-                if (c.emitting(n)) continue;
-                Token best{kNone, 0, -1};
-                for (const int* a = c.in_begin(n); a != c.in_end(n); ++a) {
-                    const hmm::ChainArc& arc = c.arcs()[static_cast<size_t>(*a)];
-                    const Token& src = c.emitting(arc.from) ? x.tok[static_cast<size_t>(arc.from)] : x.pre[static_cast<size_t>(arc.from)];
-                    if (alive(src.score) && src.score + arc.logp > best.score) best = Token{src.score + arc.logp, src.start, src.link};
-                }
-                x.pre[static_cast<size_t>(n)] = best;
-            }
-            const Token& exit = x.pre[static_cast<size_t>(c.exit_node())];
+            const Token& exit = through_non_emitting(words_[static_cast<size_t>(w)]);
             if (alive(exit.score) && exit.score > start.score) {
                 start = exit;
                 start_word = w;
@@ -207,20 +211,7 @@ std::vector<hmm::RecognisedWord> SpottingDecoder::finish()
     Token end{kNone, 0, -1};
     int end_word = -1;
     for (int w = 0; w < static_cast<int>(words_.size()); ++w) {
-        Word& x = words_[static_cast<size_t>(w)];
-        const hmm::Chain& c = x.chain;
-        x.pre[0] = Token{kNone, 0, -1};
-        for (int n = 1; n < c.num_nodes(); ++n) {
-            if (c.emitting(n)) continue;
-            Token b{kNone, 0, -1};
-            for (const int* a = c.in_begin(n); a != c.in_end(n); ++a) {
-                const hmm::ChainArc& arc = c.arcs()[static_cast<size_t>(*a)];
-                const Token& src = c.emitting(arc.from) ? x.tok[static_cast<size_t>(arc.from)] : x.pre[static_cast<size_t>(arc.from)];
-                if (alive(src.score) && src.score + arc.logp > b.score) b = Token{src.score + arc.logp, src.start, src.link};
-            }
-            x.pre[static_cast<size_t>(n)] = b;
-        }
-        const Token& e = x.pre[static_cast<size_t>(c.exit_node())];
+        const Token& e = through_non_emitting(words_[static_cast<size_t>(w)]);
         if (alive(e.score) && e.score > end.score) end = e, end_word = w;
     }
     if (end_word < 0) {

@@ -75,6 +75,9 @@ private:
         std::vector<Token> pre;  // per node, scratch for non-emitting nodes
     };
 
+    // Carries x's tokens through its non-emitting nodes (into x.pre); returns the token at
+    // its exit node, the word just ended.
+    static const Token& through_non_emitting(Word& x);
     bool contains(const Token& t, const Link& w) const;  // an overlapping same-name word, ended
     // Decided already: ends by the last decided word's end, or is that word with another end.
     bool covered(const Link& k) const
