@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,32 @@ inline msg::ArbitrationStatus heartbeat(const std::string& robot, const std::str
     task.request_id(request);
     s.running({task});
     return s;
+}
+
+// An accepted utterance of `words` (0.3 s per word, confidence 0.9 each) starting at
+// `start_ns`, with the grammar's `parse`; event_id and source_id are the caller's.
+inline msg::SpeechEvent speech_event(const std::string& parse, const std::string& words, int64_t start_ns)
+{
+    constexpr int64_t kWord = 300'000'000;
+    msg::SpeechEvent e;
+    e.parse(parse);
+    e.accepted(true);
+    e.start_time(start_ns);
+    std::istringstream in(words);
+    std::vector<msg::RecognizedWord> ws;
+    int64_t t = start_ns;
+    for (std::string w; in >> w; t += kWord) {
+        msg::RecognizedWord rw;
+        rw.text(w);
+        rw.start_time(t);
+        rw.end_time(t + kWord);
+        rw.confidence(0.9);
+        ws.push_back(rw);
+    }
+    e.end_time(t);
+    e.words(ws);
+    e.confidence(0.9);
+    return e;
 }
 
 }  // namespace pbi::testing

@@ -24,6 +24,7 @@
 #include <pbi_idl/parameters.hpp>
 
 #include "bus/bus.hpp"
+#include "messages.hpp"
 #include "process.hpp"
 #include "sample_log.hpp"
 #include "store/library.hpp"
@@ -125,28 +126,9 @@ protected:
     // An utterance of `words` (0.3 s per word) that started `ago` seconds before now.
     msg::SpeechEvent say(const std::string& parse, const std::string& words, double ago = 0.6)
     {
-        msg::SpeechEvent e;
+        msg::SpeechEvent e = speech_event(parse, words, now_ns() - static_cast<int64_t>(ago * 1e9));
         e.event_id(new_id("speech-"));
         e.source_id("test");
-        e.parse(parse);
-        e.accepted(true);
-        std::istringstream in(words);
-        std::string w;
-        std::vector<msg::RecognizedWord> ws;
-        int64_t t = now_ns() - static_cast<int64_t>(ago * 1e9);
-        e.start_time(t);
-        while (in >> w) {
-            msg::RecognizedWord rw;
-            rw.text(w);
-            rw.start_time(t);
-            rw.end_time(t + 300'000'000);
-            rw.confidence(0.9);
-            ws.push_back(rw);
-            t += 300'000'000;
-        }
-        e.end_time(t);
-        e.words(ws);
-        e.confidence(0.9);
         EXPECT_TRUE(speech_->write(e));
         return e;
     }

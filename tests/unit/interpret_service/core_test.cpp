@@ -13,6 +13,7 @@
 
 #include <pbi_idl/parameters.hpp>
 
+#include "messages.hpp"
 #include "seam_feed.hpp"
 #include "temp_dir.hpp"
 
@@ -72,27 +73,8 @@ protected:
     // Words said just now, 0.3 s each.
     msg::SpeechEvent say(const std::string& parse, const std::string& words)
     {
-        msg::SpeechEvent e;
+        msg::SpeechEvent e = testing::speech_event(parse, words, wall_ - kSecond);
         e.event_id("speech-" + std::to_string(++said_));
-        e.parse(parse);
-        e.accepted(true);
-        std::istringstream in(words);
-        std::string w;
-        std::vector<msg::RecognizedWord> ws;
-        int64_t t = wall_ - kSecond;
-        e.start_time(t);
-        while (in >> w) {
-            msg::RecognizedWord rw;
-            rw.text(w);
-            rw.start_time(t);
-            rw.end_time(t + 300'000'000);
-            rw.confidence(0.9);
-            ws.push_back(rw);
-            t += 300'000'000;
-        }
-        e.end_time(t);
-        e.words(ws);
-        e.confidence(0.9);
         handle(e);
         return e;
     }
