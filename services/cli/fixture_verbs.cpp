@@ -197,7 +197,7 @@ std::vector<record::Observed> run_fixture(const FixtureSpec& spec, int& rc)
     const fs::path input = spec.dir / spec.input;
     auto reader = record::Reader::open(input.string(), st);
     if (!reader) {
-        std::cerr << "pbi fixture: " << st.message << '\n';
+        std::cerr << "pbi fixture: " << st.error().message() << '\n';
         rc = 2;
         return {};
     }
@@ -237,7 +237,7 @@ std::vector<record::Observed> run_fixture(const FixtureSpec& spec, int& rc)
         if (replayed) break;
     }
     runner.join();
-    if (!result) std::cerr << "pbi fixture: replay: " << result.message << '\n';
+    if (!result) std::cerr << "pbi fixture: replay: " << result.error().message() << '\n';
     (void)sink.wait_for_acknowledgments(5s);
     // Settle: wait until the service has been quiet for `settle` seconds.
     const auto settle = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(spec.settle));

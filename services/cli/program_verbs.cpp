@@ -170,7 +170,7 @@ int change_verb(const bus::BusConfig& config, const Options& o, msg::ProgramActi
     c.new_name(o.new_name);
     c.source("cli");
     if (auto s = out.write(c); !s) {
-        std::cerr << "pbi program " << verb << " " << o.name << ": " << s.message << '\n';
+        std::cerr << "pbi program " << verb << " " << o.name << ": " << s.error().message() << '\n';
         return 1;
     }
     std::unique_lock lock(m);

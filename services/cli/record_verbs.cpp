@@ -58,7 +58,7 @@ record::Status make_filter(const Options& o, std::function<bool(const std::strin
         try {
             re.emplace(o.regex, std::regex::ECMAScript);
         } catch (const std::regex_error& e) {
-            return record::Status::error("--regex '" + o.regex + "': not a regular expression: " + e.what());
+            return base::Error("--regex '" + o.regex + "': not a regular expression: " + e.what());
         }
     }
     if (o.topics.empty() && !re) {
@@ -93,7 +93,7 @@ int record_verb(const bus::BusConfig& config, const Options& o)
 {
     std::function<bool(const std::string&)> filter;
     if (auto st = make_filter(o, filter); !st) {
-        std::cerr << "pbi record: " << st.message << '\n';
+        std::cerr << "pbi record: " << st.error().message() << '\n';
         return 2;
     }
     for (const auto& t : o.topics) {
@@ -135,7 +135,7 @@ int record_verb(const bus::BusConfig& config, const Options& o)
     record::Status st;
     auto rec = record::Recorder::start(ro, record::pbi_idl_text(), st);
     if (!rec) {
-        std::cerr << "pbi record: " << st.message << '\n';
+        std::cerr << "pbi record: " << st.error().message() << '\n';
         return 1;
     }
     if (o.progress) {
@@ -178,7 +178,7 @@ int record_verb(const bus::BusConfig& config, const Options& o)
                      static_cast<unsigned long long>(n));
     }
     if (!st) {
-        std::cerr << "pbi record: " << st.message << '\n';
+        std::cerr << "pbi record: " << st.error().message() << '\n';
         return 1;
     }
     return 0;
@@ -189,7 +189,7 @@ int info_verb(const Options& o)
     record::Status st;
     auto r = record::Reader::open(o.file, st);
     if (!r) {
-        std::cerr << "pbi record info: " << st.message << '\n';
+        std::cerr << "pbi record info: " << st.error().message() << '\n';
         return 2;
     }
     // Read every chunk once, so that damage anywhere is reported.
@@ -229,7 +229,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
 {
     std::function<bool(const std::string&)> filter;
     if (auto st = make_filter(o, filter); !st) {
-        std::cerr << "pbi replay: " << st.message << '\n';
+        std::cerr << "pbi replay: " << st.error().message() << '\n';
         return 2;
     }
     if (o.rate < 0 || o.start < 0) {
@@ -240,7 +240,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
     record::Status st;
     auto reader = record::Reader::open(o.file, st);
     if (!reader) {
-        std::cerr << "pbi replay: " << st.message << '\n';
+        std::cerr << "pbi replay: " << st.error().message() << '\n';
         return 2;
     }
     for (const auto& p : reader->summary().problems) {
@@ -255,7 +255,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
         {
             auto r = inner.prepare(c, s);
             if (!r) {
-                std::cerr << "pbi replay: " << r.message << '\n';
+                std::cerr << "pbi replay: " << r.error().message() << '\n';
             }
             return r;
         }
@@ -263,7 +263,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
         {
             auto r = inner.publish(c, m);
             if (!r) {
-                std::cerr << "pbi replay: " << r.message << '\n';
+                std::cerr << "pbi replay: " << r.error().message() << '\n';
             }
             return r;
         }
@@ -331,7 +331,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
     std::fprintf(stderr, "pbi replay: %llu messages published on %zu topics\n",
                  static_cast<unsigned long long>(c.published), c.by_topic.size());
     if (!result) {
-        std::cerr << "pbi replay: " << result.message << '\n';
+        std::cerr << "pbi replay: " << result.error().message() << '\n';
         return 1;
     }
     return reader->summary().problems.empty() ? 0 : 1;

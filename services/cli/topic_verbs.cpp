@@ -188,7 +188,7 @@ int pub(const bus::BusConfig& config, const TopicEntry& topic, const std::string
             topic.from_json(stamped, sample.data);
         }
         if (auto st = writer->write(sample.data); !st) {
-            std::cerr << "pbi topic pub: " << st.message << '\n';
+            std::cerr << "pbi topic pub: " << st.error().message() << '\n';
             return 1;
         }
         next += period;

@@ -160,7 +160,7 @@ int main(int argc, char** argv)
                 next = now + period;
             }
             if (auto st = odom.write(odometry(u, cv, cw, system_ns())); !st) {
-                std::cerr << "pbi-ros2-standin: " << st.message << '\n';
+                std::cerr << "pbi-ros2-standin: " << st.error().message() << '\n';
             }
             if (now >= next_print) {
                 next_print = now + std::chrono::milliseconds(500);

@@ -64,7 +64,7 @@ int command_writer(bus::Participant& p, uint32_t n)
     for (uint32_t i = 0; i < n; ++i) {
         cmd.command_id(std::to_string(i));
         if (auto st = w.write(cmd); !st) {
-            std::cerr << "command-writer: " << st.message << '\n';
+            std::cerr << "command-writer: " << st.error().message() << '\n';
             return 1;
         }
     }
@@ -107,7 +107,10 @@ int sensor_writer(bus::Participant& p, uint32_t n, app::ShutdownSignal& stop)
     auto next = std::chrono::steady_clock::now();
     for (uint32_t i = 1; i <= n; ++i) {
         g.seq(i);
-        w.write(g);
+        if (auto st = w.write(g); !st) {
+            std::cerr << "sensor-writer: " << st.error().message() << '\n';
+            return 1;
+        }
         next += 200us;
         std::this_thread::sleep_until(next);
     }

@@ -1,5 +1,7 @@
 #include "heartbeats.hpp"
 
+#include "succeeded.hpp"
+
 #include "messages.hpp"
 
 namespace pbi::testing {
@@ -28,7 +30,7 @@ void Heartbeats::run(msg::ArbitrationStatus beat)
 {
     std::unique_lock lock(m_);
     while (beating_) {
-        out_.write(beat);
+        EXPECT_TRUE(succeeded(out_.write(beat)));
         cv_.wait_for(lock, kPeriod, [&] { return !beating_; });
     }
 }

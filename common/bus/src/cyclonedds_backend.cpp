@@ -597,14 +597,14 @@ public:
     {
         ddsi_serdata* sd = sd_from_sample(sertype_, SDK_DATA, sample);
         if (sd == nullptr) {
-            return {false, std::string("write of ") + ops_.type_name + " on '" + topic_ + "' failed: cannot serialize"};
+            return base::Error(std::string("write of ") + ops_.type_name + " on '" + topic_ + "' failed: cannot serialize");
         }
         sd->timestamp.v = dds_time();
         const dds_return_t rc = dds_writecdr(writer_, sd);
         if (rc == DDS_RETCODE_OK) {
             return {};
         }
-        return {false, std::string("write of ") + ops_.type_name + " on '" + topic_ + "' failed: " + dds_strretcode(rc)};
+        return base::Error(std::string("write of ") + ops_.type_name + " on '" + topic_ + "' failed: " + dds_strretcode(rc));
     }
 
     Status dispose(const void* sample) override
@@ -613,7 +613,7 @@ public:
         if (rc == DDS_RETCODE_OK) {
             return {};
         }
-        return {false, "dispose on '" + topic_ + "' failed: " + dds_strretcode(rc)};
+        return base::Error("dispose on '" + topic_ + "' failed: " + dds_strretcode(rc));
     }
 
     std::size_t matched() const override { return matched_.get(); }

@@ -359,9 +359,9 @@ public:
         if (writer_->write(const_cast<void*>(sample))) {
             return {};
         }
-        return {false, std::string("write of ") + ops_.type_name + " on '" + writer_->get_topic()->get_name() +
+        return base::Error(std::string("write of ") + ops_.type_name + " on '" + writer_->get_topic()->get_name() +
                            "' failed: Fast DDS refused it (sample larger than the transport allows, or no "
-                           "acknowledgement within 5 s)"};
+                           "acknowledgement within 5 s)");
     }
 
     Status dispose(const void* sample) override
@@ -370,8 +370,8 @@ public:
         if (rc == ReturnCode_t::RETCODE_OK) {
             return {};
         }
-        return {false, std::string("dispose on '") + writer_->get_topic()->get_name() +
-                           "' failed: Fast DDS return code " + std::to_string(rc())};
+        return base::Error(std::string("dispose on '") + writer_->get_topic()->get_name() +
+                           "' failed: Fast DDS return code " + std::to_string(rc()));
     }
 
     std::size_t matched() const override { return matched_.get(); }

@@ -120,7 +120,7 @@ void MatchBoard::remove(const std::shared_ptr<Local>& local)
         pbi::bus::EndpointMatches m;
         m.endpoint(guid);
         if (auto st = announcements_->dispose(&m); !st) {
-            std::fprintf(stderr, "pbi-bus: %s: %s\n", kMatchesTopic, st.message.c_str());
+            std::fprintf(stderr, "pbi-bus: %s: %s\n", kMatchesTopic, st.error().message().c_str());
         }
     }
 }
@@ -183,7 +183,7 @@ void MatchBoard::announce(const std::string& guid, const std::vector<std::string
     m.endpoint(guid);
     m.matched(matched);
     if (auto st = announcements_->write(&m); !st) {
-        std::fprintf(stderr, "pbi-bus: %s: %s\n", kMatchesTopic, st.message.c_str());
+        std::fprintf(stderr, "pbi-bus: %s: %s\n", kMatchesTopic, st.error().message().c_str());
     }
 }
 

@@ -83,15 +83,15 @@ Status BusReplaySink::prepare(const Channel& channel, const Schema& schema)
 {
     const BusTopic* t = find_bus_topic(channel.topic);
     if (t == nullptr) {
-        return Status::error("channel " + std::to_string(channel.id) + " '" + channel.topic +
+        return base::Error("channel " + std::to_string(channel.id) + " '" + channel.topic +
                              "' is not a PBI topic; not replayed");
     }
     if (schema.name != t->ops->type_name) {
-        return Status::error("channel '" + channel.topic + "' has schema '" + schema.name + "', expected '" +
+        return base::Error("channel '" + channel.topic + "' has schema '" + schema.name + "', expected '" +
                              t->ops->type_name + "'; not replayed");
     }
     if (channel.message_encoding != "cdr") {
-        return Status::error("channel '" + channel.topic + "' has message encoding '" + channel.message_encoding +
+        return base::Error("channel '" + channel.topic + "' has message encoding '" + channel.message_encoding +
                              "', expected 'cdr'; not replayed");
     }
     auto out = std::make_unique<Out>();
@@ -106,13 +106,13 @@ Status BusReplaySink::publish(const Channel& channel, const Message& message)
 {
     const auto it = out_.find(channel.id);
     if (it == out_.end()) {
-        return Status::error("channel " + std::to_string(channel.id) + " was not prepared");
+        return base::Error("channel " + std::to_string(channel.id) + " was not prepared");
     }
     Out& o = *it->second;
     ready();
     if (!bus::decode(*o.topic->ops, o.sample->data, reinterpret_cast<const char*>(message.data.data()),
                      message.data.size())) {
-        return Status::error("channel '" + channel.topic + "' message " + std::to_string(message.sequence) +
+        return base::Error("channel '" + channel.topic + "' message " + std::to_string(message.sequence) +
                              " at log time " + std::to_string(message.log_time) + ": not a valid " +
                              o.topic->ops->type_name + " (" + std::to_string(message.data.size()) + " bytes)");
     }
@@ -130,7 +130,7 @@ Status BusReplaySink::publish(const Channel& channel, const Message& message)
     }
     bus::Status st = o.writer->write(o.sample->data);
     if (!st) {
-        return Status::error(channel.topic + ": " + st.message);
+        return base::Error(channel.topic + ": " + st.error().message());
     }
     return {};
 }

@@ -66,18 +66,18 @@ std::unique_ptr<Reader> Reader::open(const std::string& path, Status& status)
     r->path_ = path;
     r->fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (r->fd_ < 0) {
-        status = Status::error(path + ": cannot open: " + std::strerror(errno));
+        status = base::Error(path + ": cannot open: " + std::strerror(errno));
         return nullptr;
     }
     struct stat st {};
     if (fstat(r->fd_, &st) != 0) {
-        status = Status::error(path + ": cannot stat: " + std::strerror(errno));
+        status = base::Error(path + ": cannot stat: " + std::strerror(errno));
         return nullptr;
     }
     r->file_size_ = static_cast<uint64_t>(st.st_size);
     unsigned char magic[8] = {};
     if (!r->read_at(0, magic, 8) || std::memcmp(magic, kMagic, 8) != 0) {
-        status = Status::error(path + ": offset 0: not an MCAP file (no MCAP magic); is it a recording?");
+        status = base::Error(path + ": offset 0: not an MCAP file (no MCAP magic); is it a recording?");
         return nullptr;
     }
     // Header, right after the magic.
@@ -513,7 +513,7 @@ Status Reader::for_each_message(const MessageCallback& f)
                         summary_.problems.end()) {
                         summary_.problems.push_back(problem);
                     }
-                    result = Status::error(problem);
+                    result = base::Error(problem);
                 }
                 ++j;
             }

@@ -43,7 +43,7 @@ std::unique_ptr<Writer> Writer::open(const std::string& path, const WriterOption
     w->options_ = options;
     w->fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (w->fd_ < 0) {
-        status = Status::error(path + ": cannot create: " + std::strerror(errno));
+        status = base::Error(path + ": cannot create: " + std::strerror(errno));
         return nullptr;
     }
     std::vector<std::byte> b;
@@ -79,7 +79,7 @@ Status Writer::write_out(const void* data, std::size_t n)
             if (errno == EINTR) {
                 continue;
             }
-            return Status::error(path_ + ": offset " + std::to_string(offset_) + ": write failed: " +
+            return base::Error(path_ + ": offset " + std::to_string(offset_) + ": write failed: " +
                                  std::strerror(errno));
         }
         p += k;
@@ -149,10 +149,10 @@ Status Writer::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time, 
                      const void* data, std::size_t size)
 {
     if (closed_) {
-        return Status::error(path_ + ": write after close");
+        return base::Error(path_ + ": write after close");
     }
     if (channel_id == 0 || channel_id > channels_.size()) {
-        return Status::error(path_ + ": message on unknown channel " + std::to_string(channel_id));
+        return base::Error(path_ + ": message on unknown channel " + std::to_string(channel_id));
     }
     const uint64_t at_in_chunk = chunk_.size();
     wire::Out out(chunk_);
@@ -200,7 +200,7 @@ Status Writer::write_chunk()
         const std::size_t n =
             ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
         if (ZSTD_isError(n)) {
-            return Status::error(path_ + ": zstd: " + ZSTD_getErrorName(n));
+            return base::Error(path_ + ": zstd: " + ZSTD_getErrorName(n));
         }
         payload = compressed_.data();
         payload_size = n;
@@ -211,7 +211,7 @@ Status Writer::write_chunk()
         const std::size_t n =
             LZ4F_compressFrame(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), &prefs);
         if (LZ4F_isError(n)) {
-            return Status::error(path_ + ": lz4: " + LZ4F_getErrorName(n));
+            return base::Error(path_ + ": lz4: " + LZ4F_getErrorName(n));
         }
         payload = compressed_.data();
         payload_size = n;

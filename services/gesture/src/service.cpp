@@ -67,7 +67,7 @@ void GestureService::publish(const msg::GestureEvent& e)
 {
     const char* hand = e.hand() == msg::HAND_LEFT ? "left" : e.hand() == msg::HAND_RIGHT ? "right" : "both";
     spdlog::info("gesture {} hand={} score={:.2f} parameters={}", e.symbol(), hand, e.score(), e.parameters().size());
-    if (const bus::Status st = pub_.write(e); !st) spdlog::warn("could not publish a gesture: {}", st.message);
+    if (const bus::Status st = pub_.write(e); !st) spdlog::warn("could not publish a gesture: {}", st.error().message());
     if (echo_) {
         std::printf("%s\n", msg::to_json(e).dump().c_str());
         std::fflush(stdout);

@@ -40,7 +40,7 @@ int GloveService::run(app::ShutdownSignal& stop)
         *source_,
         [this](const hand::HandSample& s) {
             const bus::Status st = pub_.write(hand::to_msg(s));
-            return st ? std::string() : st.message;
+            return st ? std::string() : st.error().message();
         },
         now_, [&stop](std::chrono::nanoseconds d) { return stop.wait_for(d) == 0; }, config_.max_age);
     std::printf("publishing\n");

@@ -20,7 +20,7 @@ public:
     void command(double v, double w) override
     {
         if (auto st = link_.send_velocity(v, w); !st) {
-            spdlog::warn("cmd_vel write failed reason=\"{}\"", st.message);
+            spdlog::warn("cmd_vel write failed reason=\"{}\"", st.error().message());
         }
     }
 

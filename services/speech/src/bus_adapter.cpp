@@ -48,7 +48,7 @@ void SpeechWriter::publish(const std::vector<speech::Utterance>& utterances, con
         spdlog::info("utterance source={} text={} parse={} confidence={:.3f} accepted={} delay_ms={:.0f}{}", source_id,
                      app::quoted(u.text), u.parse.empty() ? "-" : u.parse, u.confidence, u.accepted,
                      static_cast<double>(now_ns - u.end_ns) * 1e-6,
-                     status.ok ? "" : " write_error=" + app::quoted(status.message));
+                     status ? "" : " write_error=" + app::quoted(status.error().message()));
         // One line per event on stdout for scripts and tests.
         std::cout << "EVENT " << e.event_id() << ' ' << (u.accepted ? "accepted" : "rejected") << ' '
                   << (u.parse.empty() ? "-" : u.parse) << ' ' << u.text << std::endl;

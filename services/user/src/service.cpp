@@ -95,11 +95,11 @@ int UserService::run(app::ShutdownSignal& stop)
     user::Person person(
         person_options(config_), voice,
         [&](const hand::HandSample& s) {
-            if (auto st = glove.write(hand::to_msg(s)); !st) spdlog::warn("pbi/glove: {}", st.message);
+            if (auto st = glove.write(hand::to_msg(s)); !st) spdlog::warn("pbi/glove: {}", st.error().message());
         },
         [&](const std::vector<std::int16_t>& samples) {
             const msg::AudioChunk chunk = microphone.next(samples, wall_ns());
-            if (auto st = audio.write(chunk); !st) spdlog::warn("pbi/audio: {}", st.message);
+            if (auto st = audio.write(chunk); !st) spdlog::warn("pbi/audio: {}", st.error().message());
         },
         [&](const std::string& robot) { return seen.of(robot.empty() ? config_.robot_id : robot); }, wall_ns,
         [&](std::int64_t t) {
@@ -115,7 +115,7 @@ int UserService::run(app::ShutdownSignal& stop)
     }
     auto obstacles = participant_.publisher(bus::topics::kSimObstacle);
     person.on_obstacle = [&](const user::ScenarioStep& s) {
-        if (auto st = obstacles.write(to_obstacle(s, wall_ns())); !st) spdlog::warn("pbi/sim/obstacle: {}", st.message);
+        if (auto st = obstacles.write(to_obstacle(s, wall_ns())); !st) spdlog::warn("pbi/sim/obstacle: {}", st.error().message());
     };
     person.on_step = [](std::size_t n, const std::string& text) {
         spdlog::info("step {}: {}", n, text);

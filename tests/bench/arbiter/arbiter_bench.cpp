@@ -76,11 +76,12 @@ int run(int trials, double flood_rate)
                     continue;
                 }
                 // Another publisher: its own source (pbi-arbiter's rate is per source).
-                requests.write(testing::task_request("low-" + std::to_string(n++), "Vacuum")
-                                   .robot(kRobot)
-                                   .priority(1)
-                                   .primitives({msg::primitive_call("Vacuum", {msg::word_parameter("state", "off")})})
-                                   .source("bench-flood"));
+                testing::must(requests.write(testing::task_request("low-" + std::to_string(n++), "Vacuum")
+                                                 .robot(kRobot)
+                                                 .priority(1)
+                                                 .primitives({msg::primitive_call("Vacuum", {msg::word_parameter("state", "off")})})
+                                                 .source("bench-flood")),
+                              "pbi-bench-arbiter");
                 flooded++;
                 next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / flood_rate));
                 std::this_thread::sleep_until(next);

@@ -223,14 +223,14 @@ int main(int argc, char** argv)
         const double arb0 = rss_mib(arbiter.p.pid()), int0 = rss_mib(interpret.p.pid());
 
         std::atomic<bool> quit{false};
-        std::atomic<uint64_t> n_req{0}, n_gest{0};
+        std::atomic<uint64_t> n_req{0}, n_gest{0};  // samples the middleware took
         std::thread flood_a([&] {
             msg::Parameter st = msg::word_parameter("state", "off");
             auto next = Clock::now();
-            while (!quit) {
-                auto q = request("flood-" + std::to_string(n_req++), "Vacuum", 1, {msg::primitive_call("Vacuum", {st})});
+            for (uint64_t id = 0; !quit; ++id) {
+                auto q = request("flood-" + std::to_string(id), "Vacuum", 1, {msg::primitive_call("Vacuum", {st})});
                 q.source("flooder");
-                flood_requests.write(q);
+                if (flood_requests.write(q)) n_req++;
                 if (request_rate > 0) {
                     next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / request_rate));
                     std::this_thread::sleep_until(next);
@@ -244,12 +244,12 @@ int main(int argc, char** argv)
             g.score(-1);
             g.parameters({msg::point_parameter("target", 1.0, 1.0)});
             auto next = Clock::now();
-            while (!quit) {
+            for (uint64_t id = 0; !quit; ++id) {
                 const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-                g.event_id("g-" + std::to_string(n_gest++));
+                g.event_id("g-" + std::to_string(id));
                 g.start_time(now - 300'000'000);
                 g.end_time(now);
-                gestures.write(g);
+                if (gestures.write(g)) n_gest++;
                 if (gesture_rate > 0) {
                     next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / gesture_rate));
                     std::this_thread::sleep_until(next);
@@ -259,7 +259,8 @@ int main(int argc, char** argv)
         const auto f0 = Clock::now();
         const auto half = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds / 2));
         // Phase 1: one accepted Goto must complete.
-        requests.write(request("keep-goto", "Goto", 5, {msg::primitive_call("Goto", {msg::point_parameter("position", kGoalX, kGoalY)})}));
+        testing::must(requests.write(request("keep-goto", "Goto", 5, {msg::primitive_call("Goto", {msg::point_parameter("position", kGoalX, kGoalY)})})),
+                      "pbi-bench-overload");
         bool kept = false;
         {
             std::unique_lock lock(m);

@@ -19,6 +19,7 @@
 #include <pbi_idl/parameters.hpp>
 
 #include "bus/bus.hpp"
+#include "must.hpp"
 
 namespace pbi::bench {
 
@@ -84,12 +85,12 @@ public:
     StopTrial stop_trial(bus::Publisher<msg::TaskRequest>& requests, const msg::TaskRequest& turn,
                          const msg::TaskRequest& stop, std::chrono::milliseconds turn_timeout)
     {
-        requests.write(turn);
+        testing::must(requests.write(turn), "stop trial");
         std::unique_lock lock(m_);
         if (!cv_.wait_for(lock, turn_timeout, [&] { return turning_; })) return {StopTrial::kNoTurn};
         const uint64_t rests = rest_count_;
         const auto t0 = Clock::now();
-        requests.write(stop);
+        testing::must(requests.write(stop), "stop trial");
         if (!cv_.wait_for(lock, std::chrono::seconds(10), [&] { return rest_count_ > rests; })) return {StopTrial::kNoStop};
         return {StopTrial::kStopped, std::chrono::duration<double, std::micro>(rest_at_ - t0).count()};
     }

@@ -28,6 +28,7 @@
 
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
+#include "must.hpp"
 #include "process.hpp"
 
 using namespace pbi;
@@ -63,7 +64,7 @@ int run_pong()
     app::ShutdownSignal stop;
     bus::Participant p(bus::BusConfig::from_env("pbi-bench-latency-pong"));
     auto out = p.publisher(kPong);
-    auto in = p.subscriber(kPing, [&](const msg::LatencyProbe& s, const bus::SampleInfo&) { out.write(s); });
+    auto in = p.subscriber(kPing, [&](const msg::LatencyProbe& s, const bus::SampleInfo&) { testing::must(out.write(s), "pbi-latency-pong"); });
     std::cout << "ready" << std::endl;
     stop.wait();
     return 0;
@@ -102,7 +103,7 @@ Figures ping(bus::Participant& p, std::size_t size, std::chrono::duration<double
         }
         probe.seq(probe.seq() + 1);
         t0 = bus::Clock::now();
-        out.write(probe);
+        testing::must(out.write(probe), "pbi-bench-latency");
     });
     if (!out.wait_for_matched(1, 20s) || !in.wait_for_matched(1, 20s)) {
         std::cerr << "pbi-bench-latency: the pong process did not match\n";
@@ -112,7 +113,7 @@ Figures ping(bus::Participant& p, std::size_t size, std::chrono::duration<double
         std::lock_guard lock(m);
         probe.seq(1);
         start = t0 = bus::Clock::now();
-        out.write(probe);
+        testing::must(out.write(probe), "pbi-bench-latency");
     }
     std::unique_lock lock(m);
     // A lost sample is re-sent by the reliable protocol; a silent pong ends the run.

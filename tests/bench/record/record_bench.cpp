@@ -30,7 +30,7 @@ struct DecodingSink final : public record::ReplaySink {
     record::Status publish(const record::Channel&, const record::Message& m) override
     {
         if (!bus::decode(ops, sample, reinterpret_cast<const char*>(m.data.data()), m.data.size())) {
-            return record::Status::error("decode");
+            return base::Error("decode");
         }
         bytes += m.data.size();
         return {};
@@ -61,7 +61,7 @@ void run(const std::string& name, const bus::TypeOps& ops, const std::vector<std
     const double rec_s = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto c = rec->counters();
     if (!st || c.dropped != 0) {
-        std::fprintf(stderr, "pbi-bench-record: %s: %s, %llu dropped\n", name.c_str(), st.message.c_str(),
+        std::fprintf(stderr, "pbi-bench-record: %s: %s, %llu dropped\n", name.c_str(), st.error().message().c_str(),
                      static_cast<unsigned long long>(c.dropped));
     }
     const auto file_size = std::filesystem::file_size(path);
@@ -76,7 +76,7 @@ void run(const std::string& name, const bus::TypeOps& ops, const std::vector<std
     st = rep.run();
     const double rep_s = std::chrono::duration<double>(Clock::now() - t1).count();
     if (!st || rep.counters().published != count) {
-        std::fprintf(stderr, "pbi-bench-record: %s replay: %s, %llu of %zu\n", name.c_str(), st.message.c_str(),
+        std::fprintf(stderr, "pbi-bench-record: %s replay: %s, %llu of %zu\n", name.c_str(), st.error().message().c_str(),
                      static_cast<unsigned long long>(rep.counters().published), count);
     }
     std::printf("# %s: %zu samples of %zu B, file %.1f MB (zstd), record %.3f s, replay %.3f s\n", name.c_str(),

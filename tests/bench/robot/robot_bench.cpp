@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bus/bus.hpp"
+#include "must.hpp"
 #include "process.hpp"
 #include "robot/mobile_executor.hpp"
 #include "robot/planner.hpp"
@@ -154,12 +155,12 @@ int bench_stop(int trials)
             c.robot_id("cye");
             c.command_id("move-" + std::to_string(i));
             c.call(call("Turn", {scalar("angular_velocity", i % 2 ? 0.5 : -0.5)}));
-            cmd.write(c);
+            testing::must(cmd.write(c), "pbi-bench-robot");
             c.command_id("stop-" + std::to_string(i));
             c.call(call("Stop"));
             std::unique_lock lock(m);
             const auto t0 = Clock::now();
-            cmd.write(c);
+            testing::must(cmd.write(c), "pbi-bench-robot");
             if (!cv.wait_for(lock, std::chrono::seconds(5), [&] { return done == c.command_id(); })) {
                 std::fprintf(stderr, "pbi-bench-robot: no status for %s\n", c.command_id().c_str());
                 code = 1;

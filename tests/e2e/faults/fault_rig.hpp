@@ -145,7 +145,7 @@ public:
         p.primitives({goto_call(1.2, 0.6), goto_call(0.2, -0.3)});
         c.target(p);
         if (!program_commands_->wait_for_matched(1, 30s)) return "pbi-interpret does not read pbi/program/command";
-        program_commands_->write(c);
+        if (auto st = program_commands_->write(c); !st) return st.error().message();
         {
             std::unique_lock lock(m_);
             if (!cv_.wait_for(lock, 30s, [&] { return have_program_; })) return "program 'one' was not published";
@@ -240,7 +240,8 @@ public:
             });
         }
         t.library_intact = library_intact();
-        if (t.recovery_s < 0) t.error = "the re-executed program did not move the robot";
+        if (!refused_write_.empty()) t.error = "a request was not written: " + refused_write_;
+        else if (t.recovery_s < 0) t.error = "the re-executed program did not move the robot";
         else if (!t.completed) t.error = "the re-executed program did not complete";
         else if (!t.library_intact) t.error = "the library changed: " + library_error_;
         return t;
@@ -268,18 +269,24 @@ private:
 
     void stop_request(const std::string& id)
     {
-        requests_->write(testing::task_request(id, "Stop").robot(kRobot).priority(10).source("fault-rig"));
+        write_request(testing::task_request(id, "Stop").robot(kRobot).priority(10).source("fault-rig"));
     }
 
     void execute(const std::string& id)
     {
-        requests_->write(testing::task_request(id, "one")
-                             .robot(kRobot)
-                             .action(msg::TASK_EXECUTE_PROGRAM)
-                             .program("one")
-                             .priority(3)
-                             .postcondition("position")
-                             .source("fault-rig"));
+        write_request(testing::task_request(id, "one")
+                          .robot(kRobot)
+                          .action(msg::TASK_EXECUTE_PROGRAM)
+                          .program("one")
+                          .priority(3)
+                          .postcondition("position")
+                          .source("fault-rig"));
+    }
+
+    // A request the middleware refused is kept for the trial's error.
+    void write_request(const msg::TaskRequest& r)
+    {
+        if (auto st = requests_->write(r); !st) refused_write_ = st.error().message();
     }
 
     // Requests "one" (ids prefix-1, prefix-2, ...) every 2 s until the robot moves, at
@@ -381,7 +388,7 @@ private:
     int max_restarts_;
     std::vector<std::string> env_;
     int trials_ = 0;
-    std::string saved_, library_error_;
+    std::string saved_, library_error_, refused_write_;
     std::unique_ptr<bus::Participant> participant_;
     std::optional<bus::Publisher<msg::TaskRequest>> requests_;
     std::optional<bus::Publisher<msg::ProgramCommand>> program_commands_;

@@ -66,14 +66,14 @@ int send(bus::Participant& p)
             // Best effort may drop a sample on the way; repeats make delivery certain enough.
             for (int repeat = 0; repeat < (reliable ? 1 : 10); ++repeat) {
                 for (uint32_t s : {seed, seed + 1000}) {
-                    written = w->write(msg::make_example<T>(s)).ok && written;
+                    written = w->write(msg::make_example<T>(s)).ok() && written;
                 }
                 if (!reliable) {
                     std::this_thread::sleep_for(20ms);
                 }
             }
             if constexpr (std::is_same_v<T, msg::Program>) {
-                written = w->dispose(msg::make_example<T>(seed)).ok && written;
+                written = w->dispose(msg::make_example<T>(seed)).ok() && written;
             }
             return written;
         });

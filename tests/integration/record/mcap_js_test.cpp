@@ -41,7 +41,7 @@ nlohmann::json write_recording(const fs::path& path, record::Compression c)
     o.writer.chunk_size = 4096;
     record::Status st;
     auto rec = record::Recorder::start(o, record::pbi_idl_text(), st);
-    EXPECT_TRUE(rec) << st.message;
+    EXPECT_TRUE(rec) << st.error().message();
     const auto req = rec->add_topic({"pbi/task/request", "pbi::msg::TaskRequest", "command"});
     const auto map = rec->add_topic({"pbi/robot/map", "pbi::msg::GridMap", "state"});
     const auto glove = rec->add_topic({"pbi/glove", "pbi::msg::GloveSample", "sensor"});

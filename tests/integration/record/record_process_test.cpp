@@ -16,6 +16,7 @@
 #include "process.hpp"
 #include "record/mcap.hpp"
 #include "service_command.hpp"
+#include "succeeded.hpp"
 #include "temp_dir.hpp"
 
 namespace pbi::testing {
@@ -31,7 +32,7 @@ std::map<std::string, std::vector<std::vector<std::byte>>> read_topics(const fs:
 {
     record::Status st;
     auto r = record::Reader::open(path, st);
-    EXPECT_TRUE(r) << st.message;
+    EXPECT_TRUE(r) << st.error().message();
     std::map<std::string, std::vector<std::vector<std::byte>>> out;
     if (!r) {
         return out;
@@ -40,13 +41,13 @@ std::map<std::string, std::vector<std::vector<std::byte>>> read_topics(const fs:
         EXPECT_TRUE(r->summary().has_summary) << path;
         EXPECT_TRUE(r->summary().problems.empty()) << r->summary().problems.front();
     }
-    r->for_each_message([&](const record::Message& m) {
+    EXPECT_TRUE(testing::succeeded(r->for_each_message([&](const record::Message& m) {
         const auto& ch = r->summary().channels.at(m.channel_id);
         EXPECT_EQ(r->summary().schemas.at(ch.schema_id).encoding, "omgidl");
         EXPECT_EQ(ch.message_encoding, "cdr");
         out[ch.topic].push_back(m.data);
         return true;
-    });
+    }))) << path;
     return out;
 }
 

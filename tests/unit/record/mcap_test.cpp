@@ -45,7 +45,7 @@ std::filesystem::path write_file(const std::filesystem::path& dir, Compression c
     o.compression = c;
     o.chunk_size = chunk;
     auto w = Writer::open(path, o, st);
-    EXPECT_TRUE(st) << st.message;
+    EXPECT_TRUE(st) << st.error().message();
     const uint16_t s = w->add_schema("pbi::msg::RobotState", "omgidl", "module pbi { };");
     const uint16_t a = w->add_channel(s, "pbi/a", "cdr", {{"pbi.intent", "sensor"}});
     const uint16_t b = w->add_channel(s, "pbi/b", "cdr", {});
@@ -125,7 +125,7 @@ TEST(Mcap, MessageIndexOffsetsPointAtTheirMessages)
     const auto b = slurp(path);
     Status st;
     auto r = Reader::open(path, st);
-    ASSERT_TRUE(st) << st.message;
+    ASSERT_TRUE(st) << st.error().message();
     ASSERT_EQ(r->summary().chunks.size(), 1U);
     const ChunkIndex& ci = r->summary().chunks[0];
     // Uncompressed chunk: records start after op, len, 3 x u64, u32 crc, "" , u64.
@@ -164,7 +164,7 @@ TEST_P(RoundTrip, EveryMessageBackInOrder)
     const auto path = write_file(dir, GetParam(), 500, 2000);
     Status st;
     auto r = Reader::open(path, st);
-    ASSERT_TRUE(st) << st.message;
+    ASSERT_TRUE(st) << st.error().message();
     const FileSummary& s = r->summary();
     EXPECT_TRUE(s.has_summary);
     EXPECT_TRUE(s.problems.empty()) << s.problems.front();
@@ -182,7 +182,7 @@ TEST_P(RoundTrip, EveryMessageBackInOrder)
     EXPECT_EQ(s.schemas.at(1).encoding, "omgidl");
     EXPECT_EQ(s.chunks[0].compression, std::string(to_string(GetParam())));
     const auto all = read_all(*r, &st);
-    EXPECT_TRUE(st) << st.message;
+    EXPECT_TRUE(st) << st.error().message();
     ASSERT_EQ(all.size(), 500U);
     for (uint32_t i = 0; i < all.size(); ++i) {
         EXPECT_EQ(all[i].log_time, 1000U + 10 * i);
@@ -232,13 +232,13 @@ TEST_P(CompressedChunk, ClaimingAGigabyteIsSkippedWithoutAllocatingIt)
         },
         ::testing::ExitedWithCode(0), "");
     auto r = Reader::open(path, st);
-    ASSERT_TRUE(st) << st.message;
+    ASSERT_TRUE(st) << st.error().message();
     const auto all = read_all(*r, &st);
     ASSERT_FALSE(st);
-    EXPECT_NE(st.message.find("offset " + std::to_string(chunks[1].chunk_start_offset) + ": chunk: " +
+    EXPECT_NE(st.error().message().find("offset " + std::to_string(chunks[1].chunk_start_offset) + ": chunk: " +
                               std::string(to_string(GetParam())) + ": "),
               std::string::npos)
-        << st.message;
+        << st.error().message();
     EXPECT_EQ(all.size(), 200U - messages_in(chunks[1], b));
 }
 
@@ -248,7 +248,7 @@ TEST(Mcap, KilledWriterLeavesEveryFinishedChunk)
     const auto path = write_file(dir, Compression::kZstd, 100, 500, /*close=*/false);
     Status st;
     auto r = Reader::open(path, st);
-    ASSERT_TRUE(st) << st.message;
+    ASSERT_TRUE(st) << st.error().message();
     EXPECT_FALSE(r->summary().has_summary);
     ASSERT_FALSE(r->summary().problems.empty());
     EXPECT_NE(r->summary().problems[0].find("no footer"), std::string::npos) << r->summary().problems[0];
@@ -276,7 +276,7 @@ TEST(Mcap, TruncatedFileReadsUpToTheLastWholeChunk)
         expected += messages_in(chunks[i], b);
     }
     auto r = Reader::open(path, st);
-    ASSERT_TRUE(st) << st.message;
+    ASSERT_TRUE(st) << st.error().message();
     const auto& problems = r->summary().problems;
     ASSERT_GE(problems.size(), 2U);
     EXPECT_NE(problems[1].find("offset " + std::to_string(cut.chunk_start_offset) + ": record 0x6"),
@@ -310,9 +310,9 @@ TEST(Mcap, CorruptChunkIsSkippedAndNamed)
     EXPECT_TRUE(r->summary().has_summary);  // the summary itself is intact
     const auto all = read_all(*r, &st);
     ASSERT_FALSE(st);
-    EXPECT_NE(st.message.find("offset " + std::to_string(chunks[1].chunk_start_offset) + ": chunk: CRC mismatch"),
+    EXPECT_NE(st.error().message().find("offset " + std::to_string(chunks[1].chunk_start_offset) + ": chunk: CRC mismatch"),
               std::string::npos)
-        << st.message;
+        << st.error().message();
     EXPECT_EQ(all.size(), 200U - messages_in(chunks[1], b));
 }
 
@@ -340,9 +340,9 @@ TEST(Mcap, NotAnMcapFile)
     spit(dir / "x.mcap", {'h', 'e', 'l', 'l', 'o'});
     Status st;
     EXPECT_EQ(Reader::open(dir / "x.mcap", st), nullptr);
-    EXPECT_EQ(st.message, (dir / "x.mcap").string() + ": offset 0: not an MCAP file (no MCAP magic); is it a recording?");
+    EXPECT_EQ(st.error().message(), (dir / "x.mcap").string() + ": offset 0: not an MCAP file (no MCAP magic); is it a recording?");
     EXPECT_EQ(Reader::open(dir / "missing.mcap", st), nullptr);
-    EXPECT_NE(st.message.find("cannot open: No such file"), std::string::npos) << st.message;
+    EXPECT_NE(st.error().message().find("cannot open: No such file"), std::string::npos) << st.error().message();
 }
 
 TEST(Mcap, UnknownChannelIsRefused)
@@ -353,7 +353,7 @@ TEST(Mcap, UnknownChannelIsRefused)
     const char d[1] = {0};
     const Status bad = w->write(3, 0, 0, 0, d, 1);
     EXPECT_FALSE(bad);
-    EXPECT_NE(bad.message.find("unknown channel 3"), std::string::npos);
+    EXPECT_NE(bad.error().message().find("unknown channel 3"), std::string::npos);
 }
 
 }  // namespace

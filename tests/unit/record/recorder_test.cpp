@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "record/recorder.hpp"
+#include "succeeded.hpp"
 #include "test_util.hpp"
 
 namespace pbi::record::test {
@@ -21,16 +22,16 @@ std::vector<Message> read_files(const std::vector<std::string>& files, std::vect
     for (const auto& f : files) {
         Status st;
         auto r = Reader::open(f, st);
-        EXPECT_TRUE(st) << st.message;
+        EXPECT_TRUE(st) << st.error().message();
         EXPECT_TRUE(r->summary().has_summary) << f;
         EXPECT_TRUE(r->summary().problems.empty()) << f;
-        r->for_each_message([&](const Message& m) {
+        EXPECT_TRUE(testing::succeeded(r->for_each_message([&](const Message& m) {
             if (topics) {
                 topics->push_back(r->summary().channels.at(m.channel_id).topic);
             }
             all.push_back(m);
             return true;
-        });
+        }))) << f;
     }
     return all;
 }
@@ -42,7 +43,7 @@ TEST(Recorder, WritesEveryPushedMessageWithSchemaAndIntent)
     o.output = dir / "run.mcap";
     Status st;
     auto rec = Recorder::start(o, "module pbi {};", st);
-    ASSERT_TRUE(st) << st.message;
+    ASSERT_TRUE(st) << st.error().message();
     const auto a = rec->add_topic({"pbi/robot/state", "pbi::msg::RobotState", "sensor"});
     const auto b = rec->add_topic({"pbi/robot/map", "pbi::msg::GridMap", "state"});
     for (uint32_t i = 0; i < 300; ++i) {
@@ -144,7 +145,7 @@ TEST(Recorder, UnwritableOutputIsOneLine)
     o.output = "/nonexistent-dir/run.mcap";
     Status st;
     EXPECT_EQ(Recorder::start(o, "x", st), nullptr);
-    EXPECT_EQ(st.message, "/nonexistent-dir/run.mcap: cannot create: No such file or directory");
+    EXPECT_EQ(st.error().message(), "/nonexistent-dir/run.mcap: cannot create: No such file or directory");
 }
 
 }  // namespace

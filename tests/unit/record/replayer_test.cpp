@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "record/replayer.hpp"
+#include "succeeded.hpp"
 #include "test_util.hpp"
 
 namespace pbi::record::test {
@@ -42,7 +43,7 @@ public:
     Status prepare(const Channel& ch, const Schema&) override
     {
         if (ch.topic == "pbi/refused") {
-            return Status::error("refused");
+            return base::Error("refused");
         }
         return {};
     }
@@ -68,11 +69,11 @@ public:
     Status prepare(const Channel& c, const Schema& s) override { return inner_.prepare(c, s); }
     Status publish(const Channel& c, const Message& m) override
     {
-        inner_.publish(c, m);
+        Status st = inner_.publish(c, m);
         if (inner_.seen.size() == n_) {
             act_();
         }
-        return {};
+        return st;
     }
 
 private:
@@ -95,7 +96,7 @@ std::string make_file(const std::filesystem::path& dir)
     const uint64_t t0 = 7'000'000'000;
     auto put = [&](uint16_t ch, uint64_t ms, char key) {
         std::vector<std::byte> d{static_cast<std::byte>(key), static_cast<std::byte>(ms & 0xFF)};
-        w->write(ch, 0, t0 + ms * 1'000'000, 0, d.data(), d.size());
+        EXPECT_TRUE(testing::succeeded(w->write(ch, 0, t0 + ms * 1'000'000, 0, d.data(), d.size())));
     };
     put(ref, 0, 'r');
     for (int i = 0; i < 10; ++i) {
@@ -108,7 +109,7 @@ std::string make_file(const std::filesystem::path& dir)
             put(sta, 550, 'a');
         }
     }
-    w->close();
+    EXPECT_TRUE(testing::succeeded(w->close()));
     return path;
 }
 

@@ -7,6 +7,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "base/status.hpp"
+
 namespace pbi::app {
 
 // Installs the default logger for a service. `level` is trace, debug, info, warn, error;
@@ -16,14 +18,12 @@ void init_logging(const std::string& service, std::string_view level = "info");
 // Quotes a value for a logfmt field when it needs it.
 std::string quoted(std::string_view value);
 
-// A write on `topic` that the middleware refused, as one warning line; nothing when `s`
-// is a success. `Status` is bus::Status (anything with `ok` and `message`): the bus is not
-// a dependency of app.
-template <class Status>
-void warn_if_failed(const Status& s, std::string_view topic)
+// A write on `topic` that the middleware refused (bus::Status), as one warning line;
+// nothing when `s` is a success.
+inline void warn_if_failed(const base::Status& s, std::string_view topic)
 {
     if (!s) {
-        spdlog::warn("write failed topic={} reason={}", topic, app::quoted(s.message));
+        spdlog::warn("write failed topic={} reason={}", topic, app::quoted(s.error().message()));
     }
 }
 

@@ -56,7 +56,7 @@ public:
 
     bool ok() const { return !error_.has_value(); }
     explicit operator bool() const { return ok(); }
-    const Error& error() const { return *error_; }
+    const Error& error() const { return error_.value(); }
 
 private:
     std::optional<Error> error_;

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "base/status.hpp"
 #include "bus/config.hpp"
 #include "bus/topics.hpp"
 #include "bus/type_support.hpp"
@@ -47,11 +48,7 @@ struct EndpointInfo {
 };
 
 // A failure in the steady state: the middleware refused a write.
-struct Status {
-    bool ok = true;
-    std::string message;
-    explicit operator bool() const { return ok; }
-};
+using Status = base::Status;
 
 namespace detail {
 class Core;

@@ -20,14 +20,12 @@
 #include <string_view>
 #include <vector>
 
+#include "base/status.hpp"
+
 namespace pbi::record {
 
-struct Status {
-    bool ok = true;
-    std::string message;  // one line: "<file>: offset <n>: <what>" when !ok
-    explicit operator bool() const { return ok; }
-    static Status error(std::string m) { return {false, std::move(m)}; }
-};
+// An error is one line: "<file>: offset <n>: <what>".
+using Status = base::Status;
 
 enum class Compression { kNone, kZstd, kLz4 };
 // "", "zstd", "lz4" as the spec spells them.
