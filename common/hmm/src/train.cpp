@@ -354,6 +354,30 @@ Expected<IterationReport> embedded_iteration(ModelSet& models, const std::vector
   return report;
 }
 
+namespace {
+
+// Calls f(state, frame) for each usable frame of `data`, with the state a flat start
+// gives it: the sentence's states in order, each an equal share of its frames.
+template <class F>
+Status each_uniform_frame(const ModelSet& models, const std::vector<Sentence>& data, F&& f) {
+  for (const Sentence& s : data) {
+    auto units = units_of_words(models, s.labels);
+    if (!units) return Error(s.name + ": " + units.error().message());
+    if (s.frames.cols() == 0 || s.frames.rows() != models.dim() || !check_frames(s.frames, s.name)) continue;
+    std::vector<int> seq;
+    for (int u : units.value()) {
+      for (int k = 0; k < models.units()[u].num_states(); ++k) seq.push_back(models.state_index(u, k));
+    }
+    const Eigen::Index t_len = s.frames.cols();
+    for (Eigen::Index t = 0; t < t_len; ++t) {
+      f(seq[static_cast<size_t>(t * static_cast<Eigen::Index>(seq.size()) / t_len)], s.frames.col(t));
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status init_uniform(ModelSet& models, const std::vector<Sentence>& data, const TrainOptions& options) {
   const int dim = models.dim();
   const int ns = models.num_states();
@@ -361,40 +385,21 @@ Status init_uniform(ModelSet& models, const std::vector<Sentence>& data, const T
   Eigen::MatrixXd s1 = Eigen::MatrixXd::Zero(dim, ns), s2 = Eigen::MatrixXd::Zero(dim, ns);
   Eigen::VectorXd gm = Eigen::VectorXd::Zero(dim);
   long total = 0;
-  for (const Sentence& s : data) {
-    auto units = units_of_words(models, s.labels);
-    if (!units) return Error(s.name + ": " + units.error().message());
-    if (s.frames.cols() == 0 || s.frames.rows() != dim || !check_frames(s.frames, s.name)) continue;
-    std::vector<int> seq;
-    for (int u : units.value()) {
-      for (int k = 0; k < models.units()[u].num_states(); ++k) seq.push_back(models.state_index(u, k));
-    }
-    const Eigen::Index t_len = s.frames.cols();
-    for (Eigen::Index t = 0; t < t_len; ++t) {
-      const int g = seq[static_cast<size_t>(t * static_cast<Eigen::Index>(seq.size()) / t_len)];
-      n(g) += 1;
-      s1.col(g) += s.frames.col(t);
-      gm += s.frames.col(t);
-      ++total;
-    }
-  }
+  const Status counted = each_uniform_frame(models, data, [&](int g, const auto& frame) {
+    n(g) += 1;
+    s1.col(g) += frame;
+    gm += frame;
+    ++total;
+  });
+  if (!counted) return counted;
   if (total == 0) return Error("uniform initialisation: no valid frames");
   gm /= static_cast<double>(total);
   // Centred second pass for precision.
-  for (const Sentence& s : data) {
-    auto units = units_of_words(models, s.labels);
-    if (s.frames.cols() == 0 || s.frames.rows() != dim || !check_frames(s.frames, s.name)) continue;
-    std::vector<int> seq;
-    for (int u : units.value()) {
-      for (int k = 0; k < models.units()[u].num_states(); ++k) seq.push_back(models.state_index(u, k));
-    }
-    const Eigen::Index t_len = s.frames.cols();
-    for (Eigen::Index t = 0; t < t_len; ++t) {
-      const int g = seq[static_cast<size_t>(t * static_cast<Eigen::Index>(seq.size()) / t_len)];
-      const Eigen::VectorXd mean = s1.col(g) / n(g);
-      s2.col(g) += (s.frames.col(t) - mean).array().square().matrix();
-    }
-  }
+  const Status centred = each_uniform_frame(models, data, [&](int g, const auto& frame) {
+    const Eigen::VectorXd mean = s1.col(g) / n(g);
+    s2.col(g) += (frame - mean).array().square().matrix();
+  });
+  if (!centred) return centred;
   Eigen::VectorXd gvar = Eigen::VectorXd::Zero(dim);
   for (int g = 0; g < ns; ++g) {
     if (n(g) > 0) gvar += s2.col(g) + n(g) * (s1.col(g) / n(g) - gm).array().square().matrix();

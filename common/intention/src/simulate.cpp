@@ -33,50 +33,76 @@ msg::PrimitiveCall goto_call(double x, double y)
     return msg::primitive_call("Goto", {msg::point_parameter("position", x, y)});
 }
 
+namespace {
+
+// One simulated run: the executor at a jittered start, its clock, and the noisy poses
+// sampled from it every o.sample_period.
+class Run {
+public:
+    Run(const robot::World& world, const RunOptions& o) : o_(o), rng_(o.seed)
+    {
+        robot::SimParams sp;
+        sp.start = {o.start.x + o.start_jitter * gauss(), o.start.y + o.start_jitter * gauss(),
+                    robot::wrap_angle(o.start.theta + o.heading_jitter * gauss())};
+        sp.odometry.seed = o.seed * 7919 + 1;
+        executor_ = robot::make_simulated_executor(world, sp, params_for(world));
+    }
+
+    double gauss() { return gauss_(rng_); }
+    double unit() { return unit_(rng_); }
+    robot::Executor& executor() { return *executor_; }
+    double now() const { return t_; }
+
+    // Steps the executor by one control period; samples a pose when one is due.
+    robot::Updates step()
+    {
+        robot::Updates u = executor_->step(o_.control_period);
+        t_ += o_.control_period;
+        if (t_ + 1e-9 >= next_sample_) {
+            msg::RobotState s;
+            executor_->fill_state(s);
+            out.poses.push_back({t_, s.pose().x() + o_.pose_noise * gauss(), s.pose().y() + o_.pose_noise * gauss(),
+                                 s.pose().theta()});
+            next_sample_ += o_.sample_period;
+        }
+        return u;
+    }
+    // Steps for `seconds` (whole control periods).
+    void wait(double seconds)
+    {
+        for (double w = 0; w < seconds; w += o_.control_period) step();
+    }
+
+    Execution out;
+
+private:
+    const RunOptions& o_;
+    std::mt19937_64 rng_;
+    std::normal_distribution<double> gauss_{0.0, 1.0};
+    std::uniform_real_distribution<double> unit_{0.0, 1.0};
+    std::unique_ptr<robot::Executor> executor_;
+    double t_ = 0;
+    double next_sample_ = 0;
+};
+
+}  // namespace
+
 Expected<Execution> run_program(const robot::World& world, const std::vector<msg::PrimitiveCall>& primitives,
                                 const RunOptions& o)
 {
-    std::mt19937_64 rng(o.seed);
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    robot::SimParams sp;
-    sp.start = {o.start.x + o.start_jitter * gauss(rng), o.start.y + o.start_jitter * gauss(rng),
-                robot::wrap_angle(o.start.theta + o.heading_jitter * gauss(rng))};
-    sp.odometry.seed = o.seed * 7919 + 1;
-    auto ex = robot::make_simulated_executor(world, sp, params_for(world));
-
-    Execution out;
-    double t = 0;
-    double next_sample = 0;
-    auto advance = [&](double dt, robot::Updates* updates) {
-        auto u = ex->step(dt);
-        if (updates) {
-            *updates = std::move(u);
-        }
-        t += dt;
-        if (t + 1e-9 >= next_sample) {
-            msg::RobotState s;
-            ex->fill_state(s);
-            out.poses.push_back({t, s.pose().x() + o.pose_noise * gauss(rng), s.pose().y() + o.pose_noise * gauss(rng),
-                                 s.pose().theta()});
-            next_sample += o.sample_period;
-        }
-    };
-    advance(o.control_period, nullptr);
+    Run run(world, o);
+    run.step();
     for (std::size_t k = 0; k < primitives.size(); ++k) {
-        const double pause = o.pause_max * unit(rng);
-        for (double w = 0; w < pause; w += o.control_period) {
-            advance(o.control_period, nullptr);
-        }
+        run.wait(o.pause_max * run.unit());
         msg::PrimitiveCall call = primitives[k];
         for (auto& p : call.parameters()) {
             for (auto& q : p.points()) {
-                q.x(q.x() + o.goal_jitter * gauss(rng));
-                q.y(q.y() + o.goal_jitter * gauss(rng));
+                q.x(q.x() + o.goal_jitter * run.gauss());
+                q.y(q.y() + o.goal_jitter * run.gauss());
             }
         }
         const std::string id = std::to_string(k + 1000);
-        ActionSpan span{t, t};
+        ActionSpan span{run.now(), run.now()};
         msg::PrimitiveState state = msg::PRIMITIVE_ACCEPTED;
         std::string why;
         auto track = [&](const robot::Updates& us) {
@@ -87,14 +113,12 @@ Expected<Execution> run_program(const robot::World& world, const std::vector<msg
                 }
             }
         };
-        track(ex->submit(id, call));
-        const double limit = t + o.time_limit;
-        while (!terminal(state) && t < limit) {
-            robot::Updates us;
-            advance(o.control_period, &us);
-            track(us);
+        track(run.executor().submit(id, call));
+        const double limit = run.now() + o.time_limit;
+        while (!terminal(state) && run.now() < limit) {
+            track(run.step());
         }
-        span.end = t;
+        span.end = run.now();
         if (state != msg::PRIMITIVE_SUCCEEDED && (o.require_success || state != msg::PRIMITIVE_FAILED)) {
             std::string msg = "primitive ";
             msg += std::to_string(k);
@@ -106,32 +130,21 @@ Expected<Execution> run_program(const robot::World& world, const std::vector<msg
             }
             return Error{msg};
         }
-        out.actions.push_back(span);
+        run.out.actions.push_back(span);
     }
     // A moment at rest after the program, like a user who waits before the next command.
-    for (double w = 0; w < 1.0; w += o.control_period) {
-        advance(o.control_period, nullptr);
-    }
-    return out;
+    run.wait(1.0);
+    return std::move(run.out);
 }
 
 Expected<Execution> random_drive(const robot::World& world, double seconds, const RunOptions& o)
 {
-    std::mt19937_64 rng(o.seed);
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    robot::SimParams sp;
-    sp.start = {o.start.x + o.start_jitter * gauss(rng), o.start.y + o.start_jitter * gauss(rng),
-                robot::wrap_angle(o.start.theta + o.heading_jitter * gauss(rng))};
-    sp.odometry.seed = o.seed * 7919 + 1;
-    auto ex = robot::make_simulated_executor(world, sp, params_for(world));
-    Execution out;
-    double t = 0, next_sample = 0;
+    Run run(world, o);
     int segment = 0;
     bool bumped = false;
-    while (t < seconds) {
-        double d = 1 + 2 * unit(rng);
-        double v = 0.1 + 0.3 * unit(rng), w = -1 + 2 * unit(rng);
+    while (run.now() < seconds) {
+        double d = 1 + 2 * run.unit();
+        double v = 0.1 + 0.3 * run.unit(), w = -1 + 2 * run.unit();
         if (bumped) {  // back off and turn away, like a person steering off a wall
             d = 1.5;
             v = -0.2;
@@ -139,31 +152,23 @@ Expected<Execution> random_drive(const robot::World& world, double seconds, cons
             bumped = false;
         }
         const std::string id = std::to_string(segment++);
-        auto us = ex->submit("m" + id, msg::primitive_call("Move", {msg::scalar_parameter("velocity", v),
-                                                                   msg::scalar_parameter("duration", d)}));
+        auto us = run.executor().submit("m" + id, msg::primitive_call("Move", {msg::scalar_parameter("velocity", v),
+                                                                              msg::scalar_parameter("duration", d)}));
         for (const auto& u : us) {
             if (u.state == msg::PRIMITIVE_REJECTED) {
                 return Error{"random_drive: Move refused: " + u.message};
             }
         }
-        ex->submit("t" + id, msg::primitive_call("Turn", {msg::scalar_parameter("angular_velocity", w),
-                                                         msg::scalar_parameter("duration", d)}));
-        const double end = t + d;
-        while (t < end && t < seconds && !bumped) {
-            for (const auto& u : ex->step(o.control_period)) {
+        run.executor().submit("t" + id, msg::primitive_call("Turn", {msg::scalar_parameter("angular_velocity", w),
+                                                                    msg::scalar_parameter("duration", d)}));
+        const double end = run.now() + d;
+        while (run.now() < end && run.now() < seconds && !bumped) {
+            for (const auto& u : run.step()) {
                 bumped = bumped || u.state == msg::PRIMITIVE_FAILED;
-            }
-            t += o.control_period;
-            if (t + 1e-9 >= next_sample) {
-                msg::RobotState s;
-                ex->fill_state(s);
-                out.poses.push_back({t, s.pose().x() + o.pose_noise * gauss(rng),
-                                     s.pose().y() + o.pose_noise * gauss(rng), s.pose().theta()});
-                next_sample += o.sample_period;
             }
         }
     }
-    return out;
+    return std::move(run.out);
 }
 
 }  // namespace pbi::intention

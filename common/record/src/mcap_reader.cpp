@@ -209,12 +209,8 @@ bool Reader::read_summary()
             t.chunk_count = in.u32();
             t.message_start_time = in.u64();
             t.message_end_time = in.u64();
-            wire::In m = in.sub(in.u32());
-            while (!m.bad && m.left() > 0) {
-                const uint16_t ch = m.u16();
-                t.channel_message_counts[ch] = m.u64();
-            }
-            if (in.bad || m.bad) {
+            t.channel_message_counts = in.channel_map();
+            if (in.bad) {
                 return problem(at, "malformed statistics record in the summary");
             }
             have_stats = true;
@@ -224,16 +220,12 @@ bool Reader::read_summary()
             c.message_end_time = in.u64();
             c.chunk_start_offset = in.u64();
             c.chunk_length = in.u64();
-            wire::In m = in.sub(in.u32());
-            while (!m.bad && m.left() > 0) {
-                const uint16_t ch = m.u16();
-                c.message_index_offsets[ch] = m.u64();
-            }
+            c.message_index_offsets = in.channel_map();
             c.message_index_length = in.u64();
             c.compression = in.str();
             c.compressed_size = in.u64();
             c.uncompressed_size = in.u64();
-            if (in.bad || m.bad || c.chunk_start_offset + c.chunk_length > summary_start) {
+            if (in.bad || c.chunk_start_offset + c.chunk_length > summary_start) {
                 return problem(at, "malformed chunk index in the summary");
             }
             found.chunks.push_back(std::move(c));
@@ -321,6 +313,15 @@ void Reader::scan_data_section()
         pos = body + len;
     }
     // Count what can be read, so that `info` tells the truth about a damaged file.
+    auto count = [&t](const Message& m) {
+        if (t.message_count == 0) {
+            t.message_start_time = t.message_end_time = m.log_time;
+        }
+        t.message_start_time = std::min(t.message_start_time, m.log_time);
+        t.message_end_time = std::max(t.message_end_time, m.log_time);
+        ++t.message_count;
+        ++t.channel_message_counts[m.channel_id];
+    };
     std::vector<ChunkIndex> good;
     for (const auto& c : summary_.chunks) {
         std::vector<Message> ms;
@@ -330,25 +331,9 @@ void Reader::scan_data_section()
             continue;
         }
         good.push_back(c);
-        for (const auto& m : ms) {
-            if (t.message_count == 0) {
-                t.message_start_time = t.message_end_time = m.log_time;
-            }
-            t.message_start_time = std::min(t.message_start_time, m.log_time);
-            t.message_end_time = std::max(t.message_end_time, m.log_time);
-            ++t.message_count;
-            ++t.channel_message_counts[m.channel_id];
-        }
+        for (const auto& m : ms) count(m);
     }
-    for (const auto& m : loose_) {
-        if (t.message_count == 0) {
-            t.message_start_time = t.message_end_time = m.log_time;
-        }
-        t.message_start_time = std::min(t.message_start_time, m.log_time);
-        t.message_end_time = std::max(t.message_end_time, m.log_time);
-        ++t.message_count;
-        ++t.channel_message_counts[m.channel_id];
-    }
+    for (const auto& m : loose_) count(m);
     summary_.chunks = std::move(good);
     t.chunk_count = static_cast<uint32_t>(summary_.chunks.size());
     t.schema_count = static_cast<uint16_t>(summary_.schemas.size());

@@ -148,6 +148,18 @@ public:
         at_ += static_cast<std::size_t>(len);
         return s;
     }
+    // A Map<uint16, uint64>: channel id to a message count or an index offset.
+    std::map<uint16_t, uint64_t> channel_map()
+    {
+        std::map<uint16_t, uint64_t> m;
+        In s = sub(u32());
+        while (!s.bad && s.left() > 0) {
+            const uint16_t ch = s.u16();
+            m[ch] = s.u64();
+        }
+        bad = bad || s.bad;
+        return m;
+    }
     const std::byte* here() const { return p_ + at_; }
     std::size_t left() const { return n_ - at_; }
     std::size_t pos() const { return at_; }

@@ -322,17 +322,11 @@ Updates ArmExecutor::start_trajectory(const std::string& command_id, const std::
 
 Updates ArmExecutor::submit(const std::string& command_id, const msg::PrimitiveCall& call)
 {
+    if (auto done = refused_or_stopped(*this, defs_, command_id, call)) {
+        return *done;
+    }
     const std::string& name = call.primitive();
-    auto reject = [&](const std::string& why) { return Updates{{command_id, name, msg::PRIMITIVE_REJECTED, 0, why}}; };
-    if (auto why = validate_call(call, defs_, kind())) {
-        return reject(*why);
-    }
-    if (name == "Stop") {
-        Updates out = halt(msg::PRIMITIVE_PREEMPTED, "stopped by Stop (command " + command_id + ")");
-        out.push_back({command_id, name, msg::PRIMITIVE_ACCEPTED, 0, ""});
-        out.push_back({command_id, name, msg::PRIMITIVE_SUCCEEDED, 1.0, "stopped"});
-        return out;
-    }
+    auto reject = [&](const std::string& why) { return rejected(command_id, call, why); };
     if (name == "Goto") {
         const Vec2 p = point_parameter(call, "position");
         if (!world_.table.contains(p)) {

@@ -28,6 +28,26 @@ std::optional<std::string> validate_call(const msg::PrimitiveCall& call, const s
     });
 }
 
+Updates rejected(const std::string& command_id, const msg::PrimitiveCall& call, const std::string& why)
+{
+    return {{command_id, call.primitive(), msg::PRIMITIVE_REJECTED, 0, why}};
+}
+
+std::optional<Updates> refused_or_stopped(Executor& e, const std::vector<PrimitiveDef>& defs,
+                                          const std::string& command_id, const msg::PrimitiveCall& call)
+{
+    if (auto why = validate_call(call, defs, e.kind())) {
+        return rejected(command_id, call, *why);
+    }
+    if (call.primitive() != "Stop") {
+        return std::nullopt;
+    }
+    Updates out = e.halt(msg::PRIMITIVE_PREEMPTED, "stopped by Stop (command " + command_id + ")");
+    out.push_back({command_id, "Stop", msg::PRIMITIVE_ACCEPTED, 0, ""});
+    out.push_back({command_id, "Stop", msg::PRIMITIVE_SUCCEEDED, 1.0, "stopped"});
+    return out;
+}
+
 const msg::Parameter* find_parameter(const msg::PrimitiveCall& call, const std::string& name)
 {
     for (const auto& p : call.parameters()) {

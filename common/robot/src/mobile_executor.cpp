@@ -395,11 +395,11 @@ Updates MobileExecutor::finish(std::optional<Running>& slot, msg::PrimitiveState
 
 Updates MobileExecutor::submit(const std::string& command_id, const msg::PrimitiveCall& call)
 {
-    const std::string& name = call.primitive();
-    auto reject = [&](const std::string& why) { return Updates{{command_id, name, msg::PRIMITIVE_REJECTED, 0, why}}; };
-    if (auto why = validate_call(call, defs_, kind())) {
-        return reject(*why);
+    if (auto done = refused_or_stopped(*this, defs_, command_id, call)) {
+        return *done;
     }
+    const std::string& name = call.primitive();
+    auto reject = [&](const std::string& why) { return rejected(command_id, call, why); };
     for (const char* p : {"position", "p0", "p1"}) {
         if (find_parameter(call, p) && !map_.inside(point_parameter(call, p))) {
             const GridSpec& g = map_.spec();
@@ -418,11 +418,7 @@ Updates MobileExecutor::submit(const std::string& command_id, const msg::Primiti
         slot = Running{command_id, name, std::move(policy)};
         accepted();
     };
-    if (name == "Stop") {
-        out = halt(msg::PRIMITIVE_PREEMPTED, "stopped by Stop (command " + command_id + ")");
-        accepted();
-        out.push_back({command_id, name, msg::PRIMITIVE_SUCCEEDED, 1.0, "stopped"});
-    } else if (name == "Vacuum") {
+    if (name == "Vacuum") {
         const bool on = word_parameter(call, "state", "off") == "on";
         base_->set_vacuum(on);
         accepted();

@@ -119,19 +119,13 @@ Updates Ros2Executor::finish(std::optional<Running>& slot, msg::PrimitiveState s
 
 Updates Ros2Executor::submit(const std::string& command_id, const msg::PrimitiveCall& call)
 {
-    const std::string& name = call.primitive();
-    auto reject = [&](const std::string& why) { return Updates{{command_id, name, msg::PRIMITIVE_REJECTED, 0, why}}; };
-    if (auto why = validate_call(call, defs_, kind())) {
-        return reject(*why);
+    if (auto done = refused_or_stopped(*this, defs_, command_id, call)) {
+        return *done;
     }
+    const std::string& name = call.primitive();
+    auto reject = [&](const std::string& why) { return rejected(command_id, call, why); };
     Updates out;
     auto accepted = [&] { out.push_back({command_id, name, msg::PRIMITIVE_ACCEPTED, 0, ""}); };
-    if (name == "Stop") {
-        out = halt(msg::PRIMITIVE_PREEMPTED, "stopped by Stop (command " + command_id + ")");
-        accepted();
-        out.push_back({command_id, name, msg::PRIMITIVE_SUCCEEDED, 1.0, "stopped"});
-        return out;
-    }
     refresh_odometry();
     if (!odom_) {
         return reject(name + ": no odometry from the robot yet on " + port_->describe());

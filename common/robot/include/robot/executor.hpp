@@ -92,6 +92,14 @@ struct PrimitiveDef {
 std::optional<std::string> validate_call(const msg::PrimitiveCall& call, const std::vector<PrimitiveDef>& defs,
                                          const std::string& robot_kind);
 
+// How every submit() begins: a call that does not fit `defs` is REJECTED (nothing
+// changes), and Stop halts every running primitive of `e` (PREEMPTED), then is ACCEPTED
+// and SUCCEEDED. nullopt: any other primitive, for the executor's own code.
+std::optional<Updates> refused_or_stopped(Executor& e, const std::vector<PrimitiveDef>& defs,
+                                          const std::string& command_id, const msg::PrimitiveCall& call);
+// A REJECTED update for `call`, with the reason.
+Updates rejected(const std::string& command_id, const msg::PrimitiveCall& call, const std::string& why);
+
 // Parameter values of a call that validate_call accepted.
 const msg::Parameter* find_parameter(const msg::PrimitiveCall& call, const std::string& name);
 double scalar_parameter(const msg::PrimitiveCall& call, const std::string& name, double fallback);
