@@ -79,6 +79,19 @@ Process::~Process()
     close(in_fd_);
 }
 
+void Process::skip_pending()
+{
+    pollfd p{out_fd_, POLLIN, 0};
+    char chunk[4096];
+    ssize_t n = 0;
+    while (poll(&p, 1, 0) > 0 && (n = ::read(out_fd_, chunk, sizeof chunk)) > 0) {
+        buffer_.append(chunk, static_cast<std::size_t>(n));
+    }
+    if (auto nl = buffer_.rfind('\n'); nl != std::string::npos) {
+        buffer_.erase(0, nl + 1);
+    }
+}
+
 std::optional<std::string> Process::read_line(std::chrono::milliseconds timeout)
 {
     const auto deadline = std::chrono::steady_clock::now() + timeout;

@@ -20,6 +20,9 @@ public:
 
     // The next line of stdout without its newline; nullopt at EOF or the timeout.
     std::optional<std::string> read_line(std::chrono::milliseconds timeout);
+    // Drops the lines the child has written so far: the next line read is one written from
+    // now on (a partly written line is kept).
+    void skip_pending();
     // Reads lines until one contains `text`; returns that line.
     std::optional<std::string> wait_for_line(const std::string& text, std::chrono::milliseconds timeout);
     // Writes to the child's stdin.

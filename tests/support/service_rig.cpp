@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "service_command.hpp"
+
 namespace pbi::testing {
 
 ServiceRig::ServiceRig(const std::string& name) : name_(name), dir_(name)
@@ -32,6 +34,12 @@ Process& ServiceRig::start(const std::string& program, std::vector<std::string> 
 {
     args.insert(args.begin(), bin_dir() + "/" + program);
     services_.push_back({program, std::make_unique<Process>(std::move(args), env_)});
+    return *services_.back().process;
+}
+
+Process& ServiceRig::start_logged(const std::string& program, const std::vector<std::string>& args)
+{
+    services_.push_back({program, std::make_unique<Process>(logged_command(program, args), env_)});
     return *services_.back().process;
 }
 

@@ -51,6 +51,9 @@ public:
 
     // Starts build/bin/<program> with `args` and the rig's environment.
     Process& start(const std::string& program, std::vector<std::string> args = {});
+    // The same, with the service's log (stderr) on the stdout the Process reads
+    // (service_command.hpp's logged_command), for a test that waits for a line it logs.
+    Process& start_logged(const std::string& program, const std::vector<std::string>& args = {});
     // SIGTERM to every service still running, the last started first; each must exit 0
     // within 10 s. Called by the destructor; a test that checks exit codes calls it first.
     void stop_all();

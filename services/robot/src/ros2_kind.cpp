@@ -40,6 +40,11 @@ public:
             !std::isfinite(r.v) || !std::isfinite(r.w)) {
             return std::nullopt;  // a malformed sample is no odometry
         }
+        if (!had_odometry_) {
+            // Until now motion was refused ("no odometry"); a test or operator waits for this.
+            spdlog::info("first odometry link={}", link_.describe());
+            had_odometry_ = true;
+        }
         return std::make_pair(s->count, r);
     }
 
@@ -47,6 +52,7 @@ public:
 
 private:
     bus::ros2::Ros2Link link_;
+    bool had_odometry_ = false;
 };
 
 bus::Intent read_qos(app::ConfigFile& file, const std::string& key, bus::Intent fallback)

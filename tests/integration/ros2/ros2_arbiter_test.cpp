@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -38,10 +37,10 @@ protected:
         rig_.start("pbi-robot", {"--config", rig_.write("cye.yaml", "world: " + ServiceRig::deploy("worlds/lab.world") +
                                                                         "\ntime_scale: 4\nlog_level: warn\n"),
                                  "--robot-id", "cye"});
-        rig_.start("pbi-robot", {"--config", rig_.write("tb3.yaml", "kind: ros2\nlog_level: warn\nros2:\n  domain_id: " +
-                                                                        std::to_string(ros_domain()) + "\n  namespace: " + ns_ +
-                                                                        "\n  odom_timeout: 1.0\n"),
-                                 "--robot-id", "tb3"});
+        tb3_ = &rig_.start_logged("pbi-robot", {"--config", rig_.write("tb3.yaml", "kind: ros2\nlog_level: info\nros2:\n  domain_id: " +
+                                                                                      std::to_string(ros_domain()) + "\n  namespace: " +
+                                                                                      ns_ + "\n  odom_timeout: 1.0\n"),
+                                                "--robot-id", "tb3"});
         for (const char* id : {"cye", "tb3"}) {
             ASSERT_TRUE(statuses_.find([&](const msg::ArbitrationStatus& s) { return s.robot_id() == id; }, 30s)) << id;
             ASSERT_TRUE(reaches(states_, id, [](const msg::RobotState&) { return true; }, 20s)) << id;
@@ -57,6 +56,7 @@ protected:
     const std::string ns_ = "/pbi_arbiter_" + std::to_string(::getpid());
     ServiceRig rig_{"ros2-arbiter"};
     Process* standin_ = nullptr;
+    Process* tb3_ = nullptr;  // its log is read: it says when its first odometry is in
     bus::Publisher<msg::TaskRequest>& requests_ = rig_.publisher(bus::topics::kTaskRequest);
     SampleLog<msg::ArbitrationStatus>& statuses_ = rig_.log(bus::topics::kTaskStatus);
     SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
@@ -64,16 +64,16 @@ protected:
 
 TEST_F(Ros2Arbiter, ARos2RobotAndTheCyeUnderOneArbiter)
 {
-    // The ROS 2 robot may not have odometry yet; its refusal would end the task at once, so
-    // wait until its state has come from the stand-in (the pose is published either way;
-    // a Vacuum refusal by the arbiter needs no odometry and comes first).
+    // A Vacuum refusal by the arbiter needs no odometry. A Goto does: before its first
+    // odometry the ROS 2 robot refuses motion, which would end the task at once, so the
+    // test waits for pbi-robot's "first odometry" line.
     submit("tb3", "v1", "Vacuum", {msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})});
     auto d = decision(statuses_, "tb3", "v1");
     ASSERT_TRUE(d);
     EXPECT_EQ(d->last_outcome(), msg::ARBITRATION_REJECT);
     EXPECT_NE(d->last_reason().find("robot 'tb3' (ros2) cannot do primitive 0 'Vacuum'"), std::string::npos)
         << d->last_reason();
-    std::this_thread::sleep_for(1s);  // the bridge's first odometry (30 Hz) is in
+    ASSERT_TRUE(tb3_->wait_for_line("first odometry", 30s)) << "pbi-robot tb3 logged no odometry from the stand-in";
 
     const msg::RobotState cye0 = newest(states_, "cye");
     submit("tb3", "t1", "Goto", {go(0.5, 0.2), go(0.2, -0.3)});

@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <functional>
 #include <optional>
-#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -67,11 +66,10 @@ protected:
         const std::string config = rig_.write("robot.yaml", "robot_id: other\nkind: ros2\nlog_level: info\ndeadman_timeout: 1.0\n"
                                                             "ros2:\n  domain_id: " + std::to_string(ros_domain()) +
                                                                 "\n  namespace: " + ns_ + "\n  odom_timeout: 1.0\n" + ros2_keys);
-        robot_ = &rig_.start("pbi-robot", {"--config", config, "--robot-id", kRobot});
+        robot_ = &rig_.start_logged("pbi-robot", {"--config", config, "--robot-id", kRobot});
         auto c = rig_.log(bus::topics::kRobotCapabilities)
                      .find([](const msg::RobotCapabilities& x) { return x.robot_id() == kRobot; },
                            60s);  // generous: a loaded 2-core CI machine once took > 20 s
-        // (pbi-robot logs at info here: its "active" line shows whether it got that far.)
         ASSERT_TRUE(c) << "no RobotCapabilities from pbi-robot, which "
                        << (robot_->wait(0ms) ? "has exited" : "is still running");
         caps_ = *c;
@@ -96,27 +94,15 @@ protected:
         return primitive_end(statuses_, id, timeout);
     }
     // Sends a motion primitive once the bridge has odometry from the stand-in (before it
-    // has, the bridge refuses motion); returns the command id that was accepted.
-    //
-    // This is the one wait here that is still a retry with a pause: nothing outside
-    // pbi-robot shows when its first odometry sample is in. Its RobotState before odometry
-    // (odom_in_world, zero velocity) is the state of a stand-in at rest at the origin, and
-    // ROS 2 endpoints announce no matches on pbi/bus/matches (bus/matches.hpp), so neither
-    // a state nor bus::MatchWatch can prove the rt/<ns>/odom pair; pbi-robot would have to
-    // say so itself (a service change). The bridge's refusal names the reason, so the loop
-    // retries only that refusal.
+    // has, the bridge refuses motion): pbi-robot logs "first odometry" when its first
+    // sample is in. Returns `id`.
     std::string send_motion(const std::string& id, const std::string& primitive, std::vector<msg::Parameter> params = {})
     {
-        for (int attempt = 0; attempt < 80; ++attempt) {
-            const std::string cid = attempt == 0 ? id : id + "-retry" + std::to_string(attempt);
-            send(cid, primitive, params);
-            const auto s = wait_status(
-                cid, [](const msg::PrimitiveStatus& x) { return x.state() != msg::PRIMITIVE_RUNNING; }, 10s);
-            if (!s || s->state() != msg::PRIMITIVE_REJECTED || s->message().find("no odometry") == std::string::npos) {
-                return cid;
-            }
-            std::this_thread::sleep_for(250ms);
+        if (!had_odometry_) {
+            had_odometry_ = robot_->wait_for_line("first odometry", 30s).has_value();
+            EXPECT_TRUE(had_odometry_) << "pbi-robot logged no first odometry from the stand-in";
         }
+        send(id, primitive, std::move(params));
         return id;
     }
     // Waits until `id` reaches a RUNNING status (the bridge really drives).
@@ -144,6 +130,14 @@ protected:
             }
         }
     }
+    // The first pose line the stand-in writes from now on that satisfies `pred`: what it
+    // does after something the test did, not a line it wrote before.
+    std::optional<StandinPose> fresh_standin_pose(const std::function<bool(const StandinPose&)>& pred,
+                                                  std::chrono::milliseconds timeout)
+    {
+        standin_->skip_pending();
+        return standin_pose(pred, timeout);
+    }
     // Ends the stand-in and returns its final pose.
     std::optional<StandinPose> standin_final()
     {
@@ -162,7 +156,7 @@ protected:
         const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ASSERT_EQ(end.state(), msg::PRIMITIVE_SUCCEEDED) << end.message();
         // The end of motion sent a zero Twist: the stand-in stands still.
-        const auto still = standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s);
+        const auto still = fresh_standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s);
         ASSERT_TRUE(still) << "the stand-in never stopped";
         const auto fin = standin_final();
         ASSERT_TRUE(fin);
@@ -190,6 +184,7 @@ protected:
     ServiceRig rig_{"ros2-bridge"};
     Process* standin_ = nullptr;
     Process* robot_ = nullptr;
+    bool had_odometry_ = false;
     bus::Publisher<msg::PrimitiveCommand>& commands_ = rig_.publisher(bus::topics::kPrimitiveCommand);
     bus::Publisher<msg::ArbitrationStatus>& status_ = rig_.publisher(bus::topics::kTaskStatus);
     // pbi/primitive/status carries events (a late reader misses them): the test's own reader,
@@ -238,9 +233,9 @@ TEST_F(Ros2Bridge, StopStopsTheStandin)
     send("s1", "Stop");
     EXPECT_EQ(wait_end(m1, 10s).state(), msg::PRIMITIVE_PREEMPTED);
     EXPECT_EQ(wait_end("s1", 10s).state(), msg::PRIMITIVE_SUCCEEDED);
-    const auto still = standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s);
+    const auto still = fresh_standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s);
     ASSERT_TRUE(still) << "the stand-in still moves after Stop";
-    const auto later = standin_pose([](const StandinPose&) { return true; }, 5s);
+    const auto later = fresh_standin_pose([](const StandinPose&) { return true; }, 5s);
     ASSERT_TRUE(later);
     EXPECT_EQ(later->x, still->x);  // it stays where it stopped
     EXPECT_GT(still->x, 0.0);  // it had moved forward
@@ -259,7 +254,7 @@ TEST_F(Ros2Bridge, OdometrySilenceHaltsTheBridge)
     ASSERT_EQ(end.state(), msg::PRIMITIVE_FAILED) << end.message();
     EXPECT_NE(end.message().find("odometry silent"), std::string::npos) << end.message();
     // The zero Twist sent on halt is reliable: the stand-in gets it once it runs again.
-    EXPECT_TRUE(standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
+    EXPECT_TRUE(fresh_standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
         << "the stand-in kept driving after the halt";
 }
 
@@ -285,7 +280,7 @@ TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
     const auto end = wait_end(m1, 10s);
     EXPECT_EQ(end.state(), msg::PRIMITIVE_FAILED);
     EXPECT_NE(end.message().find("deadman"), std::string::npos) << end.message();
-    EXPECT_TRUE(standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
+    EXPECT_TRUE(fresh_standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
         << "the stand-in kept driving after the deadman";
 
     beats_.emplace(status_, kRobot);
@@ -295,7 +290,7 @@ TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
     ASSERT_TRUE(standin_pose([](const StandinPose& p) { return p.w > 0.4; }, 5s)) << "the stand-in never turned";
     robot_->signal(SIGTERM);
     EXPECT_EQ(robot_->wait(20s), 0);
-    EXPECT_TRUE(standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
+    EXPECT_TRUE(fresh_standin_pose([](const StandinPose& p) { return p.v == 0 && p.w == 0; }, 5s))
         << "the stand-in kept turning after pbi-robot exited";
 }
 
