@@ -5,10 +5,12 @@
 #include <map>
 #include <optional>
 
+#include <pbi_idl/pbi_finite.hpp>
 #include <pbi_idl/pbi_reflect.hpp>
 #include <spdlog/spdlog.h>
 
 #include "app/config.hpp"
+#include "app/entry_gate.hpp"
 #include "app/inbox.hpp"
 #include "app/log.hpp"
 #include "app/refusals.hpp"
@@ -25,9 +27,14 @@ public:
     TopicSource(const SpeechConfig& config, bus::Participant& participant)
         : source_id_(config.source_id),
           converter_(config.resample),
-          sub_(participant.subscriber(bus::topics::kAudio, [this](const msg::AudioChunk& c, const bus::SampleInfo& i) {
-              admit(c, i);
-          }))
+          // The entry gate, on the middleware's thread: an absurd chunk is refused where it
+          // enters, counted per field (kind "pbi::msg::AudioChunk.<field>", the first of each
+          // field logged, then every 1000th); the service goes on.
+          sub_(participant.subscriber(bus::topics::kAudio,
+                                      app::EntryGate<msg::AudioChunk, app::Inbox<msg::AudioChunk>>(
+                                          msg::TypeName<msg::AudioChunk>::value, refusals_, inbox_)
+                                          .plausible(absurd_chunk)
+                                          .counted_per_field()))
     {
     }
 
@@ -72,24 +79,6 @@ public:
     }
 
 private:
-    // The entry gate, on the middleware's thread: absurd chunks are refused where they
-    // enter, counted per field (kind "pbi::msg::AudioChunk.<field>") and logged (the first
-    // of each field, then every 1000th); the service goes on. Not app::EntryGate, which
-    // counts every refusal of a gate under one kind: the per-field counts are what the log
-    // and its readers know. (An AudioChunk has no floating-point field to be non-finite.)
-    void admit(const msg::AudioChunk& c, const bus::SampleInfo& i)
-    {
-        if (!i.valid_data) {
-            return;
-        }
-        if (const auto why = absurd_chunk(c)) {
-            refusals_.refuse(std::string(msg::TypeName<msg::AudioChunk>::value) + "." + why->substr(0, why->find(' ')),
-                             why);
-            return;
-        }
-        inbox_.push(c);
-    }
-
     const std::string source_id_;  // the config's, "" for the chunks' own
     app::Inbox<msg::AudioChunk> inbox_;
     app::Refusals refusals_;

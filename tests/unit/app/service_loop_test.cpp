@@ -151,6 +151,26 @@ TEST(EntryGate, QueuesWhatIsValidFiniteAndPlausible)
     EXPECT_EQ(refusals.total(), 2u);
 }
 
+TEST(EntryGate, CountedPerFieldEachFieldHasItsOwnCount)
+{
+    Refusals refusals;
+    Inbox<Reading> inbox;
+    auto gate = EntryGate<Reading, Inbox<Reading>>("Reading", refusals, inbox)
+                    .plausible([](const Reading& r) -> std::optional<std::string> {
+                        if (r.lane < 0) return "lane " + std::to_string(r.lane) + " is negative";
+                        return std::nullopt;
+                    })
+                    .counted_per_field();
+    EXPECT_FALSE(gate.admit(Reading{std::nan("")}));
+    EXPECT_FALSE(gate.admit(Reading{1, -1}));
+    EXPECT_FALSE(gate.admit(Reading{1, -2}));
+    EXPECT_TRUE(gate.admit(Reading{1, 0}));
+    EXPECT_EQ(refusals.count("Reading.value"), 1u);
+    EXPECT_EQ(refusals.count("Reading.lane"), 2u);
+    EXPECT_EQ(refusals.count("Reading"), 0u);
+    EXPECT_EQ(refusals.total(), 3u);
+}
+
 TEST(EntryGate, ChoosesTheLanePerSampleAndReportsAFullOne)
 {
     Refusals refusals;

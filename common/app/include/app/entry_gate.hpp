@@ -4,7 +4,8 @@
 //   - one the plausibility check finds absurd (a Goto to 1e300) is refused;
 //   - the rest go into the service's Inbox, on the gate's lane.
 // A refusal is counted and logged through app::Refusals (the reason names the field and
-// the value) and handed to `on_refused` when one is given (pbi-robot answers a refused
+// the value), under the gate's kind or, with counted_per_field(), under "<kind>.<field>"
+// (the non-finite field's path, or the plausibility reason's first word), and handed to `on_refused` when one is given (pbi-robot answers a refused
 // command with PRIMITIVE_REJECTED). A full lane is counted by the Inbox, and handed to
 // `on_full`. No DDS in here: `Info` is anything with a `valid_data` member (bus::SampleInfo).
 //
@@ -44,6 +45,13 @@ public:
         plausible_ = std::move(check);
         return *this;
     }
+    // Counts each refusal under "<kind>.<field>", so that every field's first refusal is
+    // logged (pbi-speech: pbi::msg::AudioChunk.sample_rate, ...).
+    EntryGate& counted_per_field()
+    {
+        per_field_ = true;
+        return *this;
+    }
     EntryGate& on_refused(Refused r)
     {
         refused_ = std::move(r);
@@ -66,12 +74,15 @@ public:
     std::optional<std::string> refusal(const T& sample) const
     {
         std::optional<std::string> why;
+        std::string field;
         if (std::optional<std::string> path = first_non_finite(sample)) {
             why = "non-finite " + *path;
+            field = *path;
         } else if (plausible_) {
             why = plausible_(sample);
+            if (why) field = why->substr(0, why->find(' '));
         }
-        refusals_->refuse(kind_, why);
+        refusals_->refuse(per_field_ ? kind_ + "." + field : kind_, why);
         return why;
     }
 
@@ -111,6 +122,7 @@ private:
     Refused refused_;
     Full full_;
     std::function<std::size_t(const T&)> choose_;
+    bool per_field_ = false;
 };
 
 }  // namespace pbi::app
