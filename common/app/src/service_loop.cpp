@@ -19,7 +19,7 @@ int ServiceLoop::run(const std::function<std::chrono::nanoseconds()>& tick)
         fds.push_back({w.fd, POLLIN, 0});
     }
     std::chrono::nanoseconds wait = tick();
-    for (;;) {
+    while (!finished_) {
         timespec ts{};
         const timespec* timeout = nullptr;  // kNoDeadline: block
         if (wait != kNoDeadline) {
@@ -44,8 +44,10 @@ int ServiceLoop::run(const std::function<std::chrono::nanoseconds()>& tick)
                 watches_[i].ready();
             }
         }
+        if (finished_) break;
         wait = tick();
     }
+    return stop_.wait_for(std::chrono::nanoseconds(0));
 }
 
 }  // namespace pbi::app

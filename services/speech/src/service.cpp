@@ -51,23 +51,6 @@ private:
     std::map<std::string, speech::StreamRecognizer> streams_;
 };
 
-// A pulled source until it ends or the signal; the signal number, 0 at the end.
-int pull(AudioSource& source, AudioSink& sink, app::ShutdownSignal& stop)
-{
-    for (;;) {
-        const Pumped next = source.pump(sink);
-        if (next.then == Pumped::Then::kEnded) {
-            return 0;
-        }
-        if (next.then == Pumped::Then::kStopped) {
-            return stop.wait_for(std::chrono::nanoseconds(0));
-        }
-        if (const int sig = stop.wait_for(next.wait); sig != 0) {
-            return sig;
-        }
-    }
-}
-
 }  // namespace
 
 SpeechService::SpeechService(const SpeechConfig& config, speech::Recognizer& recognizer,
@@ -81,9 +64,9 @@ int SpeechService::run(app::ShutdownSignal& stop)
     const std::unique_ptr<AudioSource> source = open_audio_source(config_, {stop.fd(), &participant_});
     Decoder decoder(recognizer_, config_.vad, out_);
     int sig = 0;
+    app::ServiceLoop loop(stop);
     try {
         if (source->fd() >= 0) {
-            app::ServiceLoop loop(stop);
             loop.watch(source->fd(), [&] { source->pump(decoder); });
             sig = loop.run();
         } else {
@@ -93,7 +76,13 @@ int SpeechService::run(app::ShutdownSignal& stop)
                 spdlog::warn("no {} pbi/speech reader(s) after {} s; reading anyway", config_.wait_subscribers,
                              config_.wait_timeout);
             }
-            sig = pull(*source, decoder, stop);
+            // A pulled source: pumped on the loop's deadline until it ends (or a blocked
+            // read gave up for the signal).
+            sig = loop.run([&] {
+                const Pumped next = source->pump(decoder);
+                if (next.then != Pumped::Then::kAgain) loop.finish();
+                return next.wait;
+            });
         }
     } catch (const speech::SpeechError& e) {
         // A file that turns out malformed part way: as a bad file at the start, exit 2.

@@ -102,6 +102,27 @@ TEST(ServiceLoop, APendingSignalGoesBeforeWhatWaitsInTheInbox)
     EXPECT_EQ(inbox.size(), 1u);
 }
 
+TEST(ServiceLoop, FinishEndsItWithZeroOrTheSignalThatCameMeanwhile)
+{
+    ShutdownSignal stop;
+    ServiceLoop loop(stop);
+    int ticks = 0;
+    EXPECT_EQ(loop.run([&] {
+        if (++ticks == 3) loop.finish();  // a file read to its end
+        return std::chrono::nanoseconds(0);
+    }),
+              0);
+    EXPECT_EQ(ticks, 3);
+
+    ServiceLoop stopped(stop);
+    EXPECT_EQ(stopped.run([&] {
+        signal_self();  // a blocked read that gave up for the signal
+        stopped.finish();
+        return ServiceLoop::kNoDeadline;
+    }),
+              SIGTERM);
+}
+
 TEST(ServiceLoop, AnExceptionFromAHandlerLeavesRun)
 {
     ShutdownSignal stop;

@@ -27,7 +27,7 @@ public:
     // Calls `ready` on the loop's thread whenever `fd` is readable.
     void watch(int fd, std::function<void()> ready);
 
-    // Runs until SIGINT or SIGTERM and returns the signal number. After every wake (a
+    // Runs until SIGINT or SIGTERM (or finish()) and returns the signal number. After every wake (a
     // watched fd was handled, or the deadline passed) it calls `tick`, which returns how
     // long until it wants to be called again (kNoDeadline: only when something arrives;
     // zero or less: at once). Throws std::system_error when polling fails; an exception
@@ -35,6 +35,10 @@ public:
     int run(const std::function<std::chrono::nanoseconds()>& tick);
     // As run(tick) with no tick: only the watched fds.
     int run();
+    // Ends run() once the handler or tick that calls it returns: run() then returns the
+    // signal if one came meanwhile, else 0 (an input that ended by itself, a file read to
+    // its end).
+    void finish() { finished_ = true; }
 
 private:
     struct Watch {
@@ -43,6 +47,7 @@ private:
     };
     ShutdownSignal& stop_;
     std::vector<Watch> watches_;
+    bool finished_ = false;
 };
 
 }  // namespace pbi::app
