@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "app/service_loop.hpp"
 #include "hand/msg.hpp"
 
 namespace pbi::glove_service {
@@ -42,10 +43,16 @@ int GloveService::run(app::ShutdownSignal& stop)
             const bus::Status st = pub_.write(hand::to_msg(s));
             return st ? std::string() : st.error().message();
         },
-        now_, [&stop](std::chrono::nanoseconds d) { return stop.wait_for(d) == 0; }, config_.max_age);
+        now_, config_.max_age);
     std::printf("publishing\n");
     std::fflush(stdout);
-    const std::string why = streamer.run();
+    app::ServiceLoop loop(stop);
+    const int sig = loop.run([&] {
+        const auto wait = streamer.tick();
+        if (streamer.ended()) loop.finish();
+        return wait;
+    });
+    const std::string why = sig != 0 ? "stopped" : streamer.end();
     const auto& c = streamer.counters();
     spdlog::info("stopped ({}): {} samples published, {} dropped", why, c.published, c.dropped);
     std::printf("done %ld samples\n", c.published);

@@ -4,44 +4,57 @@
 
 namespace pbi::glove_service {
 
-GloveStreamer::GloveStreamer(glove::GloveSource& source, Sink sink, Now now, Wait wait, double max_age)
-    : source_(source), sink_(std::move(sink)), now_(std::move(now)), wait_(std::move(wait)),
+GloveStreamer::GloveStreamer(glove::GloveSource& source, Sink sink, Now now, double max_age)
+    : source_(source), sink_(std::move(sink)), now_(std::move(now)),
       validator_(hand::SampleValidator::Options{.max_age_ns = static_cast<std::int64_t>(max_age * 1e9)})
 {
 }
 
-std::string GloveStreamer::run()
+std::chrono::nanoseconds GloveStreamer::tick()
 {
-    const std::int64_t start = now_();
-    for (;;) {
-        auto next = source_.next();
-        if (!next) return next.error().message();
-        if (!next->has_value()) return "end";
-        glove::TimedSample t = std::move(**next);
-        if (t.offset_ns >= 0) {
-            const std::int64_t due = start + t.offset_ns;
-            const std::int64_t left = due - now_();
-            if (left > 0 && !wait_(std::chrono::nanoseconds(left))) return "stopped";
-            t.sample.stamp_ns = due;
-        } else {
-            t.sample.stamp_ns = now_();  // a device: stamped when read
-        }
-        const std::string why = validator_.check(t.sample, now_());
-        if (!why.empty()) {
-            const long n = ++counters_.dropped;
-            if (n <= 3 || n % 100 == 0) {
-                spdlog::warn("dropped a glove sample ({} so far: {} not finite, {} out of range, {} stale): {}", n,
-                             validator_.counters().non_finite, validator_.counters().out_of_range,
-                             validator_.counters().stale, why);
+    if (!start_) start_ = now_();
+    while (!ended()) {
+        if (!pending_) {
+            auto next = source_.next();
+            if (!next) {
+                end_ = next.error().message();
+                break;
             }
-            continue;
+            if (!next->has_value()) {
+                end_ = "end";
+                break;
+            }
+            pending_ = std::move(**next);
         }
-        if (const std::string err = sink_(t.sample); !err.empty()) {
-            if (++counters_.failed_writes <= 3) spdlog::warn("could not publish a glove sample: {}", err);
-            continue;
+        if (pending_->offset_ns >= 0) {
+            const std::int64_t due = *start_ + pending_->offset_ns;
+            if (const std::int64_t left = due - now_(); left > 0) return std::chrono::nanoseconds(left);
+            pending_->sample.stamp_ns = due;
+        } else {
+            pending_->sample.stamp_ns = now_();  // a device: stamped when read
         }
-        ++counters_.published;
+        hand_on(pending_->sample);
+        pending_.reset();
     }
+    return std::chrono::nanoseconds(0);
+}
+
+void GloveStreamer::hand_on(hand::HandSample& sample)
+{
+    if (const std::string why = validator_.check(sample, now_()); !why.empty()) {
+        const long n = ++counters_.dropped;
+        if (n <= 3 || n % 100 == 0) {
+            spdlog::warn("dropped a glove sample ({} so far: {} not finite, {} out of range, {} stale): {}", n,
+                         validator_.counters().non_finite, validator_.counters().out_of_range,
+                         validator_.counters().stale, why);
+        }
+        return;
+    }
+    if (const std::string err = sink_(sample); !err.empty()) {
+        if (++counters_.failed_writes <= 3) spdlog::warn("could not publish a glove sample: {}", err);
+        return;
+    }
+    ++counters_.published;
 }
 
 }  // namespace pbi::glove_service

@@ -37,14 +37,15 @@ TEST(GloveStreamer, PacesStampsAndDropsBadSamples)
     std::vector<hand::HandSample> sent;
     std::vector<std::int64_t> waits;
     glove_service::GloveStreamer s(
-        src, [&](const hand::HandSample& x) { sent.push_back(x); return std::string(); }, [&] { return clock; },
-        [&](std::chrono::nanoseconds d) {
-            waits.push_back(d.count());
-            clock += d.count();
-            return true;
-        },
-        0.5);
-    EXPECT_EQ(s.run(), "end");
+        src, [&](const hand::HandSample& x) { sent.push_back(x); return std::string(); }, [&] { return clock; }, 0.5);
+    // The service loop's part: wait what the tick asks for, tick again.
+    while (true) {
+        const auto wait = s.tick();
+        if (s.ended()) break;
+        waits.push_back(wait.count());
+        clock += wait.count();
+    }
+    EXPECT_EQ(s.end(), "end");
     ASSERT_EQ(sent.size(), 3u);
     EXPECT_EQ(sent[1].stamp_ns, 5'000'000'000 + 16'666'667);
     EXPECT_EQ(sent[2].seq, 3u);
@@ -53,16 +54,39 @@ TEST(GloveStreamer, PacesStampsAndDropsBadSamples)
     EXPECT_EQ(s.dropped().non_finite, 1);
 }
 
-TEST(GloveStreamer, StopsWhenTheWaitIsInterrupted)
+TEST(GloveStreamer, ATickHandsOnOnlyWhatIsDue)
 {
     FakeSource src;
     src.samples.resize(3);
     for (int i = 0; i < 3; ++i) src.samples[static_cast<size_t>(i)].offset_ns = i * 1'000'000LL;
     std::int64_t clock = 1'000'000'000;
-    glove_service::GloveStreamer s(src, [](const hand::HandSample&) { return std::string(); }, [&] { return clock; },
-                           [](std::chrono::nanoseconds) { return false; }, 0.5);
-    EXPECT_EQ(s.run(), "stopped");
+    glove_service::GloveStreamer s(src, [](const hand::HandSample&) { return std::string(); }, [&] { return clock; }, 0.5);
+    EXPECT_EQ(s.tick(), std::chrono::nanoseconds(1'000'000));  // the first at once, the second in 1 ms
     EXPECT_EQ(s.counters().published, 1);
+    clock += 400'000;
+    EXPECT_EQ(s.tick(), std::chrono::nanoseconds(600'000));  // woken early: nothing is due yet
+    EXPECT_EQ(s.counters().published, 1);
+    EXPECT_FALSE(s.ended());
+    clock += 2'000'000;  // late: both remaining samples are due
+    s.tick();
+    EXPECT_EQ(s.counters().published, 3);
+    EXPECT_TRUE(s.ended());
+}
+
+TEST(GloveStreamer, ASourceErrorEndsItWithTheError)
+{
+    class Broken : public glove::GloveSource {
+    public:
+        base::Expected<std::optional<glove::TimedSample>> next() override
+        {
+            return base::Error("/dev/ttyUSB0: read failed: Input/output error");
+        }
+        std::string describe() const override { return "broken"; }
+    } src;
+    glove_service::GloveStreamer s(src, [](const hand::HandSample&) { return std::string(); }, [] { return 0; }, 0.5);
+    s.tick();
+    EXPECT_TRUE(s.ended());
+    EXPECT_EQ(s.end(), "/dev/ttyUSB0: read failed: Input/output error");
 }
 
 TEST(GloveConfig, ABadScriptStepNamesFileLineAndStep)
