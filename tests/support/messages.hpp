@@ -5,6 +5,7 @@
 //   msg::PrimitiveCommand c = testing::primitive_command("c1", goto_call).robot("cye");
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <sstream>
 #include <string>
@@ -14,6 +15,12 @@
 #include <pbi_idl/pbi.h>
 
 namespace pbi::testing {
+
+// Now on the wall clock, in ns since the epoch: the time messages are stamped with.
+inline int64_t now_ns()
+{
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
 // A TaskRequest with the defaults of a test: robot "cye", TASK_EXECUTE, priority 5,
 // source "test"; each setter overrides one field.
@@ -67,6 +74,23 @@ inline msg::ArbitrationStatus heartbeat(const std::string& robot, const std::str
     task.request_id(request);
     s.running({task});
     return s;
+}
+
+// A ProgramCommand `id` that saves program `name` of `calls` (source "test"; the program's
+// robot kind is `kind`, empty unless given).
+inline msg::ProgramCommand program_save(const std::string& id, const std::string& name,
+                                        const std::vector<msg::PrimitiveCall>& calls, const std::string& kind = "")
+{
+    msg::ProgramCommand c;
+    c.command_id(id);
+    c.action(msg::PROGRAM_SAVE);
+    c.source("test");
+    msg::Program p;
+    p.name(name);
+    p.robot_kind(kind);
+    p.primitives(calls);
+    c.target(p);
+    return c;
 }
 
 // An accepted utterance of `words` (0.3 s per word, confidence 0.9 each) starting at

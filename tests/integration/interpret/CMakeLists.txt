@@ -3,16 +3,14 @@
 # with pbi-arbiter and pbi-robot.
 if(TARGET pbi-interpret AND TARGET pbi-arbiter AND TARGET pbi-robot)
   pbi_test(interpret_process_test SOURCES interpret_process_test.cpp
-    DEPS pbi_test_support pbi::bus pbi::store LABELS integration TIMEOUT 240)
+    DEPS pbi_service_rig pbi::store LABELS integration TIMEOUT 240)
   add_dependencies(interpret_process_test pbi-interpret pbi-arbiter pbi-robot pbi)
-  target_compile_definitions(interpret_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # Issue 10 in the running system: intention recognition inside pbi-interpret, with the
 # real pbi-arbiter and pbi-robot (a taught program suggested, accepted, declined, restored).
 if(TARGET pbi-interpret AND TARGET pbi-arbiter AND TARGET pbi-robot AND TARGET pbi::intention)
   pbi_test(intention_process_test SOURCES intention_process_test.cpp
-    DEPS pbi_test_support pbi::bus LABELS integration TIMEOUT 240)
+    DEPS pbi_service_rig LABELS integration TIMEOUT 240)
   add_dependencies(intention_process_test pbi-interpret pbi-arbiter pbi-robot)
-  target_compile_definitions(intention_process_test PRIVATE PBI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -7,40 +7,28 @@
 // (the words "yes") makes the robot run the rest to the program's last point, DECLINE
 // (from a GUI) suppresses it, and
 // the model survives a restart of pbi-interpret (saved next to the library).
-#include <stdlib.h>
-#include <unistd.h>
-
 #include <chrono>
-#include <cmath>
-#include <condition_variable>
 #include <filesystem>
-#include <fstream>
-#include <functional>
-#include <mutex>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include <pbi_idl/parameters.hpp>
 
-#include "bus/bus.hpp"
 #include "bus/matches.hpp"
-#include "process.hpp"
-#include "sample_log.hpp"
+#include "matched.hpp"
+#include "messages.hpp"
+#include "reader_log.hpp"
+#include "service_command.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
-
-int64_t now_ns()
-{
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-template <class T>
-using Log = SampleLog<T, 30>;  // waits up to 30 s by default
 
 // The program: three Gotos around the room (home is 0 0).
 const std::vector<std::pair<double, double>> kPoints = {{1.6, 1.3}, {3.6, -1.2}, {5.2, 1.0}};
@@ -59,119 +47,43 @@ msg::Point3 target(const msg::PrimitiveCall& c)
 
 class IntentionProcess : public ::testing::Test {
 protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() / ("pbi-intention-test-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-        std::ofstream(dir_ / "interpret.yaml") << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\n"
-                                               << "library: programs.pb\nlog_level: info\nrobots: [cye]\n"
-                                               << "intention:\n  enable: true\n  min_steps: 10\n";
-        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\n";
-        std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
-        std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
-                                             << "heartbeat_period: 0.1\nlog_level: warn\n";
-        const std::string part = unique_partition();
-        env_ = {part};
-        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("intention-process-test"));
-        matches_.emplace(*participant_);
-        commands_.emplace(participant_->publisher(bus::topics::kProgramCommand));
-        requests_.emplace(participant_->publisher(bus::topics::kTaskRequest));
-        responses_.emplace(participant_->publisher(bus::topics::kSuggestionResponse));
-        speech_.emplace(participant_->publisher(bus::topics::kSpeech));
-        auto keep = [](auto& log) {
-            return [&log](const auto& s, const bus::SampleInfo& i) {
-                if (i.valid_data) {
-                    log.add(s);
-                }
-            };
-        };
-        suggestion_sub_.emplace(participant_->subscriber(bus::topics::kSuggestion, keep(suggestions_)));
-        trellis_sub_.emplace(participant_->subscriber(bus::topics::kTrellis, keep(trellis_)));
-        interp_sub_.emplace(participant_->subscriber(bus::topics::kInterpretation, keep(interpretations_)));
-        request_sub_.emplace(participant_->subscriber(bus::topics::kTaskRequest, keep(sent_)));
-        status_sub_.emplace(participant_->subscriber(bus::topics::kTaskStatus, keep(statuses_)));
-        state_sub_.emplace(participant_->subscriber(bus::topics::kRobotState,
-                                                    [this](const msg::RobotState& s, const bus::SampleInfo& i) {
-                                                        if (i.valid_data) {
-                                                            std::lock_guard lock(pose_m_);
-                                                            pose_ = s.pose();
-                                                        }
-                                                    }));
-    }
-    void TearDown() override
-    {
-        for (auto* p : {&interpret_, &arbiter_, &robot_}) {
-            if (*p) {
-                (*p)->signal(SIGTERM);
-                EXPECT_EQ((*p)->wait(10s), std::optional<int>(0));
-                p->reset();
-            }
-        }
-        commands_.reset();
-        requests_.reset();
-        responses_.reset();
-        speech_.reset();
-        suggestion_sub_.reset();
-        trellis_sub_.reset();
-        interp_sub_.reset();
-        request_sub_.reset();
-        status_sub_.reset();
-        state_sub_.reset();
-        matches_.reset();
-        participant_.reset();
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-
     void start_interpret()
     {
-        interpret_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/pbi-interpret", "--config", (dir_ / "interpret.yaml").string()}, env_);
-        ASSERT_TRUE(commands_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(responses_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(speech_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(suggestion_sub_->wait_for_matched(1, 20s));
-        ASSERT_TRUE(trellis_sub_->wait_for_matched(1, 20s));
+        interpret_ = &rig_.start("pbi-interpret", {"--config", config_});
+        ASSERT_TRUE(all_matched(1, 20s, commands_, responses_, speech_, suggestions_.reader, trellis_.reader));
         // pbi-interpret hears the robot and the arbiter: each pair matched on both sides, so
         // the first primitive status (volatile) is not lost.
         if (robot_) {
-            ASSERT_TRUE(matches_->wait_for_pair(bus::topics::kRobotState.name, "pbi-robot", "pbi-interpret", 20s));
-            ASSERT_TRUE(matches_->wait_for_pair(bus::topics::kPrimitiveStatus.name, "pbi-robot", "pbi-interpret", 20s));
+            ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kRobotState.name, "pbi-robot", "pbi-interpret", 20s));
+            ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kPrimitiveStatus.name, "pbi-robot", "pbi-interpret", 20s));
         }
         if (arbiter_) {
-            ASSERT_TRUE(matches_->wait_for_pair(bus::topics::kTaskStatus.name, "pbi-arbiter", "pbi-interpret", 20s));
+            ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kTaskStatus.name, "pbi-arbiter", "pbi-interpret", 20s));
         }
     }
     void start_all()
     {
-        robot_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string()}, env_);
-        arbiter_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/pbi-arbiter", "--config", (dir_ / "arbiter.yaml").string()}, env_);
+        rig_.write("test.world", "room -0.6 -2.5 6.4 2.5\n");
+        const std::string robot =
+            rig_.write("robot.yaml", "world: test.world\ntime_scale: 4\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n");
+        const std::string arbiter = rig_.write("arbiter.yaml", "policy: " + ServiceRig::deploy("arbitration-policy.yaml") +
+                                                                   "\nheartbeat_period: 0.1\nlog_level: warn\n");
+        robot_ = &rig_.start("pbi-robot", {"--config", robot});
+        arbiter_ = &rig_.start("pbi-arbiter", {"--config", arbiter});
         ASSERT_NO_FATAL_FAILURE(start_interpret());
         ASSERT_TRUE(statuses_.wait([](const msg::ArbitrationStatus& s) { return s.robot_id() == "cye"; }, 30s))
             << "no ArbitrationStatus: the arbiter does not know the robot";
         // The test's requests reach the arbiter (and the test's own reader of them).
-        ASSERT_TRUE(requests_->wait_for_matched(2, 20s));
+        ASSERT_TRUE(requests_.wait_for_matched(2, 20s));
     }
 
     msg::TaskRequest send(msg::TaskAction action, const std::string& task, std::vector<msg::PrimitiveCall> prims,
                           const std::string& program = "", int priority = 5)
     {
-        msg::TaskRequest q;
-        q.robot_id("cye");
-        q.request_id("test-" + std::to_string(++seq_));
+        msg::TaskRequest q =
+            task_request("test-" + std::to_string(++seq_), task).action(action).priority(priority).primitives(prims).program(program);
         q.stamp(now_ns());
-        q.action(action);
-        q.task(task);
-        q.priority(priority);
-        q.primitives(prims);
-        q.program_name(program);
-        q.source("test");
-        EXPECT_TRUE(requests_->write(q));
+        EXPECT_TRUE(requests_.write(q));
         return q;
     }
     bool completes(const std::string& id, std::chrono::milliseconds timeout = 60s)
@@ -182,47 +94,33 @@ protected:
             }, timeout)
             .has_value();
     }
-    msg::Pose2 pose()
-    {
-        std::lock_guard lock(pose_m_);
-        return pose_;
-    }
-
     // Stores the program and runs it once; its model is then saved next to the library.
     void teach()
     {
-        msg::ProgramCommand c;
-        c.command_id("save-tour");
-        c.action(msg::PROGRAM_SAVE);
-        c.source("test");
-        msg::Program p;
-        p.name("tour");
-        p.robot_kind("mobile-vacuum");
-        p.primitives({go(kPoints[0]), go(kPoints[1]), go(kPoints[2])});
-        c.target(p);
-        ASSERT_TRUE(commands_->write(c));
+        const auto save = program_save("save-tour", "tour", {go(kPoints[0]), go(kPoints[1]), go(kPoints[2])}, "mobile-vacuum");
+        ASSERT_TRUE(commands_.write(save));
         // pbi-interpret reports the save once the arbiter has acknowledged the program.
-        ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }));
+        ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }, 30s));
         const auto run = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
         ASSERT_TRUE(completes(run.request_id())) << "the program did not run";
-        const fs::path models = dir_ / "programs.models.pb";
+        const fs::path models = rig_.dir() / "programs.models.pb";
         for (int i = 0; i < 100 && !fs::exists(models); ++i) {
             std::this_thread::sleep_for(100ms);
         }
         ASSERT_TRUE(fs::exists(models)) << "no model saved next to the library";
         // No suggestion while the program itself runs.
-        EXPECT_EQ(suggestions_.size(), 0u);
+        EXPECT_EQ(suggestions_.log.size(), 0u);
     }
     // Home, then the first Goto of the program and the start of the second, by hand.
     msg::Suggestion drive_first_part()
     {
         const auto home = send(msg::TASK_EXECUTE, "GoHome", {msg::primitive_call("GoHome", {})});
         EXPECT_TRUE(completes(home.request_id())) << "GoHome";
-        suggestions_.skip_all();
+        suggestions_.log.skip_all();
         const auto first = send(msg::TASK_EXECUTE, "Goto", {go(kPoints[0])});
         EXPECT_TRUE(completes(first.request_id())) << "Goto 1";
         second_ = send(msg::TASK_EXECUTE, "Goto", {go(kPoints[1])}).request_id();
-        const auto s = suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 40s);
+        const auto s = suggestions_.log.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 40s);
         EXPECT_TRUE(s) << "no suggestion of program tour";
         return s ? *s : msg::Suggestion();
     }
@@ -249,21 +147,10 @@ protected:
     // The user says "yes": pbi-interpret's interpreter answers its own newest suggestion.
     void say_yes()
     {
-        msg::SpeechEvent e;
+        msg::SpeechEvent e = speech_event("accept", "yes", now_ns() - 400'000'000);
         e.event_id("speech-yes");
         e.source_id("test");
-        e.parse("accept");
-        e.accepted(true);
-        msg::RecognizedWord w;
-        w.text("yes");
-        w.start_time(now_ns() - 400'000'000);
-        w.end_time(now_ns() - 100'000'000);
-        w.confidence(0.9);
-        e.words({w});
-        e.start_time(w.start_time());
-        e.end_time(w.end_time());
-        e.confidence(0.9);
-        ASSERT_TRUE(speech_->write(e));
+        ASSERT_TRUE(speech_.write(e));
     }
     void answer(const msg::Suggestion& s, msg::SuggestionAnswer a)
     {
@@ -273,33 +160,31 @@ protected:
         r.stamp(now_ns());
         r.answer(a);
         r.responder("gui");
-        ASSERT_TRUE(responses_->write(r));
+        ASSERT_TRUE(responses_.write(r));
     }
 
-    fs::path dir_;
-    std::vector<std::string> env_;
-    int seq_ = 0;
+    ServiceRig rig_{"intention-process"};
+    const std::string config_ = rig_.write("interpret.yaml", "semantics: " + ServiceRig::deploy("semantics.xml") +
+                                                                 "\nlibrary: programs.pb\nlog_level: info\nrobots: [cye]\n"
+                                                                 "intention:\n  enable: true\n  min_steps: 10\n");
+    bus::MatchWatch matches_{rig_.bus()};
+    // What the test hears: the logs whose readers start_interpret() proves matched first.
+    ReaderLog<msg::Suggestion> suggestions_{rig_.bus(), bus::topics::kSuggestion};
+    ReaderLog<msg::IntentionTrellis> trellis_{rig_.bus(), bus::topics::kTrellis};
+    SampleLog<msg::Interpretation>& interpretations_ = rig_.log(bus::topics::kInterpretation);
+    SampleLog<msg::TaskRequest>& sent_ = rig_.log(bus::topics::kTaskRequest);
+    SampleLog<msg::ArbitrationStatus>& statuses_ = rig_.log(bus::topics::kTaskStatus);
+    SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
+    // What it says.
+    bus::Publisher<msg::ProgramCommand>& commands_ = rig_.publisher(bus::topics::kProgramCommand);
+    bus::Publisher<msg::TaskRequest>& requests_ = rig_.publisher(bus::topics::kTaskRequest);
+    bus::Publisher<msg::SuggestionResponse>& responses_ = rig_.publisher(bus::topics::kSuggestionResponse);
+    bus::Publisher<msg::SpeechEvent>& speech_ = rig_.publisher(bus::topics::kSpeech);
     std::string second_;  // request id of the hand-driven second Goto
-    std::unique_ptr<bus::Participant> participant_;
-    std::optional<bus::MatchWatch> matches_;
-    std::optional<bus::Publisher<msg::ProgramCommand>> commands_;
-    std::optional<bus::Publisher<msg::TaskRequest>> requests_;
-    std::optional<bus::Publisher<msg::SuggestionResponse>> responses_;
-    std::optional<bus::Publisher<msg::SpeechEvent>> speech_;
-    Log<msg::Suggestion> suggestions_;
-    Log<msg::IntentionTrellis> trellis_;
-    Log<msg::Interpretation> interpretations_;
-    Log<msg::TaskRequest> sent_;
-    Log<msg::ArbitrationStatus> statuses_;
-    std::optional<bus::Subscriber<msg::Suggestion>> suggestion_sub_;
-    std::optional<bus::Subscriber<msg::IntentionTrellis>> trellis_sub_;
-    std::optional<bus::Subscriber<msg::Interpretation>> interp_sub_;
-    std::optional<bus::Subscriber<msg::TaskRequest>> request_sub_;
-    std::optional<bus::Subscriber<msg::ArbitrationStatus>> status_sub_;
-    std::optional<bus::Subscriber<msg::RobotState>> state_sub_;
-    std::mutex pose_m_;
-    msg::Pose2 pose_;
-    std::unique_ptr<Process> interpret_, arbiter_, robot_;
+    int seq_ = 0;
+    Process* interpret_ = nullptr;
+    Process* arbiter_ = nullptr;
+    Process* robot_ = nullptr;
 };
 
 TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
@@ -307,7 +192,7 @@ TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
     ASSERT_NO_FATAL_FAILURE(start_all());
     ASSERT_NO_FATAL_FAILURE(teach());
     // The trellis: s00 and the program's states 0..4, at 5 Hz of robot time.
-    const auto t = trellis_.wait([](const msg::IntentionTrellis& x) { return x.state_labels().size() == 6; }, 10s);
+    const auto t = trellis_.log.wait([](const msg::IntentionTrellis& x) { return x.state_labels().size() == 6; }, 10s);
     ASSERT_TRUE(t);
     EXPECT_EQ(t->robot_id(), "cye");
     EXPECT_EQ(t->state_labels(), (std::vector<std::string>{"s00", "tour/0", "tour/1", "tour/2", "tour/3", "tour/4"}));
@@ -316,7 +201,7 @@ TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
     ASSERT_FALSE(s.suggestion_id().empty());
     ASSERT_NO_FATAL_FAILURE(check_suggestion(s));
     // Trellis frames follow each other, and the best state is the program's second Goto.
-    const auto b = trellis_.wait([](const msg::IntentionTrellis& x) { return x.best_state() == "tour/2"; }, 5s);
+    const auto b = trellis_.log.wait([](const msg::IntentionTrellis& x) { return x.best_state() == "tour/2"; }, 5s);
     EXPECT_TRUE(b) << "the trellis never names tour/2 best";
     // ACCEPT by saying "yes": the rest as a low-priority task from "suggestion"; the robot
     // ends at the program's last point.
@@ -337,11 +222,11 @@ TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
     EXPECT_NE(line->summary().find("accepted by voice"), std::string::npos) << line->summary();
     ASSERT_TRUE(completes(q->request_id(), 90s)) << "the accepted rest did not run";
     std::this_thread::sleep_for(300ms);
-    const msg::Pose2 end = pose();
+    const msg::Pose2 end = states_.last().value_or(msg::RobotState{}).pose();
     EXPECT_NEAR(end.x(), kPoints[2].first, 0.25);
     EXPECT_NEAR(end.y(), kPoints[2].second, 0.25);
     // Accepted: not suggested again while it runs (nor after, at the program's end state).
-    EXPECT_FALSE(suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s));
+    EXPECT_FALSE(suggestions_.log.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s));
     // One request for the answer (the voice's reaches the seam directly; its copy read back
     // over the bus is passed over).
     EXPECT_FALSE(sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 100ms));
@@ -354,10 +239,9 @@ TEST_F(IntentionProcess, ModelsSurviveARestartAndDeclineSuppresses)
     // A new pbi-interpret: the model comes from the file, with no new execution.
     interpret_->signal(SIGTERM);
     ASSERT_EQ(interpret_->wait(10s), std::optional<int>(0));
-    interpret_.reset();
-    trellis_.skip_all();
+    trellis_.log.skip_all();
     ASSERT_NO_FATAL_FAILURE(start_interpret());
-    const auto t = trellis_.wait([](const msg::IntentionTrellis& x) { return x.state_labels().size() == 6; }, 10s);
+    const auto t = trellis_.log.wait([](const msg::IntentionTrellis& x) { return x.state_labels().size() == 6; }, 10s);
     ASSERT_TRUE(t) << "the restarted pbi-interpret has no model of tour";
     const auto s = drive_first_part();
     ASSERT_FALSE(s.suggestion_id().empty());
@@ -369,10 +253,10 @@ TEST_F(IntentionProcess, ModelsSurviveARestartAndDeclineSuppresses)
     ASSERT_TRUE(line);
     EXPECT_NE(line->summary().find("program tour"), std::string::npos) << line->summary();
     ASSERT_TRUE(completes(second_));
-    suggestions_.skip_all();
+    suggestions_.log.skip_all();
     const auto third = send(msg::TASK_EXECUTE, "Goto", {go(kPoints[2])});
     ASSERT_TRUE(completes(third.request_id()));
-    EXPECT_FALSE(suggestions_.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s))
+    EXPECT_FALSE(suggestions_.log.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s))
         << "suggested again after the decline";
     EXPECT_FALSE(sent_.wait([](const msg::TaskRequest& r) { return r.source() == "suggestion"; }, 100ms));
 }
@@ -381,50 +265,36 @@ TEST_F(IntentionProcess, ModelsSurviveARestartAndDeclineSuppresses)
 TEST_F(IntentionProcess, AStoppedRunTeachesNothing)
 {
     ASSERT_NO_FATAL_FAILURE(start_all());
-    msg::ProgramCommand c;
-    c.command_id("save-tour");
-    c.action(msg::PROGRAM_SAVE);
-    c.source("test");
-    msg::Program p;
-    p.name("tour");
-    p.primitives({go(kPoints[0]), go(kPoints[1]), go(kPoints[2])});
-    c.target(p);
-    ASSERT_TRUE(commands_->write(c));
-    ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }));
+    ASSERT_TRUE(commands_.write(program_save("save-tour", "tour", {go(kPoints[0]), go(kPoints[1]), go(kPoints[2])})));
+    ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }, 30s));
     const auto run = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
-    ASSERT_TRUE(statuses_.wait([&](const msg::ArbitrationStatus& s) {
-        return !s.running().empty() && s.running()[0].request_id() == run.request_id() && s.running()[0].next_primitive() == 1;
-    }));
+    ASSERT_TRUE(statuses_.wait(
+        [&](const msg::ArbitrationStatus& s) {
+            return !s.running().empty() && s.running()[0].request_id() == run.request_id() && s.running()[0].next_primitive() == 1;
+        },
+        30s));
     const auto stop = send(msg::TASK_EXECUTE, "Stop", {msg::primitive_call("Stop", {})}, "", 10);
     ASSERT_TRUE(completes(stop.request_id()));
     std::this_thread::sleep_for(2s);  // longer than the seam waits for late primitive statuses
-    EXPECT_FALSE(fs::exists(dir_ / "programs.models.pb"));
+    EXPECT_FALSE(fs::exists(rig_.dir() / "programs.models.pb"));
     const auto again = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
     ASSERT_TRUE(completes(again.request_id()));
-    for (int i = 0; i < 50 && !fs::exists(dir_ / "programs.models.pb"); ++i) {
+    for (int i = 0; i < 50 && !fs::exists(rig_.dir() / "programs.models.pb"); ++i) {
         std::this_thread::sleep_for(100ms);
     }
-    EXPECT_TRUE(fs::exists(dir_ / "programs.models.pb"));
+    EXPECT_TRUE(fs::exists(rig_.dir() / "programs.models.pb"));
 }
 
 // A damaged models file is not used and not lost: moved aside, the service serves on.
 TEST_F(IntentionProcess, ADamagedModelsFileIsMovedAsideAndTheServiceStarts)
 {
-    std::ofstream(dir_ / "programs.models.pb") << "not a model file \xff\xfe";
+    rig_.write("programs.models.pb", "not a model file \xff\xfe");
     ASSERT_NO_FATAL_FAILURE(start_interpret());
-    EXPECT_FALSE(fs::exists(dir_ / "programs.models.pb"));
-    ASSERT_TRUE(fs::exists(dir_ / "programs.models.pb.damaged"));
-    EXPECT_EQ(fs::file_size(dir_ / "programs.models.pb.damaged"), 19u);
+    EXPECT_FALSE(fs::exists(rig_.dir() / "programs.models.pb"));
+    ASSERT_TRUE(fs::exists(rig_.dir() / "programs.models.pb.damaged"));
+    EXPECT_EQ(fs::file_size(rig_.dir() / "programs.models.pb.damaged"), 19u);
     // Still serving: a program command is answered.
-    msg::ProgramCommand c;
-    c.command_id("save-after");
-    c.action(msg::PROGRAM_SAVE);
-    c.source("test");
-    msg::Program p;
-    p.name("after");
-    p.primitives({go(kPoints[0])});
-    c.target(p);
-    ASSERT_TRUE(commands_->write(c));
+    ASSERT_TRUE(commands_.write(program_save("save-after", "after", {go(kPoints[0])})));
     const auto i = interpretations_.wait([](const msg::Interpretation& x) { return x.command_id() == "save-after"; }, 10s);
     ASSERT_TRUE(i);
     EXPECT_TRUE(i->understood()) << i->reason();
@@ -432,9 +302,9 @@ TEST_F(IntentionProcess, ADamagedModelsFileIsMovedAsideAndTheServiceStarts)
 
 TEST_F(IntentionProcess, ABadIntentionKeyExitsTwoNamingIt)
 {
-    std::ofstream(dir_ / "bad.yaml") << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\nlibrary: programs.pb\n"
-                                     << "intention:\n  enable: true\n  min_confidence: 1.5\n";
-    Process p({"/bin/sh", "-c", bin_dir() + "/pbi-interpret --config " + (dir_ / "bad.yaml").string() + " 2>&1"}, env_);
+    const std::string bad = rig_.write("bad.yaml", "semantics: " + ServiceRig::deploy("semantics.xml") +
+                                                       "\nlibrary: programs.pb\nintention:\n  enable: true\n  min_confidence: 1.5\n");
+    Process p(logged_command("pbi-interpret", {"--config", bad}), rig_.env());
     const auto line = p.read_line(20s);
     ASSERT_TRUE(line);
     EXPECT_NE(line->find("bad.yaml:5"), std::string::npos) << *line;

@@ -5,28 +5,24 @@
 // thesis scenario 1's programming session with the real pbi-arbiter and pbi-robot:
 // "program one"; point + "go there" twice; "complete"; "execute program one"; a waive
 // during its execution kept as revision 2 by "complete program one".
-#include <stdlib.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <filesystem>
-#include <fstream>
 #include <functional>
-#include <mutex>
 #include <set>
-#include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include <pbi_idl/parameters.hpp>
 
-#include "bus/bus.hpp"
+#include "matched.hpp"
 #include "messages.hpp"
-#include "process.hpp"
-#include "sample_log.hpp"
+#include "reader_log.hpp"
+#include "service_command.hpp"
+#include "service_rig.hpp"
 #include "store/library.hpp"
 
 namespace pbi::testing {
@@ -35,87 +31,15 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-int64_t now_ns()
-{
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-template <class T>
-using Log = SampleLog<T, 20>;  // waits up to 20 s by default
-
 // gesture_latency is generous (2 s) so that a loaded machine, delivering pbi/speech before
 // pbi/gesture, still binds: the order of two topics' samples is not guaranteed.
 class InterpretProcess : public ::testing::Test {
 protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() / ("pbi-interpret-test-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-        std::ofstream(dir_ / "interpret.yaml")
-            << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\nlibrary: programs.pb\nlog_level: warn\n"
-            << "binding_window: 1.5\ngesture_latency: 2.0\nrobots: [cye, yellow]\nnames:\n  cye: [cye]\n  yellow: [yellow]\n";
-        const std::string part = unique_partition();
-        env_ = {part};
-        ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-        participant_ = std::make_unique<bus::Participant>(bus::BusConfig::from_env("interpret-process-test"));
-        speech_.emplace(participant_->publisher(bus::topics::kSpeech));
-        gesture_.emplace(participant_->publisher(bus::topics::kGesture));
-        commands_.emplace(participant_->publisher(bus::topics::kProgramCommand));
-        suggestions_.emplace(participant_->publisher(bus::topics::kSuggestion));
-        auto keep = [](auto& log) {
-            return [&log](const auto& s, const bus::SampleInfo& i) {
-                if (i.valid_data) {
-                    log.add(s);
-                }
-            };
-        };
-        requests_sub_.emplace(participant_->subscriber(bus::topics::kTaskRequest, keep(requests_)));
-        interp_sub_.emplace(participant_->subscriber(bus::topics::kInterpretation, keep(interpretations_)));
-        responses_sub_.emplace(participant_->subscriber(bus::topics::kSuggestionResponse, keep(responses_)));
-        library_sub_.emplace(participant_->subscriber(bus::topics::kProgramLibrary,
-                                                      [this](const msg::Program& p, const bus::SampleInfo& i) {
-                                                          if (i.valid_data) {
-                                                              library_.add(p);
-                                                          } else {
-                                                              disposals_.add(msg::Program());
-                                                          }
-                                                      }));
-    }
-    void TearDown() override
-    {
-        for (auto* p : {&interpret_, &arbiter_, &robot_}) {
-            if (*p) {
-                (*p)->signal(SIGTERM);
-                EXPECT_EQ((*p)->wait(10s), std::optional<int>(0));
-                p->reset();
-            }
-        }
-        speech_.reset();
-        gesture_.reset();
-        commands_.reset();
-        suggestions_.reset();
-        requests_sub_.reset();
-        interp_sub_.reset();
-        responses_sub_.reset();
-        library_sub_.reset();
-        participant_.reset();
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-
     void start_interpret()
     {
-        interpret_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/pbi-interpret", "--config", (dir_ / "interpret.yaml").string()}, env_);
-        ASSERT_TRUE(speech_->wait_for_matched(1, 60s));
-        ASSERT_TRUE(gesture_->wait_for_matched(1, 60s));
-        ASSERT_TRUE(commands_->wait_for_matched(1, 60s));
-        ASSERT_TRUE(suggestions_->wait_for_matched(1, 60s));
-        ASSERT_TRUE(requests_sub_->wait_for_matched(1, 60s));
-        ASSERT_TRUE(interp_sub_->wait_for_matched(1, 60s));
-        ASSERT_TRUE(library_sub_->wait_for_matched(1, 60s));
+        interpret_ = &rig_.start("pbi-interpret", {"--config", config_});
+        ASSERT_TRUE(all_matched(1, 60s, speech_, gesture_, commands_, suggestions_, requests_.reader, interpretations_.reader,
+                                library_.reader));
     }
 
     std::string new_id(std::string prefix)
@@ -129,7 +53,7 @@ protected:
         msg::SpeechEvent e = speech_event(parse, words, now_ns() - static_cast<int64_t>(ago * 1e9));
         e.event_id(new_id("speech-"));
         e.source_id("test");
-        EXPECT_TRUE(speech_->write(e));
+        EXPECT_TRUE(speech_.write(e));
         return e;
     }
     msg::GestureEvent gesture(const std::string& symbol, const std::string& cls, std::vector<msg::Parameter> params,
@@ -143,7 +67,7 @@ protected:
         g.end_time(g.start_time() + static_cast<int64_t>(length * 1e9));
         params.push_back(msg::word_parameter("class", cls));
         g.parameters(params);
-        EXPECT_TRUE(gesture_->write(g));
+        EXPECT_TRUE(gesture_.write(g));
         return g;
     }
     msg::GestureEvent point(double x, double y, double ago = 0.8)
@@ -166,40 +90,40 @@ protected:
     // The next TaskRequest, and the Interpretation that names it.
     msg::TaskRequest request()
     {
-        auto q = requests_.next();
+        auto q = requests_.log.next();
         EXPECT_TRUE(q) << "no TaskRequest";
         if (!q) {
             return {};
         }
         const std::string id = q->request_id();
-        auto i = interpretations_.wait([&](const msg::Interpretation& x) { return x.request_id() == id; });
+        auto i = interpretations_.log.wait([&](const msg::Interpretation& x) { return x.request_id() == id; });
         EXPECT_TRUE(i && i->understood()) << id;
         return *q;
     }
     msg::Interpretation refusal()
     {
-        auto i = interpretations_.wait([](const msg::Interpretation& x) { return !x.understood(); });
+        auto i = interpretations_.log.wait([](const msg::Interpretation& x) { return !x.understood(); });
         EXPECT_TRUE(i) << "no refusal";
         return i ? *i : msg::Interpretation();
     }
 
-    fs::path dir_;
-    std::vector<std::string> env_;
+    ServiceRig rig_{"interpret-process"};
+    const std::string config_ =
+        rig_.write("interpret.yaml", "semantics: " + ServiceRig::deploy("semantics.xml") +
+                                         "\nlibrary: programs.pb\nlog_level: warn\nbinding_window: 1.5\ngesture_latency: 2.0\n"
+                                         "robots: [cye, yellow]\nnames:\n  cye: [cye]\n  yellow: [yellow]\n");
+    bus::Publisher<msg::SpeechEvent>& speech_ = rig_.publisher(bus::topics::kSpeech);
+    bus::Publisher<msg::GestureEvent>& gesture_ = rig_.publisher(bus::topics::kGesture);
+    bus::Publisher<msg::ProgramCommand>& commands_ = rig_.publisher(bus::topics::kProgramCommand);
+    bus::Publisher<msg::Suggestion>& suggestions_ = rig_.publisher(bus::topics::kSuggestion);
+    // The logs whose readers start_interpret() proves matched (ReaderLog); the library's
+    // with its disposals.
+    ReaderLog<msg::TaskRequest> requests_{rig_.bus(), bus::topics::kTaskRequest};
+    ReaderLog<msg::Interpretation> interpretations_{rig_.bus(), bus::topics::kInterpretation};
+    ReaderLog<msg::Program> library_{rig_.bus(), bus::topics::kProgramLibrary};
+    SampleLog<msg::SuggestionResponse>& responses_ = rig_.log(bus::topics::kSuggestionResponse);
+    Process* interpret_ = nullptr;
     int seq_ = 0;
-    std::unique_ptr<bus::Participant> participant_;
-    std::optional<bus::Publisher<msg::SpeechEvent>> speech_;
-    std::optional<bus::Publisher<msg::GestureEvent>> gesture_;
-    std::optional<bus::Publisher<msg::ProgramCommand>> commands_;
-    std::optional<bus::Publisher<msg::Suggestion>> suggestions_;
-    Log<msg::TaskRequest> requests_;
-    Log<msg::Interpretation> interpretations_;
-    Log<msg::SuggestionResponse> responses_;
-    Log<msg::Program> library_, disposals_;
-    std::optional<bus::Subscriber<msg::TaskRequest>> requests_sub_;
-    std::optional<bus::Subscriber<msg::Interpretation>> interp_sub_;
-    std::optional<bus::Subscriber<msg::SuggestionResponse>> responses_sub_;
-    std::optional<bus::Subscriber<msg::Program>> library_sub_;
-    std::unique_ptr<Process> interpret_, arbiter_, robot_;
 };
 
 double scalar(const msg::PrimitiveCall& c, const std::string& name)
@@ -319,7 +243,7 @@ TEST_F(InterpretProcess, EveryTable5RowBecomesItsTaskRequest)
     EXPECT_EQ(request().robot_id(), "yellow");
     say("go_home", "go home");
     EXPECT_EQ(request().robot_id(), "yellow");
-    EXPECT_EQ(requests_.size(), 18u);
+    EXPECT_EQ(requests_.log.size(), 18u);
 }
 
 TEST_F(InterpretProcess, GoThereWithoutAPointingGestureIsRefusedWithTheReason)
@@ -331,7 +255,7 @@ TEST_F(InterpretProcess, GoThereWithoutAPointingGestureIsRefusedWithTheReason)
     EXPECT_EQ(i.rule(), "goto_deictic");
     ASSERT_EQ(i.speech_event_ids().size(), 1u);
     EXPECT_EQ(i.speech_event_ids()[0], e.event_id());
-    EXPECT_EQ(requests_.size(), 0u);
+    EXPECT_EQ(requests_.log.size(), 0u);
     say("stop", "green stop");
     EXPECT_EQ(refusal().reason(), "'green stop': no robot called 'green'");
 }
@@ -339,60 +263,48 @@ TEST_F(InterpretProcess, GoThereWithoutAPointingGestureIsRefusedWithTheReason)
 TEST_F(InterpretProcess, ProgramCommandsChangeTheFileAndTheLibraryTopic)
 {
     ASSERT_NO_FATAL_FAILURE(start_interpret());
-    msg::ProgramCommand c;
-    c.command_id("save-1");
-    c.action(msg::PROGRAM_SAVE);
-    c.source("test");
-    msg::Program p;
-    p.name("one");
-    p.robot_kind("mobile-vacuum");
-    p.primitives({msg::primitive_call("Goto", {msg::point_parameter("position", 1, 1)})});
-    c.target(p);
-    ASSERT_TRUE(commands_->write(c));
+    msg::ProgramCommand c =
+        program_save("save-1", "one", {msg::primitive_call("Goto", {msg::point_parameter("position", 1, 1)})}, "mobile-vacuum");
+    ASSERT_TRUE(commands_.write(c));
     c.command_id("save-2");
-    ASSERT_TRUE(commands_->write(c));
-    auto answer = interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-2"; });
+    ASSERT_TRUE(commands_.write(c));
+    auto answer = interpretations_.log.wait([](const msg::Interpretation& i) { return i.command_id() == "save-2"; });
     ASSERT_TRUE(answer);
     EXPECT_TRUE(answer->understood());
     EXPECT_EQ(answer->summary(), "saved program one rev 2");
-    auto stored = library_.wait([](const msg::Program& x) { return x.revision() == 2; });
+    auto stored = library_.log.wait([](const msg::Program& x) { return x.revision() == 2; });
     ASSERT_TRUE(stored);
     EXPECT_EQ(stored->name(), "one");
-    EXPECT_EQ(store::ProgramLibrary::read(dir_ / "programs.pb").at("one").revision(), 2u);
+    EXPECT_EQ(store::ProgramLibrary::read(rig_.dir() / "programs.pb").at("one").revision(), 2u);
     // A deletion of a program that does not exist names it and changes nothing.
     c.command_id("del-x");
     c.action(msg::PROGRAM_DELETE);
     msg::Program x;
     x.name("nine");
     c.target(x);
-    ASSERT_TRUE(commands_->write(c));
-    answer = interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "del-x"; });
+    ASSERT_TRUE(commands_.write(c));
+    answer = interpretations_.log.wait([](const msg::Interpretation& i) { return i.command_id() == "del-x"; });
     ASSERT_TRUE(answer);
     EXPECT_FALSE(answer->understood());
     EXPECT_EQ(answer->reason(), "no program 'nine'");
     // A restarted pbi-interpret republishes the stored library for late joiners.
     interpret_->signal(SIGTERM);
     EXPECT_EQ(interpret_->wait(10s), std::optional<int>(0));
-    Log<msg::Program> late;
-    auto late_sub = participant_->subscriber(bus::topics::kProgramLibrary, [&](const msg::Program& s, const bus::SampleInfo& i) {
-        if (i.valid_data) {
-            late.add(s);
-        }
-    });
+    ReaderLog<msg::Program> late{rig_.bus(), bus::topics::kProgramLibrary};
     ASSERT_NO_FATAL_FAILURE(start_interpret());
-    auto again = late.wait([](const msg::Program& s) { return s.name() == "one"; });
+    auto again = late.log.wait([](const msg::Program& s) { return s.name() == "one"; });
     ASSERT_TRUE(again);
     EXPECT_EQ(again->revision(), 2u);
     // Delete disposes the instance.
     c.command_id("del-1");
     x.name("one");
     c.target(x);
-    ASSERT_TRUE(commands_->write(c));
-    answer = interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "del-1"; });
+    ASSERT_TRUE(commands_.write(c));
+    answer = interpretations_.log.wait([](const msg::Interpretation& i) { return i.command_id() == "del-1"; });
     ASSERT_TRUE(answer);
     EXPECT_EQ(answer->summary(), "deleted program one");
-    EXPECT_TRUE(disposals_.next(10s));
-    EXPECT_TRUE(store::ProgramLibrary::read(dir_ / "programs.pb").empty());
+    EXPECT_TRUE(library_.disposals.next(10s));
+    EXPECT_TRUE(store::ProgramLibrary::read(rig_.dir() / "programs.pb").empty());
 }
 
 // `pbi program list|show|delete|rename` against the running pbi-interpret.
@@ -400,21 +312,14 @@ TEST_F(InterpretProcess, PbiProgramVerbs)
 {
     ASSERT_NO_FATAL_FAILURE(start_interpret());
     for (const std::string name : {"one", "two"}) {
-        msg::ProgramCommand c;
-        c.command_id("save-" + name);
-        c.action(msg::PROGRAM_SAVE);
-        c.source("test");
-        msg::Program p;
-        p.name(name);
-        p.robot_kind("mobile-vacuum");
-        p.primitives({msg::primitive_call("Goto", {msg::point_parameter("position", 1.5, -0.25)}),
-                      msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})});
-        c.target(p);
-        ASSERT_TRUE(commands_->write(c));
-        ASSERT_TRUE(interpretations_.wait([&](const msg::Interpretation& i) { return i.command_id() == "save-" + name; }));
+        ASSERT_TRUE(commands_.write(program_save("save-" + name, name,
+                                                 {msg::primitive_call("Goto", {msg::point_parameter("position", 1.5, -0.25)}),
+                                                  msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})},
+                                                 "mobile-vacuum")));
+        ASSERT_TRUE(interpretations_.log.wait([&](const msg::Interpretation& i) { return i.command_id() == "save-" + name; }));
     }
     auto run = [&](const std::string& args) {
-        Process p({"/bin/sh", "-c", bin_dir() + "/pbi program " + args + " 2>&1"}, env_);
+        Process p({"/bin/sh", "-c", bin_dir() + "/pbi program " + args + " 2>&1"}, rig_.env());
         std::vector<std::string> lines;
         while (auto l = p.read_line(20s)) {
             lines.push_back(*l);
@@ -432,7 +337,7 @@ TEST_F(InterpretProcess, PbiProgramVerbs)
     EXPECT_EQ(run("rename two kitchen"), (V{"pbi program rename two: rename 'two': a program 'kitchen' exists", "exit 1"}));
     EXPECT_EQ(run("delete nine"), (V{"pbi program delete nine: no program 'nine'", "exit 1"}));
     EXPECT_EQ(run("delete two"), (V{"deleted program two", "exit 0"}));
-    EXPECT_EQ(run("list --file " + (dir_ / "programs.pb").string()),
+    EXPECT_EQ(run("list --file " + (rig_.dir() / "programs.pb").string()),
               (V{"kitchen rev 2 primitives 2 kind mobile-vacuum author test", "exit 0"}));
     EXPECT_EQ(run("list"), (V{"kitchen rev 2 primitives 2 kind mobile-vacuum author test", "exit 0"}));
 }
@@ -444,7 +349,7 @@ TEST_F(InterpretProcess, YesAnswersTheSuggestion)
     s.robot_id("cye");
     s.suggestion_id("sug-7");
     s.program_name("one");
-    ASSERT_TRUE(suggestions_->write(s));
+    ASSERT_TRUE(suggestions_.write(s));
     std::this_thread::sleep_for(300ms);
     say("accept", "yes");
     auto r = responses_.next();
@@ -456,15 +361,15 @@ TEST_F(InterpretProcess, YesAnswersTheSuggestion)
 
 TEST_F(InterpretProcess, AMalformedDatabaseExitsTwoWithOneLine)
 {
-    std::ofstream(dir_ / "bad.xml") << "<semantics>\n<rule name=\"go\" task=\"Goto\" priority=\"medium\">\n"
-                                       "<speech parse=\"goto_deictic\"/>\n<call primitive=\"Goto\">\n"
-                                       "<point name=\"position\" from=\"gesture\" param=\"target\"/>\n</call>\n"
-                                       "</rule>\n</semantics>\n";
-    std::ofstream(dir_ / "bad.yaml") << "semantics: bad.xml\nlibrary: programs.pb\n";
-    Process p({"/bin/sh", "-c", bin_dir() + "/pbi-interpret --config " + (dir_ / "bad.yaml").string() + " 2>&1"}, env_);
+    const std::string xml = rig_.write("bad.xml", "<semantics>\n<rule name=\"go\" task=\"Goto\" priority=\"medium\">\n"
+                                                  "<speech parse=\"goto_deictic\"/>\n<call primitive=\"Goto\">\n"
+                                                  "<point name=\"position\" from=\"gesture\" param=\"target\"/>\n</call>\n"
+                                                  "</rule>\n</semantics>\n");
+    Process p(logged_command("pbi-interpret", {"--config", rig_.write("bad.yaml", "semantics: bad.xml\nlibrary: programs.pb\n")}),
+              rig_.env());
     const auto line = p.read_line(20s);
     ASSERT_TRUE(line);
-    EXPECT_EQ(*line, "pbi-interpret: " + (dir_ / "bad.xml").string() +
+    EXPECT_EQ(*line, "pbi-interpret: " + xml +
                          ":5: rule 'go': parameter 'position' binds from the gesture, but the rule has no <gesture> (put it first)");
     EXPECT_FALSE(p.read_line(2s));
     EXPECT_EQ(p.wait(10s), std::optional<int>(2));
@@ -472,15 +377,15 @@ TEST_F(InterpretProcess, AMalformedDatabaseExitsTwoWithOneLine)
 
 TEST_F(InterpretProcess, ADamagedLibraryOrABadConfigExitsTwoNamingIt)
 {
-    std::ofstream(dir_ / "programs.pb") << "not a library \xff\xfe";
-    Process p({"/bin/sh", "-c", bin_dir() + "/pbi-interpret --config " + (dir_ / "interpret.yaml").string() + " 2>&1"}, env_);
+    const std::string library = rig_.write("programs.pb", "not a library \xff\xfe");
+    Process p(logged_command("pbi-interpret", {"--config", config_}), rig_.env());
     auto line = p.read_line(20s);
     ASSERT_TRUE(line);
-    EXPECT_EQ(line->rfind("pbi-interpret: " + (dir_ / "programs.pb").string() + ": not a program library", 0), 0u) << *line;
+    EXPECT_EQ(line->rfind("pbi-interpret: " + library + ": not a program library", 0), 0u) << *line;
     EXPECT_EQ(p.wait(10s), std::optional<int>(2));
-    EXPECT_EQ(fs::file_size(dir_ / "programs.pb"), 16u);  // left as it was
-    std::ofstream(dir_ / "typo.yaml") << "semantics: " << PBI_SOURCE_DIR << "/deploy/semantics.xml\nbinding_windw: 2\n";
-    Process q({"/bin/sh", "-c", bin_dir() + "/pbi-interpret --config " + (dir_ / "typo.yaml").string() + " 2>&1"}, env_);
+    EXPECT_EQ(fs::file_size(library), 16u);  // left as it was
+    const std::string typo = rig_.write("typo.yaml", "semantics: " + ServiceRig::deploy("semantics.xml") + "\nbinding_windw: 2\n");
+    Process q(logged_command("pbi-interpret", {"--config", typo}), rig_.env());
     line = q.read_line(20s);
     ASSERT_TRUE(line);
     EXPECT_NE(line->find("typo.yaml:2"), std::string::npos) << *line;
@@ -494,7 +399,7 @@ TEST_F(InterpretProcess, MalformedSamplesAreRefusedAndTheServiceGoesOn)
     // The refusals, in whatever order they come (each waits for its own gesture window).
     auto refused = [&](std::set<std::string> reasons) {
         while (!reasons.empty()) {
-            const auto i = interpretations_.wait(
+            const auto i = interpretations_.log.wait(
                 [&](const msg::Interpretation& x) { return !x.understood() && reasons.count(x.reason()) > 0; });
             if (!i) break;
             reasons.erase(i->reason());
@@ -505,7 +410,7 @@ TEST_F(InterpretProcess, MalformedSamplesAreRefusedAndTheServiceGoesOn)
     empty.event_id("empty");
     empty.accepted(true);
     empty.parse("goto_deictic");
-    ASSERT_TRUE(speech_->write(empty));
+    ASSERT_TRUE(speech_.write(empty));
     // A non-finite gesture is refused where it enters (counted, logged with its field), so
     // the "go there" after it finds no pointing gesture.
     gesture("PTI", "Point", {msg::point_parameter("target", std::nan(""), 1.0)}, 0.9);
@@ -528,24 +433,16 @@ class ProgrammingSession : public InterpretProcess {
 protected:
     void start_all()
     {
-        std::ofstream(dir_ / "test.world") << "room -0.6 -2.5 6.4 2.5\n";
-        std::ofstream(dir_ / "robot.yaml") << "world: test.world\ntime_scale: 4\nlog_level: warn\nmap:\n  extent: [-1, -3, 7, 3]\n";
-        std::ofstream(dir_ / "arbiter.yaml") << "policy: " << PBI_SOURCE_DIR << "/deploy/arbitration-policy.yaml\n"
-                                             << "heartbeat_period: 0.1\nlog_level: warn\n";
-        statuses_sub_.emplace(participant_->subscriber(bus::topics::kTaskStatus,
-                                                       [this](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
-                                                           if (i.valid_data && s.robot_id() == "cye") {
-                                                               statuses_.add(s);
-                                                           }
-                                                       }));
-        robot_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string()}, env_);
-        arbiter_ = std::make_unique<Process>(
-            std::vector<std::string>{bin_dir() + "/pbi-arbiter", "--config", (dir_ / "arbiter.yaml").string()}, env_);
+        rig_.write("test.world", "room -0.6 -2.5 6.4 2.5\n");
+        rig_.start("pbi-robot", {"--config", rig_.write("robot.yaml", "world: test.world\ntime_scale: 4\nlog_level: warn\n"
+                                                                      "map:\n  extent: [-1, -3, 7, 3]\n")});
+        rig_.start("pbi-arbiter", {"--config", rig_.write("arbiter.yaml", "policy: " + ServiceRig::deploy("arbitration-policy.yaml") +
+                                                                              "\nheartbeat_period: 0.1\nlog_level: warn\n")});
         ASSERT_NO_FATAL_FAILURE(start_interpret());
-        ASSERT_TRUE(statuses_.next(30s)) << "no ArbitrationStatus: the arbiter does not know the robot";
+        ASSERT_TRUE(status([](const msg::ArbitrationStatus&) { return true; }, 30s))
+            << "no ArbitrationStatus: the arbiter does not know the robot";
         // pbi-interpret's requests reach the arbiter.
-        ASSERT_TRUE(participant_->wait_for_endpoints(
+        ASSERT_TRUE(rig_.bus().wait_for_endpoints(
             [](const std::vector<bus::EndpointInfo>& eps) {
                 int n = 0;
                 for (const auto& e : eps) {
@@ -564,26 +461,29 @@ protected:
         bool through = false;
         for (int i = 0; i < 30 && !through; ++i) {
             say("stop", "stop");
-            if (const auto q = requests_.next(2s)) {
+            if (const auto q = requests_.log.next(2s)) {
                 const std::string id = q->request_id();
-                through = statuses_.wait([&](const msg::ArbitrationStatus& s) { return s.last_request_id() == id; }, 2s)
-                              .has_value();
+                through = status([&](const msg::ArbitrationStatus& s) { return s.last_request_id() == id; }, 2s).has_value();
             }
         }
         ASSERT_TRUE(through) << "pbi-interpret's requests never reached pbi-arbiter";
         std::this_thread::sleep_for(1s);  // late answers to the stops said before
-        requests_.skip_all();
-        interpretations_.skip_all();
+        requests_.log.skip_all();
+        interpretations_.log.skip_all();
         statuses_.skip_all();
+    }
+    // The first status of cye, from the read position on, that satisfies `pred`.
+    std::optional<msg::ArbitrationStatus> status(const std::function<bool(const msg::ArbitrationStatus&)>& pred,
+                                                 std::chrono::milliseconds timeout = 20s)
+    {
+        return statuses_.wait([&](const msg::ArbitrationStatus& s) { return s.robot_id() == "cye" && pred(s); }, timeout);
     }
     std::optional<msg::ArbitrationStatus> decision(const std::string& id, msg::ArbitrationOutcome o,
                                                    std::chrono::milliseconds timeout = 60s)
     {
-        return statuses_.wait(
-            [&](const msg::ArbitrationStatus& s) { return s.last_request_id() == id && s.last_outcome() == o; }, timeout);
+        return status([&](const msg::ArbitrationStatus& s) { return s.last_request_id() == id && s.last_outcome() == o; }, timeout);
     }
-    Log<msg::ArbitrationStatus> statuses_;
-    std::optional<bus::Subscriber<msg::ArbitrationStatus>> statuses_sub_;
+    SampleLog<msg::ArbitrationStatus>& statuses_ = rig_.log(bus::topics::kTaskStatus);
 };
 
 TEST_F(ProgrammingSession, Scenario1ProgramOneGoThereTwiceCompleteExecute)
@@ -592,7 +492,7 @@ TEST_F(ProgrammingSession, Scenario1ProgramOneGoThereTwiceCompleteExecute)
     say("program", "program one");
     auto q = request();
     ASSERT_EQ(q.action(), msg::TASK_START_PROGRAMMING);
-    ASSERT_TRUE(statuses_.wait([](const msg::ArbitrationStatus& s) { return s.learning() && s.learning_program() == "one"; }));
+    ASSERT_TRUE(status([](const msg::ArbitrationStatus& s) { return s.learning() && s.learning_program() == "one"; }));
     const std::vector<std::pair<double, double>> targets = {{1.0, 0.5}, {1.6, -0.4}};
     for (const auto& [x, y] : targets) {
         point(x, y, 0.9);
@@ -605,13 +505,13 @@ TEST_F(ProgrammingSession, Scenario1ProgramOneGoThereTwiceCompleteExecute)
     q = request();
     ASSERT_EQ(q.action(), msg::TASK_FINISH_PROGRAMMING);
     // The arbiter sends what it recorded; pbi-interpret stores it and publishes it.
-    const auto saved = interpretations_.wait([](const msg::Interpretation& i) { return !i.command_id().empty(); }, 30s);
+    const auto saved = interpretations_.log.wait([](const msg::Interpretation& i) { return !i.command_id().empty(); }, 30s);
     ASSERT_TRUE(saved);
     EXPECT_TRUE(saved->understood()) << saved->reason();
     EXPECT_EQ(saved->summary(), "saved program one rev 1");
-    const auto published = library_.wait([](const msg::Program& p) { return p.name() == "one"; });
+    const auto published = library_.log.wait([](const msg::Program& p) { return p.name() == "one"; });
     ASSERT_TRUE(published);
-    const auto lib = store::ProgramLibrary::read(dir_ / "programs.pb");
+    const auto lib = store::ProgramLibrary::read(rig_.dir() / "programs.pb");
     ASSERT_EQ(lib.count("one"), 1u);
     const msg::Program& one = lib.at("one");
     EXPECT_EQ(one.revision(), 1u);
@@ -636,7 +536,7 @@ TEST_F(ProgrammingSession, Scenario1ProgramOneGoThereTwiceCompleteExecute)
     EXPECT_EQ(started->running()[0].primitive_count(), 2u);
     // On the second Goto the user waives the robot back (an adjustment: the Move preempts
     // the program, which resumes and ends); "complete program one" keeps it, revision 2.
-    ASSERT_TRUE(statuses_.wait([](const msg::ArbitrationStatus& s) {
+    ASSERT_TRUE(status([](const msg::ArbitrationStatus& s) {
         return !s.running().empty() && s.running()[0].program_name() == "one" && s.running()[0].next_primitive() == 1;
     }));
     gesture("WVB", "Waive", {msg::scalar_parameter("speed", 0.2)}, 0.7);
@@ -645,13 +545,13 @@ TEST_F(ProgrammingSession, Scenario1ProgramOneGoThereTwiceCompleteExecute)
     ASSERT_TRUE(decision(waive.request_id(), msg::ARBITRATION_PREEMPTION));
     ASSERT_TRUE(decision(q.request_id(), msg::ARBITRATION_COMPLETE)) << "the program did not end";
     say("complete", "complete program one");
-    const auto kept = interpretations_.wait([](const msg::Interpretation& i) { return i.summary().rfind("keeping", 0) == 0; });
+    const auto kept = interpretations_.log.wait([](const msg::Interpretation& i) { return i.summary().rfind("keeping", 0) == 0; });
     ASSERT_TRUE(kept);
     EXPECT_EQ(kept->summary(), "keeping 1 adjustments of program one: 3 primitives");
-    const auto rev2 = interpretations_.wait([](const msg::Interpretation& i) { return !i.command_id().empty(); });
+    const auto rev2 = interpretations_.log.wait([](const msg::Interpretation& i) { return !i.command_id().empty(); });
     ASSERT_TRUE(rev2);
     EXPECT_EQ(rev2->summary(), "saved program one rev 2");
-    const msg::Program two = store::ProgramLibrary::read(dir_ / "programs.pb").at("one");
+    const msg::Program two = store::ProgramLibrary::read(rig_.dir() / "programs.pb").at("one");
     EXPECT_EQ(two.revision(), 2u);
     ASSERT_EQ(two.primitives().size(), 3u);
     EXPECT_EQ(two.primitives()[0], one.primitives()[0]);
@@ -666,7 +566,7 @@ TEST_F(ProgrammingSession, EveryRowsCallIsAcceptedByTheRealRobot)
     ASSERT_NO_FATAL_FAILURE(start_all());
     auto accepted = [&](const std::string& what) {
         const msg::TaskRequest q = request();
-        const auto s = statuses_.wait([&](const msg::ArbitrationStatus& x) { return x.last_request_id() == q.request_id(); });
+        const auto s = status([&](const msg::ArbitrationStatus& x) { return x.last_request_id() == q.request_id(); });
         ASSERT_TRUE(s) << what << ": no decision";
         EXPECT_NE(s->last_outcome(), msg::ARBITRATION_REJECT) << what << ": " << s->last_reason();
     };
