@@ -170,9 +170,10 @@ TEST_F(InterpretProcess, EveryTable5RowBecomesItsTaskRequest)
     EXPECT_EQ(q.priority(), 5);
     EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").x(), 1.2);
     EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").y(), 0.4);
-    // ... and the point after the words
-    say("goto_deictic", "go to that", 1.0);
-    std::this_thread::sleep_for(200ms);
+    // ... and the point after the words: they ended 0.3 s ago, it began 0.1 s ago, and
+    // pbi-interpret has them before it is sent
+    say("goto_deictic", "go to that", 1.2);
+    ASSERT_TRUE(speech_.wait_for_acknowledgments(20s));
     point(-0.5, 1.5, 0.1);
     q = request();
     EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").x(), -0.5);
@@ -350,7 +351,7 @@ TEST_F(InterpretProcess, YesAnswersTheSuggestion)
     s.suggestion_id("sug-7");
     s.program_name("one");
     ASSERT_TRUE(suggestions_.write(s));
-    std::this_thread::sleep_for(300ms);
+    ASSERT_TRUE(suggestions_.wait_for_acknowledgments(20s));  // pbi-interpret has it before the "yes"
     say("accept", "yes");
     auto r = responses_.next();
     ASSERT_TRUE(r);
