@@ -14,7 +14,7 @@ void LibraryKeeper::publish_all()
     }
 }
 
-void LibraryKeeper::answer(const msg::ProgramCommand& c, bool ok, const std::string& text, int64_t now)
+void LibraryKeeper::answer(const std::string& command_id, bool ok, const std::string& text, int64_t now)
 {
     if (ok) {
         out_.settle();
@@ -25,7 +25,7 @@ void LibraryKeeper::answer(const msg::ProgramCommand& c, bool ok, const std::str
     i.understood(ok);
     i.rule("program_command");
     (ok ? i.summary(text) : i.reason(text));
-    i.command_id(c.command_id());
+    i.command_id(command_id);
     out_.interpretation(i);
 }
 
@@ -34,33 +34,40 @@ void LibraryKeeper::on_command(const msg::ProgramCommand& c, int64_t now)
     const std::string& name = c.target().name();
     try {
         switch (c.action()) {
-        case msg::PROGRAM_SAVE: {
-            msg::Program p = c.target();
-            if (p.author().empty()) {
-                p.author(c.source());
-            }
-            const msg::Program saved = library_.save(p, now);
-            out_.program(saved);
-            answer(c, true, "saved program " + saved.name() + " rev " + std::to_string(saved.revision()), now);
+        case msg::PROGRAM_SAVE:
+            save(c.target(), c.source(), c.command_id(), now);
             return;
-        }
         case msg::PROGRAM_DELETE:
             library_.remove(name);
             out_.program_removed(name);
-            answer(c, true, "deleted program " + name, now);
+            answer(c.command_id(), true, "deleted program " + name, now);
             return;
         case msg::PROGRAM_RENAME: {
             const msg::Program renamed = library_.rename(name, c.new_name(), now);
             out_.program_removed(name);
             out_.program(renamed);
-            answer(c, true, "renamed program " + name + " to " + renamed.name() + " rev " +
+            answer(c.command_id(), true, "renamed program " + name + " to " + renamed.name() + " rev " +
                                 std::to_string(renamed.revision()), now);
             return;
         }
         }
-        answer(c, false, "unknown program action " + std::to_string(static_cast<int>(c.action())), now);
+        answer(c.command_id(), false, "unknown program action " + std::to_string(static_cast<int>(c.action())), now);
     } catch (const std::exception& e) {
-        answer(c, false, e.what(), now);
+        answer(c.command_id(), false, e.what(), now);
+    }
+}
+
+void LibraryKeeper::save(msg::Program p, const std::string& source, const std::string& command_id, int64_t now)
+{
+    if (p.author().empty()) {
+        p.author(source);
+    }
+    try {
+        const msg::Program saved = library_.save(p, now);
+        out_.program(saved);
+        answer(command_id, true, "saved program " + saved.name() + " rev " + std::to_string(saved.revision()), now);
+    } catch (const std::exception& e) {
+        answer(command_id, false, e.what(), now);
     }
 }
 

@@ -94,16 +94,8 @@ void Core::tick(int64_t now)
 
 void Core::keep(const msg::Program& p)
 {
-    // The keeper's way in is a ProgramCommand: its answer ("saved program one rev 2") names
-    // the command's id.
-    const int64_t now = clock_();
-    msg::ProgramCommand c;
-    c.command_id(prefix_ + "keep-" + std::to_string(++kept_));
-    c.stamp(now);
-    c.action(msg::PROGRAM_SAVE);
-    c.target(p);
-    c.source("interpret");
-    keeper_.on_command(c, now);
+    // The keeper's answer ("saved program one rev 2") names this id.
+    keeper_.save(p, "interpret", prefix_ + "keep-" + std::to_string(++kept_), clock_());
     library_changed();
 }
 

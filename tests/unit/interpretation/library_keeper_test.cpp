@@ -78,6 +78,26 @@ TEST(LibraryKeeper, SaveDeleteRenameAnswerByCommandId)
     EXPECT_EQ(out.answers.back().reason(), "save: the program has no name");
 }
 
+TEST(LibraryKeeper, ASaveByCallIsASaveCommand)
+{
+    Kept k;
+    auto& [dir, lib, out, keeper] = k;
+    msg::Program p = command("-", msg::PROGRAM_SAVE, "one").target();
+    keeper.save(p, "interpret", "keep-1", 100);
+    p.author("anna");
+    keeper.save(p, "interpret", "keep-2", 200);
+    ASSERT_EQ(out.programs.size(), 2u);
+    EXPECT_EQ(out.programs[0].author(), "interpret");  // the source, when the program names none
+    EXPECT_EQ(out.programs[1].author(), "anna");
+    EXPECT_EQ(out.programs[1].revision(), 2u);
+    EXPECT_EQ(out.answers.back().command_id(), "keep-2");
+    EXPECT_EQ(out.answers.back().summary(), "saved program one rev 2");
+    EXPECT_EQ(out.order, "SASA");
+    keeper.save(msg::Program(), "interpret", "keep-3", 300);
+    EXPECT_EQ(out.answers.back().reason(), "save: the program has no name");
+    EXPECT_EQ(store::ProgramLibrary::read(dir.file("programs.pb")).at("one").revision(), 2u);
+}
+
 // A change is reported only after the library's writes have settled with its readers;
 // a refused command and the start-up publication wait for nothing.
 TEST(LibraryKeeper, ChangesSettleBeforeTheyAreReported)

@@ -36,10 +36,14 @@ public:
     // Every stored program on the library topic (at start; late joiners get them by QoS).
     void publish_all();
     void on_command(const msg::ProgramCommand& c, int64_t now_ns);
+    // PROGRAM_SAVE by a plain call, for the process that owns the keeper (pbi-interpret's
+    // own "save program"): `source` is the author when `p` names none, and the answer
+    // names `command_id`.
+    void save(msg::Program p, const std::string& source, const std::string& command_id, int64_t now_ns);
     const store::ProgramLibrary& library() const { return library_; }
 
 private:
-    void answer(const msg::ProgramCommand& c, bool ok, const std::string& text, int64_t now);
+    void answer(const std::string& command_id, bool ok, const std::string& text, int64_t now);
 
     store::ProgramLibrary& library_;
     LibraryOutputs& out_;
