@@ -18,7 +18,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bus/bus.hpp"
-#include "process.hpp"
+#include "service_command.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
@@ -26,7 +27,7 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 
-const std::string kModels = std::string(PBI_SOURCE_DIR) + "/deploy/models/gesture.hmm";
+const std::string kModels = ServiceRig::deploy("models/gesture.hmm");
 
 msg::GloveSample sample(std::uint32_t seq)
 {
@@ -44,14 +45,10 @@ msg::GloveSample sample(std::uint32_t seq)
 
 TEST(GestureGate, NonFiniteAndAbsurdSamplesAreRefusedCountedAndSpottingGoesOn)
 {
-    const std::string part = unique_partition();
-    ::setenv("PBI_PARTITION", part.substr(part.find('=') + 1).c_str(), 1);
-    Process gesture({"/bin/sh", "-c",
-                     "exec '" + bin_dir() + "/pbi-gesture' --models '" + kModels + "' --echo --log-level warn 2>&1"},
-                    {part});
+    ServiceRig rig("gesture-gate");
+    Process& gesture = rig.start_logged("pbi-gesture", {"--models", kModels, "--echo", "--log-level", "warn"});
     ASSERT_TRUE(gesture.wait_for_line("ready", 30s));
-    bus::Participant participant(bus::BusConfig::from_env("gesture-gate-test"));
-    auto glove = participant.publisher(bus::topics::kGlove);
+    auto& glove = rig.publisher(bus::topics::kGlove);
     // Matched on both sides: pbi-gesture's reader has announced this writer, so the NaN
     // sample below is not lost to a reader that has not matched it yet.
     ASSERT_TRUE(glove.wait_for_matched(1, 20s));
@@ -71,9 +68,8 @@ TEST(GestureGate, NonFiniteAndAbsurdSamplesAreRefusedCountedAndSpottingGoesOn)
     ASSERT_TRUE(glove.write(bent));
     // Only the first refusal of a kind is logged; the others show in the exit count.
 
-    Process user({bin_dir() + "/pbi-glove", "--once", "--wait-readers", "1", "--log-level", "warn", "--step", "pause 0.5",
-                  "--step", "right PTI at 2.0 1.5 hold 1.0", "--step", "pause 1.0"},
-                 {part});
+    Process& user = rig.start("pbi-glove", {"--once", "--wait-readers", "1", "--log-level", "warn", "--step", "pause 0.5",
+                                            "--step", "right PTI at 2.0 1.5 hold 1.0", "--step", "pause 1.0"});
     std::optional<json> event;
     while (!event) {
         auto l = gesture.read_line(30s);
@@ -83,12 +79,7 @@ TEST(GestureGate, NonFiniteAndAbsurdSamplesAreRefusedCountedAndSpottingGoesOn)
     EXPECT_EQ((*event)["symbol"], "PTI");
     EXPECT_EQ(user.wait(30s), 0);
 
-    gesture.signal(SIGTERM);
-    bool counted = false;
-    while (auto l = gesture.read_line(10s)) {
-        counted = counted || l->find("stopped refused=3") != std::string::npos;
-    }
-    EXPECT_TRUE(counted) << "pbi-gesture's exit line should count the three refusals";
+    EXPECT_TRUE(exit_line(gesture, "stopped refused=3")) << "pbi-gesture's exit line should count the three refusals";
     EXPECT_EQ(gesture.wait(10s), std::optional<int>(0));
 }
 

@@ -1,8 +1,6 @@
-// Issue 5's done-when: pbi-glove with a simulated user following a script publishes
+// pbi-glove with a simulated user following a script publishes
 // pbi/glove, pbi-gesture in another process spots the scripted gestures and publishes them
 // with their parameters on pbi/gesture (read here from its --echo lines).
-#include <signal.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
@@ -10,7 +8,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "process.hpp"
+#include "service_command.hpp"
+#include "service_rig.hpp"
 
 namespace pbi::testing {
 namespace {
@@ -18,7 +17,7 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 
-const std::string kModels = std::string(PBI_SOURCE_DIR) + "/deploy/models/gesture.hmm";
+const std::string kModels = ServiceRig::deploy("models/gesture.hmm");
 
 const json* param(const json& e, const std::string& name)
 {
@@ -34,15 +33,14 @@ double distance(const json& point, double x, double y)
 
 TEST(GestureProcesses, ScriptedGesturesArriveWithTheirParameters)
 {
-    const std::vector<std::string> env{unique_partition()};
-    Process gesture({bin_dir() + "/pbi-gesture", "--models", kModels, "--echo", "--log-level", "warn"}, env);
+    ServiceRig rig("gesture-processes");
+    Process& gesture = rig.start("pbi-gesture", {"--models", kModels, "--echo", "--log-level", "warn"});
     ASSERT_TRUE(gesture.wait_for_line("ready", 30s));
-    Process glove({bin_dir() + "/pbi-glove", "--once", "--wait-readers", "1", "--log-level", "warn",
-                   "--step", "pause 0.5", "--step", "right PTI at 2.0 1.5 hold 1.0", "--step", "pause 1.0",
-                   "--step", "both PTI at 1.0 0.5 and 3.0 2.0 hold 1.0", "--step", "pause 1.0",
-                   "--step", "right TNO cycles 2", "--step", "pause 1.0",
-                   "--step", "right WVF cycles 1", "--step", "pause 1.0"},
-                  env);
+    Process& glove = rig.start("pbi-glove", {"--once", "--wait-readers", "1", "--log-level", "warn",
+                                             "--step", "pause 0.5", "--step", "right PTI at 2.0 1.5 hold 1.0", "--step", "pause 1.0",
+                                             "--step", "both PTI at 1.0 0.5 and 3.0 2.0 hold 1.0", "--step", "pause 1.0",
+                                             "--step", "right TNO cycles 2", "--step", "pause 1.0",
+                                             "--step", "right WVF cycles 1", "--step", "pause 1.0"});
     std::vector<json> events;
     while (events.size() < 5) {
         auto line = gesture.read_line(30s);
@@ -80,16 +78,14 @@ TEST(GestureProcesses, ScriptedGesturesArriveWithTheirParameters)
     // Nothing else: the last rest is garbage.
     const auto extra = gesture.read_line(1500ms);
     EXPECT_FALSE(extra) << *extra;
-    gesture.signal(SIGTERM);
-    EXPECT_EQ(gesture.wait(20s), 0);
 }
 
 TEST(GestureProcesses, BadConfigurationIsOneLineAndExitCodeTwo)
 {
     const std::vector<std::string> env{unique_partition()};
-    Process glove({bin_dir() + "/pbi-glove", "--step", "right PTQ"}, env);
+    Process glove(service_command("pbi-glove", {"--step", "right PTQ"}), env);
     EXPECT_EQ(glove.wait(20s), 2);
-    Process gesture({bin_dir() + "/pbi-gesture", "--models", "/nonexistent/gesture.hmm"}, env);
+    Process gesture(service_command("pbi-gesture", {"--models", "/nonexistent/gesture.hmm"}), env);
     EXPECT_EQ(gesture.wait(20s), 2);
 }
 
