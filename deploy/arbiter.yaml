@@ -9,7 +9,7 @@ status_coalesce_above: 64         # with more suspended + queued tasks than this
                                   # most one status per status_min_period (bursts coalesce)
 status_list_limit: 1000           # at most this many suspended / queued tasks per status
 batch_limit: 256                  # requests handled before the statuses are published
-# Overload (issue 15): a flood of requests from a misbehaving publisher is bounded, counted
+# Overload: a flood of requests from a misbehaving publisher is bounded, counted
 # and answered (a REJECT on pbi/task/status per source, at most one each 0.1 s). The thesis
 # scenarios queue a handful of tasks and never reach these.
 request_rate: 50                  # requests a second per robot and source (Stops and cancels

@@ -1,4 +1,4 @@
-# pbi-user at the arm's table (issue 14): deploy/user.yaml with the arm and the pick-and-place.
+# pbi-user at the arm's table: deploy/user.yaml with the arm and the pick-and-place.
 user_id: sim-user          # GloveSample.user_id (pbi-gesture may listen to one user only)
 user_seed: 7               # the person's hands: size, speed, style, tremor, glove errors
 robot_id: arm              # the robot they watch for `wait until` (deploy/arm.yaml)

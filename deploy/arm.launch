@@ -1,4 +1,4 @@
-# The main job with the simulated arm in place of the Cye (issue 14): the same services,
+# The main job with the simulated arm in place of the Cye: the same services,
 # the arm's executor (deploy/arm.yaml, kind arm), its grammar and semantics, and a
 # simulated person who teaches and replays a pick-and-place by speech and pointing
 # (deploy/scenarios/arm-pick-place.yaml). `pbi up deploy/arm.launch [--without pbi-user]`;

@@ -1,4 +1,4 @@
-# pbi-robot with the simulated manipulator (issue 14): a planar 3R arm over a table,
+# pbi-robot with the simulated manipulator: a planar 3R arm over a table,
 # kind "arm" (common/robot/include/robot/arm_executor.hpp). Units SI, angles rad.
 # `pbi-robot --config deploy/arm.yaml [--robot-id ID]`.
 robot_id: arm              # DDS key of its samples; --robot-id overrides

@@ -1,4 +1,4 @@
-# pbi-interpret for the arm (issue 14): the arm's semantics database, the arm as the one
+# pbi-interpret for the arm: the arm's semantics database, the arm as the one
 # robot addressed. The other keys as in deploy/interpret.yaml.
 # `pbi-interpret --config deploy/interpret-arm.yaml [--library FILE]`.
 log_level: info

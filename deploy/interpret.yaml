@@ -7,7 +7,7 @@ semantics: semantics.xml     # the semantics database (Table 5), relative to thi
 binding_window: 1.5          # s: a deictic word binds the nearest pointing gesture this close, before or after
 gesture_latency: 0.6         # s more to wait for the gesture event (the spotter decides ~150-300 ms late)
 gesture_history: 20          # s of gestures kept for binding
-gesture_rate: 50             # gesture events a second per user_id; beyond: dropped, counted (issue 15)
+gesture_rate: 50             # gesture events a second per user_id; beyond: dropped, counted
 gesture_burst: 100           # events a user may send at once
 inbox_gestures: 1024         # gesture events waiting for the service loop; beyond: dropped, counted
 robots: [cye]                # robot ids (deploy/robot.yaml's robot_id); the first is addressed at start

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  The semantics database for the simulated arm (issue 14; kind "arm", deploy/arm.yaml),
+  The semantics database for the simulated arm (kind "arm", deploy/arm.yaml),
   with the grammar deploy/speech/arm.gram. The format is deploy/semantics.xml's (read its
   header). The arm runs Goto(position), GoHome(), Move(velocity, angle, duration),
   Grasp(state open|close) and Stop(); pointing at the table is pointing at the floor

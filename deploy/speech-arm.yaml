@@ -1,4 +1,4 @@
-# pbi-speech for the arm (issue 14): deploy/speech.yaml with the arm's grammar. Paths are relative to this file.
+# pbi-speech for the arm: deploy/speech.yaml with the arm's grammar. Paths are relative to this file.
 grammar: speech/arm.gram             # JSGF; <command> is decoded, the other public rules name the parse
 extra_dictionary: speech/extra.dict  # words cmudict lacks ("cye")
 top_rule: command

@@ -7,7 +7,7 @@ pbi_library(robot
   SOURCES src/geometry.cpp src/world.cpp src/sim.cpp src/grid_map.cpp src/planner.cpp src/executor.cpp
           src/mobile_executor.cpp src/node.cpp
   DEPS pbi::base pbi::idl pbi::primitive pbi::app spdlog::spdlog)
-# The simulated manipulator (kind "arm", issue 14): planar 3R kinematics, Eigen for the jog.
+# The simulated manipulator (kind "arm"): planar 3R kinematics, Eigen for the jog.
 target_sources(pbi_robot PRIVATE src/arm_kinematics.cpp src/arm_executor.cpp)
 target_link_libraries(pbi_robot PRIVATE Eigen3::Eigen)
 # The "ros2" executor (a ROS 2 mobile robot through a VelocityPort; the DDS side is bus/ros2.hpp).

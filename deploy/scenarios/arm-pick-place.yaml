@@ -1,4 +1,4 @@
-# Pick and place on the simulated arm (issue 14; deploy/arm-user.yaml): teach program one
+# Pick and place on the simulated arm (deploy/arm-user.yaml): teach program one
 # by pointing at the table and speaking (the cup at 1.2 0.6 to the place point 0.5 -1.0),
 # put the cup back by hand with the same commands outside programming mode, then say
 # "execute program one": the replay carries the cup to the place point again.

@@ -1,4 +1,4 @@
-// Issue 11, done when: in real headless chromium (two browser contexts, each its own
+// In real headless chromium (two browser contexts, each its own
 // WebSocket client) against pbi-display, pbi-robot and pbi-arbiter running as processes:
 // both show the robot moving and arriving after one clicks Goto; a suggestion published
 // here appears with its ghost in both (and a trellis as its plot), Decline in one clears it in both, Accept answers
@@ -315,7 +315,7 @@ TEST_F(Browser, TheIconicEditorSavesAProgram)
 
 TEST_F(Browser, WithAnAccessTokenOnlyTheBrowserThatHasItCommands)
 {
-    // Issue 15: browser a opened the page as /?token=..., b did not.
+    // Browser a opened the page as /?token=..., b did not.
     start_node("token", kToken);
     expect("CLIENT a");
     expect("CLIENT b");

@@ -1,4 +1,4 @@
-// Issue 15: the intention model files survive kill -9 during a save. pbi-test-model-saver
+// The intention model files survive kill -9 during a save. pbi-test-model-saver
 // saves models again and again (intention::save_models: temporary file, fsync, rename);
 // it is SIGKILLed at a random moment, 150 times, and after every kill the file must load
 // (intention::load_models) and hold exactly one model, the last reported save or the one

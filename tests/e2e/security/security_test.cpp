@@ -1,4 +1,4 @@
-// Issue 15, security: the secure deployment profile (deploy/dds/secure/) keeps strangers
+// The secure deployment profile (deploy/dds/secure/) keeps strangers
 // out. A lab PKI is made in a temporary directory by make-lab-pki.sh; pbi-robot and
 // pbi-arbiter run with their own certificates and permissions; `pbi topic` processes are
 // the other participants: the operator (cli identity: reads everything), a person's

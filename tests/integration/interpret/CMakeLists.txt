@@ -7,7 +7,7 @@ if(TARGET pbi-interpret AND TARGET pbi-arbiter AND TARGET pbi-robot)
   add_dependencies(interpret_process_test pbi-interpret pbi-arbiter pbi-robot pbi)
 endif()
 
-# Issue 10 in the running system: intention recognition inside pbi-interpret, with the
+# In the running system: intention recognition inside pbi-interpret, with the
 # real pbi-arbiter and pbi-robot (a taught program suggested, accepted, declined, restored).
 if(TARGET pbi-interpret AND TARGET pbi-arbiter AND TARGET pbi-robot AND TARGET pbi::intention)
   pbi_test(intention_process_test SOURCES intention_process_test.cpp

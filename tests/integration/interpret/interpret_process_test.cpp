@@ -1,4 +1,4 @@
-// Issue 8: pbi-interpret in its own process, driven by hand-made SpeechEvents and
+// pbi-interpret in its own process, driven by hand-made SpeechEvents and
 // GestureEvents over DDS: every row of Table 5 gives its TaskRequest (task, priority,
 // bound parameters, robot), refusals are published with their reason, ProgramCommands
 // change the library file and topic, a malformed database exits 2 with one line. Then

@@ -2,7 +2,7 @@
 // thread, never blocking on the service's work); the loop polls fd(), readable while
 // items wait, and drain()s them on its one thread.
 //
-// Lanes (issue 15, overload): an Inbox has one or more lanes, each FIFO with its own
+// Lanes, for overload: an Inbox has one or more lanes, each FIFO with its own
 // capacity. drain() takes lane 0 first, then lane 1, and so on, so an urgent item (a
 // Stop) pushed on an earlier lane overtakes a backlog on a later one. A push onto a full
 // lane is refused: push() returns false, the item is not kept, and the lane's dropped()

@@ -1,4 +1,4 @@
-// Samples refused where they enter a service (issue 15: a NaN pose, a Goto to 1e300),
+// Samples refused where they enter a service (a NaN pose, a Goto to 1e300),
 // counted per kind; the first refusal of each kind is logged as a warning with the
 // reason (the field and value), then every 1000th, so a flood stays quiet:
 //   level=warn refused kind=pbi::msg::TaskRequest count=1 why="non-finite primitives[0]..."

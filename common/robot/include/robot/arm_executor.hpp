@@ -1,4 +1,4 @@
-// The executor of a simulated manipulator (issue 14): a planar 3R arm over a table
+// The executor of a simulated manipulator: a planar 3R arm over a table
 // (robot/arm_kinematics.hpp) with a parallel gripper, objects lying on the table. Kind
 // "arm". Its primitives:
 //   Goto(position)             the tool to a point on the table: inverse kinematics (the
