@@ -170,11 +170,11 @@ TEST_F(InterpretProcess, EveryTable5RowBecomesItsTaskRequest)
     EXPECT_EQ(q.priority(), 5);
     EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").x(), 1.2);
     EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").y(), 0.4);
-    // ... and the point after the words: they ended 0.3 s ago, it began 0.1 s ago, and
-    // pbi-interpret has them before it is sent
-    say("goto_deictic", "go to that", 1.2);
+    // ... and the point after the words: pbi-interpret has them before it is sent, and it
+    // begins 0.2 s after they end, however long that took
+    const msg::SpeechEvent words = say("goto_deictic", "go to that", 1.0);
     ASSERT_TRUE(speech_.wait_for_acknowledgments(20s));
-    point(-0.5, 1.5, 0.1);
+    point(-0.5, 1.5, static_cast<double>(now_ns() - (words.words().back().end_time() + 200'000'000)) * 1e-9);
     q = request();
     EXPECT_DOUBLE_EQ(point_of(q.primitives().at(0), "position").x(), -0.5);
     // Row 3: "go"/"move" + direction -> Move(v)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 
 #include "speech/audio.hpp"
@@ -27,17 +28,14 @@ RecognizerConfig deploy_config()
     return c;
 }
 
+// A recognizer of each test's own: its live cepstral means adapt to everything it decodes
+// (recognizer.hpp), so one shared by the tests would make each result depend on the tests
+// that ran before it.
 class RecognizerTest : public ::testing::Test {
 protected:
-    static void SetUpTestSuite() { rec_ = new Recognizer(deploy_config()); }
-    static void TearDownTestSuite()
-    {
-        delete rec_;
-        rec_ = nullptr;
-    }
-    static Recognizer* rec_;
+    void SetUp() override { rec_ = std::make_unique<Recognizer>(deploy_config()); }
+    std::unique_ptr<Recognizer> rec_;
 };
-Recognizer* RecognizerTest::rec_ = nullptr;
 
 std::string write_temp(const std::string& name, const std::string& text)
 {

@@ -153,7 +153,9 @@ public:
     Recognizer& operator=(const Recognizer&) = delete;
 
     // Streaming use: begin(), feed() any number of times, end() for the result.
-    // partial() gives the grammar's current best words while feeding.
+    // partial() gives the grammar's current best words while feeding. The live cepstral
+    // means carry over from one utterance to the next (a microphone's channel is learnt
+    // once), so a result depends on what this recognizer decoded before.
     void begin();
     void feed(const int16_t* samples, size_t count);
     std::string partial();
