@@ -335,6 +335,8 @@ public:
         apply(qos_for(intent), qos.reliability(), qos.durability(), qos.history(), qos.resource_limits());
         // A full reliable history makes write() wait for acknowledgements this long.
         qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
+        qos.reliable_writer_qos().times.heartbeatPeriod =
+            eprosima::fastrtps::Duration_t(0, static_cast<uint32_t>(kHeartbeatPeriodMs) * 1'000'000u);
         // A writer that goes away (a service restarting) must not delete its instances.
         qos.writer_data_lifecycle().autodispose_unregistered_instances = false;
         writer_ = core_->publisher()->create_datawriter(t, qos, this, fdds::StatusMask::publication_matched());

@@ -13,6 +13,11 @@
 //   writers wait for the two-sided match before the first sample that must arrive.
 // - kSensorStream is best effort: the next sample follows within milliseconds; only a test
 //   that counts samples from the first waits for the match.
+// A reliable writer's heartbeat (kHeartbeatPeriodMs) asks its readers what they are
+// missing: a sample lost on the wire is resent, and wait_for_acknowledgments returns,
+// within about one period. Fast DDS's default is 3 s, so on a loaded host a proof by
+// acknowledgment took 3 s and a lost Stop waited as long; 100 ms is Cyclone DDS's own
+// default, so both vendors repair alike.
 #pragma once
 
 #include <cstdint>
@@ -40,6 +45,10 @@ struct Qos {
     // in its own process, not in the reader's (0: unlimited). Nothing is dropped.
     int32_t reader_backlog = 0;
 };
+
+// Every reliable writer's heartbeat period (Fast DDS sets it per writer; Cyclone DDS's
+// HeartbeatInterval already defaults to it).
+inline constexpr int32_t kHeartbeatPeriodMs = 100;
 
 // The QoS of an intent; readers and writers of a topic use the same, so they always match.
 constexpr Qos qos_for(Intent intent)
