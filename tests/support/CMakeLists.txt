@@ -2,7 +2,8 @@
 # child processes (process.hpp), sample logs (sample_log.hpp), message builders
 # (messages.hpp), the ServiceRig that starts services for a test (service_rig.hpp) and
 # the arbiter's heartbeats played by a test (heartbeats.hpp). Header-only beside them:
-# service_command.hpp, reader_log.hpp, matched.hpp, log_reads.hpp, cdr_bytes.hpp, config_text.hpp.
+# service_command.hpp, reader_log.hpp, matched.hpp, log_reads.hpp, cdr_bytes.hpp, config_text.hpp,
+# and a Status checked in one line: succeeded.hpp (under gtest), must.hpp (benchmarks, peers).
 add_library(pbi_test_support STATIC process.cpp)
 target_include_directories(pbi_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 pbi_warnings(pbi_test_support)
