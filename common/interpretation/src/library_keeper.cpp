@@ -32,29 +32,32 @@ void LibraryKeeper::answer(const std::string& command_id, bool ok, const std::st
 void LibraryKeeper::on_command(const msg::ProgramCommand& c, int64_t now)
 {
     const std::string& name = c.target().name();
-    try {
-        switch (c.action()) {
-        case msg::PROGRAM_SAVE:
-            save(c.target(), c.source(), c.command_id(), now);
-            return;
-        case msg::PROGRAM_DELETE:
-            library_.remove(name);
-            out_.program_removed(name);
-            answer(c.command_id(), true, "deleted program " + name, now);
-            return;
-        case msg::PROGRAM_RENAME: {
-            const msg::Program renamed = library_.rename(name, c.new_name(), now);
-            out_.program_removed(name);
-            out_.program(renamed);
-            answer(c.command_id(), true, "renamed program " + name + " to " + renamed.name() + " rev " +
-                                std::to_string(renamed.revision()), now);
+    switch (c.action()) {
+    case msg::PROGRAM_SAVE:
+        save(c.target(), c.source(), c.command_id(), now);
+        return;
+    case msg::PROGRAM_DELETE:
+        if (const base::Status s = library_.remove(name); !s) {
+            answer(c.command_id(), false, s.error().message(), now);
             return;
         }
+        out_.program_removed(name);
+        answer(c.command_id(), true, "deleted program " + name, now);
+        return;
+    case msg::PROGRAM_RENAME: {
+        const auto renamed = library_.rename(name, c.new_name(), now);
+        if (!renamed) {
+            answer(c.command_id(), false, renamed.error().message(), now);
+            return;
         }
-        answer(c.command_id(), false, "unknown program action " + std::to_string(static_cast<int>(c.action())), now);
-    } catch (const std::exception& e) {
-        answer(c.command_id(), false, e.what(), now);
+        out_.program_removed(name);
+        out_.program(*renamed);
+        answer(c.command_id(), true,
+               "renamed program " + name + " to " + renamed->name() + " rev " + std::to_string(renamed->revision()), now);
+        return;
     }
+    }
+    answer(c.command_id(), false, "unknown program action " + std::to_string(static_cast<int>(c.action())), now);
 }
 
 void LibraryKeeper::save(msg::Program p, const std::string& source, const std::string& command_id, int64_t now)
@@ -62,13 +65,13 @@ void LibraryKeeper::save(msg::Program p, const std::string& source, const std::s
     if (p.author().empty()) {
         p.author(source);
     }
-    try {
-        const msg::Program saved = library_.save(p, now);
-        out_.program(saved);
-        answer(command_id, true, "saved program " + saved.name() + " rev " + std::to_string(saved.revision()), now);
-    } catch (const std::exception& e) {
-        answer(command_id, false, e.what(), now);
+    const auto saved = library_.save(p, now);
+    if (!saved) {
+        answer(command_id, false, saved.error().message(), now);
+        return;
     }
+    out_.program(*saved);
+    answer(command_id, true, "saved program " + saved->name() + " rev " + std::to_string(saved->revision()), now);
 }
 
 }  // namespace pbi::interpretation

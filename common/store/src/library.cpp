@@ -134,24 +134,22 @@ ProgramLibrary::ProgramLibrary(fs::path file, base::FileSystem& files) : file_(s
     (void)base::remove_stale_temporaries(fs_, file_.string());
 }
 
-void ProgramLibrary::write(const std::map<std::string, msg::Program>& next)
+base::Status ProgramLibrary::write(const std::map<std::string, msg::Program>& next)
 {
     if (file_.has_parent_path()) {
         std::error_code ec;
         fs::create_directories(file_.parent_path(), ec);
         if (ec) {
-            throw StoreError(file_.parent_path().string() + ": cannot create directory: " + ec.message());
+            return base::Error(file_.parent_path().string() + ": cannot create directory: " + ec.message());
         }
     }
-    if (const base::Status s = base::replace_file(fs_, file_.string(), encode(next)); !s) {
-        throw StoreError(s.error().message());
-    }
+    return base::replace_file(fs_, file_.string(), encode(next));
 }
 
-msg::Program ProgramLibrary::save(msg::Program p, int64_t now_ns)
+base::Expected<msg::Program> ProgramLibrary::save(msg::Program p, int64_t now_ns)
 {
     if (p.name().empty()) {
-        throw StoreError("save: the program has no name");
+        return base::Error("save: the program has no name");
     }
     auto next = programs_;
     const auto it = programs_.find(p.name());
@@ -164,33 +162,38 @@ msg::Program ProgramLibrary::save(msg::Program p, int64_t now_ns)
     }
     p.modified(now_ns);
     next[p.name()] = p;
-    write(next);
+    if (base::Status s = write(next); !s) {
+        return s.error();
+    }
     programs_ = std::move(next);
     return p;
 }
 
-void ProgramLibrary::remove(const std::string& name)
+base::Status ProgramLibrary::remove(const std::string& name)
 {
     if (!programs_.count(name)) {
-        throw StoreError("no program '" + name + "'" + (programs_.empty() ? " (the library is empty)" : ""));
+        return base::Error("no program '" + name + "'" + (programs_.empty() ? " (the library is empty)" : ""));
     }
     auto next = programs_;
     next.erase(name);
-    write(next);
+    if (base::Status s = write(next); !s) {
+        return s;
+    }
     programs_ = std::move(next);
+    return base::Status::Ok();
 }
 
-msg::Program ProgramLibrary::rename(const std::string& from, const std::string& to, int64_t now_ns)
+base::Expected<msg::Program> ProgramLibrary::rename(const std::string& from, const std::string& to, int64_t now_ns)
 {
     const auto it = programs_.find(from);
     if (it == programs_.end()) {
-        throw StoreError("no program '" + from + "'");
+        return base::Error("no program '" + from + "'");
     }
     if (to.empty()) {
-        throw StoreError("rename '" + from + "': the new name is empty");
+        return base::Error("rename '" + from + "': the new name is empty");
     }
     if (programs_.count(to)) {
-        throw StoreError("rename '" + from + "': a program '" + to + "' exists");
+        return base::Error("rename '" + from + "': a program '" + to + "' exists");
     }
     auto next = programs_;
     msg::Program p = it->second;
@@ -199,7 +202,9 @@ msg::Program ProgramLibrary::rename(const std::string& from, const std::string& 
     p.revision(p.revision() + 1);
     p.modified(now_ns);
     next[to] = p;
-    write(next);
+    if (base::Status s = write(next); !s) {
+        return s.error();
+    }
     programs_ = std::move(next);
     return p;
 }

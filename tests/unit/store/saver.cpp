@@ -39,7 +39,10 @@ int main(int argc, char** argv)
                 calls.push_back(msg::primitive_call("Goto", {msg::point_parameter("position", double(i), double(k))}));
             }
             p.primitives(calls);
-            lib.save(p, i);
+            if (auto saved = lib.save(p, i); !saved) {
+                std::fprintf(stderr, "pbi-store-saver: %s\n", saved.error().message().c_str());
+                return 1;
+            }
             std::printf("saved %ld\n", i);
             std::fflush(stdout);
         }

@@ -71,7 +71,7 @@ TEST_F(StoreTest, RoundTripsEveryFieldThroughTheFile)
     {
         ProgramLibrary lib(file);
         EXPECT_TRUE(lib.programs().empty());
-        const msg::Program saved = lib.save(sample("one"), 1000);
+        const msg::Program saved = lib.save(sample("one"), 1000).value();
         EXPECT_EQ(saved.revision(), 1u);
         EXPECT_EQ(saved.created(), 1000);
         EXPECT_EQ(saved.modified(), 1000);
@@ -88,26 +88,30 @@ TEST_F(StoreTest, RoundTripsEveryFieldThroughTheFile)
 TEST_F(StoreTest, SavingAnExistingNameIsANewRevisionKeepingCreated)
 {
     ProgramLibrary lib(dir_ / "programs.pb");
-    lib.save(sample("one"), 10);
-    const msg::Program second = lib.save(sample("one"), 20);
+    ASSERT_TRUE(lib.save(sample("one"), 10));
+    const msg::Program second = lib.save(sample("one"), 20).value();
     EXPECT_EQ(second.revision(), 2u);
     EXPECT_EQ(second.created(), 10);
     EXPECT_EQ(second.modified(), 20);
-    const msg::Program renamed = lib.rename("one", "kitchen", 30);
+    const msg::Program renamed = lib.rename("one", "kitchen", 30).value();
     EXPECT_EQ(renamed.revision(), 3u);
     EXPECT_EQ(lib.names(), std::vector<std::string>{"kitchen"});
     EXPECT_EQ(ProgramLibrary::read(dir_ / "programs.pb").count("kitchen"), 1u);
-    lib.remove("kitchen");
+    ASSERT_TRUE(lib.remove("kitchen"));
     EXPECT_TRUE(ProgramLibrary::read(dir_ / "programs.pb").empty());
 }
 
 TEST_F(StoreTest, ErrorsNameTheProgramAndChangeNothing)
 {
     ProgramLibrary lib(dir_ / "programs.pb");
-    lib.save(sample("one"), 1);
-    lib.save(sample("two"), 2);
-    EXPECT_EQ(testing::thrown<StoreError>([&] { lib.remove("three"); }), "no program 'three'");
-    EXPECT_EQ(testing::thrown<StoreError>([&] { lib.rename("one", "two", 3); }), "rename 'one': a program 'two' exists");
+    ASSERT_TRUE(lib.save(sample("one"), 1));
+    ASSERT_TRUE(lib.save(sample("two"), 2));
+    const base::Status removed = lib.remove("three");
+    ASSERT_FALSE(removed);
+    EXPECT_EQ(removed.error().message(), "no program 'three'");
+    const auto renamed = lib.rename("one", "two", 3);
+    ASSERT_FALSE(renamed);
+    EXPECT_EQ(renamed.error().message(), "rename 'one': a program 'two' exists");
     EXPECT_EQ(ProgramLibrary::read(dir_ / "programs.pb").size(), 2u);
 }
 
@@ -125,17 +129,17 @@ TEST_F(StoreTest, AFailedWriteLosesNothing)
 {
     const fs::path file = dir_ / "programs.pb";
     ProgramLibrary lib(file);
-    lib.save(sample("one"), 1);
+    ASSERT_TRUE(lib.save(sample("one"), 1));
     // A directory where the temporary file goes: the write fails (even for root).
     fs::create_directory(file.string() + ".tmp." + std::to_string(::getpid()));
-    EXPECT_THROW(lib.save(sample("two"), 2), StoreError);
-    EXPECT_THROW(lib.remove("one"), StoreError);
+    EXPECT_FALSE(lib.save(sample("two"), 2));
+    EXPECT_FALSE(lib.remove("one"));
     EXPECT_EQ(lib.names(), std::vector<std::string>{"one"});
     EXPECT_EQ(ProgramLibrary::read(file).size(), 1u);
 }
 
-// The disk failing at each step of a save (base::FaultyFileSystem): the save throws a
-// StoreError naming the file, memory and disk keep the library as it was, and a crash
+// The disk failing at each step of a save (base::FaultyFileSystem): the save answers an
+// error naming the file, memory and disk keep the library as it was, and a crash
 // before the rename is recovered by the next start.
 TEST_F(StoreTest, ADiskThatFailsAtAnyStepOfASaveLosesNothing)
 {
@@ -143,16 +147,18 @@ TEST_F(StoreTest, ADiskThatFailsAtAnyStepOfASaveLosesNothing)
     const fs::path file = dir_ / "programs.pb";
     base::FaultyFileSystem disk;
     ProgramLibrary lib(file, disk);
-    lib.save(sample("one"), 1);
+    ASSERT_TRUE(lib.save(sample("one"), 1));
     for (const Fault f : {Fault::kShortWrite, Fault::kFailedSync, Fault::kFailedRename}) {
         disk.arm(f);
-        const std::string refused = testing::thrown<StoreError>([&] { lib.save(sample("two"), 2); });
+        const auto saved = lib.save(sample("two"), 2);
+        ASSERT_FALSE(saved);
+        const std::string refused = saved.error().message();
         EXPECT_NE(refused.find(file.string()), std::string::npos) << "the save on a failing disk: " << refused;
         EXPECT_EQ(lib.names(), std::vector<std::string>{"one"});
         EXPECT_EQ(ProgramLibrary::read(file).size(), 1u);
     }
     disk.arm(Fault::kCrashBeforeRename);
-    EXPECT_THROW(lib.rename("one", "kitchen", 3), base::FaultyFileSystem::SimulatedCrash);
+    EXPECT_THROW((void)lib.rename("one", "kitchen", 3), base::FaultyFileSystem::SimulatedCrash);
     const ProgramLibrary restarted(file);  // the next start, on the real disk
     EXPECT_EQ(restarted.names(), std::vector<std::string>{"one"});
     EXPECT_EQ(tmp_.entries(), 1u);  // the crash's temporary was removed

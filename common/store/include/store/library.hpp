@@ -6,7 +6,10 @@
 //   store::ProgramLibrary lib("/var/lib/pbi/programs.pb");   // loads; throws StoreError
 //   (a test passes a base::FaultyFileSystem as the second argument to make the disk fail)
 //   auto saved = lib.save(program, now_ns);                  // revision +1 if the name exists
-//   lib.remove("one"); lib.rename("one", "kitchen");
+//   if (!saved) reply(saved.error().message());              // nothing changed
+//   lib.remove("one"); lib.rename("one", "kitchen", now_ns);
+// A change that cannot be made (an unknown name, a failed write) is answered with the
+// reason as a base::Error, and changes nothing.
 // Not thread-safe; one process writes a library file.
 #pragma once
 
@@ -20,10 +23,12 @@
 #include <pbi_idl/pbi.h>
 
 #include "base/file_system.hpp"
+#include "base/status.hpp"
 
 namespace pbi::store {
 
-// Every store failure; the message names the file and what went wrong.
+// A library that cannot be loaded or read (a damaged file); the message names the file
+// and what went wrong.
 class StoreError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
@@ -38,12 +43,12 @@ public:
 
     // Stores `p`: a new name gets revision 1 and created = now; an existing name keeps its
     // created time and gets the stored revision + 1. modified = now. Returns what was stored.
-    msg::Program save(msg::Program p, int64_t now_ns);
-    // Throws StoreError "no program 'x'" (nothing changes) when absent.
-    void remove(const std::string& name);
-    // The program keeps its contents, gets revision + 1; throws when `from` is absent or
+    base::Expected<msg::Program> save(msg::Program p, int64_t now_ns);
+    // "no program 'x'" when absent.
+    base::Status remove(const std::string& name);
+    // The program keeps its contents, gets revision + 1; an error when `from` is absent or
     // `to` exists or is empty.
-    msg::Program rename(const std::string& from, const std::string& to, int64_t now_ns);
+    base::Expected<msg::Program> rename(const std::string& from, const std::string& to, int64_t now_ns);
 
     const std::map<std::string, msg::Program>& programs() const { return programs_; }
     const msg::Program* find(const std::string& name) const;
@@ -57,7 +62,7 @@ public:
     static std::map<std::string, msg::Program> decode(const std::string& bytes, const std::string& origin);
 
 private:
-    void write(const std::map<std::string, msg::Program>& next);
+    base::Status write(const std::map<std::string, msg::Program>& next);
 
     std::filesystem::path file_;
     base::FileSystem& fs_;
