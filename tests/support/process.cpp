@@ -21,6 +21,14 @@ namespace pbi::testing {
 
 Process::Process(std::vector<std::string> argv, std::vector<std::string> env)
 {
+    if (argv.empty() || ::access(argv[0].c_str(), X_OK) != 0) {
+        throw std::runtime_error("cannot start " + (argv.empty() ? std::string("(nothing)") : argv[0]) + ": " +
+                                 std::strerror(argv.empty() ? EINVAL : errno));
+    }
+    // The child gets SIGTERM when this test dies (a crash, ctest's timeout kill), so no
+    // service outlives its test; TERM rather than KILL, which would leave Fast DDS's
+    // shared-memory ports behind (see ~Process). setpriv (util-linux) sets it, then execs.
+    argv.insert(argv.begin(), {"/usr/bin/setpriv", "--pdeathsig", "TERM", "--"});
     int out[2];
     int in[2];
     if (pipe2(out, O_CLOEXEC) != 0 || pipe2(in, O_CLOEXEC) != 0) {
@@ -60,7 +68,7 @@ Process::Process(std::vector<std::string> argv, std::vector<std::string> env)
     out_fd_ = out[0];
     in_fd_ = in[1];
     if (rc != 0) {
-        throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+        throw std::runtime_error("cannot start " + argv[4] + ": " + std::strerror(rc));
     }
 }
 

@@ -12,7 +12,8 @@ namespace pbi::testing {
 class Process {
 public:
     // Starts `argv[0]` (a path) with the current environment plus `env` ("K=V").
-    // stderr is inherited, so a failing child's message shows in the test log.
+    // stderr is inherited, so a failing child's message shows in the test log. The child
+    // gets SIGTERM if the thread that started it dies (the test crashed or was killed).
     Process(std::vector<std::string> argv, std::vector<std::string> env = {});
     ~Process();  // a running child gets SIGTERM, and SIGKILL if it is still there after 5 s
     Process(const Process&) = delete;
