@@ -8,6 +8,7 @@
 // (from a GUI) suppresses it, and
 // the model survives a restart of pbi-interpret (saved next to the library).
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -21,6 +22,7 @@
 #include "matched.hpp"
 #include "messages.hpp"
 #include "reader_log.hpp"
+#include "robot_watch.hpp"
 #include "service_command.hpp"
 #include "service_rig.hpp"
 
@@ -221,10 +223,11 @@ TEST_F(IntentionProcess, DrivingTheFirstPartSuggestsTheRestAndAcceptRunsIt)
     EXPECT_EQ(line->summary().rfind("running the rest of program tour", 0), 0u) << line->summary();
     EXPECT_NE(line->summary().find("accepted by voice"), std::string::npos) << line->summary();
     ASSERT_TRUE(completes(q->request_id(), 90s)) << "the accepted rest did not run";
-    std::this_thread::sleep_for(300ms);
-    const msg::Pose2 end = states_.last().value_or(msg::RobotState{}).pose();
-    EXPECT_NEAR(end.x(), kPoints[2].first, 0.25);
-    EXPECT_NEAR(end.y(), kPoints[2].second, 0.25);
+    // A state published after the completion (the robot's state topic runs behind its status).
+    EXPECT_TRUE(reaches(states_, "cye", [](const msg::RobotState& x) {
+        return std::abs(x.pose().x() - kPoints[2].first) <= 0.25 && std::abs(x.pose().y() - kPoints[2].second) <= 0.25;
+    }, 5s)) << "the robot is not at the program's last point; last state at " << states_.last().value_or(msg::RobotState{}).pose().x()
+            << ", " << states_.last().value_or(msg::RobotState{}).pose().y();
     // Accepted: not suggested again while it runs (nor after, at the program's end state).
     EXPECT_FALSE(suggestions_.log.wait([](const msg::Suggestion& g) { return g.program_name() == "tour"; }, 2s));
     // One request for the answer (the voice's reaches the seam directly; its copy read back
