@@ -30,10 +30,9 @@ std::string ServiceRig::write(const std::string& name, const std::string& text) 
 
 std::string ServiceRig::deploy(const std::string& relative) { return std::string(PBI_SOURCE_DIR) + "/deploy/" + relative; }
 
-Process& ServiceRig::start(const std::string& program, std::vector<std::string> args)
+Process& ServiceRig::start(const std::string& program, const std::vector<std::string>& args)
 {
-    args.insert(args.begin(), bin_dir() + "/" + program);
-    services_.push_back({program, std::make_unique<Process>(std::move(args), env_)});
+    services_.push_back({program, std::make_unique<Process>(service_command(program, args), env_)});
     return *services_.back().process;
 }
 

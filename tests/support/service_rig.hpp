@@ -50,7 +50,7 @@ public:
     const std::vector<std::string>& env() const { return env_; }
 
     // Starts build/bin/<program> with `args` and the rig's environment.
-    Process& start(const std::string& program, std::vector<std::string> args = {});
+    Process& start(const std::string& program, const std::vector<std::string>& args = {});
     // The same, with the service's log (stderr) on the stdout the Process reads
     // (service_command.hpp's logged_command), for a test that waits for a line it logs.
     Process& start_logged(const std::string& program, const std::vector<std::string>& args = {});

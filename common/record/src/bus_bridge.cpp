@@ -84,15 +84,15 @@ Status BusReplaySink::prepare(const Channel& channel, const Schema& schema)
     const BusTopic* t = find_bus_topic(channel.topic);
     if (t == nullptr) {
         return base::Error("channel " + std::to_string(channel.id) + " '" + channel.topic +
-                             "' is not a PBI topic; not replayed");
+                           "' is not a PBI topic; not replayed");
     }
     if (schema.name != t->ops->type_name) {
         return base::Error("channel '" + channel.topic + "' has schema '" + schema.name + "', expected '" +
-                             t->ops->type_name + "'; not replayed");
+                           t->ops->type_name + "'; not replayed");
     }
     if (channel.message_encoding != "cdr") {
         return base::Error("channel '" + channel.topic + "' has message encoding '" + channel.message_encoding +
-                             "', expected 'cdr'; not replayed");
+                           "', expected 'cdr'; not replayed");
     }
     auto out = std::make_unique<Out>();
     out->topic = t;
@@ -113,8 +113,8 @@ Status BusReplaySink::publish(const Channel& channel, const Message& message)
     if (!bus::decode(*o.topic->ops, o.sample->data, reinterpret_cast<const char*>(message.data.data()),
                      message.data.size())) {
         return base::Error("channel '" + channel.topic + "' message " + std::to_string(message.sequence) +
-                             " at log time " + std::to_string(message.log_time) + ": not a valid " +
-                             o.topic->ops->type_name + " (" + std::to_string(message.data.size()) + " bytes)");
+                           " at log time " + std::to_string(message.log_time) + ": not a valid " +
+                           o.topic->ops->type_name + " (" + std::to_string(message.data.size()) + " bytes)");
     }
     if (restamp_rate_) {
         const auto log = static_cast<int64_t>(message.log_time);

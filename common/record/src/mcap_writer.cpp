@@ -80,7 +80,7 @@ Status Writer::write_out(const void* data, std::size_t n)
                 continue;
             }
             return base::Error(path_ + ": offset " + std::to_string(offset_) + ": write failed: " +
-                                 std::strerror(errno));
+                               std::strerror(errno));
         }
         p += k;
         left -= static_cast<std::size_t>(k);

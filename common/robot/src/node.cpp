@@ -57,7 +57,7 @@ bool RobotNode::on_command(const msg::PrimitiveCommand& c)
     last_contact_ = wall_now_();
     tripped_ = false;
     if (!active_) {
-        publish({{c.command_id(), c.call().primitive(), msg::PRIMITIVE_REJECTED, 0, "the robot is shutting down"}});
+        publish(rejected(c.command_id(), c.call(), "the robot is shutting down"));
         return true;
     }
     live_requests_[c.command_id()] = c.request_id();

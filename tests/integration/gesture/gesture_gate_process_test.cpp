@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bus/bus.hpp"
+#include "messages.hpp"
 #include "service_command.hpp"
 #include "service_rig.hpp"
 
@@ -34,7 +35,7 @@ msg::GloveSample sample(std::uint32_t seq)
     msg::GloveSample s;
     s.hand(msg::HAND_RIGHT);
     s.user_id("sim-user");
-    s.stamp(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+    s.stamp(now_ns());
     s.seq(seq);
     msg::Pose3 w;
     w.qw(1);

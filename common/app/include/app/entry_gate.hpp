@@ -5,8 +5,9 @@
 //   - the rest go into the service's Inbox, on the gate's lane.
 // A refusal is counted and logged through app::Refusals (the reason names the field and
 // the value), under the gate's kind or, with counted_per_field(), under "<kind>.<field>"
-// (the non-finite field's path, or the plausibility reason's first word), and handed to `on_refused` when one is given (pbi-robot answers a refused
-// command with PRIMITIVE_REJECTED). A full lane is counted by the Inbox, and handed to
+// (the non-finite field's path, or the plausibility reason's first word), and handed to
+// `on_refused` when one is given (pbi-robot answers a refused command with
+// PRIMITIVE_REJECTED). A full lane is counted by the Inbox, and handed to
 // `on_full`. No DDS in here: `Info` is anything with a `valid_data` member (bus::SampleInfo).
 //
 //   auto gate = app::EntryGate<msg::GloveSample, Inbox>(refusals, inbox)
@@ -74,15 +75,15 @@ public:
     std::optional<std::string> refusal(const T& sample) const
     {
         std::optional<std::string> why;
-        std::string field;
-        if (std::optional<std::string> path = first_non_finite(sample)) {
+        std::optional<std::string> path = first_non_finite(sample);
+        if (path) {
             why = "non-finite " + *path;
-            field = *path;
         } else if (plausible_) {
             why = plausible_(sample);
-            if (why) field = why->substr(0, why->find(' '));
         }
-        refusals_->refuse(per_field_ ? kind_ + "." + field : kind_, why);
+        if (why) {
+            refusals_->refuse(per_field_ ? kind_ + "." + (path ? *path : why->substr(0, why->find(' '))) : kind_, why);
+        }
         return why;
     }
 

@@ -27,10 +27,10 @@ public:
     // Calls `ready` on the loop's thread whenever `fd` is readable.
     void watch(int fd, std::function<void()> ready);
 
-    // Runs until SIGINT or SIGTERM (or finish()) and returns the signal number. After every wake (a
-    // watched fd was handled, or the deadline passed) it calls `tick`, which returns how
-    // long until it wants to be called again (kNoDeadline: only when something arrives;
-    // zero or less: at once). Throws std::system_error when polling fails; an exception
+    // Runs until SIGINT or SIGTERM (or finish()) and returns the signal number. After
+    // every wake (a watched fd was handled, or the deadline passed) it calls `tick`, which
+    // returns how long until it wants to be called again (kNoDeadline: only when something
+    // arrives; zero or less: at once). Throws std::system_error when polling fails; an exception
     // from a handler or the tick leaves run() as it is.
     int run(const std::function<std::chrono::nanoseconds()>& tick);
     // As run(tick) with no tick: only the watched fds.
