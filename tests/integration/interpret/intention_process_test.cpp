@@ -61,6 +61,9 @@ protected:
         }
         if (arbiter_) {
             ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kTaskStatus.name, "pbi-arbiter", "pbi-interpret", 20s));
+            // A save waits for the arbiter's acknowledgment only when its library reader is
+            // matched; before that the arbiter could hear the request to run before the program.
+            ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kProgramLibrary.name, "pbi-interpret", "pbi-arbiter", 20s));
         }
     }
     void start_all()
