@@ -9,9 +9,16 @@
 #                                     encrypted (AES-GCM), read and write access control on every topic
 #   permissions-<id>.xml / .p7s       per identity: exactly the topics it writes and reads, any
 #                                     partition (PBI_PARTITION), domains 0-230
-#   fastdds/<id>.xml                  a Fast DDS profile for FASTRTPS_DEFAULT_PROFILES_FILE (UDPv4)
+#   fastdds/<id>.xml                  a Fast DDS profile for FASTRTPS_DEFAULT_PROFILES_FILE (UDPv4,
+#                                     discovery by unicast to PBI_SECURE_PEERS, below)
 #   cyclone/<id>.xml                  a Cyclone DDS config for CYCLONEDDS_URI=file://...
 #   env/<id>.env                      both variables, for `pbi up` launch lines or a shell
+# PBI_SECURE_PEERS: the addresses of the machines that run secure Fast DDS services, space
+#   separated (default 127.0.0.1, one machine). Fast DDS 2.9.1 (Debian 12) leaves a pair of
+#   secure participants unauthenticated for good when the handshakes of several arrive on
+#   its multicast and its unicast receive threads at once (half of the launches of
+#   secure.launch under load); so its profiles listen on no multicast socket and discover
+#   their peers by unicast to these addresses (participant indexes 0-31 on each).
 # Identities: robot arbiter interpret speech gesture glove display user cli, and for tests
 #   intruder: a valid certificate whose permissions only let it read pbi/robot/capabilities
 #   and write pbi/sim/obstacle (no primitive commands, no task requests).
@@ -35,6 +42,12 @@ if [ -z "$CYCLONE_SEC" ]; then
         if [ -e "$d/libdds_security_auth.so" ]; then CYCLONE_SEC=${d%/}; break; fi
     done
 fi
+
+PEERS=${PBI_SECURE_PEERS:-127.0.0.1}
+peer_locators=""
+for peer in $PEERS; do
+    peer_locators="$peer_locators<locator><udpv4><address>$peer</address></udpv4></locator>"
+done
 
 # ---- the CA ---------------------------------------------------------------------------
 openssl ecparam -name prime256v1 -genkey -noout -out ca.key 2>/dev/null
@@ -155,7 +168,8 @@ XML
     cat > "fastdds/$id.xml" <<XML
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- pbi-$id with DDS-Security on Fast DDS: PKI-DH authentication, signed governance and
-     permissions, AES-GCM; UDPv4 only (no shared memory, no data sharing). Made by
+     permissions, AES-GCM; UDPv4 only (no shared memory, no data sharing), discovery by
+     unicast to $PEERS and no multicast socket (the script's header says why). Made by
      deploy/dds/secure/make-lab-pki.sh. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -163,6 +177,7 @@ XML
       <transport_descriptor>
         <transport_id>pbi_udpv4</transport_id>
         <type>UDPv4</type>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="pbi_secure_$id" is_default_profile="true">
@@ -171,6 +186,10 @@ XML
           <transport_id>pbi_udpv4</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <initialPeersList>$peer_locators</initialPeersList>
+          <metatrafficUnicastLocatorList><locator><udpv4><address>0.0.0.0</address></udpv4></locator></metatrafficUnicastLocatorList>
+        </builtin>
         <propertiesPolicy>
           <properties>
             <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>

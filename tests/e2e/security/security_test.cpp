@@ -47,7 +47,10 @@ protected:
         fs::remove_all(dir_);
         fs::create_directories(dir_);
         robot_id_ = "zebra" + std::to_string(::getpid()) + "q";
-        Process pki({"/bin/sh", kSource + "/deploy/dds/secure/make-lab-pki.sh", (dir_ / "pki").string()});
+        // The Fast DDS profiles discover by unicast: this machine and the wire test's hosts
+        // (tests/e2e/multihost/hosts.sh gives host N the address 10.77.0.N).
+        Process pki({"/bin/sh", kSource + "/deploy/dds/secure/make-lab-pki.sh", (dir_ / "pki").string()},
+                    {"PBI_SECURE_PEERS=127.0.0.1 10.77.0.1 10.77.0.2"});
         while (pki.read_line(60s)) {
         }
         ASSERT_EQ(pki.wait(60s), std::optional<int>(0)) << "make-lab-pki.sh failed";
@@ -252,7 +255,8 @@ const std::string kIp = fs::exists("/usr/sbin/ip") ? "/usr/sbin/ip" : "/sbin/ip"
 // of the bridge. Every packet between them crosses that link, so the capture holds the
 // whole conversation, and no other test's. --immediate-mode: without it tcpdump hands
 // packets over in blocks (a second or a full block), and a run this short ended with the
-// packets "received by filter" but none written.
+// packets "received by filter" but none written. -B 16 MiB: the secure participants'
+// unicast discovery sends a burst to each peer's 32 ports at start.
 TEST_F(Security, TrafficOnTheWireCarriesNoPlaintext)
 {
     PBI_REQUIRE_CAPABILITY(::geteuid() == 0) << "capturing with tcpdump needs root";
@@ -273,7 +277,7 @@ TEST_F(Security, TrafficOnTheWireCarriesNoPlaintext)
     // One run per variant: the robot on h1, an operator on h2 reading its state.
     auto run = [&](const std::string& variant, std::vector<std::string> robot_env, std::vector<std::string> reader_env) {
         const fs::path pcap = dir_ / (variant + ".pcap");
-        Process cap(on("lan", {"/bin/sh", "-c", "exec " + tcpdump + " -i h1 --immediate-mode -U -n -s 0 -w " + pcap.string() + " udp 2>&1"}));
+        Process cap(on("lan", {"/bin/sh", "-c", "exec " + tcpdump + " -i h1 --immediate-mode -B 16384 -U -n -s 0 -w " + pcap.string() + " udp 2>&1"}));
         EXPECT_TRUE(cap.wait_for_line("listening on", 10s)) << "tcpdump did not start";
         Process robot(on("h1", {bin_dir() + "/pbi-robot", "--config", (dir_ / "robot.yaml").string(), "--robot-id", robot_id_}),
                       std::move(robot_env));
