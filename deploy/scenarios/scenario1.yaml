@@ -36,7 +36,7 @@ steps:
   - right PTI at 1.5 -0.5 hold 1.5 saying "go there" after 0.6
   - wait until moving timeout 10
   - wait until idle timeout 60
-  - right PTI at 2.0 0.45 hold 1.5 saying "go there" after 0.6
+  - right PTI at 1.9 0.55 hold 1.5 saying "go there" after 0.6
   - wait until suggestion timeout 40
   - pause 1.0
   - say "yes"
