@@ -29,7 +29,11 @@ work=${PBI_SOAK_LOGS:-$root/build/Testing/soak}
 rm -rf "$work" && mkdir -p "$work"
 hog_pids=""
 stop_hog() { for p in $hog_pids; do kill "$p" 2>/dev/null || true; done; hog_pids=""; }
-trap 'stop_hog' EXIT INT TERM
+# Interrupted, it takes the running ctest and every test process with it (their own
+# process group), instead of going on with the next run.
+ctest_group=""
+trap 'stop_hog' EXIT
+trap 'stop_hog; [ -z "$ctest_group" ] || kill -TERM -"$ctest_group" 2>/dev/null; exit 130' INT TERM
 start=$(date +%s)
 total=0
 for vendor in $vendors; do
@@ -44,7 +48,10 @@ for vendor in $vendors; do
     echo "== soak: $vendor run $run of $runs (CPU hog: $hog)" >&2
     log=$work/$vendor-$run.log
     # shellcheck disable=SC2086
-    (cd "$build" && ctest $select -j "$(nproc)" --timeout 900 --output-on-failure) > "$log" 2>&1 || true
+    (cd "$build" && exec setsid ctest $select -j "$(nproc)" --timeout 900 --output-on-failure) > "$log" 2>&1 &
+    ctest_group=$!
+    wait "$ctest_group" || true
+    ctest_group=""
     echo "== soak: log $log" >&2
     stop_hog
     sed -n 's/^ *[0-9]*\/[0-9]* Test *#[0-9]*: \(.*[^ .]\) \.\.*[* ]*\([A-Za-z]*\).*/\2|\1/p' "$log" |
