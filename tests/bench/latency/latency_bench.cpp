@@ -257,7 +257,15 @@ int main(int argc, char** argv)
     std::vector<std::string> figures;
     std::map<std::string, double> p50;  // "<pair>_<size>" -> p50
     bool ok = true;
+    // A measurement that made no round trip has no figure: it is named as failed instead,
+    // and the bench exits 1.
     auto record = [&](const std::string& prefix, const Figures& f) {
+        if (f.count == 0) {
+            std::printf("# %s: FAILED, no round trip measured\n", prefix.c_str());
+            std::fflush(stdout);
+            ok = false;
+            return;
+        }
         char line[256];
         for (auto [what, value] : {std::pair{"p50", f.p50}, std::pair{"p99", f.p99}, std::pair{"max", f.max}}) {
             std::snprintf(line, sizeof line, "BENCH %s_%s %.1f us", prefix.c_str(), what, value);
@@ -270,9 +278,10 @@ int main(int argc, char** argv)
     for (const auto& pair : pairs) {
         for (const auto& [label, size] : sizes) {
             const Figures f = measure(bin, pair.ping, pair.pong, size, seconds);
-            ok = ok && f.count > 0;
             record("latency_" + pair.name + "_" + label, f);
-            p50[pair.name + "_" + label] = f.p50;
+            if (f.count > 0) {
+                p50[pair.name + "_" + label] = f.p50;
+            }
         }
     }
     if (have_ddsperf) {
