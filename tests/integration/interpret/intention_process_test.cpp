@@ -62,7 +62,7 @@ protected:
         if (arbiter_) {
             ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kTaskStatus.name, "pbi-arbiter", "pbi-interpret", 20s));
             // A save waits for the arbiter's acknowledgment only when its library reader is
-            // matched; before that the arbiter could hear the request to run before the program.
+            // matched (and then for the middleware's, see execute_program()).
             ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kProgramLibrary.name, "pbi-interpret", "pbi-arbiter", 20s));
         }
     }
@@ -91,6 +91,24 @@ protected:
         EXPECT_TRUE(requests_.write(q));
         return q;
     }
+    // Asks the arbiter to run `program` once it knows it, and returns that request's id. The
+    // program and the request come by different topics, and the save's acknowledgment is
+    // the middleware's: Cyclone DDS acknowledges a sample before its delivery thread hands it
+    // to the arbiter, which then can decide on a request sent after it first ("no program").
+    std::string execute_program(const std::string& program)
+    {
+        for (int attempt = 0; attempt < 20; ++attempt) {
+            const auto q = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, program, 3);
+            const auto s = statuses_.wait([&](const msg::ArbitrationStatus& x) { return x.last_request_id() == q.request_id(); },
+                                          10s);
+            if (!s || s->last_outcome() != msg::ARBITRATION_REJECT ||
+                s->last_reason().rfind("no program '" + program + "'", 0) != 0) {
+                return q.request_id();
+            }
+        }
+        ADD_FAILURE() << "the arbiter never knew program " << program;
+        return "";
+    }
     bool completes(const std::string& id, std::chrono::milliseconds timeout = 60s)
     {
         return statuses_
@@ -106,8 +124,7 @@ protected:
         ASSERT_TRUE(commands_.write(save));
         // pbi-interpret reports the save once the arbiter has acknowledged the program.
         ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }, 30s));
-        const auto run = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
-        ASSERT_TRUE(completes(run.request_id())) << "the program did not run";
+        ASSERT_TRUE(completes(execute_program("tour"))) << "the program did not run";
         const fs::path models = rig_.dir() / "programs.models.pb";
         for (int i = 0; i < 100 && !fs::exists(models); ++i) {
             std::this_thread::sleep_for(100ms);
@@ -273,10 +290,10 @@ TEST_F(IntentionProcess, AStoppedRunTeachesNothing)
     ASSERT_NO_FATAL_FAILURE(start_all());
     ASSERT_TRUE(commands_.write(program_save("save-tour", "tour", {go(kPoints[0]), go(kPoints[1]), go(kPoints[2])})));
     ASSERT_TRUE(interpretations_.wait([](const msg::Interpretation& i) { return i.command_id() == "save-tour"; }, 30s));
-    const auto run = send(msg::TASK_EXECUTE_PROGRAM, "ExecuteProgram", {}, "tour", 3);
+    const std::string run = execute_program("tour");
     ASSERT_TRUE(statuses_.wait(
         [&](const msg::ArbitrationStatus& s) {
-            return !s.running().empty() && s.running()[0].request_id() == run.request_id() && s.running()[0].next_primitive() == 1;
+            return !s.running().empty() && s.running()[0].request_id() == run && s.running()[0].next_primitive() == 1;
         },
         30s));
     const auto stop = send(msg::TASK_EXECUTE, "Stop", {msg::primitive_call("Stop", {})}, "", 10);
