@@ -93,8 +93,8 @@ protected:
     }
     // Asks the arbiter to run `program` once it knows it, and returns that request's id. The
     // program and the request come by different topics, and the save's acknowledgment is
-    // the middleware's: Cyclone DDS acknowledges a sample before its delivery thread hands it
-    // to the arbiter, which then can decide on a request sent after it first ("no program").
+    // the middleware's, which can come before the arbiter has read the sample: on Cyclone
+    // DDS the arbiter decided on a request sent after it first ("no program").
     std::string execute_program(const std::string& program)
     {
         for (int attempt = 0; attempt < 20; ++attempt) {
