@@ -16,7 +16,7 @@
 # PBI_SECURE_PEERS: the addresses of the machines that run secure Fast DDS services, space
 #   separated (default 127.0.0.1, one machine). Fast DDS 2.9.1 (Debian 12) leaves a pair of
 #   secure participants unauthenticated for good when the handshakes of several arrive on
-#   its multicast and its unicast receive threads at once (half of the launches of
+#   its multicast and its unicast receive threads at once (up to half the launches of
 #   secure.launch under load); so its profiles listen on no multicast socket and discover
 #   their peers by unicast to these addresses (participant indexes 0-31 on each).
 # Identities: robot arbiter interpret speech gesture glove display user cli, and for tests
