@@ -28,6 +28,7 @@ Process::Process(std::vector<std::string> argv, std::vector<std::string> env)
     // The child gets SIGTERM when this test dies (a crash, ctest's timeout kill), so no
     // service outlives its test; TERM rather than KILL, which would leave Fast DDS's
     // shared-memory ports behind (see ~Process). setpriv (util-linux) sets it, then execs.
+    const std::string program = argv[0];
     argv.insert(argv.begin(), {"/usr/bin/setpriv", "--pdeathsig", "TERM", "--"});
     int out[2];
     int in[2];
@@ -68,7 +69,7 @@ Process::Process(std::vector<std::string> argv, std::vector<std::string> env)
     out_fd_ = out[0];
     in_fd_ = in[1];
     if (rc != 0) {
-        throw std::runtime_error("cannot start " + argv[4] + ": " + std::strerror(rc));
+        throw std::runtime_error("cannot start " + program + ": " + std::strerror(rc));
     }
 }
 

@@ -134,7 +134,7 @@ ProgramLibrary::ProgramLibrary(fs::path file, base::FileSystem& files) : file_(s
     (void)base::remove_stale_temporaries(fs_, file_.string());
 }
 
-base::Status ProgramLibrary::write(const std::map<std::string, msg::Program>& next)
+base::Status ProgramLibrary::commit(std::map<std::string, msg::Program> next)
 {
     if (file_.has_parent_path()) {
         std::error_code ec;
@@ -143,7 +143,11 @@ base::Status ProgramLibrary::write(const std::map<std::string, msg::Program>& ne
             return base::Error(file_.parent_path().string() + ": cannot create directory: " + ec.message());
         }
     }
-    return base::replace_file(fs_, file_.string(), encode(next));
+    if (base::Status s = base::replace_file(fs_, file_.string(), encode(next)); !s) {
+        return s;
+    }
+    programs_ = std::move(next);
+    return base::Status::Ok();
 }
 
 base::Expected<msg::Program> ProgramLibrary::save(msg::Program p, int64_t now_ns)
@@ -162,10 +166,9 @@ base::Expected<msg::Program> ProgramLibrary::save(msg::Program p, int64_t now_ns
     }
     p.modified(now_ns);
     next[p.name()] = p;
-    if (base::Status s = write(next); !s) {
+    if (base::Status s = commit(std::move(next)); !s) {
         return s.error();
     }
-    programs_ = std::move(next);
     return p;
 }
 
@@ -176,11 +179,7 @@ base::Status ProgramLibrary::remove(const std::string& name)
     }
     auto next = programs_;
     next.erase(name);
-    if (base::Status s = write(next); !s) {
-        return s;
-    }
-    programs_ = std::move(next);
-    return base::Status::Ok();
+    return commit(std::move(next));
 }
 
 base::Expected<msg::Program> ProgramLibrary::rename(const std::string& from, const std::string& to, int64_t now_ns)
@@ -202,10 +201,9 @@ base::Expected<msg::Program> ProgramLibrary::rename(const std::string& from, con
     p.revision(p.revision() + 1);
     p.modified(now_ns);
     next[to] = p;
-    if (base::Status s = write(next); !s) {
+    if (base::Status s = commit(std::move(next)); !s) {
         return s.error();
     }
-    programs_ = std::move(next);
     return p;
 }
 

@@ -61,9 +61,6 @@ protected:
         }
         if (arbiter_) {
             ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kTaskStatus.name, "pbi-arbiter", "pbi-interpret", 20s));
-            // A save waits for the arbiter's acknowledgment only when its library reader is
-            // matched (and then for the middleware's, see execute_program()).
-            ASSERT_TRUE(matches_.wait_for_pair(bus::topics::kProgramLibrary.name, "pbi-interpret", "pbi-arbiter", 20s));
         }
     }
     void start_all()
@@ -92,9 +89,10 @@ protected:
         return q;
     }
     // Asks the arbiter to run `program` once it knows it, and returns that request's id. The
-    // program and the request come by different topics, and the save's acknowledgment is
-    // the middleware's, which can come before the arbiter has read the sample: on Cyclone
-    // DDS the arbiter decided on a request sent after it first ("no program").
+    // program and the request come by different topics, and a save waits for the arbiter's
+    // acknowledgment only when its library reader is matched, and then for the middleware's,
+    // which can come before the arbiter has read the sample: on Cyclone DDS the arbiter
+    // decided on a request sent after it first ("no program").
     std::string execute_program(const std::string& program)
     {
         for (int attempt = 0; attempt < 20; ++attempt) {

@@ -62,7 +62,8 @@ public:
     static std::map<std::string, msg::Program> decode(const std::string& bytes, const std::string& origin);
 
 private:
-    base::Status write(const std::map<std::string, msg::Program>& next);
+    // Writes `next` to the file and, once it is there, makes it the library.
+    base::Status commit(std::map<std::string, msg::Program> next);
 
     std::filesystem::path file_;
     base::FileSystem& fs_;
