@@ -175,6 +175,11 @@ void RobotNode::publish(const Updates& updates)
         if (u.state != msg::PRIMITIVE_ACCEPTED && u.state != msg::PRIMITIVE_RUNNING) {
             live_requests_.erase(u.command_id);
         }
+        if (u.state == msg::PRIMITIVE_FAILED) {
+            // A failure can end a task within one control cycle, too briefly for anyone to
+            // see it run: the log says why it ended.
+            spdlog::info("failed command={} primitive={} reason=\"{}\"", u.command_id, u.primitive, u.message);
+        }
         msg::PrimitiveStatus s;
         s.robot_id(config_.robot_id);
         s.command_id(u.command_id);
