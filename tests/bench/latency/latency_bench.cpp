@@ -1,24 +1,25 @@
 // pbi-bench-latency: round-trip latency of the bus between two processes (ping-pong),
 // 64 B and 4 KiB samples, on each DDS vendor and across them (a Fast DDS ping answered
-// by a Cyclone DDS pong), and in the same run Cyclone DDS's own `ddsperf ping/pong` as
-// the yardstick, with the ratio of the medians.
+// by a Cyclone DDS pong), and in the same run two floors: the same ping-pong written on
+// each vendor's own API (pbi-latency-plain-<vendor>, plain_peer_<vendor>.cpp) and
+// Cyclone DDS's own `ddsperf ping/pong`, with the ratios of the medians.
 //
 //   pbi-bench-latency [--quick] [--seconds S] [--no-ddsperf]
 //
 // The ping and pong processes are pbi-latency-peer-<vendor> (this source built on each
 // vendor's bus) in build/bin. Figures (last lines):
-//   BENCH latency_<pair>_<size>_{p50,p99,max} us   pair: fastdds, cyclonedds, fastdds_to_cyclonedds
+//   BENCH latency_<pair>_<size>_{p50,p99,max} us   pair: fastdds, cyclonedds, fastdds_to_cyclonedds,
+//                                                  plain_fastdds, plain_cyclonedds
 //   BENCH ddsperf_<size>_{p50,p99,max} us
-//   BENCH latency_<vendor>_<size>_p50_ratio_vs_ddsperf x
+//   BENCH latency_<vendor>_<size>_p50_ratio_vs_plain x
+//   BENCH latency_[plain_]<vendor>_<size>_p50_ratio_vs_ddsperf x
 #include <signal.h>
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -30,6 +31,7 @@
 #include "bus/bus.hpp"
 #include "must.hpp"
 #include "process.hpp"
+#include "round_trips.hpp"
 
 using namespace pbi;
 using namespace std::chrono_literals;
@@ -39,25 +41,7 @@ namespace {
 constexpr bus::Topic<msg::LatencyProbe> kPing{"pbi/bench/ping", bus::Intent::kEvent};  // reliable, as ddsperf ping/pong is
 constexpr bus::Topic<msg::LatencyProbe> kPong{"pbi/bench/pong", bus::Intent::kEvent};  // reliable, as ddsperf ping/pong is
 
-struct Figures {
-    double p50 = 0, p99 = 0, max = 0;
-    std::size_t count = 0;
-};
-
-Figures summarize(std::vector<double> us)
-{
-    Figures f;
-    if (us.empty()) {
-        return f;
-    }
-    std::sort(us.begin(), us.end());
-    auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * us.size()))]; };
-    f.p50 = at(0.50);
-    f.p99 = at(0.99);
-    f.max = us.back();
-    f.count = us.size();
-    return f;
-}
+using bench::Figures;
 
 int run_pong()
 {
@@ -70,58 +54,29 @@ int run_pong()
     return 0;
 }
 
-// Serialized size of a probe: seq (4) + padding (4) + sent (8) + payload length (4) + payload.
-constexpr std::size_t kProbeOverhead = 20;
-
 Figures ping(bus::Participant& p, std::size_t size, std::chrono::duration<double> duration)
 {
-    std::mutex m;
-    std::condition_variable cv;
-    std::vector<double> samples;
-    bool measuring = false;
-    bool done = false;
+    bench::RoundTrips trips(duration);
     bus::Publisher<msg::LatencyProbe> out = p.publisher(kPing);
-    msg::LatencyProbe probe;
-    probe.payload(std::vector<uint8_t>(size > kProbeOverhead ? size - kProbeOverhead : 0, 0xab));
-    auto t0 = bus::Clock::now();
-    auto start = t0;  // set again once matched: cross-vendor discovery can take longer than a quick run
+    msg::LatencyProbe probe;  // written by one thread at a time: one probe is in flight
+    probe.payload(std::vector<uint8_t>(bench::payload_bytes(size), 0xab));
     auto in = p.subscriber(kPong, [&](const msg::LatencyProbe& s, const bus::SampleInfo&) {
-        const auto now = bus::Clock::now();
-        std::lock_guard lock(m);
-        if (s.seq() != probe.seq()) {
-            return;  // a stale pong
+        if (auto next = trips.on_pong(s.seq())) {
+            probe.seq(*next);
+            testing::must(out.write(probe), "pbi-bench-latency");
         }
-        const double us = std::chrono::duration<double, std::micro>(now - t0).count();
-        if (measuring) {
-            samples.push_back(us);
-        }
-        measuring = now - start > 300ms;  // warm-up first
-        if (now - start > duration + 300ms) {
-            done = true;
-            cv.notify_all();
-            return;
-        }
-        probe.seq(probe.seq() + 1);
-        t0 = bus::Clock::now();
-        testing::must(out.write(probe), "pbi-bench-latency");
     });
     if (!out.wait_for_matched(1, 20s) || !in.wait_for_matched(1, 20s)) {
         std::cerr << "pbi-bench-latency: the pong process did not match\n";
         return {};
     }
-    {
-        std::lock_guard lock(m);
-        probe.seq(1);
-        start = t0 = bus::Clock::now();
-        testing::must(out.write(probe), "pbi-bench-latency");
-    }
-    std::unique_lock lock(m);
+    probe.seq(trips.start());
+    testing::must(out.write(probe), "pbi-bench-latency");
     // A lost sample is re-sent by the reliable protocol; a silent pong ends the run.
-    if (!cv.wait_for(lock, duration + 30s, [&] { return done; })) {
+    if (!trips.wait(30s)) {
         std::cerr << "pbi-bench-latency: pong stopped answering\n";
     }
-    done = true;
-    return summarize(samples);
+    return trips.figures();
 }
 
 // ddsperf prints, once a second, "... size N mean Xus min Xus 50% Xus 90% Xus 99% Xus max Xus cnt N".
@@ -181,24 +136,23 @@ int run_ping(std::size_t size, double seconds)
 {
     bus::Participant p(bus::BusConfig::from_env("pbi-latency-ping"));
     const Figures f = ping(p, size, std::chrono::duration<double>(seconds));
-    std::printf("RESULT %zu %.3f %.3f %.3f\n", f.count, f.p50, f.p99, f.max);
+    bench::print_result(f);
     return f.count > 0 ? 0 : 1;
 }
 
-// Runs one ping process against one pong process, each built on the given vendor.
-Figures measure(const std::string& bin, const std::string& ping_vendor, const std::string& pong_vendor,
+// Runs one ping program against one pong program (bin/<name> --pong, --ping SIZE).
+Figures measure(const std::string& bin, const std::string& ping_program, const std::string& pong_program,
                 std::size_t size, double seconds)
 {
-    testing::Process pong({bin + "/pbi-latency-peer-" + pong_vendor, "--pong"});
+    testing::Process pong({bin + "/" + pong_program, "--pong"});
     if (!pong.wait_for_line("ready", 20s)) {
-        std::cerr << "pbi-bench-latency: the " << pong_vendor << " pong did not start\n";
+        std::cerr << "pbi-bench-latency: " << pong_program << " did not start\n";
         return {};
     }
-    testing::Process pinger({bin + "/pbi-latency-peer-" + ping_vendor, "--ping", std::to_string(size), "--seconds",
-                             std::to_string(seconds)});
+    testing::Process pinger({bin + "/" + ping_program, "--ping", std::to_string(size), "--seconds", std::to_string(seconds)});
     Figures f;
     if (auto line = pinger.wait_for_line("RESULT", std::chrono::milliseconds(static_cast<int>(seconds * 1000) + 60000))) {
-        std::sscanf(line->c_str(), "RESULT %zu %lf %lf %lf", &f.count, &f.p50, &f.p99, &f.max);
+        f = bench::parse_result(*line);
     }
     pinger.wait(20s);
     pong.signal(SIGTERM);
@@ -237,16 +191,23 @@ int main(int argc, char** argv)
     const bus::BusConfig config = bus::BusConfig::from_env("pbi-bench-latency");
     const std::string bin = testing::bin_dir();
     struct Pair {
-        std::string name, ping, pong;
+        std::string name, ping, pong;  // the figures' name, the ping and pong programs in bin
     };
+    auto built = [&](const std::string& program) { return access((bin + "/" + program).c_str(), X_OK) == 0; };
     std::vector<Pair> pairs;
-    for (const char* v : {"fastdds", "cyclonedds"}) {
-        if (access((bin + "/pbi-latency-peer-" + v).c_str(), X_OK) == 0) {
-            pairs.push_back({v, v, v});
+    std::vector<std::string> vendors;
+    for (const std::string v : {"fastdds", "cyclonedds"}) {
+        if (built("pbi-latency-peer-" + v)) {
+            vendors.push_back(v);
+            pairs.push_back({v, "pbi-latency-peer-" + v, "pbi-latency-peer-" + v});
+            // The floor under it, measured next to it.
+            if (built("pbi-latency-plain-" + v)) {
+                pairs.push_back({"plain_" + v, "pbi-latency-plain-" + v, "pbi-latency-plain-" + v});
+            }
         }
     }
-    if (pairs.size() == 2) {
-        pairs.push_back({"fastdds_to_cyclonedds", "fastdds", "cyclonedds"});
+    if (vendors.size() == 2) {
+        pairs.push_back({"fastdds_to_cyclonedds", "pbi-latency-peer-fastdds", "pbi-latency-peer-cyclonedds"});
     }
     if (pairs.empty()) {
         std::cerr << "pbi-bench-latency: no pbi-latency-peer-<vendor> in " << bin << '\n';
@@ -284,19 +245,32 @@ int main(int argc, char** argv)
             }
         }
     }
+    // What PBI's bus adds to the vendor's own round trip.
+    auto ratio = [&](const std::string& of, const std::string& to, const std::string& name) {
+        if (p50.contains(of) && p50.contains(to)) {
+            char line[256];
+            std::snprintf(line, sizeof line, "BENCH %s %.2f x", name.c_str(), p50[of] / p50[to]);
+            figures.push_back(line);
+        }
+    };
+    for (const auto& v : vendors) {
+        for (const auto& [label, size] : sizes) {
+            ratio(v + "_" + label, "plain_" + v + "_" + label, "latency_" + v + "_" + label + "_p50_ratio_vs_plain");
+        }
+    }
     if (have_ddsperf) {
         // Its own domain, so that its discovery traffic never meets PBI's.
         const int domain = (config.domain_id + 117) % 233;
         for (const auto& [label, size] : sizes) {
             const Figures f = ddsperf(size, domain, seconds);
             record("ddsperf_" + label, f);
-            for (const char* v : {"fastdds", "cyclonedds"}) {
-                if (p50.contains(std::string(v) + "_" + label) && f.p50 > 0) {
-                    char line[256];
-                    std::snprintf(line, sizeof line, "BENCH latency_%s_%s_p50_ratio_vs_ddsperf %.2f x", v,
-                                  label.c_str(), p50[std::string(v) + "_" + label] / f.p50);
-                    figures.push_back(line);
-                }
+            if (f.count > 0) {
+                p50["ddsperf_" + label] = f.p50;
+            }
+            for (const auto& v : vendors) {
+                ratio(v + "_" + label, "ddsperf_" + label, "latency_" + v + "_" + label + "_p50_ratio_vs_ddsperf");
+                ratio("plain_" + v + "_" + label, "ddsperf_" + label,
+                      "latency_plain_" + v + "_" + label + "_p50_ratio_vs_ddsperf");
             }
         }
     } else {

@@ -1,0 +1,166 @@
+// pbi-latency-plain-cyclonedds: the floor under pbi-bench-latency's Cyclone DDS pair, a
+// ping-pong written against Cyclone DDS's own C API with idlc's type support
+// (plain_probe.idl) and nothing of PBI's bus. Its QoS is the one PBI gives an event topic
+// (bus/qos.hpp: reliable, volatile, keep last 256, XCDR1) and it answers from the listener,
+// as pbi-latency-peer-cyclonedds does, so that the difference between the two is PBI's code.
+// ddsperf, the other yardstick, is Cyclone's own tool with its own type and threads.
+//
+//   pbi-latency-plain-cyclonedds --pong                    prints "ready", answers until SIGTERM
+//   pbi-latency-plain-cyclonedds --ping SIZE --seconds S   prints "RESULT count p50 p99 max"
+// Domain and partition from PBI_DOMAIN and PBI_PARTITION, as the PBI peers take them.
+#include <csignal>
+#include <cstdlib>
+#include <functional>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <dds/dds.h>
+
+#include "plain_probe.h"
+#include "round_trips.hpp"
+
+using namespace std::chrono_literals;
+
+namespace {
+
+const char* env_or(const char* name, const char* fallback)
+{
+    const char* v = std::getenv(name);
+    return v != nullptr && *v != '\0' ? v : fallback;
+}
+
+// One participant with a writer on `out` and a listening reader on `in`.
+class Peer {
+public:
+    // Called on the listener's thread with this peer, to answer on.
+    using OnProbe = std::function<void(Peer&, plain_Probe&)>;
+
+    Peer(const char* out, const char* in, OnProbe on_probe) : on_probe_(std::move(on_probe))
+    {
+        participant_ = dds_create_participant(static_cast<dds_domainid_t>(std::atoi(env_or("PBI_DOMAIN", "0"))),
+                                              nullptr, nullptr);
+        if (participant_ < 0) throw std::runtime_error(std::string("Cyclone DDS: ") + dds_strretcode(participant_));
+        dds_qos_t* group = dds_create_qos();
+        dds_qset_partition1(group, env_or("PBI_PARTITION", "plain"));
+        const dds_entity_t publisher = dds_create_publisher(participant_, group, nullptr);
+        const dds_entity_t subscriber = dds_create_subscriber(participant_, group, nullptr);
+        dds_delete_qos(group);
+        dds_qos_t* qos = dds_create_qos();
+        dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(5));
+        dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+        dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 256);
+        const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+        dds_qset_data_representation(qos, 1, &xcdr1);
+        const dds_entity_t out_topic = dds_create_topic(participant_, &plain_Probe_desc, out, nullptr, nullptr);
+        const dds_entity_t in_topic = dds_create_topic(participant_, &plain_Probe_desc, in, nullptr, nullptr);
+        writer_ = dds_create_writer(publisher, out_topic, qos, nullptr);
+        dds_listener_t* l = dds_create_listener(this);
+        dds_lset_data_available(l, [](dds_entity_t r, void* self) { static_cast<Peer*>(self)->on_data(r); });
+        reader_ = dds_create_reader(subscriber, in_topic, qos, l);
+        dds_delete_listener(l);
+        dds_delete_qos(qos);
+        if (writer_ < 0 || reader_ < 0) throw std::runtime_error("Cyclone DDS refused the writer or reader");
+    }
+
+    ~Peer() { dds_delete(participant_); }
+    Peer(const Peer&) = delete;
+    Peer& operator=(const Peer&) = delete;
+
+    // Both ends matched: this writer sees a reader and this reader a writer.
+    bool wait_matched(std::chrono::seconds limit)
+    {
+        const auto deadline = std::chrono::steady_clock::now() + limit;
+        while (std::chrono::steady_clock::now() < deadline) {
+            dds_publication_matched_status_t pub{};
+            dds_subscription_matched_status_t sub{};
+            dds_get_publication_matched_status(writer_, &pub);
+            dds_get_subscription_matched_status(reader_, &sub);
+            if (pub.current_count > 0 && sub.current_count > 0) return true;
+            std::this_thread::sleep_for(10ms);
+        }
+        return false;
+    }
+
+    void write(const plain_Probe& p) { dds_write(writer_, &p); }
+
+private:
+    void on_data(dds_entity_t reader)
+    {
+        void* samples[1] = {nullptr};  // loaned by Cyclone
+        dds_sample_info_t info;
+        while (dds_take(reader, samples, &info, 1, 1) == 1) {
+            if (info.valid_data) on_probe_(*this, *static_cast<plain_Probe*>(samples[0]));
+            dds_return_loan(reader, samples, 1);
+            samples[0] = nullptr;
+        }
+    }
+
+    OnProbe on_probe_;
+    dds_entity_t participant_ = 0;
+    dds_entity_t writer_ = 0;
+    dds_entity_t reader_ = 0;
+};
+
+int run_pong()
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGINT);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    Peer peer("plain/pong", "plain/ping", [](Peer& self, plain_Probe& p) { self.write(p); });
+    std::cout << "ready" << std::endl;
+    int sig = 0;
+    sigwait(&set, &sig);
+    return 0;
+}
+
+int run_ping(std::size_t size, double seconds)
+{
+    pbi::bench::RoundTrips trips{std::chrono::duration<double>(seconds)};
+    std::vector<uint8_t> payload(pbi::bench::payload_bytes(size), 0xab);
+    plain_Probe probe{};  // one probe in flight: written by one thread at a time
+    probe.payload._buffer = payload.data();
+    probe.payload._length = probe.payload._maximum = static_cast<uint32_t>(payload.size());
+    probe.payload._release = false;
+    Peer peer("plain/ping", "plain/pong", [&](Peer& self, plain_Probe& pong) {
+        if (auto next = trips.on_pong(pong.seq)) {
+            probe.seq = *next;
+            self.write(probe);
+        }
+    });
+    if (!peer.wait_matched(20s)) {
+        std::cerr << "pbi-latency-plain-cyclonedds: the pong did not match\n";
+        return 1;
+    }
+    probe.seq = trips.start();
+    peer.write(probe);
+    if (!trips.wait(30s)) {
+        std::cerr << "pbi-latency-plain-cyclonedds: pong stopped answering\n";
+    }
+    const pbi::bench::Figures f = trips.figures();
+    pbi::bench::print_result(f);
+    return f.count > 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app("A plain Cyclone DDS ping-pong, the floor of pbi-bench-latency", "pbi-latency-plain-cyclonedds");
+    bool pong = false;
+    std::size_t size = 0;
+    double seconds = 5;
+    app.add_flag("--pong", pong, "Be the pong process");
+    app.add_option("--ping", size, "Be the ping process, with samples of this size");
+    app.add_option("--seconds", seconds, "Seconds of ping-pong");
+    CLI11_PARSE(app, argc, argv);
+    if (pong) return run_pong();
+    if (size > 0) return run_ping(size, seconds);
+    std::cerr << "pbi-latency-plain-cyclonedds: --pong or --ping SIZE\n";
+    return 2;
+}
