@@ -17,6 +17,8 @@ drive:
   max_angular_speed: 2.0   # rad/s
   max_acceleration: 1.0    # m/s^2
   max_angular_acceleration: 6.0  # rad/s^2
+  max_deceleration: 1.0    # m/s^2, slowing down and a Stop: from 0.5 m/s at rest in 0.5 s, 12.5 cm on
+  max_angular_deceleration: 6.0  # rad/s^2
   nozzle_width: 0.40       # m, the vacuum's width; AreaCoverage stripes follow it
   nozzle_depth: 0.06       # m
 odometry:

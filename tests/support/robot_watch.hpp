@@ -42,6 +42,9 @@ msg::RobotState newest(Log& states, const std::string& robot)
     return states.last([&](const msg::RobotState& s) { return s.robot_id() == robot; }).value_or(msg::RobotState{});
 }
 
+// Wheels still: what a Stop ends in, once the robot has braked.
+inline bool at_rest(const msg::RobotState& s) { return s.velocity().vx() == 0 && s.velocity().omega() == 0; }
+
 inline double distance(const msg::RobotState& s, double x, double y)
 {
     return std::hypot(s.pose().x() - x, s.pose().y() - y);

@@ -630,6 +630,8 @@ std::unique_ptr<Executor> make_mobile_vacuum_executor(app::ConfigFile& f, const 
     f.read("drive.max_angular_speed", d.max_angular_speed, {.min = 0.01, .max = 20});
     f.read("drive.max_acceleration", d.max_acceleration, {.min = 0.01, .max = 50});
     f.read("drive.max_angular_acceleration", d.max_angular_acceleration, {.min = 0.01, .max = 200});
+    f.read("drive.max_deceleration", d.max_deceleration, {.min = 0.01, .max = 50});
+    f.read("drive.max_angular_deceleration", d.max_angular_deceleration, {.min = 0.01, .max = 200});
     f.read("drive.nozzle_width", d.nozzle_width, {.min = 0.01, .max = 4});
     f.read("drive.nozzle_depth", d.nozzle_depth, {.min = 0.005, .max = 2});
     auto& o = sim.odometry;

@@ -159,12 +159,22 @@ void RobotNode::tick()
 
 void RobotNode::deactivate(const std::string& reason)
 {
-    // Zero velocity first, whatever else happens.
+    // Wheels commanded zero first, whatever else happens.
     const Updates u = executor_->halt(msg::PRIMITIVE_PREEMPTED, reason);
     if (!active_) {
         return;
     }
     publish(u);
+    // A simulated robot brakes to rest before it goes, in simulated time and so at once:
+    // its last state shows where it stands, not a robot still coasting. A real one's own
+    // controller brakes it.
+    if (executor_->simulated_world() != nullptr) {
+        const double dt = 1.0 / config_.control_rate_hz;
+        for (int i = 0; executor_->active() && i < 10 * config_.control_rate_hz; ++i) {
+            publish(executor_->step(dt));
+            ++ticks_;
+        }
+    }
     publish_state();
     active_ = false;
 }

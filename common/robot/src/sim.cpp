@@ -9,6 +9,14 @@ namespace {
 double clamp_abs(double v, double limit) { return std::clamp(v, -limit, limit); }
 double approach(double from, double to, double step) { return from + std::clamp(to - from, -step, step); }
 
+// One step of a wheel speed toward its command: at the deceleration limit while it slows
+// down (or reverses), else at the acceleration limit.
+double ramp(double from, double to, double accel, double decel, double dt)
+{
+    const bool slowing = std::abs(to) < std::abs(from) || to * from < 0;
+    return approach(from, to, (slowing ? decel : accel) * dt);
+}
+
 // Pose after driving an arc of length ds with heading change dth.
 Pose integrate(const Pose& p, double ds, double dth)
 {
@@ -38,7 +46,7 @@ void SimulatedRobot::command(double v, double omega)
 
 void SimulatedRobot::brake()
 {
-    v_cmd_ = w_cmd_ = v_ = w_ = v_meas_ = w_meas_ = 0;
+    v_cmd_ = w_cmd_ = 0;  // advance() ramps the wheels down
 }
 
 void SimulatedRobot::set_vacuum(bool on)
@@ -56,7 +64,8 @@ bool SimulatedRobot::dock()
     if (distance(pose_.position(), {0, 0}) > params_.dock_capture_radius) {
         return false;
     }
-    brake();
+    // The station's guides hold the robot where it docks.
+    v_cmd_ = w_cmd_ = v_ = w_ = v_meas_ = w_meas_ = 0;
     pose_ = odom_ = Pose{0, 0, 0};
     docked_ = true;
     return true;
@@ -73,8 +82,8 @@ void SimulatedRobot::advance(double dt)
         return;
     }
     const auto& d = params_.drive;
-    v_ = approach(v_, v_cmd_, d.max_acceleration * dt);
-    w_ = approach(w_, w_cmd_, d.max_angular_acceleration * dt);
+    v_ = ramp(v_, v_cmd_, d.max_acceleration, d.max_deceleration, dt);
+    w_ = ramp(w_, w_cmd_, d.max_angular_acceleration, d.max_angular_deceleration, dt);
     if (v_ != 0 || w_ != 0) {
         docked_ = false;
     }

@@ -1,13 +1,15 @@
 // pbi-bench-arbiter [--quick] [--trials N] [--flood-rate R]
-//   BENCH arbiter_stop_idle_p50|p99 N us      Stop TaskRequest written -> the first
-//                                             RobotState at zero velocity read back,
+//   BENCH arbiter_stop_idle_p50|p99 N us      Stop TaskRequest written -> pbi-robot's
+//                                             status that the Stop succeeded (wheels
+//                                             commanded zero) read back,
 //                                             through pbi-arbiter to pbi-robot (three
 //                                             processes), the robot turning before
 //   BENCH arbiter_stop_flood_p50|p99 N us     the same while another thread publishes
 //                                             low-priority TaskRequests at R per second
 //   BENCH arbiter_flood_rate N req/s          the flood rate achieved
 // Each trial: a Turn task (priority 5) is requested and the robot seen turning; then
-// the Stop (priority 10) is written and the clock runs until a state at rest arrives.
+// the Stop (priority 10) is written and the clock runs until its success arrives (the
+// robot then brakes to rest, which the trial waits for but does not time: stop_trial.hpp).
 // Targets: p99 <= 2 ms idle, <= 5 ms flooded.
 #include <signal.h>
 

@@ -7,7 +7,7 @@
 // are (their overload bounds on), unless --max-pending or --source-rate (pbi-arbiter's
 // request_rate; 0 takes the per-source limit off, leaving the lanes and DDS's bounds) is given.
 //   phase 0 (before the flood): Turn (priority 5), then Stop (priority 10), timed from
-//     the Stop written to the first RobotState at rest (as pbi-bench-arbiter): the bound;
+//     the Stop written to the robot's status that it succeeded (as pbi-bench-arbiter): the bound;
 //   phase 1 (first half of the flood): one Goto (priority 5) that the arbiter accepts; it
 //     must complete (an accepted command is not lost);
 //   phase 2 (second half): the same Turn and Stop trials as phase 0, under the flood.

@@ -1,6 +1,9 @@
 // What pbi-bench-arbiter and pbi-bench-overload both measure: the Stop latency through
 // pbi-arbiter to pbi-robot. A trial requests a Turn, waits until the robot is seen turning,
-// then writes a Stop request and times it to the arrival of the first RobotState at rest.
+// then writes a Stop request and times it to the arrival of the robot's status that its
+// Stop succeeded: the wheels commanded zero. Braking to rest is the robot's physics, not
+// the path's (the simulated Cye ramps down at its deceleration limit); the trial waits for
+// it too, and `pbi bench reflex` reports it.
 //
 //   bench::RobotMotion motion(participant, "cye");
 //   auto t = motion.stop_trial(requests, turn_request, stop_request, 10s);
@@ -43,7 +46,8 @@ inline msg::PrimitiveCall turn_call(double w)
 struct StopTrial {
     enum Outcome { kStopped, kNoTurn, kNoStop };
     Outcome outcome = kNoTurn;  // kNoTurn: the Stop was not written
-    double us = 0;              // kStopped: Stop written -> the first state at rest received
+    double us = 0;              // kStopped: Stop written -> the Stop's success received
+    double rest_us = 0;         // kStopped: Stop written -> the first state at rest received
 };
 
 // The RobotState of one robot as a Stop trial reads it. Thread-safe.
@@ -63,11 +67,22 @@ public:
                   ++rest_count_;
               }
               cv_.notify_all();
+          })),
+          statuses_(participant.subscriber(bus::topics::kPrimitiveStatus, [this](const msg::PrimitiveStatus& s, const bus::SampleInfo&) {
+              const auto t = Clock::now();
+              if (s.robot_id() != robot_ || s.primitive() != "Stop" || s.state() != msg::PRIMITIVE_SUCCEEDED) return;
+              std::lock_guard lock(m_);
+              stopped_at_ = t;
+              ++stop_count_;
+              cv_.notify_all();
           }))
     {
     }
 
-    bool wait_for_matched(std::chrono::milliseconds timeout) const { return states_.wait_for_matched(1, timeout); }
+    bool wait_for_matched(std::chrono::milliseconds timeout) const
+    {
+        return states_.wait_for_matched(1, timeout) && statuses_.wait_for_matched(1, timeout);
+    }
     // True once a state at rest has been received.
     bool wait_at_rest(std::chrono::milliseconds timeout)
     {
@@ -81,18 +96,21 @@ public:
     }
 
     // Writes `turn`, waits up to `turn_timeout` for the robot to turn, writes `stop` and
-    // waits up to 10 s for the first state at rest after it.
+    // waits up to 10 s for its success and the first state at rest after it.
     StopTrial stop_trial(bus::Publisher<msg::TaskRequest>& requests, const msg::TaskRequest& turn,
                          const msg::TaskRequest& stop, std::chrono::milliseconds turn_timeout)
     {
         testing::must(requests.write(turn), "stop trial");
         std::unique_lock lock(m_);
         if (!cv_.wait_for(lock, turn_timeout, [&] { return turning_; })) return {StopTrial::kNoTurn};
-        const uint64_t rests = rest_count_;
+        const uint64_t rests = rest_count_, stops = stop_count_;
         const auto t0 = Clock::now();
         testing::must(requests.write(stop), "stop trial");
-        if (!cv_.wait_for(lock, std::chrono::seconds(10), [&] { return rest_count_ > rests; })) return {StopTrial::kNoStop};
-        return {StopTrial::kStopped, std::chrono::duration<double, std::micro>(rest_at_ - t0).count()};
+        if (!cv_.wait_for(lock, std::chrono::seconds(10), [&] { return stop_count_ > stops && rest_count_ > rests; })) {
+            return {StopTrial::kNoStop};
+        }
+        auto us = [&](Clock::time_point t) { return std::chrono::duration<double, std::micro>(t - t0).count(); };
+        return {StopTrial::kStopped, us(stopped_at_), us(rest_at_)};
     }
 
 private:
@@ -102,8 +120,11 @@ private:
     bool turning_ = false;        // guarded by m_
     Clock::time_point rest_at_{};  // guarded by m_: arrival of the newest state at rest
     uint64_t rest_count_ = 0;     // guarded by m_
+    Clock::time_point stopped_at_{};  // guarded by m_: arrival of the newest Stop success
+    uint64_t stop_count_ = 0;         // guarded by m_
     msg::Pose2 pose_;             // guarded by m_
-    bus::Subscriber<msg::RobotState> states_;  // last: its callback uses the members above
+    bus::Subscriber<msg::RobotState> states_;  // last: their callbacks use the members above
+    bus::Subscriber<msg::PrimitiveStatus> statuses_;
 };
 
 }  // namespace pbi::bench

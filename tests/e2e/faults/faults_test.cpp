@@ -4,8 +4,9 @@
 // random moment while the robot drives, pbi up restarts it, "one" is executed again and
 // completes, and the library file holds "one" exactly as saved. For arbiter kills the
 // robot must stand still; when the deadman stopped it, within pbi-robot's deadman
-// (deploy/robot.yaml: 1 s) plus a control tick and the delivery of the state (the bound
-// checked is loose, 2 s; the delays are printed). When the restarted arbiter's heartbeat
+// (deploy/robot.yaml: 1 s), its braking to rest (0.5 m/s at 1 m/s^2: 0.5 s), a control
+// tick and the delivery of the state (the bound checked is loose, 2.5 s; the delays are
+// printed). When the restarted arbiter's heartbeat
 // came first, the robot ends the dead arbiter's primitive (a finding, fault_rig.hpp).
 #include <unistd.h>
 
@@ -48,7 +49,7 @@ TEST(Faults, KilledServicesAreRestartedTheRobotStopsAndTheLibraryIsIntact)
             // The deadman's bound holds when the deadman stopped it; otherwise the restarted
             // arbiter's heartbeat came first and the robot ended the orphaned primitive.
             if (t.deadman) {
-                EXPECT_LE(t.stop_delay_s, 2.0);
+                EXPECT_LE(t.stop_delay_s, 2.5);
             }
         }
         if (!t.error.empty()) break;

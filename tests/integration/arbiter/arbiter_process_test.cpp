@@ -170,7 +170,7 @@ TEST_F(ArbiterProcess, StopOverridesEverything)
     EXPECT_EQ(o->last_reason(), "rule stop: Stop overrides everything at once");
     EXPECT_TRUE(o->queued().empty());
     ASSERT_TRUE(wait_decision("stop", msg::ARBITRATION_COMPLETE));
-    EXPECT_TRUE(wait_state([](const msg::RobotState& s) { return s.velocity().vx() == 0 && s.velocity().omega() == 0; }, 10s));
+    EXPECT_TRUE(wait_state(at_rest, 10s));
     EXPECT_EQ(commanded(), (std::vector<std::string>{"Goto", "Stop"}));
 }
 
@@ -208,7 +208,7 @@ TEST_F(ArbiterProcess, BurstOfLowPriorityRequestsThenStop)
     EXPECT_TRUE(o->last_outcome() == msg::ARBITRATION_OVERRIDE || o->last_outcome() == msg::ARBITRATION_COMPLETE)
         << o->last_reason();
     EXPECT_TRUE(o->queued().empty());
-    EXPECT_TRUE(wait_state([](const msg::RobotState& s) { return s.velocity().vx() == 0 && s.velocity().omega() == 0; }, 10s));
+    EXPECT_TRUE(wait_state(at_rest, 10s));
     EXPECT_TRUE(wait_status([](const msg::ArbitrationStatus& s) { return s.running().empty() && s.queued().empty(); }, 10s));
     EXPECT_EQ(commanded(), (std::vector<std::string>{"Turn", "Stop"}));
     EXPECT_FALSE(state().vacuum_on());

@@ -89,8 +89,7 @@ protected:
     }
     bool wait_at_rest(std::chrono::milliseconds timeout)
     {
-        return reaches(states_, kRobot, [](const msg::RobotState& s) { return s.velocity().vx() == 0 && s.velocity().omega() == 0; },
-                       timeout);
+        return reaches(states_, kRobot, at_rest, timeout);
     }
     // SIGTERM, then the arbiter's exit summary line.
     std::string summary()

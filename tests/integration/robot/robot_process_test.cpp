@@ -182,7 +182,8 @@ TEST_F(RobotProcess, RunsEveryPrimitive)
     EXPECT_EQ(state().pose().y(), 0.0);
     EXPECT_FALSE(state().vacuum_on());
 
-    // Stop while a Goto runs: the Goto is preempted and the velocity is zero at once.
+    // Stop while a Goto runs: the Goto is preempted at once, and the robot brakes to rest
+    // (from 0.5 m/s at robot.yaml's 1 m/s^2: 0.5 s) and stays there.
     send("far", "Goto", {point("position", 1.5, -2.0)});
     EXPECT_TRUE(wait_status("far", [](const auto& s) { return s.state() == msg::PRIMITIVE_RUNNING && s.progress() > 0.1; }, 20s));
     send("stop", "Stop");
@@ -190,9 +191,9 @@ TEST_F(RobotProcess, RunsEveryPrimitive)
     EXPECT_EQ(far.state(), msg::PRIMITIVE_PREEMPTED);
     EXPECT_NE(far.message().find("Stop"), std::string::npos) << far.message();
     EXPECT_EQ(wait_end("stop").state(), msg::PRIMITIVE_SUCCEEDED);
-    ASSERT_TRUE(wait_states(2, 10s));
-    EXPECT_EQ(state().velocity().vx(), 0.0);
-    EXPECT_EQ(state().velocity().omega(), 0.0);
+    EXPECT_TRUE(reaches(states_, kRobot, at_rest, 10s));
+    ASSERT_TRUE(wait_states(5, 10s));
+    EXPECT_TRUE(at_rest(state()));
     EXPECT_EQ(state().active_primitive(), "");
 }
 
@@ -242,9 +243,9 @@ TEST_F(RobotProcess, DeadmanStopsTheRobotWhenHeartbeatsStop)
     const auto s = wait_end("long", 20s);
     EXPECT_EQ(s.state(), msg::PRIMITIVE_FAILED);
     EXPECT_NE(s.message().find("deadman"), std::string::npos) << s.message();
-    ASSERT_TRUE(wait_states(2, 10s));
-    EXPECT_EQ(state().velocity().vx(), 0.0);
-    EXPECT_EQ(state().velocity().omega(), 0.0);
+    EXPECT_TRUE(reaches(states_, kRobot, at_rest, 10s));
+    ASSERT_TRUE(wait_states(5, 10s));
+    EXPECT_TRUE(at_rest(state()));
     const auto stopped = state().pose();
     EXPECT_GT(std::hypot(stopped.x(), stopped.y()), 0.05);  // it had started
     EXPECT_LT(std::hypot(stopped.x() - 5.5, stopped.y() + 1.5), 5.0);

@@ -233,8 +233,13 @@ TEST(Overlays, StopPreemptsGotoAndOverlaysAtOnce)
     EXPECT_EQ(u[1].state, msg::PRIMITIVE_PREEMPTED);
     EXPECT_EQ(u[3].state, msg::PRIMITIVE_SUCCEEDED);
     ex->fill_state(s);
-    EXPECT_EQ(s.velocity().vx(), 0.0);
     EXPECT_EQ(s.active_primitive(), "");
+    EXPECT_TRUE(ex->active());  // braking
+    for (int i = 0; i < 30; ++i) {  // 0.6 s: from at most 0.5 m/s at 1 m/s^2
+        ex->step(0.02);
+    }
+    ex->fill_state(s);
+    EXPECT_EQ(s.velocity().vx(), 0.0);
     EXPECT_FALSE(ex->active());
 }
 

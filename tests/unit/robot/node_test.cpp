@@ -115,6 +115,7 @@ TEST_F(Node, DeadmanStopsAMovingRobotWithoutHeartbeats)
     EXPECT_EQ(s->state(), msg::PRIMITIVE_FAILED);
     EXPECT_NE(s->message().find("deadman: no PrimitiveCommand or ArbitrationStatus heartbeat for 1.0"), std::string::npos)
         << s->message();
+    run_wall(0.2);  // 0.4 s simulated: braking from 0.3 m/s at 1 m/s^2 takes 0.3 s
     EXPECT_EQ(out_.states.back().velocity().vx(), 0.0);
 }
 
@@ -191,17 +192,24 @@ TEST_F(Node, CommandsForAnotherRobotAreIgnored)
     EXPECT_EQ(out_.states.back().pose().x(), 0.0);
 }
 
-TEST_F(Node, StopShowsZeroVelocityAtOnce)
+// The Stop ends every primitive in the cycle it arrives and a state says so at once; the
+// robot then brakes to rest (0.3 m/s at 1 m/s^2: 0.3 s, 4.5 cm) instead of stopping dead.
+TEST_F(Node, StopEndsThePrimitivesAtOnceAndTheRobotBrakesToRest)
 {
     node_->on_command(command("m", call("Move", {scalar("velocity", 0.3), scalar("duration", 30)})));
     run_wall(0.5, [&] { node_->on_heartbeat(heartbeat()); });
     ASSERT_GT(out_.states.back().velocity().vx(), 0.2);
     const auto before = out_.states.size();
+    const double x0 = out_.states.back().pose().x();
     node_->on_command(command("s", call("Stop")));
     ASSERT_EQ(out_.states.size(), before + 1);  // published with the Stop, not at the next tick
-    EXPECT_EQ(out_.states.back().velocity().vx(), 0.0);
+    EXPECT_EQ(out_.states.back().active_primitive(), "");
+    EXPECT_GT(out_.states.back().velocity().vx(), 0.2);  // still coasting
     EXPECT_EQ(out_.last("m")->state(), msg::PRIMITIVE_PREEMPTED);
     EXPECT_EQ(out_.last("s")->state(), msg::PRIMITIVE_SUCCEEDED);
+    run_wall(0.2, [&] { node_->on_heartbeat(heartbeat()); });  // 0.4 s simulated
+    EXPECT_EQ(out_.states.back().velocity().vx(), 0.0);
+    EXPECT_NEAR(out_.states.back().pose().x() - x0, 0.045, 0.01);
 }
 
 TEST_F(Node, DeactivationBrakesFirstAndRefusesLaterCommands)

@@ -45,9 +45,44 @@ TEST(Sim, SpeedIsClampedToTheLimits)
     }
     EXPECT_NEAR(r.sense().v, 0.5, 1e-12);
     EXPECT_NEAR(r.sense().omega, -2.0, 1e-12);
-    r.command(std::nan(""), 0);
+    r.command(std::nan(""), 0);  // a non-finite command is zero
     r.brake();
+    for (int i = 0; i < 50; ++i) {
+        r.advance(0.02);
+    }
     EXPECT_EQ(r.sense().v, 0.0);
+}
+
+// A Stop is not instant: the wheels ramp down at the deceleration limit, so from v the robot
+// is at rest after v / a and has coasted v^2 / (2 a) (0.25 s and 6.25 cm from 0.5 m/s at
+// 2 m/s^2); speeding up still follows the acceleration limit (0.5 s to 0.5 m/s at 1 m/s^2).
+TEST(Sim, ABrakeComesToRestAtTheDecelerationLimit)
+{
+    SimParams p = exact();
+    p.drive.max_acceleration = 1.0;
+    p.drive.max_deceleration = 2.0;
+    SimulatedRobot r(open_room(), p);
+    const double dt = 0.001;
+    r.command(0.5, 0);
+    int steps = 0;
+    while (r.sense().v < 0.5 - 1e-9 && steps < 10000) {
+        r.advance(dt);
+        ++steps;
+    }
+    EXPECT_NEAR(steps * dt, 0.5, 2 * dt);
+    for (int i = 0; i < 500; ++i) {
+        r.advance(dt);
+    }
+    const double x0 = r.true_pose().x;
+    r.brake();
+    EXPECT_NEAR(r.sense().v, 0.5, 1e-9);  // commanded zero, still moving
+    steps = 0;
+    while (r.sense().v > 0 && steps < 10000) {
+        r.advance(dt);
+        ++steps;
+    }
+    EXPECT_NEAR(steps * dt, 0.25, 2 * dt);
+    EXPECT_NEAR(r.true_pose().x - x0, 0.0625, 0.5 * dt + 1e-9);
 }
 
 // A scale error between the wheels bends the believed path: the odometry thinks it

@@ -1,6 +1,7 @@
 // The simulated Cye (thesis 3.3): a two-wheeled 10" x 16" vacuum robot that senses
-// only odometry and motor current. Differential drive with speed and acceleration
-// limits; odometry from wheel encoders with per-wheel scale error and noise (dead
+// only odometry and motor current. Differential drive with speed, acceleration and
+// deceleration limits (brake() commands zero; the wheels come to rest at the deceleration
+// limit, not at once); odometry from wheel encoders with per-wheel scale error and noise (dead
 // reckoning drifts); an obstacle stops the wheels, and the stall shows as a motor
 // current spike, which is the bump sensor; the vacuum collects pellets under its
 // nozzle. Deterministic for a given seed. Not thread-safe.
@@ -23,6 +24,11 @@ struct DriveParams {
     double max_angular_speed = 2.0;        // rad/s
     double max_acceleration = 1.0;         // m/s^2
     double max_angular_acceleration = 6.0; // rad/s^2
+    // Slowing down, a Stop included: the wheels ramp to rest, the robot coasting
+    // v^2 / (2 max_deceleration). The Cye has DC motors and no brake of its own; its
+    // controller's ramp is taken to be the same both ways (no specification to hand).
+    double max_deceleration = 1.0;          // m/s^2
+    double max_angular_deceleration = 6.0;  // rad/s^2
     double nozzle_width = 0.40;            // m across the robot, centred under it
     double nozzle_depth = 0.06;            // m along the robot
 };
