@@ -135,6 +135,7 @@ public:
                                          [this](const msg::ArbitrationStatus& s, const bus::SampleInfo& i) {
                                              if (!i.valid_data) return;
                                              std::lock_guard lock(m_);
+                                             last_status_[s.robot_id()] = std::chrono::steady_clock::now();
                                              auto& v = decisions_[s.robot_id()];
                                              if (v.empty() || v.back().last_outcome() != s.last_outcome() ||
                                                  v.back().last_request_id() != s.last_request_id() ||
@@ -163,6 +164,17 @@ public:
         if (it == states_last_.end()) return std::nullopt;
         return it->second;
     }
+    // The decisions' trace and how long ago the arbiter's last status (its heartbeat) came:
+    // a silent arbiter shows as a long silence, not as a missing decision.
+    std::string report(const std::string& robot) const
+    {
+        std::string out = trace(decisions(robot));
+        std::lock_guard lock(m_);
+        auto it = last_status_.find(robot);
+        if (it == last_status_.end()) return out + "no status of " + robot + " received\n";
+        const double ago = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count();
+        return out + "the last status of " + robot + " came " + std::to_string(ago) + " s ago\n";
+    }
     // One line per decision, for failure messages.
     static std::string trace(const std::vector<msg::ArbitrationStatus>& decisions)
     {
@@ -178,6 +190,7 @@ public:
 private:
     mutable std::mutex m_;
     std::map<std::string, std::vector<msg::ArbitrationStatus>> decisions_;
+    std::map<std::string, std::chrono::steady_clock::time_point> last_status_;
     std::map<std::string, msg::RobotState> states_last_;
     bus::Subscriber<msg::ArbitrationStatus> status_;
     bus::Subscriber<msg::RobotState> states_;

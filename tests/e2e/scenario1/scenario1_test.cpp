@@ -23,10 +23,12 @@ TEST(Scenario1, TeachExecuteObstacleWaiveResumeArriveThenSuggestion)
     scenario1::Observer observer(rig.bus());
     e2e::DecisionObserver decisions(rig.bus());  // a failure names why each task started, ended or was refused
 
-    const e2e::LaunchRun run = e2e::run_scenario(rig, {});
+    e2e::Scenario scenario;
+    scenario.arbiter = "--config deploy/arbiter.yaml";  // info: its exit line shows it was alive to the end
+    const e2e::LaunchRun run = e2e::run_scenario(rig, scenario);
     ASSERT_EQ(run.code, std::optional<int>(0)) << "pbi up (pbi-user's exit ends it):\n" << run.steps << run.tail()
                                                << "\nthe arbiter's decisions as the test saw them:\n"
-                                               << e2e::DecisionObserver::trace(decisions.decisions("cye"));
+                                               << decisions.report("cye");
     ASSERT_TRUE(run.done) << run.steps;
 
     observer.expect_scenario1(e2e::scenario_library(rig));
