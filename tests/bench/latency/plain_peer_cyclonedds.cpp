@@ -5,33 +5,22 @@
 // as pbi-latency-peer-cyclonedds does, so that the difference between the two is PBI's code.
 // ddsperf, the other yardstick, is Cyclone's own tool with its own type and threads.
 //
-//   pbi-latency-plain-cyclonedds --pong                    prints "ready", answers until SIGTERM
-//   pbi-latency-plain-cyclonedds --ping SIZE --seconds S   prints "RESULT count p50 p99 max"
+//   pbi-latency-plain-cyclonedds --pong | --ping SIZE --seconds S   (plain_roles.hpp)
 // Domain and partition from PBI_DOMAIN and PBI_PARTITION, as the PBI peers take them.
-#include <csignal>
 #include <cstdlib>
 #include <functional>
-#include <iostream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <dds/dds.h>
 
 #include "plain_probe.h"
-#include "round_trips.hpp"
+#include "plain_roles.hpp"
 
 using namespace std::chrono_literals;
 
 namespace {
-
-const char* env_or(const char* name, const char* fallback)
-{
-    const char* v = std::getenv(name);
-    return v != nullptr && *v != '\0' ? v : fallback;
-}
 
 // One participant with a writer on `out` and a listening reader on `in`.
 class Peer {
@@ -41,11 +30,11 @@ public:
 
     Peer(const char* out, const char* in, OnProbe on_probe) : on_probe_(std::move(on_probe))
     {
-        participant_ = dds_create_participant(static_cast<dds_domainid_t>(std::atoi(env_or("PBI_DOMAIN", "0"))),
+        participant_ = dds_create_participant(static_cast<dds_domainid_t>(std::atoi(pbi::bench::env_or("PBI_DOMAIN", "0"))),
                                               nullptr, nullptr);
         if (participant_ < 0) throw std::runtime_error(std::string("Cyclone DDS: ") + dds_strretcode(participant_));
         dds_qos_t* group = dds_create_qos();
-        dds_qset_partition1(group, env_or("PBI_PARTITION", "plain"));
+        dds_qset_partition1(group, pbi::bench::env_or("PBI_PARTITION", "plain"));
         const dds_entity_t publisher = dds_create_publisher(participant_, group, nullptr);
         const dds_entity_t subscriber = dds_create_subscriber(participant_, group, nullptr);
         dds_delete_qos(group);
@@ -73,16 +62,15 @@ public:
     // Both ends matched: this writer sees a reader and this reader a writer.
     bool wait_matched(std::chrono::seconds limit)
     {
-        const auto deadline = std::chrono::steady_clock::now() + limit;
-        while (std::chrono::steady_clock::now() < deadline) {
-            dds_publication_matched_status_t pub{};
-            dds_subscription_matched_status_t sub{};
-            dds_get_publication_matched_status(writer_, &pub);
-            dds_get_subscription_matched_status(reader_, &sub);
-            if (pub.current_count > 0 && sub.current_count > 0) return true;
-            std::this_thread::sleep_for(10ms);
-        }
-        return false;
+        return pbi::bench::poll_until(
+            [&] {
+                dds_publication_matched_status_t pub{};
+                dds_subscription_matched_status_t sub{};
+                dds_get_publication_matched_status(writer_, &pub);
+                dds_get_subscription_matched_status(reader_, &sub);
+                return pub.current_count > 0 && sub.current_count > 0;
+            },
+            limit);
     }
 
     void write(const plain_Probe& p) { dds_write(writer_, &p); }
@@ -105,62 +93,20 @@ private:
     dds_entity_t reader_ = 0;
 };
 
-int run_pong()
-{
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGTERM);
-    sigaddset(&set, SIGINT);
-    pthread_sigmask(SIG_BLOCK, &set, nullptr);
-    Peer peer("plain/pong", "plain/ping", [](Peer& self, plain_Probe& p) { self.write(p); });
-    std::cout << "ready" << std::endl;
-    int sig = 0;
-    sigwait(&set, &sig);
-    return 0;
-}
-
-int run_ping(std::size_t size, double seconds)
-{
-    pbi::bench::RoundTrips trips{std::chrono::duration<double>(seconds)};
-    std::vector<uint8_t> payload(pbi::bench::payload_bytes(size), 0xab);
-    plain_Probe probe{};  // one probe in flight: written by one thread at a time
-    probe.payload._buffer = payload.data();
-    probe.payload._length = probe.payload._maximum = static_cast<uint32_t>(payload.size());
-    probe.payload._release = false;
-    Peer peer("plain/ping", "plain/pong", [&](Peer& self, plain_Probe& pong) {
-        if (auto next = trips.on_pong(pong.seq)) {
-            probe.seq = *next;
-            self.write(probe);
-        }
-    });
-    if (!peer.wait_matched(20s)) {
-        std::cerr << "pbi-latency-plain-cyclonedds: the pong did not match\n";
-        return 1;
-    }
-    probe.seq = trips.start();
-    peer.write(probe);
-    if (!trips.wait(30s)) {
-        std::cerr << "pbi-latency-plain-cyclonedds: pong stopped answering\n";
-    }
-    const pbi::bench::Figures f = trips.figures();
-    pbi::bench::print_result(f);
-    return f.count > 0 ? 0 : 1;
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
-    CLI::App app("A plain Cyclone DDS ping-pong, the floor of pbi-bench-latency", "pbi-latency-plain-cyclonedds");
-    bool pong = false;
-    std::size_t size = 0;
-    double seconds = 5;
-    app.add_flag("--pong", pong, "Be the pong process");
-    app.add_option("--ping", size, "Be the ping process, with samples of this size");
-    app.add_option("--seconds", seconds, "Seconds of ping-pong");
-    CLI11_PARSE(app, argc, argv);
-    if (pong) return run_pong();
-    if (size > 0) return run_ping(size, seconds);
-    std::cerr << "pbi-latency-plain-cyclonedds: --pong or --ping SIZE\n";
-    return 2;
+    std::vector<uint8_t> payload;  // the ping's probe points into it
+    return pbi::bench::plain_peer_main<Peer, plain_Probe>(argc, argv, "pbi-latency-plain-cyclonedds",
+                                                          {.fill_payload =
+                                                               [&](plain_Probe& p, std::size_t n) {
+                                                                   payload.assign(n, 0xab);
+                                                                   p.payload._buffer = payload.data();
+                                                                   p.payload._length = p.payload._maximum =
+                                                                       static_cast<uint32_t>(n);
+                                                                   p.payload._release = false;
+                                                               },
+                                                           .seq = [](const plain_Probe& p) { return p.seq; },
+                                                           .set_seq = [](plain_Probe& p, uint32_t seq) { p.seq = seq; }});
 }

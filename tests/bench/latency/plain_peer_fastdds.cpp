@@ -4,17 +4,12 @@
 // volatile, keep last 256, heartbeat 100 ms) and it answers from the listener, as
 // pbi-latency-peer-fastdds does, so that the difference between the two is PBI's code.
 //
-//   pbi-latency-plain-fastdds --pong                    prints "ready", answers until SIGTERM
-//   pbi-latency-plain-fastdds --ping SIZE --seconds S   prints "RESULT count p50 p99 max"
+//   pbi-latency-plain-fastdds --pong | --ping SIZE --seconds S   (plain_roles.hpp)
 // Domain and partition from PBI_DOMAIN and PBI_PARTITION, as the PBI peers take them.
-#include <csignal>
 #include <cstdlib>
-#include <iostream>
 #include <functional>
 #include <string>
-#include <thread>
 
-#include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -26,7 +21,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "plain_probePubSubTypes.h"
-#include "round_trips.hpp"
+#include "plain_roles.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -34,10 +29,16 @@ using namespace std::chrono_literals;
 
 namespace {
 
-const char* env_or(const char* name, const char* fallback)
+// PBI's event QoS (bus/qos.hpp), for a writer's or a reader's QoS.
+template <class Qos>
+Qos event_qos(Qos q)
 {
-    const char* v = std::getenv(name);
-    return v != nullptr && *v != '\0' ? v : fallback;
+    q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 256;
+    q.resource_limits().max_samples_per_instance = 256;
+    return q;
 }
 
 // One participant with a writer on `out` and a listening reader on `in`.
@@ -49,35 +50,24 @@ public:
     Peer(const char* out, const char* in, OnProbe on_probe) : on_probe_(std::move(on_probe))
     {
         auto* factory = fdds::DomainParticipantFactory::get_instance();
-        participant_ = factory->create_participant(std::atoi(env_or("PBI_DOMAIN", "0")), fdds::PARTICIPANT_QOS_DEFAULT);
+        participant_ = factory->create_participant(std::atoi(pbi::bench::env_or("PBI_DOMAIN", "0")), fdds::PARTICIPANT_QOS_DEFAULT);
         if (participant_ == nullptr) throw std::runtime_error("Fast DDS refused the participant");
         fdds::TypeSupport type(new plain::ProbePubSubType());
         type.register_type(participant_);
         fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
         fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-        pub_qos.partition().push_back(env_or("PBI_PARTITION", "plain"));
-        sub_qos.partition().push_back(env_or("PBI_PARTITION", "plain"));
+        pub_qos.partition().push_back(pbi::bench::env_or("PBI_PARTITION", "plain"));
+        sub_qos.partition().push_back(pbi::bench::env_or("PBI_PARTITION", "plain"));
         auto* publisher = participant_->create_publisher(pub_qos);
         auto* subscriber = participant_->create_subscriber(sub_qos);
         auto* out_topic = participant_->create_topic(out, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
         auto* in_topic = participant_->create_topic(in, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
 
-        fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
-        wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-        wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-        wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-        wq.history().depth = 256;
-        wq.resource_limits().max_samples_per_instance = 256;
+        fdds::DataWriterQos wq = event_qos(fdds::DATAWRITER_QOS_DEFAULT);
         wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
         writer_ = publisher->create_datawriter(out_topic, wq);
 
-        fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
-        rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-        rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-        rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-        rq.history().depth = 256;
-        rq.resource_limits().max_samples_per_instance = 256;
-        reader_ = subscriber->create_datareader(in_topic, rq, this);
+        reader_ = subscriber->create_datareader(in_topic, event_qos(fdds::DATAREADER_QOS_DEFAULT), this);
         if (writer_ == nullptr || reader_ == nullptr) throw std::runtime_error("Fast DDS refused the writer or reader");
     }
 
@@ -93,16 +83,15 @@ public:
     // Both ends matched: this writer sees a reader and this reader a writer.
     bool wait_matched(std::chrono::seconds limit)
     {
-        const auto deadline = std::chrono::steady_clock::now() + limit;
-        while (std::chrono::steady_clock::now() < deadline) {
-            fdds::PublicationMatchedStatus pub;
-            fdds::SubscriptionMatchedStatus sub;
-            writer_->get_publication_matched_status(pub);
-            reader_->get_subscription_matched_status(sub);
-            if (pub.current_count > 0 && sub.current_count > 0) return true;
-            std::this_thread::sleep_for(10ms);
-        }
-        return false;
+        return pbi::bench::poll_until(
+            [&] {
+                fdds::PublicationMatchedStatus pub;
+                fdds::SubscriptionMatchedStatus sub;
+                writer_->get_publication_matched_status(pub);
+                reader_->get_subscription_matched_status(sub);
+                return pub.current_count > 0 && sub.current_count > 0;
+            },
+            limit);
     }
 
     void write(plain::Probe& p) { writer_->write(&p); }
@@ -123,59 +112,13 @@ private:
     fdds::DataReader* reader_ = nullptr;
 };
 
-int run_pong()
-{
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGTERM);
-    sigaddset(&set, SIGINT);
-    pthread_sigmask(SIG_BLOCK, &set, nullptr);
-    Peer peer("plain/pong", "plain/ping", [](Peer& self, plain::Probe& p) { self.write(p); });
-    std::cout << "ready" << std::endl;
-    int sig = 0;
-    sigwait(&set, &sig);
-    return 0;
-}
-
-int run_ping(std::size_t size, double seconds)
-{
-    pbi::bench::RoundTrips trips{std::chrono::duration<double>(seconds)};
-    plain::Probe probe;  // one probe in flight: written by one thread at a time
-    probe.payload(std::vector<uint8_t>(pbi::bench::payload_bytes(size), 0xab));
-    Peer peer("plain/ping", "plain/pong", [&](Peer& self, plain::Probe& pong) {
-        if (auto next = trips.on_pong(pong.seq())) {
-            probe.seq(*next);
-            self.write(probe);
-        }
-    });
-    if (!peer.wait_matched(20s)) {
-        std::cerr << "pbi-latency-plain-fastdds: the pong did not match\n";
-        return 1;
-    }
-    probe.seq(trips.start());
-    peer.write(probe);
-    if (!trips.wait(30s)) {
-        std::cerr << "pbi-latency-plain-fastdds: pong stopped answering\n";
-    }
-    const pbi::bench::Figures f = trips.figures();
-    pbi::bench::print_result(f);
-    return f.count > 0 ? 0 : 1;
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
-    CLI::App app("A plain Fast DDS ping-pong, the floor of pbi-bench-latency", "pbi-latency-plain-fastdds");
-    bool pong = false;
-    std::size_t size = 0;
-    double seconds = 5;
-    app.add_flag("--pong", pong, "Be the pong process");
-    app.add_option("--ping", size, "Be the ping process, with samples of this size");
-    app.add_option("--seconds", seconds, "Seconds of ping-pong");
-    CLI11_PARSE(app, argc, argv);
-    if (pong) return run_pong();
-    if (size > 0) return run_ping(size, seconds);
-    std::cerr << "pbi-latency-plain-fastdds: --pong or --ping SIZE\n";
-    return 2;
+    return pbi::bench::plain_peer_main<Peer, plain::Probe>(
+        argc, argv, "pbi-latency-plain-fastdds",
+        {.fill_payload = [](plain::Probe& p, std::size_t n) { p.payload(std::vector<uint8_t>(n, 0xab)); },
+         .seq = [](const plain::Probe& p) { return p.seq(); },
+         .set_seq = [](plain::Probe& p, uint32_t seq) { p.seq(seq); }});
 }
