@@ -2,7 +2,6 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
@@ -20,8 +19,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/md5.h>
 
 #include "backend.hpp"
@@ -186,13 +183,6 @@ public:
 
     // Readiness on both sides of a match (match_board.hpp), started on first use.
     MatchBoard& board();
-
-    // A Fast DDS XML profile decides the transports when the user gave one.
-    static bool vendor_profile_given()
-    {
-        const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
-        return (file != nullptr && *file != '\0') || std::filesystem::exists("DEFAULT_FASTRTPS_PROFILES.xml");
-    }
 
     // Readers and writers of a topic share one Topic entity; its type is registered once.
     fdds::Topic* topic(const char* name, const TypeOps& ops)
