@@ -445,7 +445,7 @@ Updates ArmExecutor::step(double dt)
             out.push_back({motion_->command_id, motion_->primitive, msg::PRIMITIVE_RUNNING, motion_->motion->progress(), ""});
         }
     } else {
-        qd_ = {0, 0, 0};
+        brake_joints(dt);
     }
     const Pose after = tool();
     for (auto& o : world_.objects) {
@@ -461,11 +461,25 @@ Updates ArmExecutor::step(double dt)
     return out;
 }
 
+// With no motion running, each joint ramps to rest at the acceleration limit (the arm
+// coasts qd^2 / (2 a) after a Stop), and stops dead at its limit.
+void ArmExecutor::brake_joints(double dt)
+{
+    const ArmGeometry& g = params_.geometry;
+    for (std::size_t i = 0; i < qd_.size(); ++i) {
+        const double step = params_.max_joint_acceleration * dt;
+        qd_[i] = std::abs(qd_[i]) <= step ? 0.0 : qd_[i] - std::copysign(step, qd_[i]);
+        q_[i] += qd_[i] * dt;
+        if (q_[i] < g.min[i] || q_[i] > g.max[i]) {
+            q_[i] = std::clamp(q_[i], g.min[i], g.max[i]);
+            qd_[i] = 0;
+        }
+    }
+}
+
 Updates ArmExecutor::halt(msg::PrimitiveState state, const std::string& reason)
 {
-    qd_ = {0, 0, 0};
-    tool_velocity_ = {};
-    tool_omega_ = 0;
+    // The joints brake in the next steps (brake_joints).
     gripper_target_ = gripper_;
     Updates out = finish(motion_, state, reason);
     auto g = finish(grasp_, state, reason);

@@ -691,6 +691,11 @@ bool MobileExecutor::fill_truth(msg::SimTruth& truth) const
     return true;
 }
 
+bool MobileExecutor::simulated() const
+{
+    return dynamic_cast<const SimulatedRobot*>(base_.get()) != nullptr;
+}
+
 World* MobileExecutor::simulated_world()
 {
     auto* sim = dynamic_cast<SimulatedRobot*>(base_.get());

@@ -168,7 +168,7 @@ void RobotNode::deactivate(const std::string& reason)
     // A simulated robot brakes to rest before it goes, in simulated time and so at once:
     // its last state shows where it stands, not a robot still coasting. A real one's own
     // controller brakes it.
-    if (executor_->simulated_world() != nullptr) {
+    if (executor_->simulated()) {
         const double dt = 1.0 / config_.control_rate_hz;
         for (int i = 0; executor_->active() && i < 10 * config_.control_rate_hz; ++i) {
             publish(executor_->step(dt));

@@ -183,18 +183,33 @@ TEST(ArmExecutor, MoveStopsAtTheTableEdgeAndStopPreempts)
     EXPECT_GE(ex.tool().y, -1.6);
     EXPECT_LT(ex.tool().y, -1.6 + 0.3 * 0.02 + 1e-3);  // within one tick of the edge
     EXPECT_NEAR(ex.tool().x, 0.2, 2e-3);
-    // A Goto interrupted by Stop: PREEMPTED, nothing moves afterwards.
+    // A Goto interrupted by Stop: PREEMPTED at once; each joint then brakes to rest at the
+    // acceleration limit, coasting qd^2 / (2 a), and nothing moves afterwards.
     ex.submit("3", call("Goto", {point("position", 0.6, 0.9)}));
     for (int i = 0; i < 20; ++i) ex.step(0.02);
+    const Joints qd = ex.joint_velocities();
+    ASSERT_GT(std::abs(qd[0]) + std::abs(qd[1]) + std::abs(qd[2]), 0.1);
     const auto stop = ex.submit("4", call("Stop"));
     auto g = test::last_of(stop, "3");
     ASSERT_TRUE(g);
     EXPECT_EQ(g->state, msg::PRIMITIVE_PREEMPTED);
     EXPECT_EQ(test::last_of(stop, "4")->state, msg::PRIMITIVE_SUCCEEDED);
+    const Joints q0 = ex.joints();
+    const double a = params().max_joint_acceleration;
+    int steps = 0;
+    while (ex.active() && steps < 100) {
+        ex.step(0.02);
+        ++steps;
+    }
+    EXPECT_FALSE(ex.active());
+    const double fastest = std::max({std::abs(qd[0]), std::abs(qd[1]), std::abs(qd[2])});
+    EXPECT_NEAR(steps * 0.02, fastest / a, 0.02 + 1e-9);  // the fastest joint's ramp ends last
+    for (std::size_t i = 0; i < 3; ++i) {
+        EXPECT_NEAR(ex.joints()[i] - q0[i], qd[i] * std::abs(qd[i]) / (2 * a), std::abs(qd[i]) * 0.02 + 1e-9) << "joint " << i;
+    }
     const Joints q = ex.joints();
     ex.step(0.02);
     EXPECT_EQ(ex.joints(), q);
-    EXPECT_FALSE(ex.active());
 }
 
 TEST(ArmExecutor, MoveStopsAtAJointLimit)

@@ -61,7 +61,7 @@ struct ArmParams {
     ArmGeometry geometry;
     Joints home{0, 0, 0};               // rad; must be within the limits
     double max_joint_velocity = 1.0;    // rad/s, each joint
-    double max_joint_acceleration = 2.0;  // rad/s^2, each joint (Goto / GoHome trajectories)
+    double max_joint_acceleration = 2.0;  // rad/s^2, each joint (Goto / GoHome trajectories, braking)
     double gripper_opening = 0.08;      // m, fully open
     double grasp_time = 0.5;            // s to open or close
     double grasp_radius = 0.12;         // m: an object this near the tool (in the plane) is grasped
@@ -91,6 +91,7 @@ public:
     uint64_t path_revision() const override { return path_revision_; }
     // The simulation's truth: the tool's pose (the arm knows its joints exactly), no
     // vacuum, no pellets.
+    bool simulated() const override { return true; }
     bool fill_truth(msg::SimTruth& truth) const override;
 
     const Joints& joints() const { return q_; }
@@ -106,6 +107,7 @@ public:
     class Motion;  // a running motion primitive (internal)
 
 private:
+    void brake_joints(double dt);
     struct Running {
         std::string command_id;
         std::string primitive;

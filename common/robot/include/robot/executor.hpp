@@ -70,6 +70,9 @@ public:
     virtual PlannedPath planned_path() const { return {}; }
     // Changes whenever planned_path() does.
     virtual uint64_t path_revision() const { return 0; }
+    // Whether the robot is a simulation stepped by this executor (its time passes only in
+    // step()), not a real one with a controller of its own.
+    virtual bool simulated() const { return false; }
     // The hidden world of the simulation this executor drives, for obstacles a person
     // places (pbi/sim/obstacle); nullptr for a real robot.
     virtual World* simulated_world() { return nullptr; }

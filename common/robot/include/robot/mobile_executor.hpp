@@ -65,6 +65,7 @@ public:
 
     const ProbabilityGrid& map() const { return map_; }
     Base& base() { return *base_; }
+    bool simulated() const override;
     World* simulated_world() override;
     bool fill_truth(msg::SimTruth& truth) const override;
     const MobileParams& params() const { return params_; }
