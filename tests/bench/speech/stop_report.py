@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+"""What a lower acceptance threshold for "stop" alone would buy (issue 30), from the records
+of a pbi-bench-speech run:
+
+    pbi-bench-speech --commands 2 --non-commands 16 --save-records stop.txt --jobs 2
+    tests/bench/speech/stop_report.py stop.txt [deploy/speech.yaml's confidence, as flags]
+
+(--commands 2 decodes "stop" and "turn" of every voice and condition.) For each threshold
+it prints how many spoken stops had an utterance decoded as a stop sentence ([address]
+stop) at or above it, per condition, and how many non-command sentences had one (false
+stops). The confidence is computed here from the recorded features with the logistic of
+common/speech/include/speech/recognizer.hpp, independently of the bench's own code.
+"""
+import argparse
+import collections
+import math
+
+ADDRESSES = {"yellow robot", "green robot", "black robot", "cye", "robot"}
+
+
+def is_stop(text):
+    words = text.split()
+    return bool(words) and words[-1] == "stop" and (len(words) == 1 or " ".join(words[:-1]) in ADDRESSES)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("records")
+    ap.add_argument("--offset", type=float, default=-1.6946)
+    ap.add_argument("--scale", type=float, default=0.8086)
+    ap.add_argument("--weight-min-word", type=float, default=0.6308)
+    ap.add_argument("--weight-word-mean", type=float, default=0.3283)
+    ap.add_argument("--weight-filler", type=float, default=-5.5972)
+    ap.add_argument("--weight-phones", type=float, default=-0.9099)
+    ap.add_argument("--thresholds", default="0.42,0.3,0.2,0.1,0")
+    a = ap.parse_args()
+
+    def confidence(d, min_word, word_mean, filler, phones):
+        z = ((d - a.offset) / a.scale + a.weight_min_word * min_word + a.weight_word_mean * word_mean
+             + a.weight_filler * filler + a.weight_phones * (phones - 1))
+        return 1 / (1 + math.exp(-z))
+
+    records = []
+    with open(a.records) as f:
+        for n, line in enumerate(f, 1):
+            p = line.rstrip("\n").split("\t")
+            if p[0] == "R":
+                records.append({"voice": p[1], "cond": p[2].split("_")[-1], "ref": p[3], "command": p[4] == "1",
+                                "utts": []})
+            elif p[0] == "U":
+                if not records or len(p) < 8:
+                    raise SystemExit(f"{a.records}:{n}: expected an R line first and 8 fields, got {len(p)}")
+                records[-1]["utts"].append((confidence(*map(float, p[1:6])), p[7]))
+    stops = [r for r in records if r["command"] and is_stop(r["ref"])]
+    others = [r for r in records if not r["command"]]
+    conds = sorted({r["cond"] for r in stops})
+    print(f"{len(stops)} spoken stops, {len(others)} non-command sentences")
+    print("threshold  " + "  ".join(f"{c:>8}" for c in conds) + "   false stops")
+    for t in map(float, a.thresholds.split(",")):
+        heard = lambda r: any(is_stop(text) and c >= t for c, text in r["utts"])
+        per = collections.Counter(r["cond"] for r in stops if heard(r))
+        total = collections.Counter(r["cond"] for r in stops)
+        cells = "  ".join(f"{per[c]:>3}/{total[c]:<4}" for c in conds)
+        print(f"{t:9.2f}  {cells}   {sum(1 for r in others if heard(r))}/{len(others)}")
+    print("spoken stops never decoded as a stop sentence:")
+    for r in stops:
+        if not any(is_stop(text) for _, text in r["utts"]):
+            print(f"  {r['voice']} {r['cond']}: {' | '.join(text for _, text in r['utts']) or '(nothing)'}")
+
+
+if __name__ == "__main__":
+    main()
