@@ -8,7 +8,7 @@ of a pbi-bench-speech run:
 (--commands 2 decodes "stop" and "turn" of every voice and condition.) For each threshold
 it prints how many spoken stops had an utterance decoded as a stop sentence ([address]
 stop) at or above it, per condition, and how many non-command sentences had one (false
-stops). The confidence is computed here from the recorded features with the logistic of
+stops, and per 10 minutes of their audio). The confidence is computed here from the recorded features with the logistic of
 common/speech/include/speech/recognizer.hpp, independently of the bench's own code.
 """
 import argparse
@@ -46,7 +46,7 @@ def main():
             p = line.rstrip("\n").split("\t")
             if p[0] == "R":
                 records.append({"voice": p[1], "cond": p[2].split("_")[-1], "ref": p[3], "command": p[4] == "1",
-                                "utts": []})
+                                "audio_s": float(p[6]), "utts": []})
             elif p[0] == "U":
                 if not records or len(p) < 8:
                     raise SystemExit(f"{a.records}:{n}: expected an R line first and 8 fields, got {len(p)}")
@@ -54,14 +54,16 @@ def main():
     stops = [r for r in records if r["command"] and is_stop(r["ref"])]
     others = [r for r in records if not r["command"]]
     conds = sorted({r["cond"] for r in stops})
-    print(f"{len(stops)} spoken stops, {len(others)} non-command sentences")
-    print("threshold  " + "  ".join(f"{c:>8}" for c in conds) + "   false stops")
+    minutes = sum(r["audio_s"] for r in others) / 60
+    print(f"{len(stops)} spoken stops, {len(others)} non-command sentences ({minutes:.1f} min of audio)")
+    print("threshold  " + "  ".join(f"{c:>8}" for c in conds) + "   false stops (per 10 min)")
     for t in map(float, a.thresholds.split(",")):
         heard = lambda r: any(is_stop(text) and c >= t for c, text in r["utts"])
         per = collections.Counter(r["cond"] for r in stops if heard(r))
         total = collections.Counter(r["cond"] for r in stops)
         cells = "  ".join(f"{per[c]:>3}/{total[c]:<4}" for c in conds)
-        print(f"{t:9.2f}  {cells}   {sum(1 for r in others if heard(r))}/{len(others)}")
+        false_stops = sum(1 for r in others if heard(r))
+        print(f"{t:9.2f}  {cells}   {false_stops}/{len(others)} ({10 * false_stops / minutes:.1f})")
     print("spoken stops never decoded as a stop sentence:")
     for r in stops:
         if not any(is_stop(text) for _, text in r["utts"]):
