@@ -28,7 +28,7 @@ public:
     // Called on the listener's thread with this peer, to answer on.
     using OnProbe = std::function<void(Peer&, plain_Probe&)>;
 
-    Peer(const char* out, const char* in, OnProbe on_probe) : on_probe_(std::move(on_probe))
+    Peer(const char* out, const char* in, int depth, OnProbe on_probe) : on_probe_(std::move(on_probe))
     {
         participant_ = dds_create_participant(static_cast<dds_domainid_t>(std::atoi(pbi::bench::env_or("PBI_DOMAIN", "0"))),
                                               nullptr, nullptr);
@@ -41,7 +41,7 @@ public:
         dds_qos_t* qos = dds_create_qos();
         dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(5));
         dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
-        dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 256);
+        dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, depth);
         const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
         dds_qset_data_representation(qos, 1, &xcdr1);
         const dds_entity_t out_topic = dds_create_topic(participant_, &plain_Probe_desc, out, nullptr, nullptr);

@@ -29,15 +29,15 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// PBI's event QoS (bus/qos.hpp), for a writer's or a reader's QoS.
+// PBI's event QoS (bus/qos.hpp; its depth 256), for a writer's or a reader's QoS.
 template <class Qos>
-Qos event_qos(Qos q)
+Qos event_qos(Qos q, int depth)
 {
     q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = 256;
-    q.resource_limits().max_samples_per_instance = 256;
+    q.history().depth = depth;
+    q.resource_limits().max_samples_per_instance = depth;
     return q;
 }
 
@@ -47,7 +47,7 @@ public:
     // Called on the listener's thread with this peer, to answer on.
     using OnProbe = std::function<void(Peer&, plain::Probe&)>;
 
-    Peer(const char* out, const char* in, OnProbe on_probe) : on_probe_(std::move(on_probe))
+    Peer(const char* out, const char* in, int depth, OnProbe on_probe) : on_probe_(std::move(on_probe))
     {
         auto* factory = fdds::DomainParticipantFactory::get_instance();
         participant_ = factory->create_participant(std::atoi(pbi::bench::env_or("PBI_DOMAIN", "0")), fdds::PARTICIPANT_QOS_DEFAULT);
@@ -63,11 +63,11 @@ public:
         auto* out_topic = participant_->create_topic(out, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
         auto* in_topic = participant_->create_topic(in, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
 
-        fdds::DataWriterQos wq = event_qos(fdds::DATAWRITER_QOS_DEFAULT);
+        fdds::DataWriterQos wq = event_qos(fdds::DATAWRITER_QOS_DEFAULT, depth);
         wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
         writer_ = publisher->create_datawriter(out_topic, wq);
 
-        reader_ = subscriber->create_datareader(in_topic, event_qos(fdds::DATAREADER_QOS_DEFAULT), this);
+        reader_ = subscriber->create_datareader(in_topic, event_qos(fdds::DATAREADER_QOS_DEFAULT, depth), this);
         if (writer_ == nullptr || reader_ == nullptr) throw std::runtime_error("Fast DDS refused the writer or reader");
     }
 

@@ -1,8 +1,10 @@
 // The two roles of a plain vendor peer (plain_peer_<vendor>.cpp), written once.
 //   --pong                    prints "ready", answers every probe until SIGTERM
 //   --ping SIZE --seconds S   prints "RESULT count p50 p99 max" (round_trips.hpp)
+//   --depth N                 history kept per writer and reader (default 256, PBI's events;
+//                             ddsperf's ping-pong keeps 1)
 // `Peer` is the vendor's participant with a writer and a listening reader:
-// Peer(out_topic, in_topic, on_probe), on_probe(Peer&, Probe&) called on the listener's
+// Peer(out_topic, in_topic, depth, on_probe), on_probe(Peer&, Probe&) called on the listener's
 // thread; write(Probe&); wait_matched(seconds), true once both ends matched. `Probe` is
 // the vendor's generated type; ProbeAccess fills its payload and reads and sets its seq.
 #pragma once
@@ -55,7 +57,9 @@ int plain_peer_main(int argc, char** argv, const std::string& program, const Pro
     bool pong = false;
     std::size_t size = 0;
     double seconds = 5;
+    int depth = 256;
     app.add_flag("--pong", pong, "Be the pong process");
+    app.add_option("--depth", depth, "History depth of the writer and reader")->check(CLI::Range(1, 100000));
     app.add_option("--ping", size, "Be the ping process, with samples of this size");
     app.add_option("--seconds", seconds, "Seconds of ping-pong");
     CLI11_PARSE(app, argc, argv);
@@ -66,7 +70,7 @@ int plain_peer_main(int argc, char** argv, const std::string& program, const Pro
         sigaddset(&set, SIGTERM);
         sigaddset(&set, SIGINT);
         pthread_sigmask(SIG_BLOCK, &set, nullptr);
-        Peer peer("plain/pong", "plain/ping", [](Peer& self, Probe& p) { self.write(p); });
+        Peer peer("plain/pong", "plain/ping", depth, [](Peer& self, Probe& p) { self.write(p); });
         std::cout << "ready" << std::endl;
         int sig = 0;
         sigwait(&set, &sig);
@@ -79,7 +83,7 @@ int plain_peer_main(int argc, char** argv, const std::string& program, const Pro
     RoundTrips trips{std::chrono::duration<double>(seconds)};
     Probe probe{};  // one probe in flight: written by one thread at a time
     access.fill_payload(probe, payload_bytes(size));
-    Peer peer("plain/ping", "plain/pong", [&](Peer& self, Probe& answer) {
+    Peer peer("plain/ping", "plain/pong", depth, [&](Peer& self, Probe& answer) {
         if (auto next = trips.on_pong(access.seq(answer))) {
             access.set_seq(probe, *next);
             self.write(probe);
