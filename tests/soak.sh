@@ -11,6 +11,8 @@
 # Ends with BENCH soak_runs (tests x runs), soak_failures, soak_failing_tests and the time,
 # and one line per failing test: "soak: FAILED <vendor> <test> <n> of <runs>". Every run's
 # ctest log (with the failures' output) stays in build/Testing/soak/ (PBI_SOAK_LOGS).
+# The tests read deploy/ and tests/ of this source tree while they run: edit neither (nor
+# rebuild the trees) during a soak, or work in another clone.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 runs=5
