@@ -33,10 +33,12 @@ vad:
   threshold_db: 12         # above the noise floor: starts an utterance
   release_db: 9            # above the noise floor: keeps it going (hysteresis; at most threshold_db)
   min_speech_db: 30
+  floor_window_s: 3        # a noise that has not let up for this long is the new floor (a vacuum switched on)
   onset_s: 0.05
   hangover_s: 0.25         # silence that ends an utterance; the event follows it
   early_hangover_s: 0.1    # ... when the partial hypothesis is a command no word could continue (0: off)
   early_min_words: 2       # ... of at least this many words ("accept" may be the start of "execute ...")
+  early_parses: [stop]     # ... or of these parses (grammar rules), whatever their length
   preroll_s: 0.2
   max_utterance_s: 10
   partial_interval_s: 0.3

@@ -13,7 +13,10 @@ int frames_of(double seconds)
 }  // namespace
 
 EnergyVad::EnergyVad(const VadConfig& config)
-    : config_(config), onset_(frames_of(config.onset_s)), hangover_(frames_of(config.hangover_s))
+    : config_(config),
+      onset_(frames_of(config.onset_s)),
+      hangover_(frames_of(config.hangover_s)),
+      window_(config.floor_window_s > 0 ? frames_of(config.floor_window_s) : 0)
 {
 }
 
@@ -37,6 +40,15 @@ EnergyVad::Edge EnergyVad::frame(const int16_t* samples)
     const double e = energy_db(samples, kSamplesPerFrame);
     if (floor_ < 0) {
         floor_ = e;
+    }
+    if (window_ > 0) {
+        const int64_t n = frames_++;
+        while (!window_min_.empty() && window_min_.back().second >= e) window_min_.pop_back();
+        window_min_.emplace_back(n, e);
+        while (window_min_.front().first <= n - window_) window_min_.pop_front();
+        if (n + 1 >= window_ && window_min_.front().second > floor_ + config_.threshold_db) {
+            floor_ = window_min_.front().second;
+        }
     }
     const bool loud = e > std::max(floor_ + (in_speech_ ? std::min(config_.release_db, config_.threshold_db)
                                                         : config_.threshold_db),
@@ -165,8 +177,10 @@ void StreamRecognizer::process_frame(const int16_t* frame, std::vector<Utterance
 
 bool StreamRecognizer::early_final(const std::vector<std::string>& words) const
 {
-    return static_cast<int>(words.size()) >= std::max(1, config_.early_min_words) &&
-           rec_.completion(words) == Recognizer::Completion::kFinal;
+    if (words.empty() || rec_.completion(words) != Recognizer::Completion::kFinal) return false;
+    if (static_cast<int>(words.size()) >= std::max(1, config_.early_min_words)) return true;
+    const auto& parses = config_.early_parses;
+    return std::find(parses.begin(), parses.end(), rec_.parse(words)) != parses.end();
 }
 
 Utterance StreamRecognizer::close_utterance(int64_t last_loud_end_sample)

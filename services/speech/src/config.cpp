@@ -48,10 +48,12 @@ void read_vad(app::ConfigFile& file, speech::VadConfig& v)
     file.read("vad.release_db", v.release_db, {.min = 0, .max = 60});
     file.read("vad.min_speech_db", v.min_speech_db, {.min = 0, .max = 90});
     file.read("vad.floor_rise_db_per_s", v.floor_rise_db_per_s, {.min = 0, .max = 100});
+    file.read("vad.floor_window_s", v.floor_window_s, {.min = 0, .max = 60});
     file.read("vad.onset_s", v.onset_s, {.min = 0.01, .max = 1});
     file.read("vad.hangover_s", v.hangover_s, {.min = 0.05, .max = 5});
     file.read("vad.early_hangover_s", v.early_hangover_s, {.min = 0, .max = 5});
     file.read("vad.early_min_words", v.early_min_words, {.min = 1, .max = 20});
+    file.read("vad.early_parses", v.early_parses);
     file.read("vad.preroll_s", v.preroll_s, {.min = 0, .max = 2});
     file.read("vad.max_utterance_s", v.max_utterance_s, {.min = 0.5, .max = 60});
     file.read("vad.partial_interval_s", v.partial_interval_s, {.min = 0, .max = 10});

@@ -50,6 +50,7 @@
 #include "speech/audio.hpp"
 #include "speech/recognizer.hpp"
 #include "speech/stream.hpp"
+#include "noise.hpp"
 #include "synth.hpp"
 
 using namespace pbi::speech;
@@ -126,56 +127,6 @@ size_t edit_distance(const std::vector<std::string>& a, const std::vector<std::s
         std::swap(prev, cur);
     }
     return prev[b.size()];
-}
-
-double power_of_loud(const std::vector<int16_t>& s)
-{
-    double sum = 0;
-    size_t n = 0;
-    for (size_t f = 0; f + 160 <= s.size(); f += 160) {
-        double e = 0;
-        for (size_t i = f; i < f + 160; ++i) {
-            e += static_cast<double>(s[i]) * s[i];
-        }
-        if (10 * std::log10(e / 160 + 1) > 40) {
-            sum += e;
-            n += 160;
-        }
-    }
-    return n ? sum / static_cast<double>(n) : 1.0;
-}
-
-// White or pink (Paul Kellet's filter) noise at `snr_db` below `speech_power`.
-std::vector<double> noise(size_t n, bool pink, double speech_power, double snr_db, std::mt19937& rng)
-{
-    std::normal_distribution<double> g(0, 1);
-    std::vector<double> x(n);
-    double b0 = 0, b1 = 0, b2 = 0, b3 = 0, b4 = 0, b5 = 0, b6 = 0;
-    for (auto& v : x) {
-        const double w = g(rng);
-        if (!pink) {
-            v = w;
-            continue;
-        }
-        b0 = 0.99886 * b0 + w * 0.0555179;
-        b1 = 0.99332 * b1 + w * 0.0750759;
-        b2 = 0.96900 * b2 + w * 0.1538520;
-        b3 = 0.86650 * b3 + w * 0.3104856;
-        b4 = 0.55000 * b4 + w * 0.5329522;
-        b5 = -0.7616 * b5 - w * 0.0168980;
-        v = b0 + b1 + b2 + b3 + b4 + b5 + b6 + w * 0.5362;
-        b6 = w * 0.115926;
-    }
-    double p = 0;
-    for (double v : x) {
-        p += v * v;
-    }
-    p /= static_cast<double>(n);
-    const double k = std::sqrt(speech_power / std::pow(10.0, snr_db / 10) / p);
-    for (auto& v : x) {
-        v *= k;
-    }
-    return x;
 }
 
 struct Item {
@@ -390,26 +341,9 @@ bool g_word_by_word = false;
 Record run_item(Recognizer& rec, const Item& item, const std::string& cond, std::mt19937& rng, bool verbose)
 {
     Record record;
-    const std::vector<int16_t> lead(8000, 0), tail(16000, 0);
-    std::vector<double> sig;
-    for (const std::vector<int16_t>* part : {&lead, &item.clean, &tail}) {
-        for (int16_t v : *part) {
-            sig.push_back(v);
-        }
-    }
-    const size_t speech_end = lead.size() + item.clean.size();
-    if (cond != "clean") {
-        const bool pink = cond.rfind("pink", 0) == 0;
-        const double snr = std::stod(cond.substr(pink ? 4 : 5));
-        const auto nz = noise(sig.size(), pink, power_of_loud(item.clean), snr, rng);
-        for (size_t i = 0; i < sig.size(); ++i) {
-            sig[i] += nz[i];
-        }
-    }
-    std::vector<int16_t> audio(sig.size());
-    for (size_t i = 0; i < sig.size(); ++i) {
-        audio[i] = static_cast<int16_t>(std::clamp(std::lround(sig[i]), -32768L, 32767L));
-    }
+    const size_t lead = 8000;
+    const size_t speech_end = lead + item.clean.size();
+    const std::vector<int16_t> audio = testing::in_condition(item.clean, lead, 16000, cond, rng);
     StreamRecognizer stream(rec, g_vad);
     std::vector<Utterance> finals;
     double cpu = 0;
@@ -666,6 +600,8 @@ int main(int argc, char** argv)
     cli.add_option("--early-hangover", g_vad.early_hangover_s,
                    "VAD: quiet time that ends an utterance whose hypothesis is a final sentence, s (0: off)");
     cli.add_option("--early-min-words", g_vad.early_min_words, "VAD: fewest words of an early-ended sentence");
+    cli.add_option("--early-parses", g_vad.early_parses, "VAD: parses that end early whatever their length (default stop)")
+        ->delimiter(',');
     std::string voices_opt, conds_opt;
     size_t n_cmd_opt = 0, n_non_opt = 0;
     cli.add_option("--voices", voices_opt, "comma list, e.g. slt,rms,espeak:en-us (overrides the run's)");

@@ -65,6 +65,41 @@ TEST(EnergyVadTest, NoiseFloorFollowsSteadyNoiseSoItIsNotSpeech)
     EXPECT_NEAR(vad.floor_db(), 10 * std::log10(2000.0 * 2000 / 2 + 1), 0.5);
 }
 
+// A room that gets louder at once, by hand: silence (0 dB), then a steady 63 dB hum from
+// frame 50 on, then a burst 20 dB above the hum at frames 650..679. The hum starts an
+// utterance (frame 54); once it has filled the whole floor window (frames 50..349) its
+// quietest frame is the floor, so the utterance ends a hangover later (349 + 25 - 1) and the
+// burst above the new floor is speech again. With the window off the floor never rises: one
+// utterance, no end.
+TEST(EnergyVadTest, ASuddenlyLouderRoomBecomesTheFloorAfterTheWindow)
+{
+    std::vector<int16_t> s(static_cast<size_t>(0.5 * kSampleRate), 0);
+    for (const auto& part : {tone(6.0, 2000), tone(0.3, 20000), tone(1.0, 2000)}) {
+        s.insert(s.end(), part.begin(), part.end());  // 50..649 hum, 650..679 burst, 680.. hum
+    }
+    for (const double window : {3.0, 0.0}) {
+        VadConfig c;
+        c.floor_window_s = window;
+        EnergyVad vad(c);
+        std::vector<std::pair<int, EnergyVad::Edge>> edges;
+        for (size_t f = 0; f + kSamplesPerFrame <= s.size(); f += kSamplesPerFrame) {
+            if (auto e = vad.frame(s.data() + f); e != EnergyVad::Edge::kNone) {
+                edges.emplace_back(static_cast<int>(f / kSamplesPerFrame), e);
+            }
+        }
+        SCOPED_TRACE(window);
+        if (window == 0) {
+            EXPECT_EQ(edges, (std::vector<std::pair<int, EnergyVad::Edge>>{{54, EnergyVad::Edge::kStart}}));
+            continue;
+        }
+        EXPECT_EQ(edges, (std::vector<std::pair<int, EnergyVad::Edge>>{{54, EnergyVad::Edge::kStart},
+                                                                       {373, EnergyVad::Edge::kEnd},
+                                                                       {654, EnergyVad::Edge::kStart},
+                                                                       {704, EnergyVad::Edge::kEnd}}));
+        EXPECT_NEAR(vad.floor_db(), 10 * std::log10(2000.0 * 2000 / 2 + 1), 0.5);
+    }
+}
+
 // Hysteresis by hand: a steady floor (57 dB), 30 frames 20 dB above it, then 50 frames
 // 9 dB above it, then the floor. With release_db 6 the 9 dB part is still speech (the
 // utterance ends a hangover after it); with release_db 12 (= threshold_db) it is not.
@@ -276,6 +311,25 @@ TEST_F(StreamTest, CompletionOfWordSequencesFollowsTheGrammar)
     EXPECT_EQ(of("<s> program one </s>"), C::kFinal);
 }
 
+// Seconds from `speech_end` (a sample of `audio`) to the push() that gave the final
+// utterance, streamed a frame at a time under `c`; the final's text must be `text`.
+double seconds_to_final(Recognizer& rec, const VadConfig& c, const std::vector<int16_t>& audio, size_t speech_end,
+                        const std::string& text)
+{
+    StreamRecognizer stream(rec, c);
+    for (size_t i = 0; i < audio.size(); i += kSamplesPerFrame) {
+        for (const auto& u : stream.push(audio.data() + i, std::min<size_t>(kSamplesPerFrame, audio.size() - i), 0)) {
+            if (u.final) {
+                EXPECT_EQ(u.text, text);
+                EXPECT_TRUE(u.accepted) << u.confidence;
+                return static_cast<double>(i + kSamplesPerFrame - speech_end) / kSampleRate;
+            }
+        }
+    }
+    ADD_FAILURE() << "no final utterance '" << text << "'";
+    return 0.0;
+}
+
 // The early endpoint: after "go there" (nothing can follow) the utterance ends after
 // early_hangover_s of quiet; with it off, after hangover_s. A 150 ms pause after "go",
 // which "there" may follow, does not end it.
@@ -283,27 +337,15 @@ TEST_F(StreamTest, AFinalCommandEndsAfterTheEarlyHangoverAnOpenOneDoesNot)
 {
     std::vector<int16_t> a;
     testing::append_silence(a, 0.5);
-    const auto go = testing::append_words(a, {"go"}, kVoice);
+    testing::append_words(a, {"go"}, kVoice);
     testing::append_silence(a, 0.15);
     const auto there = testing::append_words(a, {"there"}, kVoice);
     testing::append_silence(a, 1.0);
     const size_t speech_end = there.back().end;
-    // The sample count at which the final utterance came out of push().
     const auto closed_at = [&](double early) {
         VadConfig c;
         c.early_hangover_s = early;
-        StreamRecognizer stream(*rec_, c);
-        for (size_t i = 0; i < a.size(); i += kSamplesPerFrame) {
-            for (const auto& u : stream.push(a.data() + i, std::min<size_t>(kSamplesPerFrame, a.size() - i), 0)) {
-                if (u.final) {
-                    EXPECT_EQ(u.text, "go there");
-                    EXPECT_TRUE(u.accepted) << u.confidence;
-                    return static_cast<double>(i + kSamplesPerFrame - speech_end) / kSampleRate;
-                }
-            }
-        }
-        ADD_FAILURE() << "no final utterance with early_hangover_s " << early;
-        return 0.0;
+        return seconds_to_final(*rec_, c, a, speech_end, "go there");
     };
     // The loud span ends within a frame of the words' true end (same energy measure, 30
     // dB against loud_span's 40), so the delay is the hangover give or take 20 ms, plus
@@ -318,7 +360,28 @@ TEST_F(StreamTest, AFinalCommandEndsAfterTheEarlyHangoverAnOpenOneDoesNot)
     EXPECT_GE(late, 0.25 - 0.02);
     EXPECT_LE(late, 0.25 + 0.03);
     EXPECT_LT(early, late);
-    (void)go;
+}
+
+// "stop", one word, ends early because its parse is in early_parses (the default); without
+// it, one word waits the whole hangover (early_min_words 2).
+TEST_F(StreamTest, StopEndsAfterTheEarlyHangoverThroughEarlyParses)
+{
+    std::vector<int16_t> a;
+    testing::append_silence(a, 0.5);
+    const auto stop = testing::append_words(a, {"stop"}, kVoice);
+    testing::append_silence(a, 1.0);
+    const auto closed_at = [&](std::vector<std::string> parses) {
+        VadConfig c;
+        c.early_parses = std::move(parses);
+        return seconds_to_final(*rec_, c, a, stop.back().end, "stop");
+    };
+    ASSERT_EQ(VadConfig().early_parses, std::vector<std::string>{"stop"});
+    closed_at({});  // as above: not the first utterance of the Recognizer
+    const double early = closed_at({"stop"}), late = closed_at({});
+    EXPECT_GE(early, 0.1 - 0.02);
+    EXPECT_LE(early, 0.1 + 0.1);
+    EXPECT_GE(late, 0.25 - 0.02);
+    EXPECT_LE(late, 0.25 + 0.03);
 }
 
 }  // namespace

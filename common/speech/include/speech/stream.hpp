@@ -5,7 +5,11 @@
 // that is at stamp + i / 16 kHz. No clock is read in here.
 //
 // VAD: per 10 ms frame, energy E = 10 log10(mean(x^2) + 1) dB. The noise floor follows
-// E down at once and up by floor_rise_db_per_s while no speech is detected. A frame is
+// E down at once and up by floor_rise_db_per_s while no speech is detected; and when even
+// the quietest frame of the last floor_window_s lies threshold_db above it, the floor is
+// raised to that frame (minimum statistics): a room that got louder at once (a vacuum
+// switched on) would otherwise be one endless utterance, whose loud frames never let the
+// floor rise. A frame is
 // loud when E > max(floor + threshold_db, min_speech_db) in silence, and, with hysteresis,
 // when E > max(floor + release_db, min_speech_db) in speech: the quiet ends of words in
 // noise (the floor high, min_speech_db below it) stay in the utterance. onset_s of consecutive loud
@@ -18,8 +22,10 @@
 // "yellow robot"). Such a pause cannot be the middle of a command; any other pause must
 // last hangover_s. The decoder lags the audio by a few frames, so a last word not yet
 // finished leaves the hypothesis incomplete and the longer hangover applies. One-word
-// sentences ("accept", "stop") do not end early (early_min_words 2): the first word of a
-// longer command is often heard as one ("execute ..." as "accept" in noise).
+// sentences ("accept") do not end early (early_min_words 2): the first word of a longer
+// command is often heard as one ("execute ..." as "accept" in noise). The parses in
+// early_parses end early whatever their length: "stop", which must not wait, and whose
+// false start costs a pause of the robot, not a wrong motion.
 //
 // Not thread-safe; single consumer.
 #pragma once
@@ -27,6 +33,7 @@
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "speech/recognizer.hpp"
@@ -38,10 +45,12 @@ struct VadConfig {
     double release_db = 9.0;           // above the noise floor, dB: keeps speech going
     double min_speech_db = 30.0;       // absolute floor for "loud", dB (rms ~ 32 of 32768)
     double floor_rise_db_per_s = 3.0;  // noise floor adaptation upwards, dB/s
+    double floor_window_s = 3.0;       // a floor this long unbroken is the new floor, s (0: off)
     double onset_s = 0.05;             // loud time that starts an utterance, s
     double hangover_s = 0.25;          // quiet time that ends it, s
     double early_hangover_s = 0.1;     // ... when the hypothesis is a final sentence, s (0: off)
     int early_min_words = 2;           // ... of at least this many words
+    std::vector<std::string> early_parses = {"stop"};  // ... or of these parses, of any length
     double preroll_s = 0.2;            // audio kept before the onset, s
     double max_utterance_s = 10.0;     // longer utterances are cut, s
     double partial_interval_s = 0.3;   // partial hypotheses at most this often, s (0: none)
@@ -93,6 +102,9 @@ private:
     const VadConfig config_;
     const int onset_;
     const int hangover_;
+    const int64_t window_;  // floor_window_s in frames (0: off)
+    int64_t frames_ = 0;    // frames classified
+    std::deque<std::pair<int64_t, double>> window_min_;  // (frame, E), E increasing: the window's minima
     double floor_ = -1;  // < 0: not yet initialised
     bool in_speech_ = false;
     int run_ = 0;  // consecutive loud (silence state) or quiet (speech state) frames
