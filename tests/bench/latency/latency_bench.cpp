@@ -30,6 +30,7 @@
 #include "app/shutdown.hpp"
 #include "bus/bus.hpp"
 #include "must.hpp"
+#include "pair_run.hpp"
 #include "process.hpp"
 #include "round_trips.hpp"
 
@@ -140,26 +141,6 @@ int run_ping(std::size_t size, double seconds)
     return f.count > 0 ? 0 : 1;
 }
 
-// Runs one ping program against one pong program (bin/<name> --pong, --ping SIZE).
-Figures measure(const std::string& bin, const std::string& ping_program, const std::string& pong_program,
-                std::size_t size, double seconds)
-{
-    testing::Process pong({bin + "/" + pong_program, "--pong"});
-    if (!pong.wait_for_line("ready", 20s)) {
-        std::cerr << "pbi-bench-latency: " << pong_program << " did not start\n";
-        return {};
-    }
-    testing::Process pinger({bin + "/" + ping_program, "--ping", std::to_string(size), "--seconds", std::to_string(seconds)});
-    Figures f;
-    if (auto line = pinger.wait_for_line("RESULT", std::chrono::milliseconds(static_cast<int>(seconds * 1000) + 60000))) {
-        f = bench::parse_result(*line);
-    }
-    pinger.wait(20s);
-    pong.signal(SIGTERM);
-    pong.wait(20s);
-    return f;
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
@@ -238,7 +219,7 @@ int main(int argc, char** argv)
     };
     for (const auto& pair : pairs) {
         for (const auto& [label, size] : sizes) {
-            const Figures f = measure(bin, pair.ping, pair.pong, size, seconds);
+            const Figures f = bench::measure_pair(bin, pair.ping, pair.pong, size, seconds);
             record("latency_" + pair.name + "_" + label, f);
             if (f.count > 0) {
                 p50[pair.name + "_" + label] = f.p50;

@@ -71,7 +71,7 @@
 #include "messages.hpp"
 #include "noise.hpp"
 #include "process.hpp"
-#include "round_trips.hpp"
+#include "pair_run.hpp"
 #include "scratch.hpp"
 #include "speech/recognizer.hpp"
 #include "stop_trial.hpp"
@@ -130,7 +130,7 @@ public:
               std::lock_guard lock(m_);
               if (a_.heard.empty()) {
                   for (const auto& w : e.words()) a_.heard += (a_.heard.empty() ? "" : " ") + w.text();
-                  if (!e.accepted()) a_.heard += " (rejected)";
+                  if (!e.accepted()) a_.heard += " (rejected at " + std::to_string(e.confidence()).substr(0, 4) + ")";
               }
               if (e.accepted() && !a_.event) a_.event = t;
           })),
@@ -366,20 +366,10 @@ void print_stage(const std::string& name, const std::vector<double>& v)
 // The plain vendor ping-pong's 64 B round trip, p50 in ms (nullopt: not built or no answer).
 std::optional<double> plain_round_trip(const std::string& vendor)
 {
-    const std::string program = testing::bin_dir() + "/pbi-latency-plain-" + vendor;
-    if (access(program.c_str(), X_OK) != 0) return std::nullopt;
-    testing::Process pong({program, "--pong"});
-    if (!pong.wait_for_line("ready", 20s)) return std::nullopt;
-    testing::Process ping({program, "--ping", "64", "--seconds", "2"});
-    std::optional<double> p50;
-    if (auto line = ping.wait_for_line("RESULT", 60s)) {
-        const bench::Figures f = bench::parse_result(*line);
-        if (f.count > 0) p50 = f.p50 / 1000.0;
-    }
-    ping.wait(20s);
-    pong.signal(SIGTERM);
-    pong.wait(20s);
-    return p50;
+    const std::string program = "pbi-latency-plain-" + vendor;
+    if (access((testing::bin_dir() + "/" + program).c_str(), X_OK) != 0) return std::nullopt;
+    const bench::Figures f = bench::measure_pair(testing::bin_dir(), program, program, 64, 2);
+    return f.count > 0 ? std::optional<double>(f.p50 / 1000.0) : std::nullopt;
 }
 
 }  // namespace
@@ -409,7 +399,9 @@ int main(int argc, char** argv)
 
     // The corpus: one rendering per voice, scaled to one speech power (a person at one
     // distance from the microphone, so that the room's noise is one level), its noise drawn
-    // afresh per trial; the conditions one after the other, each a room of its own.
+    // afresh per trial; the conditions one after the other, each a room of its own, and in
+    // each a voice's stops one after the other, as one person speaks to the microphone for a
+    // while (the recognizer's live cepstral mean follows the voice).
     std::vector<std::vector<int16_t>> words;
     for (const auto& voice : voices) {
         const auto s = speech::testing::synthesize("stop", voice);
@@ -430,15 +422,12 @@ int main(int argc, char** argv)
     std::map<std::string, std::vector<int16_t>> rooms;  // condition -> 4 s of its background
     for (const auto& cond : conds) {
         rooms[cond] = speech::testing::in_condition({}, 4 * kRate, 0, cond, rng, kSpeechPower);
-        const size_t first = corpus.size();
         for (size_t v = 0; v < voices.size(); ++v) {
             for (int k = 0; k < trials; ++k) {
                 corpus.push_back({voices[v], cond, speech::testing::in_condition(words[v], 6400, 19200, cond, rng, kSpeechPower),
                                   6400 + words[v].size()});
             }
         }
-        // Interleaved, so that a slow spell of the machine falls on every voice alike.
-        std::shuffle(corpus.begin() + static_cast<std::ptrdiff_t>(first), corpus.end(), rng);
     }
 
     // The floors of the recognizer, on the word and 0.3 s after it: PocketSphinx decoding it
