@@ -24,7 +24,7 @@ void flush_one(bus::Publisher<T>& p, std::chrono::milliseconds timeout)
 template <class T, class Lane = Inbox>
 app::EntryGate<T, Lane> gate(app::Refusals& refusals, Lane& lane)
 {
-    return app::EntryGate<T, Lane>(msg::TypeName<T>::value, refusals, lane);
+    return app::EntryGate<T, Lane>(msg::TypeName<T>::value, refusals, lane, kOrdinaryLane);
 }
 
 }  // namespace
@@ -91,11 +91,11 @@ void BusOutputs::flush(std::chrono::milliseconds timeout)
 }
 
 Subscriptions::Subscriptions(bus::Participant& p, app::Refusals& refusals, Inbox& inbox, GestureLane& gestures,
-                             bool robot_samples)
+                             const StopInputs& stops, bool robot_samples)
     : speech(p.subscriber(bus::topics::kSpeech,
-                          gate<msg::SpeechEvent>(refusals, inbox).plausible([](const msg::SpeechEvent& e) {
-                              return absurd(e);
-                          }))),
+                          gate<msg::SpeechEvent>(refusals, inbox)
+                              .plausible([](const msg::SpeechEvent& e) { return absurd(e); })
+                              .lane_by([stops](const msg::SpeechEvent& e) { return stops.stops(e) ? kStopLane : kOrdinaryLane; }))),
       gesture(p.subscriber(bus::topics::kGesture, gate<msg::GestureEvent>(refusals, gestures))),
       suggestions(p.subscriber(bus::topics::kSuggestion, gate<msg::Suggestion>(refusals, inbox))),
       commands(p.subscriber(bus::topics::kProgramCommand, gate<msg::ProgramCommand>(refusals, inbox))),

@@ -27,6 +27,17 @@ std::optional<std::string> absurd(const msg::SpeechEvent& e)
     return std::nullopt;
 }
 
+StopInputs StopInputs::of(const interpretation::Semantics& semantics)
+{
+    StopInputs s;
+    for (const auto& rule : semantics.rules()) {
+        if (rule.task != "Stop") continue;
+        if (rule.parse) s.parses.insert(*rule.parse);
+        if (rule.gesture && !rule.gesture->symbol.empty()) s.gestures.insert(rule.gesture->symbol);
+    }
+    return s;
+}
+
 bool GestureLane::push(const msg::GestureEvent& e, std::size_t /*lane*/)
 {
     if (!gate_.admit(e.user_id(), GestureGate::Clock::now())) {
@@ -37,7 +48,7 @@ bool GestureLane::push(const msg::GestureEvent& e, std::size_t /*lane*/)
         gate_.lane_full();
         return false;
     }
-    inbox_.push(e);
+    inbox_.push(e, stops_.stops(e) ? kStopLane : kOrdinaryLane);
     return true;
 }
 

@@ -56,10 +56,11 @@ InterpretService::InterpretService(const InterpretConfig& config, interpretation
                                    bus::Participant& participant)
     : config_(config), library_(load_library(config.library)), outputs_(participant),
       core_(config, std::move(semantics), library_, outputs_, process_prefix()), gestures_(config.gestures),
-      gesture_lane_(gestures_, inbox_)
+      stops_(StopInputs::of(core_.interpreter().semantics())), gesture_lane_(gestures_, inbox_, stops_)
 {
     core_.start();
-    subscriptions_ = std::make_unique<Subscriptions>(participant, refusals_, inbox_, gesture_lane_, core_.wants_robot_samples());
+    subscriptions_ =
+        std::make_unique<Subscriptions>(participant, refusals_, inbox_, gesture_lane_, stops_, core_.wants_robot_samples());
     spdlog::info("active semantics={} rules={} library={} programs={} robots={} addressed={}", config_.semantics,
                  core_.interpreter().semantics().rules().size(), library_.file().string(), library_.programs().size(),
                  config_.interpreter.robots.size(), core_.interpreter().addressed());

@@ -1,10 +1,14 @@
-// pbi-interpret's entry gate, with no bus: absurd(SpeechEvent) by hand-made events, and the
-// gesture lane (a user's rate, the bound on waiting gesture events) through app::EntryGate.
+// pbi-interpret's entry gate, with no bus: absurd(SpeechEvent) by hand-made events, the
+// gesture lane (a user's rate, the bound on waiting gesture events) through app::EntryGate,
+// and the stop lane (a stop goes ahead of a backlog).
 #include "interpret_service/entry_gate.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <string>
+#include <vector>
 
 #include <pbi_idl/pbi_finite.hpp>
 
@@ -85,7 +89,7 @@ TEST(InterpretEntryGate, GestureEventsPassTheirUsersRateThenTheWaitingBound)
     entry(from("b"), Info{});  // a 5th would be too many
     EXPECT_EQ(lane.waiting(), 4u);
     EXPECT_EQ(gate.dropped_full(), 1u);
-    EXPECT_EQ(inbox.size(), 4u);
+    EXPECT_EQ(inbox.size(kOrdinaryLane), 4u);
     // The loop takes them: room again.
     for (const auto& item : inbox.drain()) {
         ASSERT_TRUE(std::holds_alternative<msg::GestureEvent>(item));
@@ -101,6 +105,46 @@ TEST(InterpretEntryGate, GestureEventsPassTheirUsersRateThenTheWaitingBound)
     EXPECT_EQ(refusals.count("GestureEvent"), 1u);
     EXPECT_FALSE(entry(from("c"), Info{false}));
     EXPECT_EQ(gate.received(), 8u);  // 5 + 2 + 1: the refused and the disposal never reached it
+}
+
+// The stops of deploy/semantics.xml are its two Stop rules' inputs; a spoken stop and a
+// two-fist stop that arrive behind a backlog of gesture events leave the inbox first, and
+// a rejected "stop" or another command keeps its place.
+TEST(InterpretEntryGate, StopsGoAheadOfTheBacklog)
+{
+    const StopInputs stops =
+        StopInputs::of(interpretation::Semantics::load(std::string(PBI_SOURCE_DIR) + "/deploy/semantics.xml"));
+    EXPECT_EQ(stops.parses, (std::set<std::string>{"stop"}));
+    EXPECT_EQ(stops.gestures, (std::set<std::string>{"GP2"}));
+
+    GestureGateConfig c;
+    c.burst = 100;
+    GestureGate gate(c);
+    Inbox inbox;
+    GestureLane lane(gate, inbox, stops);
+    app::Refusals refusals;
+    app::EntryGate<msg::GestureEvent, GestureLane> gestures("GestureEvent", refusals, lane);
+    auto speech = app::EntryGate<msg::SpeechEvent, Inbox>("SpeechEvent", refusals, inbox, kOrdinaryLane)
+                      .lane_by([&](const msg::SpeechEvent& e) { return stops.stops(e) ? kStopLane : kOrdinaryLane; });
+    auto said = [](const std::string& parse, bool accepted) {
+        msg::SpeechEvent e = utterance(kT, kT + 1, {});
+        e.parse(parse);
+        e.accepted(accepted);
+        return e;
+    };
+    for (int i = 0; i < 5; ++i) gestures(from("a"), Info{});
+    speech(said("goto_deictic", true), Info{});
+    speech(said("stop", false), Info{});
+    msg::GestureEvent fists = from("a");
+    fists.symbol("GP2");
+    gestures(fists, Info{});
+    speech(said("stop", true), Info{});
+    std::vector<std::string> order;
+    for (const auto& item : inbox.drain()) {
+        if (const auto* g = std::get_if<msg::GestureEvent>(&item)) order.push_back(g->symbol());
+        if (const auto* e = std::get_if<msg::SpeechEvent>(&item)) order.push_back(e->parse() + (e->accepted() ? "" : "?"));
+    }
+    EXPECT_EQ(order, (std::vector<std::string>{"GP2", "stop", "PTI", "PTI", "PTI", "PTI", "PTI", "goto_deictic", "stop?"}));
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ private:
 // intention seam wants them. Destroying them waits for their callbacks.
 struct Subscriptions {
     Subscriptions(bus::Participant& p, app::Refusals& refusals, Inbox& inbox, GestureLane& gestures,
-                  bool robot_samples);
+                  const StopInputs& stops, bool robot_samples);
     bus::Subscriber<msg::SpeechEvent> speech;
     bus::Subscriber<msg::GestureEvent> gesture;
     bus::Subscriber<msg::Suggestion> suggestions;

@@ -62,6 +62,7 @@ private:
     Inbox inbox_;
     app::Refusals refusals_;
     GestureGate gestures_;
+    const StopInputs stops_;  // what goes on the inbox's stop lane
     GestureLane gesture_lane_;
     std::unique_ptr<Subscriptions> subscriptions_;  // last: they go first
 };
