@@ -320,8 +320,12 @@ void check_expansion(const std::string& path, const std::string& code)
             tokens.emplace_back(1, c);
             ++i;
         } else if (c == '<') {
-            const std::size_t end = code.find('>', i);
-            const std::size_t stop = end == std::string::npos ? code.size() : end + 1;
+            // A rule name runs to its '>' without a blank or another '<'; else the '<' is a
+            // token of its own (fuzz finding: "<" before a line's "<a4> =" hid rule a4's
+            // definition, and the references to it were counted as one arc each).
+            std::size_t end = i + 1;
+            while (end < code.size() && code[end] != '>' && code[end] != '<' && !blank(code[end])) ++end;
+            const std::size_t stop = end < code.size() && code[end] == '>' ? end + 1 : i + 1;
             tokens.push_back(code.substr(i, stop - i));
             i = stop;
         } else {

@@ -372,5 +372,21 @@ TEST(RecognizerConfigTest, BadFilesAreNamed)
     EXPECT_NE(error_of(c).find("acoustic model '/nonexistent/en-us' does not exist"), std::string::npos);
 }
 
+// Rules that double each other are refused before sphinxbase expands them, also when a
+// stray '<' stands before a rule's definition (fuzz finding: the estimate took "<" and the
+// next line's "<a4>" for one name, missed a4's body, and the build ran for seconds).
+TEST(CheckGrammar, DoublingRulesAreRefusedThoughAStrayAngleBracketPrecedesOne)
+{
+    const std::string path = std::string(PBI_SOURCE_DIR) + "/tests/fuzz/regressions/grammar/timeout-rule-name-across-lines";
+    std::string why;
+    try {
+        check_grammar(path, "command", [](const std::string&) { return true; });
+    } catch (const SpeechError& e) {
+        why = e.what();
+    }
+    EXPECT_NE(why.find(path + ": rule <"), std::string::npos) << why;
+    EXPECT_NE(why.find("arcs, more than 10000"), std::string::npos) << why;
+}
+
 }  // namespace
 }  // namespace pbi::speech
