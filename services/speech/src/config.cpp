@@ -1,5 +1,7 @@
 #include "speech_service/config.hpp"
 
+#include <algorithm>
+
 #include <filesystem>
 
 #include <spdlog/spdlog.h>
@@ -128,6 +130,15 @@ std::unique_ptr<speech::Recognizer> load_recognizer(const SpeechConfig& config)
         rec = std::make_unique<speech::Recognizer>(config.rec);
     } catch (const speech::SpeechError& e) {
         throw app::ConfigError(e.what());
+    }
+    for (const std::string& parse : config.vad.early_parses) {
+        const auto& rules = rec->rules();
+        if (std::find(rules.begin(), rules.end(), parse) == rules.end()) {
+            std::string known;
+            for (const auto& r : rules) known += (known.empty() ? "" : ", ") + r;
+            throw app::ConfigError("vad.early_parses: '" + parse + "' is no public rule of " + config.rec.grammar +
+                                   " (" + known + ")");
+        }
     }
     spdlog::info("grammar path={} rules={} words={} threshold={}", config.rec.grammar, rec->rules().size(),
                  rec->vocabulary().size(), config.rec.confidence_threshold);

@@ -32,7 +32,8 @@ TEST_F(SpeechConfigTest, ReadsEveryKeyAndFindsTheGrammarBesideTheConfig)
                                         "extra_dictionary: speech/extra.dict\n"
                                         "model: /m\n"
                                         "confidence:\n  threshold: 0.6\n  weight_filler: -2\n"
-                                        "vad:\n  hangover_s: 0.4\n  early_min_words: 3\n"
+                                        "vad:\n  hangover_s: 0.4\n  early_min_words: 3\n  early_parses: [stop, yes]\n"
+                                        "  floor_window_s: 5\n"
                                         "input: topic\nformat: raw\nresample: false\nraw_rate: 44100\nrealtime: true\n"
                                         "source_id: desk\nwait_subscribers: 2\nwait_timeout: 5\nreconnect_s: 1.5\n"
                                         "log_level: warn\n");
@@ -44,6 +45,8 @@ TEST_F(SpeechConfigTest, ReadsEveryKeyAndFindsTheGrammarBesideTheConfig)
     EXPECT_DOUBLE_EQ(c.rec.weight_filler, -2);
     EXPECT_DOUBLE_EQ(c.vad.hangover_s, 0.4);
     EXPECT_EQ(c.vad.early_min_words, 3);
+    EXPECT_EQ(c.vad.early_parses, (std::vector<std::string>{"stop", "yes"}));
+    EXPECT_DOUBLE_EQ(c.vad.floor_window_s, 5);
     EXPECT_EQ(c.input, "topic");
     EXPECT_EQ(c.format, "raw");
     EXPECT_FALSE(c.resample);
@@ -123,6 +126,18 @@ TEST_F(SpeechConfigTest, AGrammarThatIsNotThereIsAConfigErrorNamingIt)
     const SpeechConfig c = SpeechConfig::load(path);
     EXPECT_EQ(pbi::testing::thrown<app::ConfigError>([&] { load_recognizer(c); }),
               dir_.file("nowhere.gram") + ": grammar file does not exist");
+}
+
+// A parse in vad.early_parses that the grammar has no rule for would never end anything
+// early: refused, naming the key, the value and the grammar's rules.
+TEST_F(SpeechConfigTest, AnEarlyParseTheGrammarLacksIsRefusedNamingIt)
+{
+    const std::string deploy = std::string(PBI_SOURCE_DIR) + "/deploy/speech/";
+    const std::string path = dir_.write("speech.yaml", "grammar: " + deploy + "commands.gram\nextra_dictionary: " + deploy +
+                                                           "extra.dict\nvad:\n  early_parses: [stop, stpo]\n");
+    const std::string why = pbi::testing::thrown<app::ConfigError>([&] { load_recognizer(SpeechConfig::load(path)); });
+    EXPECT_THAT(why, HasSubstr("vad.early_parses: 'stpo' is no public rule of " + deploy + "commands.gram ("));
+    EXPECT_THAT(why, HasSubstr("stop, "));
 }
 
 }  // namespace
