@@ -131,7 +131,9 @@ std::unique_ptr<speech::Recognizer> load_recognizer(const SpeechConfig& config)
     } catch (const speech::SpeechError& e) {
         throw app::ConfigError(e.what());
     }
-    for (const std::string& parse : config.vad.early_parses) {
+    // Named ones must exist; the default ([stop]) is only a wish, for grammars that have it.
+    const bool named = config.vad.early_parses != speech::VadConfig().early_parses;
+    for (const std::string& parse : named ? config.vad.early_parses : std::vector<std::string>{}) {
         const auto& rules = rec->rules();
         if (std::find(rules.begin(), rules.end(), parse) == rules.end()) {
             std::string known;
