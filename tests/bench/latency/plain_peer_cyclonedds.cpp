@@ -22,7 +22,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// One participant with a writer on `out` and a listening reader on `in`.
+// One participant with a writer on `out` and a listening reader on `in`; both listeners
+// keep its Matches.
 class Peer {
 public:
     // Called on the listener's thread with this peer, to answer on.
@@ -46,8 +47,16 @@ public:
         dds_qset_data_representation(qos, 1, &xcdr1);
         const dds_entity_t out_topic = dds_create_topic(participant_, &plain_Probe_desc, out, nullptr, nullptr);
         const dds_entity_t in_topic = dds_create_topic(participant_, &plain_Probe_desc, in, nullptr, nullptr);
-        writer_ = dds_create_writer(publisher, out_topic, qos, nullptr);
         dds_listener_t* l = dds_create_listener(this);
+        dds_lset_publication_matched(l, [](dds_entity_t, const dds_publication_matched_status_t st, void* self) {
+            static_cast<Peer*>(self)->matches_.writer(static_cast<int>(st.current_count));
+        });
+        writer_ = dds_create_writer(publisher, out_topic, qos, l);
+        dds_delete_listener(l);
+        l = dds_create_listener(this);
+        dds_lset_subscription_matched(l, [](dds_entity_t, const dds_subscription_matched_status_t st, void* self) {
+            static_cast<Peer*>(self)->matches_.reader(static_cast<int>(st.current_count));
+        });
         dds_lset_data_available(l, [](dds_entity_t r, void* self) { static_cast<Peer*>(self)->on_data(r); });
         reader_ = dds_create_reader(subscriber, in_topic, qos, l);
         dds_delete_listener(l);
@@ -59,19 +68,7 @@ public:
     Peer(const Peer&) = delete;
     Peer& operator=(const Peer&) = delete;
 
-    // Both ends matched: this writer sees a reader and this reader a writer.
-    bool wait_matched(std::chrono::seconds limit)
-    {
-        return pbi::bench::poll_until(
-            [&] {
-                dds_publication_matched_status_t pub{};
-                dds_subscription_matched_status_t sub{};
-                dds_get_publication_matched_status(writer_, &pub);
-                dds_get_subscription_matched_status(reader_, &sub);
-                return pub.current_count > 0 && sub.current_count > 0;
-            },
-            limit);
-    }
+    pbi::bench::Matches& matches() { return matches_; }
 
     void write(const plain_Probe& p) { dds_write(writer_, &p); }
 
@@ -88,6 +85,7 @@ private:
     }
 
     OnProbe on_probe_;
+    pbi::bench::Matches matches_;
     dds_entity_t participant_ = 0;
     dds_entity_t writer_ = 0;
     dds_entity_t reader_ = 0;

@@ -13,6 +13,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -41,8 +42,9 @@ Qos event_qos(Qos q, int depth)
     return q;
 }
 
-// One participant with a writer on `out` and a listening reader on `in`.
-class Peer final : public fdds::DataReaderListener {
+// One participant with a writer on `out` and a listening reader on `in`; both listeners
+// keep its Matches.
+class Peer final : public fdds::DataReaderListener, public fdds::DataWriterListener {
 public:
     // Called on the listener's thread with this peer, to answer on.
     using OnProbe = std::function<void(Peer&, plain::Probe&)>;
@@ -65,9 +67,10 @@ public:
 
         fdds::DataWriterQos wq = event_qos(fdds::DATAWRITER_QOS_DEFAULT, depth);
         wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
-        writer_ = publisher->create_datawriter(out_topic, wq);
+        writer_ = publisher->create_datawriter(out_topic, wq, static_cast<fdds::DataWriterListener*>(this));
 
-        reader_ = subscriber->create_datareader(in_topic, event_qos(fdds::DATAREADER_QOS_DEFAULT, depth), this);
+        reader_ = subscriber->create_datareader(in_topic, event_qos(fdds::DATAREADER_QOS_DEFAULT, depth),
+                                                static_cast<fdds::DataReaderListener*>(this));
         if (writer_ == nullptr || reader_ == nullptr) throw std::runtime_error("Fast DDS refused the writer or reader");
     }
 
@@ -76,23 +79,12 @@ public:
     ~Peer() override
     {
         reader_->set_listener(nullptr);
+        writer_->set_listener(nullptr);
         participant_->delete_contained_entities();
         fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     }
 
-    // Both ends matched: this writer sees a reader and this reader a writer.
-    bool wait_matched(std::chrono::seconds limit)
-    {
-        return pbi::bench::poll_until(
-            [&] {
-                fdds::PublicationMatchedStatus pub;
-                fdds::SubscriptionMatchedStatus sub;
-                writer_->get_publication_matched_status(pub);
-                reader_->get_subscription_matched_status(sub);
-                return pub.current_count > 0 && sub.current_count > 0;
-            },
-            limit);
-    }
+    pbi::bench::Matches& matches() { return matches_; }
 
     void write(plain::Probe& p) { writer_->write(&p); }
 
@@ -104,8 +96,18 @@ public:
         }
     }
 
+    void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override
+    {
+        matches_.writer(status.current_count);
+    }
+    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override
+    {
+        matches_.reader(status.current_count);
+    }
+
 private:
     OnProbe on_probe_;
+    pbi::bench::Matches matches_;
     plain::Probe scratch_;  // only the listener thread takes into it
     fdds::DomainParticipant* participant_ = nullptr;
     fdds::DataWriter* writer_ = nullptr;

@@ -5,17 +5,19 @@
 //                             ddsperf's ping-pong keeps 1)
 // `Peer` is the vendor's participant with a writer and a listening reader:
 // Peer(out_topic, in_topic, depth, on_probe), on_probe(Peer&, Probe&) called on the listener's
-// thread; write(Probe&); wait_matched(seconds), true once both ends matched. `Probe` is
+// thread; write(Probe&); matches(), its Matches, kept by its matched listeners. `Probe` is
 // the vendor's generated type; ProbeAccess fills its payload and reads and sets its seq.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <functional>
 #include <iostream>
+#include <mutex>
 #include <string>
-#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -30,17 +32,38 @@ inline const char* env_or(const char* name, const char* fallback)
     return v != nullptr && *v != '\0' ? v : fallback;
 }
 
-// Polls a vendor's matched statuses (which neither vendor waits on) until `matched` holds.
-template <class Pred>
-bool poll_until(Pred matched, std::chrono::seconds limit)
-{
-    const auto deadline = std::chrono::steady_clock::now() + limit;
-    while (!matched()) {
-        if (std::chrono::steady_clock::now() > deadline) return false;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+// A peer's two ends matched, as the vendor's matched listeners report them (set from its
+// callbacks); waited on, not polled. Thread-safe.
+class Matches {
+public:
+    void writer(int current) { set(writer_, current); }
+    void reader(int current) { set(reader_, current); }
+    // This writer sees a reader.
+    bool wait_writer(std::chrono::seconds limit)
+    {
+        std::unique_lock lock(m_);
+        return cv_.wait_for(lock, limit, [&] { return writer_ > 0; });
     }
-    return true;
-}
+    // This writer sees a reader and this reader a writer.
+    bool wait_both(std::chrono::seconds limit)
+    {
+        std::unique_lock lock(m_);
+        return cv_.wait_for(lock, limit, [&] { return writer_ > 0 && reader_ > 0; });
+    }
+
+private:
+    void set(int& count, int current)
+    {
+        {
+            std::lock_guard lock(m_);
+            count = current;
+        }
+        cv_.notify_all();
+    }
+    std::mutex m_;
+    std::condition_variable cv_;
+    int writer_ = 0, reader_ = 0;  // guarded by m_
+};
 
 template <class Probe>
 struct ProbeAccess {
@@ -70,7 +93,11 @@ int plain_peer_main(int argc, char** argv, const std::string& program, const Pro
         sigaddset(&set, SIGTERM);
         sigaddset(&set, SIGINT);
         pthread_sigmask(SIG_BLOCK, &set, nullptr);
-        Peer peer("plain/pong", "plain/ping", depth, [](Peer& self, Probe& p) { self.write(p); });
+        // An answer goes out once this writer sees the ping's reader: one written before would be
+        // lost (volatile), and the ping would wait for it in vain.
+        Peer peer("plain/pong", "plain/ping", depth, [](Peer& self, Probe& p) {
+            if (self.matches().wait_writer(20s)) self.write(p);
+        });
         std::cout << "ready" << std::endl;
         int sig = 0;
         sigwait(&set, &sig);
@@ -89,7 +116,7 @@ int plain_peer_main(int argc, char** argv, const std::string& program, const Pro
             self.write(probe);
         }
     });
-    if (!peer.wait_matched(20s)) {
+    if (!peer.matches().wait_both(20s)) {
         std::cerr << program << ": the pong did not match\n";
         return 1;
     }
