@@ -59,7 +59,6 @@
 #include <mutex>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -86,16 +85,6 @@ namespace {
 constexpr const char* kRobot = "cye";  // deploy/robot.yaml's robot_id, deploy/interpret.yaml's first robot
 constexpr size_t kRate = 16000, kChunk = 320;  // 16 kHz, 20 ms chunks
 const std::string kDeploy = std::string(PBI_SOURCE_DIR) + "/deploy/";
-
-std::vector<std::string> split(const std::string& s, char sep)
-{
-    std::vector<std::string> out;
-    std::istringstream in(s);
-    for (std::string x; std::getline(in, x, sep);) {
-        if (!x.empty()) out.push_back(x);
-    }
-    return out;
-}
 
 // A voice as a figure's name: "espeak:en-us+f3" -> "espeak_en_us_f3".
 std::string label(std::string s)
@@ -380,22 +369,23 @@ int main(int argc, char** argv)
     bool quick = false;
     int trials = 5;
     int gesture_trials = 10;
-    std::string voices_opt = "slt,rms,awb,kal16,espeak:en-us,espeak:en,espeak:en-us+f3";
-    std::string conds_opt = "clean,pink20";
+    std::vector<std::string> voices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en", "espeak:en-us+f3"};
+    std::vector<std::string> conds = {"clean", "pink20"};
     std::string speech_config = kDeploy + "speech.yaml";
     app.add_flag("--quick", quick, "flite slt and kal16, 3 trials each, clean and pink 20 dB (about a minute)");
     app.add_option("--trials", trials, "stops per voice and condition")->capture_default_str();
     app.add_option("--gesture-trials", gesture_trials, "stops by gesture (two fists)")->capture_default_str();
-    app.add_option("--voices", voices_opt, "comma list of flite voices and espeak:<voice>")->capture_default_str();
-    app.add_option("--conditions", conds_opt, "comma list of clean, pink20, pink10, white20, white10")->capture_default_str();
+    app.add_option("--voices", voices, "comma list of flite voices and espeak:<voice>")->delimiter(',')->capture_default_str();
+    app.add_option("--conditions", conds, "comma list of clean, pink20, pink10, white20, white10")
+        ->delimiter(',')
+        ->capture_default_str();
     app.add_option("--speech-config", speech_config, "pbi-speech's config (to try other endpointing)")->capture_default_str();
     CLI11_PARSE(app, argc, argv);
     if (quick) {
-        voices_opt = "slt,kal16";
+        voices = {"slt", "kal16"};
         trials = 3;
         gesture_trials = 3;
     }
-    const auto voices = split(voices_opt, ','), conds = split(conds_opt, ',');
 
     // The corpus: one rendering per voice, scaled to one speech power (a person at one
     // distance from the microphone, so that the room's noise is one level), its noise drawn
