@@ -183,15 +183,12 @@ Acceptor make_acceptor(const std::string& rule, fsg_model_t* fsg)
         a.vocab.emplace_back(fsg_model_word_str(fsg, w));
     }
     a.arcs.resize(static_cast<size_t>(n));
+    // The arcs leaving each state, word arcs and null arcs (wid -1) alike: linear in arcs,
+    // where asking fsg_model_trans for every pair of states is quadratic in states.
     for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-            for (glist_t g = fsg_model_trans(fsg, i, j); g != nullptr; g = gnode_next(g)) {
-                auto* link = static_cast<fsg_link_t*>(gnode_ptr(g));
-                a.arcs[static_cast<size_t>(i)].emplace_back(fsg_link_wid(link), fsg_link_to_state(link));
-            }
-            if (fsg_link_t* link = fsg_model_null_trans(fsg, i, j); link != nullptr) {
-                a.arcs[static_cast<size_t>(i)].emplace_back(-1, fsg_link_to_state(link));
-            }
+        for (fsg_arciter_t* it = fsg_model_arcs(fsg, i); it != nullptr; it = fsg_arciter_next(it)) {
+            const fsg_link_t* link = fsg_arciter_get(it);
+            a.arcs[static_cast<size_t>(i)].emplace_back(std::max(-1, fsg_link_wid(link)), fsg_link_to_state(link));
         }
     }
     return a;
@@ -306,14 +303,16 @@ struct LoadedGrammar {
 constexpr double kMaxArcs = 10000;
 constexpr int kMaxRepetitions = 64;  // * and + in all (the deployed grammars have none)
 
-void check_expansion(const std::string& path, const std::string& code)
+void check_expansion(const std::string& path, const std::string& code, const std::vector<std::size_t>& lines)
 {
     // Tokens: one of ;=|()[]*+/ , a <rule name>, or a word; control characters (a NUL
     // too) separate them.
     const auto blank = [](char x) { return static_cast<unsigned char>(x) <= ' ' || x == 0x7f; };
     std::vector<std::string> tokens;
+    std::vector<std::size_t> token_lines;
     for (std::size_t i = 0; i < code.size();) {
         const char c = code[i];
+        if (!blank(c)) token_lines.push_back(lines[i]);
         if (blank(c)) {
             ++i;
         } else if (std::string_view(";=|()[]*+/").find(c) != std::string_view::npos) {
@@ -352,7 +351,15 @@ void check_expansion(const std::string& path, const std::string& code)
                 break;
             }
             if (k + 1 < end && tokens[k].size() > 2 && tokens[k].front() == '<' && tokens[k + 1] == "=") {
-                bodies[tokens[k].substr(1, tokens[k].size() - 2)] = {k + 2, end};
+                // sphinxbase keeps the first of two definitions without a word, and the
+                // estimate would read the other (fuzz finding: a doubling chain whose
+                // <a15> was defined twice, the second time as two undefined rules).
+                const auto [it, first] = bodies.try_emplace(tokens[k].substr(1, tokens[k].size() - 2), k + 2, end);
+                if (!first) {
+                    throw SpeechError(path + ":" + std::to_string(token_lines[k]) + ": rule " + tokens[k] +
+                                      " is defined a second time (first on line " +
+                                      std::to_string(token_lines[it->second.first - 2]) + ")");
+                }
                 break;
             }
         }
@@ -501,7 +508,7 @@ void precheck_jsgf(const std::string& path, const std::string& text)
                               ": <VOID> is not supported (sphinxbase 0.8 mishandles it)");
         }
     }
-    check_expansion(path, code);
+    check_expansion(path, code, lines);
 }
 
 LoadedGrammar load_grammar(const std::string& path, const std::string& top_rule, logmath_t* lmath, float lw,

@@ -388,5 +388,19 @@ TEST(CheckGrammar, DoublingRulesAreRefusedThoughAStrayAngleBracketPrecedesOne)
     EXPECT_NE(why.find("arcs, more than 10000"), std::string::npos) << why;
 }
 
+// A rule defined twice is refused, naming both lines (fuzz finding: sphinxbase built the
+// first definition of <a15>, a doubling chain of 2^17 paths; the estimate read the second).
+TEST(CheckGrammar, ARuleDefinedTwiceIsRefusedNamingBothLines)
+{
+    const std::string path = std::string(PBI_SOURCE_DIR) + "/tests/fuzz/regressions/grammar/timeout-rule-defined-twice";
+    std::string why;
+    try {
+        check_grammar(path, "command", [](const std::string&) { return true; });
+    } catch (const SpeechError& e) {
+        why = e.what();
+    }
+    EXPECT_EQ(why, path + ":18: rule <a15> is defined a second time (first on line 17)");
+}
+
 }  // namespace
 }  // namespace pbi::speech
