@@ -27,6 +27,12 @@ confidence:
   # Per-word confidence (SpeechEvent words): logistic((word score - word_offset) / word_scale)
   word_offset: -3.5
   word_scale: 0.5
+# Keyword spotting for one phrase beside the grammar (recognizer.hpp), heard at a log10
+# score >= threshold whatever the grammar made of the audio: off. Measured for "stop", no
+# threshold bought a stop without many false ones (tests/bench/speech/README.md).
+keyphrase:
+  phrase: ""
+  threshold: 0
 resample: true             # other rates than 16 kHz (8-192 kHz): resample, or refuse naming the rate
 raw_rate: 16000            # Hz, of raw input (file or stdin; --rate overrides)
 vad:

@@ -229,6 +229,7 @@ std::vector<std::pair<std::string, std::string>> read_extra_dictionary(const std
 struct Recognizer::Impl {
     DecoderPtr grammar;
     DecoderPtr phones;
+    DecoderPtr keyword;  // keyphrase search; null when config.keyphrase is ""
     std::vector<std::string> rules;
     std::vector<std::string> vocabulary;
     std::vector<Acceptor> acceptors;  // public rules other than the top rule, file order
@@ -242,17 +243,37 @@ struct Recognizer::Impl {
     std::vector<int16_t> audio;  // the current utterance, while !cmn_adapted
     std::vector<double> energies;  // dB per 10 ms frame of the current utterance
     std::vector<int16_t> frame_rest;  // < one frame, not yet in energies
+
+    std::vector<ps_decoder_t*> decoders() const
+    {
+        std::vector<ps_decoder_t*> out{grammar.get(), phones.get()};
+        if (keyword) out.push_back(keyword.get());
+        return out;
+    }
 };
 
 namespace {
 
-DecoderPtr make_decoder(const RecognizerConfig& c, bool phone_loop, LogCapture& log)
+// The keyphrase search's own threshold: every score above it is reported (a detection
+// keeps the best score of its frames), and the configured threshold decides.
+constexpr const char* kKeyphraseReportFloor = "1e-100";
+
+enum class Search { kGrammar, kPhoneLoop, kKeyphrase };
+
+DecoderPtr make_decoder(const RecognizerConfig& c, Search search, LogCapture& log,
+                        const std::vector<std::pair<std::string, std::string>>& extra_words = {})
 {
     std::vector<std::string> args = {"-hmm", c.model, "-dict", c.dictionary, "-remove_silence", "no"};
     if (c.topn != 0) {
         args.insert(args.end(), {"-topn", std::to_string(c.topn)});
     }
-    if (phone_loop) {
+    if (search == Search::kKeyphrase) {
+        // -kws_delay 1: fed in pieces, the search reports a detection only this many frames
+        // after it, and ps_end_utt does not flush it: at its default 10 a stop closed 0.1 s
+        // after the word (early_hangover_s) was never reported. Overlapping detections
+        // keep the best score, so reporting at once loses nothing.
+        args.insert(args.end(), {"-kws_threshold", kKeyphraseReportFloor, "-kws_delay", "1"});
+    } else if (search == Search::kPhoneLoop) {
         char beam[32];
         std::snprintf(beam, sizeof beam, "%g", c.phone_beam);
         args.insert(args.end(), {"-allphone", c.phone_lm, "-backtrace", "no", "-beam", beam, "-pbeam", beam});
@@ -280,7 +301,17 @@ DecoderPtr make_decoder(const RecognizerConfig& c, bool phone_loop, LogCapture& 
         throw SpeechError("pocketsphinx could not load model '" + c.model + "' / dictionary '" + c.dictionary +
                           "': " + log.errors());
     }
-    return DecoderPtr(ps);
+    DecoderPtr out(ps);
+    if (search == Search::kKeyphrase) {
+        // The search reads its phrase's pronunciations when it is set: the extra words first.
+        for (const auto& [word, phones] : extra_words) {
+            ps_add_word(ps, word.c_str(), phones.c_str(), FALSE);
+        }
+        if (ps_set_keyphrase(ps, "keyphrase", c.keyphrase.c_str()) < 0 || ps_set_search(ps, "keyphrase") < 0) {
+            throw SpeechError("keyphrase '" + c.keyphrase + "': pocketsphinx refused it: " + log.errors());
+        }
+    }
+    return out;
 }
 
 // The grammar part of construction (Recognizer and check_grammar): sphinxbase's JSGF parse
@@ -605,13 +636,25 @@ Recognizer::Recognizer(const RecognizerConfig& config) : config_(config), impl_(
     }
 
     LogCapture log;
-    impl_->grammar = make_decoder(config_, false, log);
-    impl_->phones = make_decoder(config_, true, log);
+    impl_->grammar = make_decoder(config_, Search::kGrammar, log);
+    impl_->phones = make_decoder(config_, Search::kPhoneLoop, log);
     for (const auto& [word, phones] : extra) {
         if (ps_add_word(impl_->grammar.get(), word.c_str(), phones.c_str(), TRUE) < 0) {
             throw SpeechError(config_.extra_dictionary + ": word '" + word + "' phones '" + phones +
                               "' rejected: " + log.errors());
         }
+    }
+    if (!config_.keyphrase.empty()) {
+        for (const std::string& word : Recognizer::words_of(config_.keyphrase)) {
+            char* pron = ps_lookup_word(impl_->grammar.get(), word.c_str());
+            const bool known = pron != nullptr;
+            ckd_free(pron);
+            if (!known) {
+                throw SpeechError("keyphrase '" + config_.keyphrase + "': word '" + word +
+                                  "' is not in the dictionary (nor in extra_dictionary)");
+            }
+        }
+        impl_->keyword = make_decoder(config_, Search::kKeyphrase, log, extra);
     }
 
     const float lw = config_.grammar_lw != 0 ? static_cast<float>(config_.grammar_lw) : 6.5f;
@@ -627,6 +670,10 @@ Recognizer::Recognizer(const RecognizerConfig& config) : config_(config), impl_(
     impl_->acceptors = std::move(g.acceptors);
     impl_->top = std::move(g.top_acceptor);
     FsgPtr top = std::move(g.top);
+    if (!config_.keyphrase.empty() && !impl_->top.accepts(words_of(config_.keyphrase))) {
+        throw SpeechError("keyphrase '" + config_.keyphrase + "' is no sentence of <" + config_.top_rule + "> in " +
+                          config_.grammar);
+    }
     if (ps_set_fsg(impl_->grammar.get(), "grammar", top.get()) < 0 ||
         ps_set_search(impl_->grammar.get(), "grammar") < 0) {
         throw SpeechError(config_.grammar + ": pocketsphinx refused the grammar: " + log.errors());
@@ -711,12 +758,10 @@ double Recognizer::word_confidence_of(double score) const
 
 void Recognizer::begin()
 {
-    if (impl_->in_utterance) {
-        ps_end_utt(impl_->grammar.get());
-        ps_end_utt(impl_->phones.get());
+    for (ps_decoder_t* ps : impl_->decoders()) {
+        if (impl_->in_utterance) ps_end_utt(ps);
+        ps_start_utt(ps);
     }
-    ps_start_utt(impl_->grammar.get());
-    ps_start_utt(impl_->phones.get());
     impl_->in_utterance = true;
     impl_->samples = 0;
     impl_->energies.clear();
@@ -728,8 +773,9 @@ void Recognizer::feed(const int16_t* samples, size_t count)
     if (!impl_->in_utterance) {
         begin();
     }
-    ps_process_raw(impl_->grammar.get(), samples, count, FALSE, FALSE);
-    ps_process_raw(impl_->phones.get(), samples, count, FALSE, FALSE);
+    for (ps_decoder_t* ps : impl_->decoders()) {
+        ps_process_raw(ps, samples, count, FALSE, FALSE);
+    }
     impl_->samples += static_cast<int64_t>(count);
     auto& rest = impl_->frame_rest;
     for (size_t i = 0; i < count; ++i) {
@@ -758,6 +804,37 @@ std::string Recognizer::partial()
     return hyp != nullptr ? hyp : "";
 }
 
+namespace {
+
+// Path and segment scores are in the log base of the decoder with acoustic scores shifted
+// right by 10 bits (SENSCR_SHIFT); undo both to get natural-log likelihoods.
+constexpr double kSenscrScale = 1024.0;
+
+// The keyphrase search's best detection so far (each keeps the best score of its frames),
+// log10 of p(phrase) / p(phone loop); Features::kNoKeyphrase without one. PocketSphinx
+// stores a detection's score less its KWS_MAX (1500), which its -kws_threshold does not
+// see: added back, the score is the ratio that threshold is compared with (a test asks
+// PocketSphinx's own search a decade either side of it).
+double keyphrase_score(ps_decoder_t* keyword)
+{
+    constexpr int32 kKwsMax = 1500;
+    double best = Features::kNoKeyphrase;
+    for (ps_seg_t* seg = ps_seg_iter(keyword); seg != nullptr; seg = ps_seg_next(seg)) {
+        int32 ascr = 0, lscr = 0, lback = 0;
+        const int32 prob = ps_seg_prob(seg, &ascr, &lscr, &lback) + kKwsMax;
+        best = std::max(best, kSenscrScale * logmath_log_to_ln(ps_get_logmath(keyword), prob) / std::log(10.0));
+    }
+    return best;
+}
+
+}  // namespace
+
+bool Recognizer::keyphrase_heard()
+{
+    return impl_->in_utterance && impl_->keyword &&
+           keyphrase_score(impl_->keyword.get()) >= config_.keyphrase_threshold;
+}
+
 Decoded Recognizer::end()
 {
     Decoded out;
@@ -767,26 +844,23 @@ Decoded Recognizer::end()
     impl_->in_utterance = false;
     ps_decoder_t* g = impl_->grammar.get();
     ps_decoder_t* p = impl_->phones.get();
-    ps_end_utt(g);
-    ps_end_utt(p);
+    for (ps_decoder_t* ps : impl_->decoders()) {
+        ps_end_utt(ps);
+    }
     if (!impl_->cmn_adapted) {
         impl_->cmn_adapted = true;
         std::vector<int16_t> audio = std::move(impl_->audio);
         impl_->audio.clear();
-        ps_start_utt(g);
-        ps_start_utt(p);
-        ps_process_raw(g, audio.data(), audio.size(), FALSE, TRUE);
-        ps_process_raw(p, audio.data(), audio.size(), FALSE, TRUE);
-        ps_end_utt(g);
-        ps_end_utt(p);
+        for (ps_decoder_t* ps : impl_->decoders()) {
+            ps_start_utt(ps);
+            ps_process_raw(ps, audio.data(), audio.size(), FALSE, TRUE);
+            ps_end_utt(ps);
+        }
     }
     out.frames = ps_get_n_frames(g);
     int32 gscore = 0, pscore = 0;
     const char* hyp = ps_get_hyp(g, &gscore);
     ps_get_hyp(p, &pscore);
-    // Path scores are in the log base of the decoder with acoustic scores shifted right by
-    // 10 bits (SENSCR_SHIFT); undo both to get natural-log likelihoods.
-    constexpr double kSenscrScale = 1024.0;
     out.grammar_score = kSenscrScale * logmath_log_to_ln(ps_get_logmath(g), gscore);
     out.phone_score = kSenscrScale * logmath_log_to_ln(ps_get_logmath(p), pscore);
     // Segments of both paths: frames (utterance-relative) and acoustic scores in nat.
@@ -900,6 +974,21 @@ Decoded Recognizer::end()
         out.confidence = confidence_of(f);
     }
     out.accepted = !out.words.empty() && out.confidence >= config_.confidence_threshold;
+    if (impl_->keyword) {
+        out.features.keyphrase = keyphrase_score(impl_->keyword.get());
+        out.keyphrase_heard = out.features.keyphrase >= config_.keyphrase_threshold;
+    }
+    // A heard keyphrase is that command, whatever the grammar made of the audio, unless the
+    // grammar heard it too (with an address: "yellow robot stop" stays addressed).
+    if (out.keyphrase_heard && !(out.accepted && out.parse == parse(words_of(config_.keyphrase)))) {
+        out.words.clear();
+        for (const std::string& w : words_of(config_.keyphrase)) {
+            out.words.push_back({w, 0, static_cast<int64_t>(out.frames) * kSamplesPerFrame, 0, 1.0});
+        }
+        out.text = config_.keyphrase;
+        out.parse = parse(words_of(config_.keyphrase));
+        out.accepted = true;
+    }
     return out;
 }
 

@@ -146,7 +146,7 @@ void StreamRecognizer::process_frame(const int16_t* frame, std::vector<Utterance
     }
     // A pause after a sentence nothing can continue ends the utterance now.
     if (const int quiet = vad_.quiet_run(); early_frames_ > 0 && quiet >= early_frames_ && quiet < vad_.hangover_frames() &&
-        early_final(Recognizer::words_of(rec_.partial()))) {
+        (early_final(Recognizer::words_of(rec_.partial())) || rec_.keyphrase_heard())) {
         out.push_back(close_utterance(total_ - static_cast<int64_t>(quiet) * kSamplesPerFrame));
         vad_.reset();
         return;
@@ -201,6 +201,7 @@ Utterance StreamRecognizer::close_utterance(int64_t last_loud_end_sample)
     u.features = d.features;
     u.confidence = d.confidence;
     u.accepted = d.accepted;
+    u.keyphrase_heard = d.keyphrase_heard;
     return u;
 }
 

@@ -45,9 +45,14 @@ void SpeechWriter::publish(const std::vector<speech::Utterance>& utterances, con
         }
         const auto e = to_event(u, source_id, seq_++);
         const auto status = pub_.write(e);
-        spdlog::info("utterance source={} text={} parse={} confidence={:.3f} accepted={} delay_ms={:.0f}{}", source_id,
-                     app::quoted(u.text), u.parse.empty() ? "-" : u.parse, u.confidence, u.accepted,
-                     static_cast<double>(now_ns - u.end_ns) * 1e-6,
+        // The keyphrase search's score, when it runs and scored (recognizer.hpp).
+        const std::string keyphrase =
+            u.features.keyphrase > speech::Features::kNoKeyphrase
+                ? fmt::format(" keyphrase={:.1f}{}", u.features.keyphrase, u.keyphrase_heard ? " (heard)" : "")
+                : "";
+        spdlog::info("utterance source={} text={} parse={} confidence={:.3f} accepted={}{} delay_ms={:.0f}{}",
+                     source_id, app::quoted(u.text), u.parse.empty() ? "-" : u.parse, u.confidence, u.accepted,
+                     keyphrase, static_cast<double>(now_ns - u.end_ns) * 1e-6,
                      status ? "" : " write_error=" + app::quoted(status.error().message()));
         // One line per event on stdout for scripts and tests.
         std::cout << "EVENT " << e.event_id() << ' ' << (u.accepted ? "accepted" : "rejected") << ' '

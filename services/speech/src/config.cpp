@@ -42,6 +42,8 @@ void read_recognizer(app::ConfigFile& file, speech::RecognizerConfig& r)
     file.read("confidence.weight_phones", r.weight_phones, {.min = -100, .max = 100});
     file.read("confidence.word_offset", r.word_offset, {.min = -100, .max = 100});
     file.read("confidence.word_scale", r.word_scale, {.min = 1e-6, .max = 100});
+    file.read("keyphrase.phrase", r.keyphrase);
+    file.read("keyphrase.threshold", r.keyphrase_threshold, {.min = -100, .max = 100});
 }
 
 void read_vad(app::ConfigFile& file, speech::VadConfig& v)

@@ -73,6 +73,13 @@ const std::vector<std::string> kNonCommands = {
     "she bought a new bicycle", "where did you park the car", "it might rain tomorrow",
     "the children played in the garden", "he forgot his umbrella", "let us watch a movie tonight",
     "the store closes early on sunday",
+    // Added with the keyphrase search (issue 30), after every setting was chosen on the 16
+    // above: words that sound like "stop" ("stock", "shop"), for false stops on sentences
+    // no fit or choice saw.
+    "put it on the top shelf", "a drop of rain fell", "the shop opens at nine", "we took a long walk",
+    "he stepped over the dog", "the stock market fell again", "i lost my watch", "she plays the oboe",
+    "the bus was late today", "a stone in my shoe", "turn the page slowly please", "the soup is hot",
+    "they stayed at a hotel", "my laptop is broken", "the star was bright", "the doctor will see you now",
 };
 
 std::vector<std::string> split(const std::string& s)
@@ -388,9 +395,11 @@ Record run_item(Recognizer& rec, const Item& item, const std::string& cond, std:
                       record.accepted.empty() ? "rejected" : "accepted", dmax, record.delay_ms);
         line += buf;
         for (const auto& u : finals) {
-            std::snprintf(buf, sizeof buf, " [d=%.3f min_word=%.3f word_mean=%.3f filler=%.3f phones=%.3f snr=%.0f words=",
+            std::snprintf(buf, sizeof buf,
+                          " [d=%.3f min_word=%.3f word_mean=%.3f filler=%.3f phones=%.3f snr=%.0f keyphrase=%.1f%s words=",
                           u.features.score_per_frame, u.features.min_word, u.features.word_mean,
-                          u.features.filler_excess, u.features.phone_ratio, u.features.snr_db);
+                          u.features.filler_excess, u.features.phone_ratio, u.features.snr_db, u.features.keyphrase,
+                          u.keyphrase_heard ? " (heard)" : "");
             line += buf;
             for (const auto& w : u.words) {
                 std::snprintf(buf, sizeof buf, "%s:%.3f,", w.text.c_str(), w.confidence);
@@ -413,7 +422,7 @@ void serialize(std::ostream& out, const Record& r)
         << r.utterances.size() << '\n';
     for (const auto& [f, text] : r.utterances) {
         out << "U\t" << f.score_per_frame << '\t' << f.min_word << '\t' << f.word_mean << '\t' << f.filler_excess << '\t'
-            << f.phone_ratio << '\t' << f.snr_db << '\t' << text << '\n';
+            << f.phone_ratio << '\t' << f.snr_db << '\t' << text << '\t' << f.keyphrase << '\n';
     }
 }
 
@@ -446,7 +455,7 @@ std::vector<Record> parse_records(std::istream& in)
             r.decoded = f[9];
             r.accepted = f[10];
             out.push_back(std::move(r));
-        } else if (f[0] == "U" && f.size() == 8 && !out.empty()) {
+        } else if (f[0] == "U" && (f.size() == 8 || f.size() == 9) && !out.empty()) {  // 8: before keyphrases
             Features x;
             x.score_per_frame = std::stod(f[1]);
             x.min_word = std::stod(f[2]);
@@ -454,6 +463,7 @@ std::vector<Record> parse_records(std::istream& in)
             x.filler_excess = std::stod(f[4]);
             x.phone_ratio = std::stod(f[5]);
             x.snr_db = std::stod(f[6]);
+            if (f.size() == 9) x.keyphrase = std::stod(f[8]);
             out.back().utterances.emplace_back(x, f[7]);
         } else {
             throw std::runtime_error("bench records: malformed line '" + line + "'");
@@ -595,6 +605,9 @@ int main(int argc, char** argv)
     cli.add_option("--phone-beam", rc.phone_beam, "beam of the phone loop");
     cli.add_option("--topn", rc.topn, "Gaussians scored per mixture, both decoders (0: PocketSphinx's 4)");
     cli.add_option("--grammar-lw", rc.grammar_lw, "language weight of the grammar decoder (0: PocketSphinx's 6.5)");
+    cli.add_option("--keyphrase", rc.keyphrase, "keyword spotting's phrase, e.g. stop (default off, as deployed)");
+    cli.add_option("--keyphrase-threshold", rc.keyphrase_threshold,
+                   "log10 score at which the keyphrase is heard (100: never, to record scores only)");
     cli.add_option("--release-db", g_vad.release_db, "VAD: dB above the noise floor that keep speech going");
     cli.add_option("--hangover", g_vad.hangover_s, "VAD: quiet time that ends an utterance, s");
     cli.add_option("--early-hangover", g_vad.early_hangover_s,

@@ -11,6 +11,8 @@
 #include <memory>
 #include <random>
 
+#include <pocketsphinx.h>
+
 #include "speech/audio.hpp"
 #include "synth.hpp"
 
@@ -370,6 +372,85 @@ TEST(RecognizerConfigTest, BadFilesAreNamed)
     c = deploy_config();
     c.model = "/nonexistent/en-us";
     EXPECT_NE(error_of(c).find("acoustic model '/nonexistent/en-us' does not exist"), std::string::npos);
+}
+
+// Whether PocketSphinx's own keyphrase search, at `threshold` (p(phrase) / p(phone loop)),
+// detects `phrase` in `audio`: the judge of the Recognizer's keyphrase score.
+bool pocketsphinx_spots(const std::string& phrase, double threshold, const std::vector<int16_t>& audio)
+{
+    char t[32];
+    std::snprintf(t, sizeof t, "%g", threshold);
+    const RecognizerConfig c;
+    cmd_ln_t* cfg = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", c.model.c_str(), "-dict", c.dictionary.c_str(),
+                                "-keyphrase", phrase.c_str(), "-kws_threshold", t, "-topn", "8", "-remove_silence",
+                                "no", "-logfn", "/dev/null", nullptr);
+    ps_decoder_t* ps = ps_init(cfg);
+    cmd_ln_free_r(cfg);
+    if (ps == nullptr) throw std::runtime_error("ps_init failed");
+    // Twice, as the Recognizer decodes its first utterance (the second time with the
+    // cepstral means the first taught).
+    bool spotted = false;
+    for (int pass = 0; pass < 2; ++pass) {
+        ps_start_utt(ps);
+        ps_process_raw(ps, audio.data(), audio.size(), FALSE, TRUE);
+        ps_end_utt(ps);
+        int32 score = 0;
+        const char* hyp = ps_get_hyp(ps, &score);
+        spotted = hyp != nullptr && std::string(hyp).find(phrase) != std::string::npos;
+    }
+    ps_free(ps);
+    return spotted;
+}
+
+// The keyphrase score is log10 of the ratio PocketSphinx's -kws_threshold is compared with:
+// its own search detects the phrase a decade below the score and not a decade above.
+TEST(Keyphrase, ScoreIsTheRatioPocketSphinxThresholds)
+{
+    RecognizerConfig c = deploy_config();
+    c.keyphrase = "stop";
+    for (const char* text : {"stop", "the store closes early"}) {
+        Recognizer r(c);
+        const auto audio = testing::synthesize(text, "slt");
+        const Decoded d = r.decode(audio);
+        ASSERT_GT(d.features.keyphrase, Features::kNoKeyphrase) << text;
+        EXPECT_TRUE(pocketsphinx_spots("stop", std::pow(10.0, d.features.keyphrase - 1), audio)) << text;
+        EXPECT_FALSE(pocketsphinx_spots("stop", std::pow(10.0, d.features.keyphrase + 1), audio)) << text;
+    }
+}
+
+// A stop the keyphrase search hears is a stop, accepted, whatever the grammar decoded or
+// the rejection model said; below the threshold the grammar's result stands.
+TEST(Keyphrase, HeardAtTheThresholdItIsTheCommandWhateverTheGrammarSaid)
+{
+    RecognizerConfig c = deploy_config();
+    c.keyphrase = "stop";
+    const auto audio = testing::synthesize("stop", "slt");
+    c.keyphrase_threshold = 100;  // never heard
+    c.confidence_threshold = 1;   // the grammar's stop rejected
+    {
+        Recognizer r(c);
+        const Decoded d = r.decode(audio);
+        EXPECT_FALSE(d.keyphrase_heard);
+        EXPECT_FALSE(d.accepted) << d.text;
+        c.keyphrase_threshold = d.features.keyphrase;  // heard exactly at its score
+    }
+    Recognizer r(c);
+    const Decoded d = r.decode(audio);
+    EXPECT_TRUE(d.keyphrase_heard);
+    EXPECT_TRUE(d.accepted);
+    EXPECT_EQ(d.text, "stop");
+    EXPECT_EQ(d.parse, "stop");
+    EXPECT_LT(d.confidence, 1.0);  // the grammar's own, which did not accept it
+}
+
+TEST(Keyphrase, APhraseTheGrammarCannotSayIsRefused)
+{
+    RecognizerConfig c = deploy_config();
+    c.keyphrase = "stop now";
+    EXPECT_EQ(error_of(c), "keyphrase 'stop now' is no sentence of <command> in " + c.grammar);
+    c.keyphrase = "zorblax";
+    EXPECT_NE(error_of(c).find("keyphrase 'zorblax': word 'zorblax' is not in the dictionary"), std::string::npos)
+        << error_of(c);
 }
 
 // Rules that double each other are refused before sphinxbase expands them, also when a

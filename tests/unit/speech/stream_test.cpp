@@ -384,5 +384,31 @@ TEST_F(StreamTest, StopEndsAfterTheEarlyHangoverThroughEarlyParses)
     EXPECT_LE(late, 0.25 + 0.03);
 }
 
+// The keyphrase search ends a stop early too, without early_parses: once it has heard
+// "stop", the pause after it is not the middle of a command.
+TEST(StreamKeyphrase, AHeardStopEndsAfterTheEarlyHangoverWithoutEarlyParses)
+{
+    RecognizerConfig rc;
+    rc.grammar = kDeploy + "commands.gram";
+    rc.extra_dictionary = kDeploy + "extra.dict";
+    rc.keyphrase = "stop";
+    std::vector<int16_t> a;
+    testing::append_silence(a, 0.5);
+    const auto stop = testing::append_words(a, {"stop"}, kVoice);
+    testing::append_silence(a, 1.0);
+    VadConfig c;
+    c.early_parses = {};
+    Recognizer heard(rc);
+    seconds_to_final(heard, c, a, stop.back().end, "stop");  // not the first utterance of the Recognizer
+    const double early = seconds_to_final(heard, c, a, stop.back().end, "stop");
+    EXPECT_GE(early, 0.1 - 0.02);
+    EXPECT_LE(early, 0.1 + 0.1);
+    rc.keyphrase = "";
+    Recognizer deaf(rc);
+    seconds_to_final(deaf, c, a, stop.back().end, "stop");
+    const double late = seconds_to_final(deaf, c, a, stop.back().end, "stop");
+    EXPECT_GE(late, 0.25 - 0.02);
+}
+
 }  // namespace
 }  // namespace pbi::speech

@@ -32,6 +32,16 @@
 // one forced onto other speech strongly negative (-4..-12). Its confidence is
 // the logistic  1 / (1 + exp(-(score - word_offset) / word_scale)).
 //
+// Keyword spotting (keyphrase, "stop"): a third decoder, PocketSphinx's keyphrase search,
+// listens to the same audio for that one phrase against its own phone loop, so that a
+// stop does not depend on the grammar decoding it or on the rejection model accepting it
+// (both lose stops in noise and on unusual voices: tests/bench/speech/README.md). Its
+// score is log10 of PocketSphinx's p(phrase) / p(phone loop) over the phrase's frames, the
+// best over the utterance; at or above keyphrase_threshold the utterance is the keyphrase
+// command, accepted, whatever the grammar made of it (a false stop costs a pause, a
+// missed one a collision). The search runs at a permissive threshold, so the score is
+// known for any utterance and a threshold can be chosen from recorded scores.
+//
 // Words carry frame-accurate start/end (10 ms frames) as sample offsets from the start
 // of the utterance; StreamRecognizer (stream.hpp) turns them into system-clock times.
 //
@@ -95,6 +105,10 @@ struct RecognizerConfig {
     // Beam of the phone loop (relative likelihood kept). Its default 1e-48 costs ~10x
     // real time on this machine; 1e-20 runs at a fraction of real time.
     double phone_beam = 1e-20;
+    // Keyword spotting (above): the phrase ("" off; a sentence of top_rule) and the score
+    // at which it is heard, log10 of p(phrase) / p(phone loop).
+    std::string keyphrase;
+    double keyphrase_threshold = -20;
 };
 
 // One recognised word; sample offsets from the first sample of the utterance.
@@ -114,6 +128,8 @@ struct Features {
     double filler_excess = 0;
     double phone_ratio = 1;
     double snr_db = 0;           // 90th - 10th percentile of frame energy, dB (not in the model)
+    double keyphrase = kNoKeyphrase;  // keyword spotting's best score, log10 (not in the model)
+    static constexpr double kNoKeyphrase = -1000;  // no detection, or spotting off
 };
 
 // The utterance confidence of a feature set under a config (the logistic at the top of
@@ -130,7 +146,8 @@ struct Decoded {
     double score_per_frame = 0;    // d above
     Features features;
     double confidence = 0;         // 0..1
-    bool accepted = false;         // confidence >= threshold and at least one word
+    bool accepted = false;         // confidence >= threshold and at least one word, or keyphrase heard
+    bool keyphrase_heard = false;  // keyphrase score >= threshold: words, text, parse are the keyphrase's
 };
 
 // What a grammar file gives, without the acoustic model: the same loading the Recognizer
@@ -159,6 +176,8 @@ public:
     void begin();
     void feed(const int16_t* samples, size_t count);
     std::string partial();
+    // Whether the keyphrase has been heard in the utterance so far (at its threshold).
+    bool keyphrase_heard();
     Decoded end();
 
     // Whole-buffer convenience: begin, feed, end.

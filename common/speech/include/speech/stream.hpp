@@ -25,7 +25,8 @@
 // sentences ("accept") do not end early (early_min_words 2): the first word of a longer
 // command is often heard as one ("execute ..." as "accept" in noise). The parses in
 // early_parses end early whatever their length: "stop", which must not wait, and whose
-// false start costs a pause of the robot, not a wrong motion.
+// false start costs a pause of the robot, not a wrong motion. So does an utterance in
+// which the keyphrase search (recognizer.hpp) has heard its phrase.
 //
 // Not thread-safe; single consumer.
 #pragma once
@@ -76,6 +77,7 @@ struct Utterance {
     Features features;
     double confidence = 0;
     bool accepted = false;
+    bool keyphrase_heard = false;  // accepted as the keyphrase by keyword spotting (recognizer.hpp)
 };
 
 // The voice-activity detector alone (testable without a decoder).
