@@ -171,9 +171,11 @@ int main(int argc, char** argv)
         // target (coalesced statuses may never show its COMPLETE as the last decision).
         constexpr double kGoalX = 1.5, kGoalY = 0.5;
         bool goto_seen = false, goto_arrived = false;
+        bool robot_known = false;  // a status for the robot: the arbiter has its capabilities
         auto status = p.subscriber(bus::topics::kTaskStatus, [&](const msg::ArbitrationStatus& s, const bus::SampleInfo&) {
             if (s.robot_id() != kRobot) return;
             std::lock_guard lock(m);
+            robot_known = true;
             if (s.last_outcome() == msg::ARBITRATION_COMPLETE) completed.push_back(s.last_request_id());
             bool listed = false;
             for (const auto* list : {&s.running(), &s.suspended(), &s.queued()}) {
@@ -190,13 +192,26 @@ int main(int argc, char** argv)
         });
         bool ready = requests.wait_for_matched(1, 30s) && gestures.wait_for_matched(1, 30s) && motion.wait_for_matched(30s);
         ready = ready && motion.wait_at_rest(30s);
-        std::this_thread::sleep_for(3s);  // the arbiter hears the capabilities; the services settle
+        {
+            std::unique_lock lock(m);
+            ready = ready && cv.wait_for(lock, 30s, [&] { return robot_known; });
+        }
+        // Proof that requests reach the arbiter's reader (our writer's match does not say that
+        // the reader has matched it): one untimed Turn, then Stop, that stops the robot.
+        long trial_requests = 0;  // written by the trials, for the accounting at the end
+        for (int i = 0; ready && i < 10; ++i) {
+            const bench::StopTrial t = motion.stop_trial(
+                requests, request("warm-turn-" + std::to_string(i), "Turn", 5, {bench::turn_call(1.0)}),
+                request("warm-stop-" + std::to_string(i), "Stop", 10, {}), 5s);
+            trial_requests += t.outcome == bench::StopTrial::kNoTurn ? 1 : 2;
+            if (t.outcome == bench::StopTrial::kStopped) break;
+            ready = i < 9;
+        }
         if (!ready) {
             std::fprintf(stderr, "pbi-bench-overload: the services did not appear on the bus\n");
             return 1;
         }
         // Turn, then Stop, timed, until `until`; each trial's id gets `tag`.
-        long trial_requests = 0;
         auto stop_trials = [&](const std::string& tag, Clock::time_point until, int at_most) {
             std::vector<double> us;
             for (int i = 0; Clock::now() < until && i < at_most; ++i) {
