@@ -95,6 +95,8 @@ int command_reader(bus::Participant& p, uint32_t n)
     return next == n && order_ok ? 0 : 1;
 }
 
+constexpr uint32_t kSensorTail = 8;
+
 int sensor_writer(bus::Participant& p, uint32_t n, app::ShutdownSignal& stop)
 {
     auto w = p.publisher(bus::topics::kGlove);
@@ -113,6 +115,17 @@ int sensor_writer(bus::Participant& p, uint32_t n, app::ShutdownSignal& stop)
         }
         next += 200us;
         std::this_thread::sleep_until(next);
+    }
+    // A slow tail, seq n+1..n+8 at 50 ms: the end of the fast stream may overflow a starved
+    // reader's socket buffer (best effort drops it, as promised: a soak run on Cyclone lost
+    // the last 17 beside two CPU hogs); the tail arrives after the buffer has drained.
+    for (uint32_t i = n + 1; i <= n + kSensorTail; ++i) {
+        std::this_thread::sleep_for(50ms);
+        g.seq(i);
+        if (auto st = w.write(g); !st) {
+            std::cerr << "sensor-writer: " << st.error().message() << '\n';
+            return 1;
+        }
     }
     std::cout << "done" << std::endl;
     stop.wait();

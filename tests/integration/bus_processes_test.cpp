@@ -65,8 +65,11 @@ TEST_F(BusProcesses, SensorStreamKeepsTheNewestForASlowReader)
     unsigned last = 0;
     ASSERT_EQ(std::sscanf(line->c_str(), "kept %u last %u", &kept, &last), 2) << *line;
     EXPECT_LE(kept, 8u) << "the reader must keep only the sensor history depth";
-    // Best effort may lose a sample on the way; what is kept is from the very end.
-    EXPECT_GE(last, 1990u);
+    // The writer ends with 8 samples at 50 ms after the 2000 (bus_peer.cpp): the newest
+    // kept is one of them. Best effort may drop the end of the fast stream for a starved
+    // reader, so nothing is asserted about it.
+    EXPECT_GT(last, 2000u) << "the newest sample kept was written before the writer's slow tail";
+    EXPECT_LE(last, 2008u);
     writer.signal(SIGTERM);
     EXPECT_EQ(writer.wait(20s), 0);
 }
