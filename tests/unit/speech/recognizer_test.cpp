@@ -453,18 +453,25 @@ TEST(Keyphrase, APhraseTheGrammarCannotSayIsRefused)
         << error_of(c);
 }
 
+// check_grammar's refusal of a grammar fuzz regression input, "(accepted)" if none.
+std::string refusal_of_regression(const std::string& name, std::string& path)
+{
+    path = std::string(PBI_SOURCE_DIR) + "/tests/fuzz/regressions/grammar/" + name;
+    try {
+        check_grammar(path, "command", [](const std::string&) { return true; });
+    } catch (const SpeechError& e) {
+        return e.what();
+    }
+    return "(accepted)";
+}
+
 // Rules that double each other are refused before sphinxbase expands them, also when a
 // stray '<' stands before a rule's definition (fuzz finding: the estimate took "<" and the
 // next line's "<a4>" for one name, missed a4's body, and the build ran for seconds).
 TEST(CheckGrammar, DoublingRulesAreRefusedThoughAStrayAngleBracketPrecedesOne)
 {
-    const std::string path = std::string(PBI_SOURCE_DIR) + "/tests/fuzz/regressions/grammar/timeout-rule-name-across-lines";
-    std::string why;
-    try {
-        check_grammar(path, "command", [](const std::string&) { return true; });
-    } catch (const SpeechError& e) {
-        why = e.what();
-    }
+    std::string path;
+    const std::string why = refusal_of_regression("timeout-rule-name-across-lines", path);
     EXPECT_NE(why.find(path + ": rule <"), std::string::npos) << why;
     EXPECT_NE(why.find("arcs, more than 10000"), std::string::npos) << why;
 }
@@ -473,13 +480,8 @@ TEST(CheckGrammar, DoublingRulesAreRefusedThoughAStrayAngleBracketPrecedesOne)
 // first definition of <a15>, a doubling chain of 2^17 paths; the estimate read the second).
 TEST(CheckGrammar, ARuleDefinedTwiceIsRefusedNamingBothLines)
 {
-    const std::string path = std::string(PBI_SOURCE_DIR) + "/tests/fuzz/regressions/grammar/timeout-rule-defined-twice";
-    std::string why;
-    try {
-        check_grammar(path, "command", [](const std::string&) { return true; });
-    } catch (const SpeechError& e) {
-        why = e.what();
-    }
+    std::string path;
+    const std::string why = refusal_of_regression("timeout-rule-defined-twice", path);
     EXPECT_EQ(why, path + ":18: rule <a15> is defined a second time (first on line 17)");
 }
 
