@@ -51,7 +51,7 @@ for h in "${harnesses[@]}"; do
   case $h in
     mcap) extra=(-max_len=16384) ;;  # small recordings mutate fast; the real one is truncated
     # sphinxbase leaks on most malformed grammars (suppressed by fuzz_grammar.cpp), and
-    # libFuzzer's leak check on every such input runs at 40 inputs/s instead of 230: the
+    # libFuzzer's leak check on every such input runs at about 110 inputs/s instead of 3000: the
     # loop runs without it, then every corpus input is replayed once with it (below).
     grammar) extra=(-detect_leaks=0); leak_pass=1 ;;
   esac
