@@ -16,10 +16,12 @@ if(reflex_services)
   endif()
 endif()
 if(TARGET pbi-bench-reflex AND PBI_BUILD_TESTS)
-  # The quick run (~70 s): every spoken stop (flite slt and kal16, clean and pink 20 dB) and
-  # every stop by gesture is acted on. Its timings are printed, not asserted.
+  # The quick run (~85 s): every spoken stop (flite slt and kal16, clean and pink 20 dB), every
+  # stop by gesture and every stop in a running program (at its start, middle and end) is acted
+  # on. Its timings are printed, not asserted.
   add_test(NAME ReflexBenchQuick COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/bench/expect_figures.py
     reflex_stops_acted_clean==100 reflex_stops_acted_pink20==100 reflex_stops_acted_gesture==100
+    reflex_stops_acted_program_start==100 reflex_stops_acted_program_middle==100 reflex_stops_acted_program_end==100
     -- $<TARGET_FILE:pbi-bench-reflex> --quick)
   set_tests_properties(ReflexBenchQuick PROPERTIES TIMEOUT 300 LABELS bench)
 endif()

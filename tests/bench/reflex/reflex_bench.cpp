@@ -1,5 +1,5 @@
-// pbi-bench-reflex [--quick] [--trials N] [--gesture-trials N] [--voices V,...] [--conditions C,...]
-//                  [--speech-config F]
+// pbi-bench-reflex [--quick] [--trials N] [--gesture-trials N] [--program-trials N] [--voices V,...]
+//                  [--conditions C,...] [--speech-config F]
 // The reflex path as a person meets it: from the end of a spoken "stop", or of the stop
 // gesture, to a still robot, through the services of the main job in their own processes
 // (deploy/*.yaml as shipped): pbi-speech hears pbi/audio, pbi-gesture reads pbi/glove, then
@@ -15,6 +15,10 @@
 // sooner, so the speech stage looks shorter there). By gesture: the simulated person of
 // deploy/glove.yaml closes both fists (GP2, the vocabulary's stop, thesis Table 4) on
 // pbi/glove at 60 Hz; its end is the later hand's last GPW frame of the simulation's truth.
+// In a running program: the bench teaches a program of three 1.5 s turns (recorded as the
+// arbiter runs them), then runs it for each trial and says "stop" (the first voice, the first
+// condition) once the arbiter runs its first, second or last primitive (conditions
+// program_start, program_middle, program_end).
 // The bench reads every hop on the bus and stamps each arrival with its own steady clock:
 //   recognize    end of the word or gesture -> SpeechEvent (accepted) or GestureEvent GP2
 //   interpret    that event                  -> TaskRequest "Stop" from pbi-interpret
@@ -36,7 +40,8 @@
 // two hops).
 //
 //   BENCH reflex_<stage>_<cond>_{p50,p90,p99,max} N ms   per condition (clean, pink20, ...,
-//                                                        gesture), stops acted on only
+//                                                        gesture, program_start, program_middle,
+//                                                        program_end), stops acted on only
 //   BENCH reflex_stops_acted_<voice>_<cond> N %          per voice (sim_user_gesture)
 //   BENCH reflex_stops_acted_<cond> N %                  all voices
 //   BENCH reflex_floor_decode_{batch,final}_<cond>_p50 N ms
@@ -83,6 +88,8 @@ using namespace std::chrono_literals;
 namespace {
 
 constexpr const char* kRobot = "cye";  // deploy/robot.yaml's robot_id, deploy/interpret.yaml's first robot
+constexpr const char* kProgram = "reflex";  // the program the stops in a running program interrupt
+constexpr double kProgramTurn = 1.5;        // s, each of its three turns
 constexpr size_t kRate = 16000, kChunk = 320;  // 16 kHz, 20 ms chunks
 const std::string kDeploy = std::string(PBI_SOURCE_DIR) + "/deploy/";
 
@@ -154,6 +161,14 @@ public:
               at_rest_ = s.velocity().vx() == 0 && s.velocity().omega() == 0;
               if (at_rest_ && a_.zero && !a_.rest) a_.rest = t;
               cv_.notify_all();
+          })),
+          tasks_(p.subscriber(bus::topics::kTaskStatus, [this](const msg::ArbitrationStatus& s, const bus::SampleInfo&) {
+              if (s.robot_id() != kRobot) return;
+              std::lock_guard lock(m_);
+              running_ = s.running().empty() ? std::string() : s.running()[0].request_id();
+              next_primitive_ = s.running().empty() ? 0 : s.running()[0].next_primitive();
+              last_reason_ = s.last_reason();
+              cv_.notify_all();
           }))
     {
     }
@@ -165,7 +180,25 @@ public:
         return speech_.wait_for_matched(1, timeout) && gestures_.wait_for_matched(1, timeout) &&
                requests_.wait_for_matched(1, timeout) &&
                commands_.wait_for_matched(1, timeout) && statuses_.wait_for_matched(1, timeout) &&
-               states_.wait_for_matched(1, timeout);
+               states_.wait_for_matched(1, timeout) && tasks_.wait_for_matched(1, timeout);
+    }
+    // The arbiter runs request `id` at its primitive `index`, and the robot turns.
+    bool wait_running(const std::string& id, std::uint32_t index, std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        return cv_.wait_for(lock, timeout, [&] { return running_ == id && next_primitive_ == index && turning_; });
+    }
+    // The arbiter runs nothing and the robot is at rest.
+    bool wait_idle(std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        return cv_.wait_for(lock, timeout, [&] { return running_.empty() && at_rest_; });
+    }
+    // The arbiter's last reason contains `text`.
+    bool wait_reason(const std::string& text, std::chrono::milliseconds timeout)
+    {
+        std::unique_lock lock(m_);
+        return cv_.wait_for(lock, timeout, [&] { return last_reason_.find(text) != std::string::npos; });
     }
     // A new trial: forget what the last one saw.
     void begin()
@@ -188,6 +221,11 @@ public:
         std::unique_lock lock(m_);
         return cv_.wait_for(lock, timeout, [&] { return at_rest_ && (!a_.zero || a_.rest); });
     }
+    std::string reason()
+    {
+        std::lock_guard lock(m_);
+        return last_reason_;
+    }
     Arrivals arrivals()
     {
         std::lock_guard lock(m_);
@@ -199,12 +237,15 @@ private:
     std::condition_variable cv_;
     Arrivals a_;  // guarded by m_
     bool turning_ = false, at_rest_ = false;  // guarded by m_
+    std::string running_, last_reason_;       // guarded by m_: the arbiter's running request
+    std::uint32_t next_primitive_ = 0;        // guarded by m_: ... and its primitive
     bus::Subscriber<msg::SpeechEvent> speech_;  // last: their callbacks use the members above
     bus::Subscriber<msg::GestureEvent> gestures_;
     bus::Subscriber<msg::TaskRequest> requests_;
     bus::Subscriber<msg::PrimitiveCommand> commands_;
     bus::Subscriber<msg::PrimitiveStatus> statuses_;
     bus::Subscriber<msg::RobotState> states_;
+    bus::Subscriber<msg::ArbitrationStatus> tasks_;
 };
 
 // A microphone on pbi/audio: 20 ms chunks at its pace, each sent when its last sample would
@@ -369,12 +410,17 @@ int main(int argc, char** argv)
     bool quick = false;
     int trials = 5;
     int gesture_trials = 10;
+    int program_trials = 3;
     std::vector<std::string> voices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en", "espeak:en-us+f3"};
     std::vector<std::string> conds = {"clean", "pink20"};
     std::string speech_config = kDeploy + "speech.yaml";
     app.add_flag("--quick", quick, "flite slt and kal16, 3 trials each, clean and pink 20 dB (about a minute)");
     app.add_option("--trials", trials, "stops per voice and condition")->capture_default_str();
     app.add_option("--gesture-trials", gesture_trials, "stops by gesture (two fists)")->capture_default_str();
+    app.add_option("--program-trials", program_trials,
+                   "spoken stops (the first voice, the first condition) at each of the start, middle and end of a "
+                   "running program")
+        ->capture_default_str();
     app.add_option("--voices", voices, "comma list of flite voices and espeak:<voice>")->delimiter(',')->capture_default_str();
     app.add_option("--conditions", conds, "comma list of clean, pink20, pink10, white20, white10")
         ->delimiter(',')
@@ -385,6 +431,7 @@ int main(int argc, char** argv)
         voices = {"slt", "kal16"};
         trials = 3;
         gesture_trials = 3;
+        program_trials = 1;
     }
 
     // The corpus: one rendering per voice, scaled to one speech power (a person at one
@@ -483,6 +530,29 @@ int main(int argc, char** argv)
             testing::must(requests.write(bench_request("stop-" + std::to_string(++id), "Stop", 10, {})), "pbi/task/request");
             return chain.wait_rest(5s);
         };
+        // Teaches kProgram: three turns of kProgramTurn s, left, right, left.
+        auto teach_program = [&] {
+            auto send = [&](const msg::TaskRequest& q) { testing::must(requests.write(q), "pbi/task/request"); };
+            if (!chain.wait_idle(10s)) return false;
+            send(testing::task_request("teach-" + std::to_string(++id), "")
+                     .robot(kRobot)
+                     .action(msg::TASK_START_PROGRAMMING)
+                     .program(kProgram)
+                     .source("bench"));
+            if (!chain.wait_reason("recording program '" + std::string(kProgram) + "'", 10s)) return false;
+            for (double w : {1.0, -1.0, 1.0}) {
+                const std::string request = "teach-" + std::to_string(++id);
+                send(bench_request(request, "Turn", 5,
+                                   {msg::primitive_call("Turn", {msg::scalar_parameter("angular_velocity", w),
+                                                                 msg::scalar_parameter("duration", kProgramTurn)})}));
+                if (!chain.wait_running(request, 0, 10s) || !chain.wait_idle(10s)) return false;
+            }
+            send(testing::task_request("teach-" + std::to_string(++id), "")
+                     .robot(kRobot)
+                     .action(msg::TASK_FINISH_PROGRAMMING)
+                     .source("bench"));
+            return chain.wait_reason("program '" + std::string(kProgram) + "' stored with 3 primitives", 10s);
+        };
         if (!(mic.wait_for_matched(1, 60s) && glove.wait_for_matched(1, 60s) && requests.wait_for_matched(1, 60s) &&
               chain.wait_for_matched(60s) && status.wait_for_matched(1, 60s))) {
             std::fprintf(stderr, "pbi-bench-reflex: the services did not appear on the bus\n");
@@ -497,9 +567,9 @@ int main(int argc, char** argv)
         // One trial: the robot turning, then the stop performed; false when the robot did not
         // turn or the bench could not stop it.
         auto trial = [&](const std::string& who, const std::string& cond, const std::function<Clock::time_point()>& perform,
-                         bool timed) {
-            if (!turn()) {
-                std::fprintf(stderr, "pbi-bench-reflex: the robot did not turn (request turn-%d)\n", id);
+                         bool timed, const std::function<bool()>& motion) {
+            if (!motion()) {
+                std::fprintf(stderr, "pbi-bench-reflex: the robot did not move (request %d)\n", id);
                 return false;
             }
             const auto end = perform();
@@ -536,7 +606,7 @@ int main(int argc, char** argv)
         // timed; each utterance of the first room in turn until one is acted on.
         bool connected = false;
         for (size_t k = 0; !connected && k < corpus.size() && corpus[k].cond == room; ++k) {
-            if (!trial(corpus[k].voice, room, [&] { return microphone.say(corpus[k]); }, false)) break;
+            if (!trial(corpus[k].voice, room, [&] { return microphone.say(corpus[k]); }, false, turn)) break;
             connected = chain.arrivals().zero.has_value();
         }
         if (!connected) {
@@ -550,7 +620,7 @@ int main(int argc, char** argv)
                 microphone.room(rooms[room]);
                 microphone.wait(5.0);
             }
-            if (!trial(u.voice, u.cond, [&] { return microphone.say(u); }, true)) {
+            if (!trial(u.voice, u.cond, [&] { return microphone.say(u); }, true, turn)) {
                 code = 1;
                 break;
             }
@@ -560,8 +630,37 @@ int main(int argc, char** argv)
             const bool ok = trial("sim_user", "gesture", [&] {
                 const auto end = gloves.stop_gesture(static_cast<std::uint64_t>(100 + k));
                 return end ? *end : Clock::now();
-            }, true);
+            }, true, turn);
             if (!ok) code = 1;
+        }
+        // Spoken stops in a running program: taught once (three turns, each recorded as it
+        // succeeds), then run for each trial and stopped at its first, second or last
+        // primitive. The utterances of the first voice in the first condition, in that room.
+        if (code == 0 && program_trials > 0) {
+            microphone.room(rooms[conds.front()]);
+            microphone.wait(5.0);
+            if (!teach_program()) {
+                std::fprintf(stderr, "pbi-bench-reflex: the program was not stored: %s\n", chain.reason().c_str());
+                code = 1;
+            }
+        }
+        const char* positions[] = {"program_start", "program_middle", "program_end"};
+        for (int k = 0; code == 0 && k < 3 * program_trials; ++k) {
+            const std::uint32_t index = static_cast<std::uint32_t>(k % 3);
+            const Utterance& u = corpus[static_cast<size_t>(k / 3) % static_cast<size_t>(std::max(1, trials))];
+            auto run_program = [&] {
+                chain.begin();
+                const std::string request = "program-" + std::to_string(++id);
+                testing::must(requests.write(testing::task_request(request, "")
+                                                 .robot(kRobot)
+                                                 .action(msg::TASK_EXECUTE_PROGRAM)
+                                                 .program(kProgram)
+                                                 .priority(5)
+                                                 .source("bench")),
+                              "pbi/task/request");
+                return chain.wait_running(request, index, 10s);
+            };
+            if (!trial(u.voice, positions[index], [&] { return microphone.say(u); }, true, run_program)) code = 1;
         }
     }
     for (auto* s : {&speech, &interpret, &arbiter, &robot, &gesture}) {
@@ -571,6 +670,7 @@ int main(int argc, char** argv)
 
     std::vector<std::string> printed = conds;
     if (gesture_trials > 0) printed.push_back("gesture");
+    if (program_trials > 0) printed.insert(printed.end(), {"program_start", "program_middle", "program_end"});
     for (const auto& cond : printed) {
         for (const char* name : {"recognize", "interpret", "arbiter", "robot", "brake", "after_event", "total"}) {
             print_stage(std::string("reflex_") + name + "_" + cond, stage[std::string(name) + "_" + cond]);
