@@ -53,6 +53,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <condition_variable>
@@ -90,6 +91,7 @@ namespace {
 constexpr const char* kRobot = "cye";  // deploy/robot.yaml's robot_id, deploy/interpret.yaml's first robot
 constexpr const char* kProgram = "reflex";  // the program the stops in a running program interrupt
 constexpr double kProgramTurn = 1.5;        // s, each of its three turns
+constexpr const char* kFlooder = "flooder";  // --flood's source and user
 constexpr size_t kRate = 16000, kChunk = 320;  // 16 kHz, 20 ms chunks
 const std::string kDeploy = std::string(PBI_SOURCE_DIR) + "/deploy/";
 
@@ -132,6 +134,7 @@ public:
           })),
           gestures_(p.subscriber(bus::topics::kGesture, [this](const msg::GestureEvent& g, const bus::SampleInfo&) {
               const auto t = Clock::now();
+              if (g.user_id() == kFlooder) return;  // --flood's pointing
               std::lock_guard lock(m_);
               a_.heard += (a_.heard.empty() ? "" : " ") + g.symbol();
               if (g.symbol() == "GP2" && !a_.event) a_.event = t;
@@ -379,6 +382,63 @@ private:
     bus::Publisher<msg::GloveSample>& out_;
 };
 
+// The overload bench's flood beside the trials: low-priority Vacuum requests from the source
+// kFlooder and pointing gestures of the user kFlooder, each at `rate` a second, from two
+// threads of the bench, until destroyed.
+class Flood {
+public:
+    Flood(bus::Participant& p, double rate)
+        : requests_(p.publisher(bus::topics::kTaskRequest)), gestures_(p.publisher(bus::topics::kGesture))
+    {
+        threads_.emplace_back([this, rate] {
+            const msg::Parameter off = msg::word_parameter("state", "off");
+            paced(rate, [&](uint64_t n) {
+                (void)requests_.write(testing::task_request("flood-" + std::to_string(n), "Vacuum")
+                                          .robot(kRobot)
+                                          .priority(1)
+                                          .primitives({msg::primitive_call("Vacuum", {off})})
+                                          .source(kFlooder));
+            });
+        });
+        threads_.emplace_back([this, rate] {
+            msg::GestureEvent g;
+            g.user_id(kFlooder);
+            g.symbol("PTI");
+            g.score(-1);
+            g.parameters({msg::point_parameter("target", 1.0, 1.0)});
+            paced(rate, [&](uint64_t n) {
+                const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count();
+                g.event_id("flood-g-" + std::to_string(n));
+                g.start_time(now - 300'000'000);
+                g.end_time(now);
+                (void)gestures_.write(g);
+            });
+        });
+    }
+    ~Flood()
+    {
+        quit_ = true;
+        for (auto& t : threads_) t.join();
+    }
+
+private:
+    void paced(double rate, const std::function<void(uint64_t)>& write)
+    {
+        auto next = Clock::now();
+        for (uint64_t n = 0; !quit_; ++n) {
+            write(n);
+            next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate));
+            std::this_thread::sleep_until(next);
+        }
+    }
+    bus::Publisher<msg::TaskRequest> requests_;
+    bus::Publisher<msg::GestureEvent> gestures_;
+    std::atomic<bool> quit_{false};
+    std::vector<std::thread> threads_;  // last: they use the members above
+};
+
 msg::TaskRequest bench_request(const std::string& id, const std::string& task, int priority,
                                std::vector<msg::PrimitiveCall> prims)
 {
@@ -411,6 +471,7 @@ int main(int argc, char** argv)
     int trials = 5;
     int gesture_trials = 10;
     int program_trials = 3;
+    double flood_rate = 0;
     std::vector<std::string> voices = {"slt", "rms", "awb", "kal16", "espeak:en-us", "espeak:en", "espeak:en-us+f3"};
     std::vector<std::string> conds = {"clean", "pink20"};
     std::string speech_config = kDeploy + "speech.yaml";
@@ -424,6 +485,10 @@ int main(int argc, char** argv)
     app.add_option("--voices", voices, "comma list of flite voices and espeak:<voice>")->delimiter(',')->capture_default_str();
     app.add_option("--conditions", conds, "comma list of clean, pink20, pink10, white20, white10")
         ->delimiter(',')
+        ->capture_default_str();
+    app.add_option("--flood", flood_rate,
+                   "task requests and gestures a second each, flooded beside the spoken and gesture stops as by pbi bench "
+                   "overload (5000 there); their figures' conditions end in _flood (0: none)")
         ->capture_default_str();
     app.add_option("--speech-config", speech_config, "pbi-speech's config (to try other endpointing)")->capture_default_str();
     CLI11_PARSE(app, argc, argv);
@@ -564,10 +629,11 @@ int main(int argc, char** argv)
         microphone.room(rooms[room]);
         microphone.wait(1.0);
 
+        std::unique_ptr<Flood> flood;  // beside the spoken and gesture stops, with --flood
         // One trial: the robot turning, then the stop performed; false when the robot did not
         // turn or the bench could not stop it.
-        auto trial = [&](const std::string& who, const std::string& cond, const std::function<Clock::time_point()>& perform,
-                         bool timed, const std::function<bool()>& motion) {
+        auto trial = [&](const std::string& who, const std::string& stop_cond,
+                         const std::function<Clock::time_point()>& perform, bool timed, const std::function<bool()>& motion) {
             if (!motion()) {
                 std::fprintf(stderr, "pbi-bench-reflex: the robot did not move (request %d)\n", id);
                 return false;
@@ -577,6 +643,7 @@ int main(int argc, char** argv)
             const bool rest = zero ? chain.wait_rest(5s) : halt();
             const Arrivals a = chain.arrivals();
             if (!timed) return rest;
+            const std::string cond = flood ? stop_cond + "_flood" : stop_cond;
             for (const std::string& key : {label(who) + "_" + cond, cond}) {
                 acted[key].first += zero;
                 acted[key].second += 1;
@@ -613,6 +680,7 @@ int main(int argc, char** argv)
             std::fprintf(stderr, "pbi-bench-reflex: no spoken stop stopped the robot\n");
             return 1;
         }
+        if (flood_rate > 0) flood = std::make_unique<Flood>(p, flood_rate);
         for (const auto& u : corpus) {
             if (u.cond != room) {
                 // A new room: its noise for longer than the VAD's floor window before a word.
@@ -633,6 +701,7 @@ int main(int argc, char** argv)
             }, true, turn);
             if (!ok) code = 1;
         }
+        flood.reset();  // the program is taught on an idle robot, which the flood's Vacuums would keep busy
         // Spoken stops in a running program: taught once (three turns, each recorded as it
         // succeeds), then run for each trial and stopped at its first, second or last
         // primitive. The utterances of the first voice in the first condition, in that room.
@@ -670,6 +739,9 @@ int main(int argc, char** argv)
 
     std::vector<std::string> printed = conds;
     if (gesture_trials > 0) printed.push_back("gesture");
+    if (flood_rate > 0) {
+        for (auto& c : printed) c += "_flood";
+    }
     if (program_trials > 0) printed.insert(printed.end(), {"program_start", "program_middle", "program_end"});
     for (const auto& cond : printed) {
         for (const char* name : {"recognize", "interpret", "arbiter", "robot", "brake", "after_event", "total"}) {
