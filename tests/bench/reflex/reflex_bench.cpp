@@ -1,5 +1,5 @@
 // pbi-bench-reflex [--quick] [--trials N] [--gesture-trials N] [--program-trials N] [--voices V,...]
-//                  [--conditions C,...] [--speech-config F]
+//                  [--conditions C,...] [--flood RATE] [--speech-config F]
 // The reflex path as a person meets it: from the end of a spoken "stop", or of the stop
 // gesture, to a still robot, through the services of the main job in their own processes
 // (deploy/*.yaml as shipped): pbi-speech hears pbi/audio, pbi-gesture reads pbi/glove, then
@@ -18,7 +18,8 @@
 // In a running program: the bench teaches a program of three 1.5 s turns (recorded as the
 // arbiter runs them), then runs it for each trial and says "stop" (the first voice, the first
 // condition) once the arbiter runs its first, second or last primitive (conditions
-// program_start, program_middle, program_end).
+// program_start, program_middle, program_end). With --flood, the spoken and gesture stops
+// are made beside pbi bench overload's flood (their conditions end in _flood).
 // The bench reads every hop on the bus and stamps each arrival with its own steady clock:
 //   recognize    end of the word or gesture -> SpeechEvent (accepted) or GestureEvent GP2
 //   interpret    that event                  -> TaskRequest "Stop" from pbi-interpret
