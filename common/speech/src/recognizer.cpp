@@ -243,13 +243,7 @@ struct Recognizer::Impl {
     std::vector<int16_t> audio;  // the current utterance, while !cmn_adapted
     std::vector<double> energies;  // dB per 10 ms frame of the current utterance
     std::vector<int16_t> frame_rest;  // < one frame, not yet in energies
-
-    std::vector<ps_decoder_t*> decoders() const
-    {
-        std::vector<ps_decoder_t*> out{grammar.get(), phones.get()};
-        if (keyword) out.push_back(keyword.get());
-        return out;
-    }
+    std::vector<ps_decoder_t*> decoders;  // grammar, phones and keyword if any: fed the same audio (set at construction)
 };
 
 namespace {
@@ -656,6 +650,8 @@ Recognizer::Recognizer(const RecognizerConfig& config) : config_(config), impl_(
         }
         impl_->keyword = make_decoder(config_, Search::kKeyphrase, log, extra);
     }
+    impl_->decoders = {impl_->grammar.get(), impl_->phones.get()};
+    if (impl_->keyword) impl_->decoders.push_back(impl_->keyword.get());
 
     const float lw = config_.grammar_lw != 0 ? static_cast<float>(config_.grammar_lw) : 6.5f;
     LoadedGrammar g = load_grammar(config_.grammar, config_.top_rule, ps_get_logmath(impl_->grammar.get()), lw, log,
@@ -758,7 +754,7 @@ double Recognizer::word_confidence_of(double score) const
 
 void Recognizer::begin()
 {
-    for (ps_decoder_t* ps : impl_->decoders()) {
+    for (ps_decoder_t* ps : impl_->decoders) {
         if (impl_->in_utterance) ps_end_utt(ps);
         ps_start_utt(ps);
     }
@@ -773,7 +769,7 @@ void Recognizer::feed(const int16_t* samples, size_t count)
     if (!impl_->in_utterance) {
         begin();
     }
-    for (ps_decoder_t* ps : impl_->decoders()) {
+    for (ps_decoder_t* ps : impl_->decoders) {
         ps_process_raw(ps, samples, count, FALSE, FALSE);
     }
     impl_->samples += static_cast<int64_t>(count);
@@ -844,14 +840,14 @@ Decoded Recognizer::end()
     impl_->in_utterance = false;
     ps_decoder_t* g = impl_->grammar.get();
     ps_decoder_t* p = impl_->phones.get();
-    for (ps_decoder_t* ps : impl_->decoders()) {
+    for (ps_decoder_t* ps : impl_->decoders) {
         ps_end_utt(ps);
     }
     if (!impl_->cmn_adapted) {
         impl_->cmn_adapted = true;
         std::vector<int16_t> audio = std::move(impl_->audio);
         impl_->audio.clear();
-        for (ps_decoder_t* ps : impl_->decoders()) {
+        for (ps_decoder_t* ps : impl_->decoders) {
             ps_start_utt(ps);
             ps_process_raw(ps, audio.data(), audio.size(), FALSE, TRUE);
             ps_end_utt(ps);

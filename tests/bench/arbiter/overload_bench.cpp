@@ -28,7 +28,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -42,6 +41,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bus/bus.hpp"
+#include "flood.hpp"
 #include "messages.hpp"
 #include "process.hpp"
 #include "scratch.hpp"
@@ -237,40 +237,7 @@ int main(int argc, char** argv)
         const std::vector<double> idle_us = stop_trials("idle-", Clock::now() + std::chrono::seconds(quick ? 8 : 30), quick ? 8 : 30);
         const double arb0 = rss_mib(arbiter.p.pid()), int0 = rss_mib(interpret.p.pid());
 
-        std::atomic<bool> quit{false};
-        std::atomic<uint64_t> n_req{0}, n_gest{0};  // samples the middleware took
-        std::thread flood_a([&] {
-            msg::Parameter st = msg::word_parameter("state", "off");
-            auto next = Clock::now();
-            for (uint64_t id = 0; !quit; ++id) {
-                auto q = request("flood-" + std::to_string(id), "Vacuum", 1, {msg::primitive_call("Vacuum", {st})});
-                q.source("flooder");
-                if (flood_requests.write(q)) n_req++;
-                if (request_rate > 0) {
-                    next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / request_rate));
-                    std::this_thread::sleep_until(next);
-                }
-            }
-        });
-        std::thread flood_b([&] {
-            msg::GestureEvent g;
-            g.user_id("flooder");
-            g.symbol("PTI");
-            g.score(-1);
-            g.parameters({msg::point_parameter("target", 1.0, 1.0)});
-            auto next = Clock::now();
-            for (uint64_t id = 0; !quit; ++id) {
-                const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-                g.event_id("g-" + std::to_string(id));
-                g.start_time(now - 300'000'000);
-                g.end_time(now);
-                if (gestures.write(g)) n_gest++;
-                if (gesture_rate > 0) {
-                    next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / gesture_rate));
-                    std::this_thread::sleep_until(next);
-                }
-            }
-        });
+        bench::Flood flood(flood_requests, gestures, kRobot, request_rate, gesture_rate);
         const auto f0 = Clock::now();
         const auto half = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds / 2));
         // Phase 1: one accepted Goto must complete.
@@ -288,9 +255,7 @@ int main(int argc, char** argv)
         // Phase 2: Turn, then Stop, timed, under the flood.
         const std::vector<double> us = stop_trials("", f0 + 2 * half, 1 << 30);
         const double arb2 = rss_mib(arbiter.p.pid()), int2 = rss_mib(interpret.p.pid());
-        quit = true;
-        flood_a.join();
-        flood_b.join();
+        flood.stop();
         const double secs = std::chrono::duration<double>(Clock::now() - f0).count();
         std::this_thread::sleep_for(3s);
         const double arb3 = rss_mib(arbiter.p.pid()), int3 = rss_mib(interpret.p.pid());
@@ -307,7 +272,7 @@ int main(int argc, char** argv)
         };
         std::printf("BENCH overload_stop_p50_ratio %.2f x\nBENCH overload_stop_p99_ratio %.2f x\n", ratio(0.5), ratio(0.99));
         std::printf("BENCH overload_flood_requests_rate %.0f req/s\nBENCH overload_flood_gestures_rate %.0f ev/s\n",
-                    static_cast<double>(n_req) / secs, static_cast<double>(n_gest) / secs);
+                    static_cast<double>(flood.requests()) / secs, static_cast<double>(flood.gestures()) / secs);
         std::printf("BENCH overload_accepted_goto_completed %d bool\n", kept ? 1 : 0);
         std::printf("BENCH overload_rss_arbiter_before %.1f MiB\nBENCH overload_rss_arbiter_middle %.1f MiB\n"
                     "BENCH overload_rss_arbiter_end %.1f MiB\nBENCH overload_rss_arbiter_after %.1f MiB\n",
@@ -325,7 +290,7 @@ int main(int argc, char** argv)
                     "BENCH overload_arbiter_refused %ld count\nBENCH overload_arbiter_dropped %ld count\n",
                     received, accepted, refused, dropped);
         // Every request this process wrote (the flood, the Goto, the trials) is accounted for.
-        const long written = static_cast<long>(n_req) + 1 + trial_requests;
+        const long written = static_cast<long>(flood.requests()) + 1 + trial_requests;
         std::printf("BENCH overload_requests_written %ld count\nBENCH overload_requests_unaccounted %ld count\n", written,
                     written - (accepted + refused + dropped));
         std::printf("BENCH overload_interpret_gestures_received %ld count\nBENCH overload_interpret_gestures_dropped %ld count\n",

@@ -54,7 +54,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <condition_variable>
@@ -71,6 +70,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bus/bus.hpp"
+#include "flood.hpp"
 #include "glove/source.hpp"
 #include "hand/msg.hpp"
 #include "hand/script.hpp"
@@ -92,7 +92,6 @@ namespace {
 constexpr const char* kRobot = "cye";  // deploy/robot.yaml's robot_id, deploy/interpret.yaml's first robot
 constexpr const char* kProgram = "reflex";  // the program the stops in a running program interrupt
 constexpr double kProgramTurn = 1.5;        // s, each of its three turns
-constexpr const char* kFlooder = "flooder";  // --flood's source and user
 constexpr size_t kRate = 16000, kChunk = 320;  // 16 kHz, 20 ms chunks
 const std::string kDeploy = std::string(PBI_SOURCE_DIR) + "/deploy/";
 
@@ -135,7 +134,7 @@ public:
           })),
           gestures_(p.subscriber(bus::topics::kGesture, [this](const msg::GestureEvent& g, const bus::SampleInfo&) {
               const auto t = Clock::now();
-              if (g.user_id() == kFlooder) return;  // --flood's pointing
+              if (g.user_id() == bench::kFlooder) return;  // --flood's pointing
               std::lock_guard lock(m_);
               a_.heard += (a_.heard.empty() ? "" : " ") + g.symbol();
               if (g.symbol() == "GP2" && !a_.event) a_.event = t;
@@ -383,63 +382,6 @@ private:
     bus::Publisher<msg::GloveSample>& out_;
 };
 
-// The overload bench's flood beside the trials: low-priority Vacuum requests from the source
-// kFlooder and pointing gestures of the user kFlooder, each at `rate` a second, from two
-// threads of the bench, until destroyed.
-class Flood {
-public:
-    Flood(bus::Participant& p, double rate)
-        : requests_(p.publisher(bus::topics::kTaskRequest)), gestures_(p.publisher(bus::topics::kGesture))
-    {
-        threads_.emplace_back([this, rate] {
-            const msg::Parameter off = msg::word_parameter("state", "off");
-            paced(rate, [&](uint64_t n) {
-                (void)requests_.write(testing::task_request("flood-" + std::to_string(n), "Vacuum")
-                                          .robot(kRobot)
-                                          .priority(1)
-                                          .primitives({msg::primitive_call("Vacuum", {off})})
-                                          .source(kFlooder));
-            });
-        });
-        threads_.emplace_back([this, rate] {
-            msg::GestureEvent g;
-            g.user_id(kFlooder);
-            g.symbol("PTI");
-            g.score(-1);
-            g.parameters({msg::point_parameter("target", 1.0, 1.0)});
-            paced(rate, [&](uint64_t n) {
-                const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::system_clock::now().time_since_epoch())
-                                        .count();
-                g.event_id("flood-g-" + std::to_string(n));
-                g.start_time(now - 300'000'000);
-                g.end_time(now);
-                (void)gestures_.write(g);
-            });
-        });
-    }
-    ~Flood()
-    {
-        quit_ = true;
-        for (auto& t : threads_) t.join();
-    }
-
-private:
-    void paced(double rate, const std::function<void(uint64_t)>& write)
-    {
-        auto next = Clock::now();
-        for (uint64_t n = 0; !quit_; ++n) {
-            write(n);
-            next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate));
-            std::this_thread::sleep_until(next);
-        }
-    }
-    bus::Publisher<msg::TaskRequest> requests_;
-    bus::Publisher<msg::GestureEvent> gestures_;
-    std::atomic<bool> quit_{false};
-    std::vector<std::thread> threads_;  // last: they use the members above
-};
-
 msg::TaskRequest bench_request(const std::string& id, const std::string& task, int priority,
                                std::vector<msg::PrimitiveCall> prims)
 {
@@ -630,7 +572,9 @@ int main(int argc, char** argv)
         microphone.room(rooms[room]);
         microphone.wait(1.0);
 
-        std::unique_ptr<Flood> flood;  // beside the spoken and gesture stops, with --flood
+        auto flood_requests = p.publisher(bus::topics::kTaskRequest);
+        auto flood_gestures = p.publisher(bus::topics::kGesture);
+        std::unique_ptr<bench::Flood> flood;  // beside the spoken and gesture stops, with --flood
         // One trial: the robot turning, then the stop performed; false when the robot did not
         // turn or the bench could not stop it.
         auto trial = [&](const std::string& who, const std::string& stop_cond,
@@ -681,7 +625,7 @@ int main(int argc, char** argv)
             std::fprintf(stderr, "pbi-bench-reflex: no spoken stop stopped the robot\n");
             return 1;
         }
-        if (flood_rate > 0) flood = std::make_unique<Flood>(p, flood_rate);
+        if (flood_rate > 0) flood = std::make_unique<bench::Flood>(flood_requests, flood_gestures, kRobot, flood_rate, flood_rate);
         for (const auto& u : corpus) {
             if (u.cond != room) {
                 // A new room: its noise for longer than the VAD's floor window before a word.
