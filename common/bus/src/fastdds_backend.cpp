@@ -19,6 +19,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/md5.h>
 
 #include "backend.hpp"
@@ -141,6 +143,31 @@ private:
 
 }  // namespace
 
+namespace {
+
+// Fast DDS's built-in shared-memory transport has a 512 KB segment per participant. Every
+// fragment (64 KB) of a sample sent on the host stays in the writer's segment until each
+// local reader has taken it, so once a sample is about a quarter of the segment (an
+// ArbitrationStatus listing 4,000 tasks, a map of 200 x 500 cells) with two readers, the next
+// write reclaims buffers that are still unread; the reader gets the sample only when the
+// reliable heartbeat repairs it, 100 ms or more later, and a best-effort one never. In
+// the arbiter's 10,000-request burst that left the robot 0.2-0.5 s without a heartbeat on an
+// idle host and tripped its 0.6 s deadman on a loaded one. 8 MB holds about sixteen of the
+// largest statuses; tmpfs backs only the pages in use.
+constexpr uint32_t kSharedMemorySegmentBytes = 8u << 20;
+
+// The built-in transports (shared memory, then UDPv4), the shared memory with the segment above.
+void use_large_shared_memory(fdds::DomainParticipantQos& qos)
+{
+    auto shm = std::make_shared<frtps::SharedMemTransportDescriptor>();
+    shm->segment_size(kSharedMemorySegmentBytes);
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(shm);
+    qos.transport().user_transports.push_back(std::make_shared<frtps::UDPv4TransportDescriptor>());
+}
+
+}  // namespace
+
 class Core final : public fdds::DomainParticipantListener {
 public:
     explicit Core(const BusConfig& config)
@@ -155,7 +182,18 @@ public:
         fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
         qos.name(config.participant_name);
         const fdds::StatusMask mask = fdds::StatusMask::none();  // discovery callbacks need no mask
-        participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(config.domain_id), qos, this, mask);
+        const auto domain = static_cast<fdds::DomainId_t>(config.domain_id);
+        const fdds::DomainParticipantQos builtin = qos;
+        if (qos.transport().use_builtin_transports) {  // a profile that names its own transports keeps them
+            use_large_shared_memory(qos);
+        }
+        participant_ = factory->create_participant(domain, qos, this, mask);
+        if (participant_ == nullptr && !qos.transport().use_builtin_transports) {
+            std::fprintf(stderr, "pbi-bus: %s: no shared-memory segment of %u bytes (is /dev/shm full?); "
+                                 "using Fast DDS's built-in transports\n",
+                         config.participant_name.c_str(), kSharedMemorySegmentBytes);
+            participant_ = factory->create_participant(domain, builtin, this, mask);
+        }
         if (participant_ == nullptr) {
             throw ConfigError("Fast DDS refused to create a participant in domain " +
                               std::to_string(config.domain_id));
