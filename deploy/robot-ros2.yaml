@@ -17,6 +17,11 @@ ros2:
   odom_topic: odom
   cmd_vel_stamped: false   # true: geometry_msgs/TwistStamped (ros2_control diff drive on Jazzy)
   cmd_vel_frame: base_link # its header.frame_id
+  stamp_source: wall       # header.stamp: wall (this host's clock) or odom (the robot's: the
+                           # newest odometry stamp + its age), for a base whose clock differs
+  odom_frame: odom         # odometry header.frame_id; another is refused (counted, logged)
+  base_frame: base_footprint # odometry child_frame_id (TurtleBot3; ros2_control: base_link)
+  max_clock_skew: 0.5      # s between odometry stamps and this host's clock before a warning
   cmd_vel_qos: reliable    # reliable (rmw default) meets reliable and best_effort readers
   odom_qos: best_effort    # best_effort (sensor data) meets reliable and best_effort writers
   odom_timeout: 0.5        # s of odometry silence while moving before it halts (FAILED)

@@ -158,14 +158,41 @@ Status Ros2Link::send(const Twist& twist)
         return cmd_vel_->write(twist);
     }
     TwistStamped t;
-    const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                            std::chrono::system_clock::now().time_since_epoch())
-                            .count();
+    const int64_t now = command_stamp_ns();
     t.header().stamp().sec(static_cast<int32_t>(now / 1'000'000'000));
     t.header().stamp().nanosec(static_cast<uint32_t>(now % 1'000'000'000));
     t.header().frame_id(config_.cmd_vel_frame);
     t.twist(twist);
     return cmd_vel_stamped_->write(t);
+}
+
+int64_t Ros2Link::command_stamp_ns() const
+{
+    if (config_.stamp_source == StampSource::kOdom) {
+        std::lock_guard lock(mutex_);
+        if (latest_) {
+            const auto& stamp = latest_->odom.header().stamp();
+            return static_cast<int64_t>(stamp.sec()) * 1'000'000'000 + stamp.nanosec() + (steady_ns() - latest_->received_ns);
+        }
+    }
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+const char* Ros2Link::cmd_vel_type() const
+{
+    return cmd_vel_ ? msg::TypeName<Twist>::value : msg::TypeName<TwistStamped>::value;
+}
+
+std::vector<std::string> Ros2Link::cmd_vel_readers_of_another_type() const
+{
+    std::vector<std::string> others;
+    for (const auto& e : participant_->endpoints()) {
+        if (e.kind == EndpointInfo::Kind::kSubscriber && e.topic == cmd_vel_topic_ && e.type_name != cmd_vel_type()) {
+            others.push_back(e.type_name + " (" + (e.participant.empty() ? e.guid : e.participant) + ")");
+        }
+    }
+    return others;
 }
 
 std::optional<OdometrySample> Ros2Link::latest_odometry() const

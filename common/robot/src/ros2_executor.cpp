@@ -95,6 +95,12 @@ void Ros2Executor::refresh_odometry()
     }
 }
 
+std::string Ros2Executor::refused_odometry() const
+{
+    const std::string why = port_->odometry_refused();
+    return why.empty() ? why : " (" + why + ")";
+}
+
 void Ros2Executor::send(double v, double w)
 {
     port_->command(v, w);
@@ -128,11 +134,14 @@ Updates Ros2Executor::submit(const std::string& command_id, const msg::Primitive
     auto accepted = [&] { out.push_back({command_id, name, msg::PRIMITIVE_ACCEPTED, 0, ""}); };
     refresh_odometry();
     if (!odom_) {
-        return reject(name + ": no odometry from the robot yet on " + port_->describe());
+        return reject(name + ": no odometry from the robot yet on " + port_->describe() + refused_odometry());
     }
     if (odom_silence_ > params_.odom_timeout) {
         return reject(name + ": the robot's odometry has been silent for " + fmt(odom_silence_) + " s on " +
-                      port_->describe());
+                      port_->describe() + refused_odometry());
+    }
+    if (const std::string why = port_->command_blocked(); !why.empty()) {
+        return reject(name + ": " + why);
     }
     auto start = [&](std::optional<Running>& slot, Running r) {
         auto pre = finish(slot, msg::PRIMITIVE_PREEMPTED, "replaced by " + name + " (command " + command_id + ")");
@@ -177,7 +186,12 @@ Updates Ros2Executor::step(double dt)
     if (busy && odom_silence_ > params_.odom_timeout + dt) {
         return halt(msg::PRIMITIVE_FAILED, "odometry silent for " + fmt(odom_silence_ - dt) + " s on " +
                                                port_->describe() + " (odom_timeout " + fmt(params_.odom_timeout) +
-                                               " s): stopped");
+                                               " s)" + refused_odometry() + ": stopped");
+    }
+    if (main_ || move_ || turn_) {
+        if (const std::string why = port_->command_blocked(); !why.empty()) {
+            return halt(msg::PRIMITIVE_FAILED, why + ": stopped");
+        }
     }
     auto announce = [&](Running& r) {
         if (!r.announced) {

@@ -267,6 +267,81 @@ TEST_F(Ros2Bridge, StampedCmdVelAndBestEffortOdometry)
     goto_reaches_its_point();
 }
 
+// A base that reads TwistStamped while the bridge sends Twist matches nothing: the bridge
+// finds the other reader in discovery, warns, and the Goto ends with the reason at once,
+// not at the 20 s stall timeout.
+TEST_F(Ros2Bridge, ATwistStampedBaseTellsATwistBridgeAtOnce)
+{
+    start_standin("pbi-ros2-standin", {"--stamped"});
+    start_robot();
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string id = send_motion("g1", "Goto", {msg::point_parameter("position", 0.6, 0.3)});
+    const auto end = wait_end(id, 10s);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_TRUE(end.state() == msg::PRIMITIVE_REJECTED || end.state() == msg::PRIMITIVE_FAILED) << end.message();
+    EXPECT_NE(end.message().find("rt" + ns_ + "/cmd_vel is read as geometry_msgs::msg::dds_::TwistStamped_ (pbi-ros2-standin"),
+              std::string::npos)
+        << end.message();
+    EXPECT_NE(end.message().find("set ros2.cmd_vel_stamped: true"), std::string::npos) << end.message();
+    EXPECT_TRUE(robot_->wait_for_line("cmd_vel type mismatch", 10s)) << "pbi-robot did not warn";
+    const auto still = fresh_standin_pose([](const StandinPose&) { return true; }, 5s);
+    ASSERT_TRUE(still);
+    EXPECT_EQ(still->x, 0.0) << "the stand-in moved on a Twist it does not read";
+    std::printf("Twist bridge, TwistStamped base: the Goto ended %.2f s after it was sent\n", took);
+}
+
+// Odometry in another frame than the configured one (ros2.base_frame, base_footprint by
+// default) is refused, counted and logged, and motion is refused naming why.
+TEST_F(Ros2Bridge, OdometryOfAnotherChildFrameIsRefusedWithTheReason)
+{
+    start_standin("pbi-ros2-standin", {"--child-frame", "base_link"});
+    start_robot();
+    const auto refused = robot_->wait_for_line("odometry refused", 30s);
+    ASSERT_TRUE(refused) << "pbi-robot did not log the refusal";
+    EXPECT_NE(refused->find("count=1 "), std::string::npos) << *refused;
+    send("g4", "Goto", {msg::point_parameter("position", 1, 0)});
+    const auto end = wait_end("g4", 20s);
+    EXPECT_EQ(end.state(), msg::PRIMITIVE_REJECTED);
+    EXPECT_NE(end.message().find("no odometry"), std::string::npos) << end.message();
+    EXPECT_NE(end.message().find("(odometry refused: child_frame_id 'base_link', expected 'base_footprint' (ros2.base_frame))"),
+              std::string::npos)
+        << end.message();
+}
+
+// A base on its own clock, 100 s ahead of this host's, that brakes on a TwistStamped
+// stamped more than 0.5 s before its own time (ros2_control's cmd_vel_timeout): the skew is
+// reported, and wall-clock stamps never move it.
+TEST_F(Ros2Bridge, ARobotOnAnotherClockIsReportedAndDropsWallStamps)
+{
+    start_standin("pbi-ros2-standin", {"--stamped", "--clock-offset", "100", "--cmd-vel-timeout", "0.5"});
+    start_robot("  cmd_vel_stamped: true\n");
+    // Logged as the first odometry is taken, before "first odometry".
+    const auto skew = robot_->wait_for_line("odometry clock", 30s);
+    ASSERT_TRUE(skew) << "pbi-robot did not report the skew";
+    // The stamp against this host's clock when the sample is checked: 100 s less its age.
+    double seconds = 0;
+    ASSERT_EQ(std::sscanf(skew->c_str() + skew->find("skew_s="), "skew_s=%lf", &seconds), 1) << *skew;
+    EXPECT_GT(seconds, 99.0) << *skew;
+    EXPECT_LE(seconds, 100.0) << *skew;
+    EXPECT_NE(skew->find("set ros2.stamp_source: odom"), std::string::npos) << *skew;
+    const std::string m1 =
+        send_motion("m1", "Move", {msg::scalar_parameter("velocity", 0.1), msg::scalar_parameter("duration", 2.0)});
+    const auto stale = standin_->wait_for_line("stale cmd_vel", 10s);
+    ASSERT_TRUE(stale) << "the stand-in took wall-stamped commands";
+    EXPECT_EQ(wait_end(m1, 20s).state(), msg::PRIMITIVE_SUCCEEDED);
+    const auto fin = standin_final();
+    ASSERT_TRUE(fin);
+    EXPECT_EQ(fin->x, 0.0) << "the stand-in moved on stale commands";
+}
+
+// stamp_source: odom stamps the commands in the robot's own time: the same base drives.
+TEST_F(Ros2Bridge, OdomStampsDriveARobotOnAnotherClock)
+{
+    start_standin("pbi-ros2-standin", {"--stamped", "--clock-offset", "100", "--cmd-vel-timeout", "0.5"});
+    start_robot("  cmd_vel_stamped: true\n  stamp_source: odom\n");
+    goto_reaches_its_point();
+}
+
 // The PBI deadman (no arbiter heartbeat) and pbi-robot's own exit both end in a zero Twist.
 TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
 {
@@ -294,8 +369,8 @@ TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
         << "the stand-in kept turning after pbi-robot exited";
 }
 
-// A robot whose odometry is garbage (NaN pose) is treated as one without odometry: motion
-// is refused with the reason, and pbi-robot goes on running.
+// A robot whose odometry is garbage (NaN pose, in the right frames) is treated as one
+// without odometry: motion is refused with the reason, and pbi-robot goes on running.
 TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)
 {
     // A reliable odom reader on the bridge, so that the garbage is proven delivered
@@ -306,6 +381,8 @@ TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)
                                                           bus::Intent::kRos2Default);
     ASSERT_TRUE(odom.wait_for_matched(1, 20s));
     bus::ros2::Odometry o;
+    o.header().frame_id("odom");
+    o.child_frame_id("base_footprint");
     o.pose().pose().position().x(std::nan(""));
     o.pose().pose().orientation().w(1);
     for (int i = 0; i < 10; ++i) {
@@ -316,6 +393,8 @@ TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)
     const auto end = wait_end("g3", 20s);
     EXPECT_EQ(end.state(), msg::PRIMITIVE_REJECTED);
     EXPECT_NE(end.message().find("no odometry"), std::string::npos) << end.message();
+    EXPECT_NE(end.message().find("(odometry refused: a pose or twist that is not finite)"), std::string::npos)
+        << end.message();
     EXPECT_FALSE(robot_->wait(200ms)) << "pbi-robot exited";
 }
 

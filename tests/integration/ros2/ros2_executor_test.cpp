@@ -22,6 +22,8 @@ struct FakeRobot {
     double v = 0, w = 0;           // the last command
     uint64_t seq = 0;              // odometry samples published
     bool silent = false;
+    std::string blocked;  // the port's command_blocked()
+    std::string refused;  // the port's odometry_refused()
     int commands = 0;
     double max_abs_v = 0, max_abs_w = 0;
 
@@ -65,6 +67,8 @@ public:
         return std::make_pair(r_->seq, o);
     }
     std::string describe() const override { return "fake cmd_vel/odom"; }
+    std::string command_blocked() override { return r_->blocked; }
+    std::string odometry_refused() const override { return r_->refused; }
 
 private:
     std::shared_ptr<FakeRobot> r_;
@@ -153,6 +157,45 @@ TEST_F(Ros2ExecutorTest, RefusesMotionBeforeAnyOdometryAndSendsNothing)
     EXPECT_EQ(u[0].state, msg::PRIMITIVE_REJECTED);
     EXPECT_NE(u[0].message.find("no odometry"), std::string::npos) << u[0].message;
     EXPECT_EQ(robot_->commands, 0);
+    EXPECT_FALSE(ex_->active());
+}
+
+TEST_F(Ros2ExecutorTest, NamesWhyTheOdometryWasRefusedWhenItRefusesMotion)
+{
+    make();
+    robot_->refused = "odometry refused: child_frame_id 'base_link', expected 'base_footprint' (ros2.base_frame)";
+    auto u = ex_->submit("c1", call("Goto", {msg::point_parameter("position", 1, 0)}));
+    ASSERT_EQ(u.size(), 1u);
+    EXPECT_EQ(u[0].state, msg::PRIMITIVE_REJECTED);
+    EXPECT_EQ(u[0].message, "Goto: no odometry from the robot yet on fake cmd_vel/odom (" + robot_->refused + ")");
+}
+
+// The port knows the robot cannot hear the commands (it reads cmd_vel as another type):
+// motion is refused while it is so, and running motion fails at the next step with the
+// reason and a zero Twist, not at the stall timeout.
+TEST_F(Ros2ExecutorTest, ABlockedCommandLinkRefusesMotionAndFailsWhatRunsAtOnce)
+{
+    make();
+    first_odometry();
+    robot_->blocked = "rt/cmd_vel is read as geometry_msgs::msg::dds_::TwistStamped_ (robot)";
+    auto u = ex_->submit("g0", call("Goto", {msg::point_parameter("position", 1, 0)}));
+    ASSERT_EQ(u.size(), 1u);
+    EXPECT_EQ(u[0].state, msg::PRIMITIVE_REJECTED);
+    EXPECT_EQ(u[0].message, "Goto: " + robot_->blocked);
+    EXPECT_EQ(robot_->commands, 0);
+
+    robot_->blocked.clear();
+    EXPECT_EQ(state_of(ex_->submit("g1", call("Goto", {msg::point_parameter("position", 1, 0)})), "g1"),
+              msg::PRIMITIVE_ACCEPTED);
+    steps(10);
+    ASSERT_GT(robot_->v, 0);
+    robot_->blocked = "rt/cmd_vel is read as geometry_msgs::msg::dds_::TwistStamped_ (robot)";
+    const StatusUpdate end = run("g1", 1);
+    EXPECT_EQ(end.state, msg::PRIMITIVE_FAILED);
+    EXPECT_EQ(end.message, robot_->blocked + ": stopped");
+    EXPECT_NEAR(elapsed_, kDt, 1e-9);
+    EXPECT_EQ(robot_->v, 0);
+    EXPECT_EQ(robot_->w, 0);
     EXPECT_FALSE(ex_->active());
 }
 

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <ros2_idl/geometry_msgs.h>
 #include <ros2_idl/nav_msgs.h>
@@ -91,6 +92,12 @@ Subscriber<T> subscriber(Participant& p, const std::string& dds_topic, Intent qo
 // "reliable" -> kRos2Default, "best_effort" -> kRos2SensorData; nullopt otherwise.
 std::optional<Intent> qos_from_name(const std::string& name);
 
+// Whose clock stamps a TwistStamped command (LinkConfig::stamp_source).
+enum class StampSource {
+    kWall,  // this host's wall clock
+    kOdom,  // the robot's: the newest odometry's header.stamp plus the time since it arrived
+};
+
 struct LinkConfig {
     int domain_id = 0;
     std::string ros_namespace;            // "" or e.g. "/tb3_0"
@@ -104,6 +111,11 @@ struct LinkConfig {
     // header.stamp the wall time and header.frame_id `cmd_vel_frame`.
     bool cmd_vel_stamped = false;
     std::string cmd_vel_frame = "base_link";
+    // A base that drops commands older than a timeout by its own clock (ros2_control's diff
+    // drive: cmd_vel_timeout, 0.5 s) ignores every wall-stamped command when the clocks
+    // differ by more, or run on simulated time; kOdom stamps in the robot's time instead.
+    // Before the first odometry, the wall clock.
+    StampSource stamp_source = StampSource::kWall;
     std::string participant_name = "pbi-robot";
 };
 
@@ -130,6 +142,11 @@ public:
     uint64_t odometry_count() const { return count_.load(); }
 
     std::size_t cmd_vel_subscribers() const { return cmd_vel_ ? cmd_vel_->matched() : cmd_vel_stamped_->matched(); }
+    // The DDS type this link writes on cmd_vel, e.g. "geometry_msgs::msg::dds_::Twist_".
+    const char* cmd_vel_type() const;
+    // Readers of the cmd_vel topic in the ROS domain (discovery) that read another type, as
+    // "<type> (<participant>)": a TwistStamped base for a Twist link, or the reverse.
+    std::vector<std::string> cmd_vel_readers_of_another_type() const;
     std::size_t odom_publishers() const { return odom_->matched(); }
     const std::string& cmd_vel_topic() const { return cmd_vel_topic_; }
     const std::string& odom_topic() const { return odom_topic_; }
@@ -139,6 +156,8 @@ public:
     Participant& participant() { return *participant_; }
 
 private:
+    int64_t command_stamp_ns() const;
+
     LinkConfig config_;
     std::string cmd_vel_topic_;
     std::string odom_topic_;

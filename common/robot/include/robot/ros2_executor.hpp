@@ -12,7 +12,8 @@
 // The link to the robot is a VelocityPort, implemented over DDS by the service (ROS 2's
 // own topics, bus/ros2.hpp); this file knows nothing of DDS. Deadman towards the robot:
 // halt() and the end of motion send a zero velocity; while active, odometry that stays
-// silent for odom_timeout seconds halts everything FAILED with the reason. Poses are
+// silent for odom_timeout seconds halts everything FAILED with the reason, and so does a
+// port that knows the commands cannot reach the robot (command_blocked). Poses are
 // reported in the PBI world frame: odom_in_world places the robot's odometry frame in it.
 #pragma once
 
@@ -44,6 +45,12 @@ public:
     virtual std::optional<std::pair<uint64_t, OdomReading>> odometry() = 0;
     // The link in words for messages, e.g. "rt/cmd_vel, rt/odom (domain 0)".
     virtual std::string describe() const = 0;
+    // Why commands cannot move the robot, "" while nothing is known against them (e.g. the
+    // robot reads cmd_vel as another message type): motion is refused, or fails, with it.
+    virtual std::string command_blocked() { return {}; }
+    // Why the newest odometry sample was refused (e.g. its frame ids), "" when none was:
+    // named where motion is refused or halted for want of odometry.
+    virtual std::string odometry_refused() const { return {}; }
 };
 
 struct Ros2Params {
@@ -106,6 +113,8 @@ private:
     };
     Updates finish(std::optional<Running>& slot, msg::PrimitiveState state, const std::string& message);
     void refresh_odometry();
+    // " (<why the newest odometry was refused>)", or "".
+    std::string refused_odometry() const;
     void send(double v, double w);
 
     std::unique_ptr<VelocityPort> port_;
