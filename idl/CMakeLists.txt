@@ -36,7 +36,7 @@ set_target_properties(pbi_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # pbi::ros2_idl: the ROS 2 messages the ROS 2 robot bridge speaks (idl/ros2/*.idl, written
 # from the ROS 2 .msg definitions with ROS 2's DDS names geometry_msgs::msg::dds_::Twist_),
 # C++ types by fastddsgen as for pbi.idl; both bus backends carry their Fast CDR bytes.
-set(ros2_idl_names builtin_interfaces std_msgs geometry_msgs nav_msgs)
+set(ros2_idl_names builtin_interfaces std_msgs geometry_msgs nav_msgs rmw_dds_common)
 set(ros2_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen/ros2_idl)
 set(ros2_gen_types)
 set(ros2_idl_files)

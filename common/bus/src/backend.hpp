@@ -14,5 +14,6 @@ std::vector<EndpointInfo> endpoints(const Core& core);
 bool wait_for_endpoints(const Core& core, const std::function<bool(const std::vector<EndpointInfo>&)>& pred,
                         Timeout timeout);
 const char* vendor_name();
+std::string participant_guid(const Core& core);
 
 }  // namespace pbi::bus::detail

@@ -363,6 +363,9 @@ public:
         // CYCLONEDDS_URI, if set, configures the domain for everything PBI does not set.
         dds_qos_t* qos = dds_create_qos();
         dds_qset_entity_name(qos, config.participant_name.c_str());
+        if (!config.user_data.empty()) {
+            dds_qset_userdata(qos, config.user_data.data(), config.user_data.size());
+        }
         participant_ = dds_create_participant(static_cast<dds_domainid_t>(config.domain_id), qos, nullptr);
         dds_delete_qos(qos);
         if (participant_ < 0) {
@@ -429,6 +432,7 @@ public:
         return {t, st};
     }
 
+    dds_entity_t participant() const { return participant_; }
     dds_entity_t publisher() const { return publisher_; }
     dds_entity_t subscriber() const { return subscriber_; }
 
@@ -447,13 +451,21 @@ private:
                 const bool alive = infos[i].instance_state == DDS_IST_ALIVE && infos[i].valid_data;
                 if (is_participant) {
                     const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
-                    char* name = nullptr;
                     if (!alive) {
                         graph_.remove_participant(guid_string(p->key));
-                    } else if (dds_qget_entity_name(p->qos, &name) && name != nullptr) {
-                        graph_.set_participant(guid_string(p->key), name);
-                        dds_free(name);
+                        continue;
                     }
+                    char* name = nullptr;
+                    void* data = nullptr;
+                    size_t size = 0;
+                    const bool named = dds_qget_entity_name(p->qos, &name) && name != nullptr;
+                    const bool has_data = dds_qget_userdata(p->qos, &data, &size) && data != nullptr;
+                    if (named || has_data) {
+                        graph_.set_participant(guid_string(p->key), named ? name : "",
+                                               has_data ? std::string(static_cast<const char*>(data), size) : "");
+                    }
+                    dds_free(name);
+                    dds_free(data);
                     continue;
                 }
                 const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
@@ -467,7 +479,7 @@ private:
                 graph_.set_endpoint(guid, guid_string(e->participant_key),
                                     EndpointInfo{kind, e->topic_name ? e->topic_name : "",
                                                  e->type_name ? e->type_name : "", "", guid_hex(e->key.v),
-                                                 partition_of(e->qos)});
+                                                 partition_of(e->qos), ""});
             }
             dds_return_loan(reader, samples, n);
         }
@@ -617,6 +629,7 @@ public:
     }
 
     std::size_t matched() const override { return matched_.get(); }
+    std::string guid() const override { return guid_of(writer_); }
     bool wait_for_matched(std::size_t count, Timeout timeout) const override
     {
         return local_ ? core_->board().wait_confirmed(local_, count, timeout) : matched_.wait_for(count, timeout);
@@ -687,6 +700,7 @@ public:
     }
 
     std::size_t matched() const override { return matched_.get(); }
+    std::string guid() const override { return guid_of(reader_); }
     bool wait_for_matched(std::size_t count, Timeout timeout) const override
     {
         return local_ ? core_->board().wait_confirmed(local_, count, timeout) : matched_.wait_for(count, timeout);
@@ -776,5 +790,7 @@ bool wait_for_endpoints(const Core& core, const std::function<bool(const std::ve
 }
 
 const char* vendor_name() { return "cyclonedds"; }
+
+std::string participant_guid(const Core& core) { return guid_of(core.participant()); }
 
 }  // namespace pbi::bus::detail

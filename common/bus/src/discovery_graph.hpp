@@ -43,15 +43,15 @@ private:
 // Participants (by a key the backend chooses) and their endpoints (by GUID).
 class DiscoveryGraph {
 public:
-    void set_participant(const std::string& key, std::string name)
+    void set_participant(const std::string& key, std::string name, std::string user_data = "")
     {
-        change([&] { names_[key] = std::move(name); });
+        change([&] { participants_[key] = {std::move(name), std::move(user_data)}; });
     }
     // Removes the participant and every endpoint it had.
     void remove_participant(const std::string& key)
     {
         change([&] {
-            names_.erase(key);
+            participants_.erase(key);
             std::erase_if(endpoints_, [&](const auto& e) { return e.second.participant_key == key; });
         });
     }
@@ -70,8 +70,9 @@ public:
         std::vector<EndpointInfo> all;
         for (const auto& [guid, e] : endpoints_) {
             EndpointInfo info = e.info;
-            if (auto it = names_.find(e.participant_key); it != names_.end()) {
-                info.participant = it->second;
+            if (auto it = participants_.find(e.participant_key); it != participants_.end()) {
+                info.participant = it->second.name;
+                info.participant_user_data = it->second.user_data;
             }
             all.push_back(std::move(info));
         }
@@ -117,7 +118,11 @@ private:
     mutable std::mutex mutex_;
     mutable std::condition_variable changed_;
     std::map<std::string, Endpoint> endpoints_;  // by GUID, guarded by mutex_
-    std::map<std::string, std::string> names_;   // participant names by key, guarded by mutex_
+    struct ParticipantRecord {
+        std::string name;
+        std::string user_data;
+    };
+    std::map<std::string, ParticipantRecord> participants_;  // by key, guarded by mutex_
     uint64_t generation_ = 0;                    // +1 per change, guarded by mutex_
 };
 

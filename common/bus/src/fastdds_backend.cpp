@@ -181,6 +181,7 @@ public:
         factory->load_profiles();
         fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
         qos.name(config.participant_name);
+        qos.user_data().data_vec(std::vector<rtps::octet>(config.user_data.begin(), config.user_data.end()));
         const fdds::StatusMask mask = fdds::StatusMask::none();  // discovery callbacks need no mask
         const auto domain = static_cast<fdds::DomainId_t>(config.domain_id);
         const fdds::DomainParticipantQos builtin = qos;
@@ -251,6 +252,7 @@ public:
     fdds::Subscriber* subscriber() const { return subscriber_; }
 
     const DiscoveryGraph& graph() const { return graph_; }
+    std::string guid() const { return guid_hex(participant_->guid()); }
 
     // DomainParticipantListener: the discovery graph for `pbi topic list`.
     void on_participant_discovery(fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override
@@ -258,7 +260,8 @@ public:
         const std::string prefix = guid_prefix(to_string(info.info.m_guid));
         if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
             info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
-            graph_.set_participant(prefix, info.info.m_participantName.to_string());
+            const auto& data = info.info.m_userData.data_vec();
+            graph_.set_participant(prefix, info.info.m_participantName.to_string(), std::string(data.begin(), data.end()));
         } else {
             graph_.remove_participant(prefix);
         }
@@ -310,7 +313,7 @@ private:
             partition += (partition.empty() ? "" : ",") + p;
         }
         graph_.set_endpoint(id, guid_prefix(id),
-                            EndpointInfo{kind, std::move(topic), std::move(type), "", guid_hex(guid), partition});
+                            EndpointInfo{kind, std::move(topic), std::move(type), "", guid_hex(guid), partition, ""});
     }
 
     void shutdown()
@@ -405,6 +408,7 @@ public:
     }
 
     std::size_t matched() const override { return matched_.get(); }
+    std::string guid() const override { return guid_hex(writer_->guid()); }
     bool wait_for_matched(std::size_t count, Timeout timeout) const override
     {
         return local_ ? core_->board().wait_confirmed(local_, count, timeout) : matched_.wait_for(count, timeout);
@@ -497,6 +501,7 @@ public:
     }
 
     std::size_t matched() const override { return matched_.get(); }
+    std::string guid() const override { return guid_hex(reader_->guid()); }
     bool wait_for_matched(std::size_t count, Timeout timeout) const override
     {
         return local_ ? core_->board().wait_confirmed(local_, count, timeout) : matched_.wait_for(count, timeout);
@@ -592,5 +597,7 @@ bool wait_for_endpoints(const Core& core, const std::function<bool(const std::ve
 }
 
 const char* vendor_name() { return "fastdds"; }
+
+std::string participant_guid(const Core& core) { return core.guid(); }
 
 }  // namespace pbi::bus::detail

@@ -34,7 +34,7 @@ inline constexpr const char* kMatchesTopic = "pbi/bus/matches";
 // a ROS 2 profile count the matches their side sees.
 constexpr bool proves_matches(Intent intent)
 {
-    return intent != Intent::kRos2Default && intent != Intent::kRos2SensorData;
+    return intent != Intent::kRos2Default && intent != Intent::kRos2SensorData && intent != Intent::kRos2Graph;
 }
 
 // 16 GUID bytes (RTPS order: prefix, then entity id) as 32 lower-case hex digits.

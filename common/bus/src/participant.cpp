@@ -31,4 +31,6 @@ bool Participant::wait_for_endpoints(const std::function<bool(const std::vector<
 
 const char* Participant::vendor() { return detail::vendor_name(); }
 
+std::string Participant::guid() const { return detail::participant_guid(*core_); }
+
 }  // namespace pbi::bus

@@ -91,8 +91,46 @@ BusConfig ros2_bus_config(int domain_id, const std::string& participant_name)
     c.domain_id = domain_id;
     c.partition.clear();  // ROS 2 uses no partitions
     c.participant_name = participant_name;
+    c.user_data = kEnclaveUserData;  // what rmw sets: ROS 2 tools list only such participants' nodes
     c.validate();
     return c;
+}
+
+rmw_dds_common::msg::dds_::Gid_ gid(const std::string& guid_hex)
+{
+    rmw_dds_common::msg::dds_::Gid_ g;
+    for (std::size_t i = 0; i < g.data().size() && 2 * i + 1 < guid_hex.size(); ++i) {
+        unsigned value = 0;
+        std::from_chars(guid_hex.data() + 2 * i, guid_hex.data() + 2 * i + 2, value, 16);
+        g.data()[i] = static_cast<uint8_t>(value);
+    }
+    return g;
+}
+
+std::string guid_hex(const rmw_dds_common::msg::dds_::Gid_& gid)
+{
+    static constexpr char kDigits[] = "0123456789abcdef";
+    std::string hex;
+    for (uint8_t b : gid.data()) {
+        hex += kDigits[b >> 4];
+        hex += kDigits[b & 15];
+    }
+    return hex;
+}
+
+std::string node_name_for(const std::string& id)
+{
+    std::string name;
+    for (char c : id) {
+        const char k = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+        if (k != '_' || name.empty() || name.back() != '_') {  // ROS names have no "__"
+            name += k;
+        }
+    }
+    if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) {
+        name = "n" + name;
+    }
+    return name;
 }
 
 std::optional<Intent> qos_from_name(const std::string& name)
@@ -129,6 +167,21 @@ Ros2Link::Ros2Link(const LinkConfig& config)
                                            }
                                            count_.store(n);
                                        }));
+    // rmw's graph: this participant has one node, whose writer is cmd_vel's and whose
+    // reader is odom's. Transient local: a ROS 2 tool started later still gets it.
+    rmw_dds_common::msg::dds_::NodeEntitiesInfo_ node;
+    node.node_namespace(config.node_namespace);
+    node.node_name(config.node_name);
+    node.writer_gid_seq({gid(cmd_vel_ ? cmd_vel_->guid() : cmd_vel_stamped_->guid())});
+    node.reader_gid_seq({gid(odom_->guid())});
+    ParticipantEntitiesInfo info;
+    info.gid(gid(participant_->guid()));
+    info.node_entities_info_seq({node});
+    graph_.emplace(publisher<ParticipantEntitiesInfo>(*participant_, kGraphTopic, Intent::kRos2Graph));
+    if (auto st = graph_->write(info); !st) {
+        throw ConfigError("the ROS 2 graph announcement on " + std::string(kGraphTopic) + " was refused: " +
+                          st.error().message());
+    }
 }
 
 Ros2Link::~Ros2Link()

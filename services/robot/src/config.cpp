@@ -38,7 +38,7 @@ RobotSetup configure(const std::string& config_path, const RobotServiceConfig::O
         if (config_path.empty()) {
             throw app::ConfigError("pbi-robot needs --config FILE (deploy/robot.yaml names the world and the robot)");
         }
-        register_ros2_kind();
+        register_ros2_kind(setup.config.node.robot_id);
         const std::string dir = std::filesystem::absolute(config_path).parent_path().string();
         setup.executor = robot::make_executor(setup.config.kind, file, dir);
         file.reject_unknown();

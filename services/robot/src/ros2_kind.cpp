@@ -185,9 +185,10 @@ bus::Intent read_qos(app::ConfigFile& file, const std::string& key, bus::Intent 
     throw app::ConfigError(file.where(key) + "expected reliable or best_effort, got \"" + name + "\"");
 }
 
-std::unique_ptr<robot::Executor> make_ros2_executor(app::ConfigFile& file, const std::string&)
+std::unique_ptr<robot::Executor> make_ros2_executor(app::ConfigFile& file, const std::string& robot_id)
 {
     bus::ros2::LinkConfig link;
+    link.node_name = bus::ros2::node_name_for(robot_id);
     int domain = -1;
     file.read("ros2.domain_id", domain, {.min = -1, .max = 232});
     file.read("ros2.namespace", link.ros_namespace);
@@ -237,6 +238,11 @@ std::unique_ptr<robot::Executor> make_ros2_executor(app::ConfigFile& file, const
 
 }  // namespace
 
-void register_ros2_kind() { robot::register_executor("ros2", make_ros2_executor); }
+void register_ros2_kind(const std::string& robot_id)
+{
+    robot::register_executor("ros2", [robot_id](app::ConfigFile& file, const std::string&) {
+        return make_ros2_executor(file, robot_id);
+    });
+}
 
 }  // namespace pbi::robot_service

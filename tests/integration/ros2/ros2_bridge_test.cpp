@@ -20,6 +20,7 @@
 #include "messages.hpp"
 #include "primitive_watch.hpp"
 #include "robot_watch.hpp"
+#include "sample_log.hpp"
 #include "service_rig.hpp"
 
 namespace pbi::testing {
@@ -267,6 +268,61 @@ TEST_F(Ros2Bridge, StampedCmdVelAndBestEffortOdometry)
     goto_reaches_its_point();
 }
 
+// ROS 2's graph tools see the bridge as the node /pbi/rosbot: its participant carries
+// rmw's enclave USER_DATA, and its ros_discovery_info (rmw_dds_common's message, decoded
+// here) names that node with the GIDs of its cmd_vel writer and odom reader, as this
+// test's own discovery reports them.
+TEST_F(Ros2Bridge, Ros2ToolsSeeTheBridgeAsANodeWithItsTopics)
+{
+    start_robot();
+    bus::Participant tool(bus::ros2::ros2_bus_config(ros_domain(), "ros2-bridge-test-graph-tool"));
+    SampleLog<bus::ros2::ParticipantEntitiesInfo> infos;
+    auto reader = bus::ros2::subscriber<bus::ros2::ParticipantEntitiesInfo>(
+        tool, bus::ros2::kGraphTopic, bus::Intent::kRos2Graph,
+        [&](const bus::ros2::ParticipantEntitiesInfo& x, const bus::SampleInfo& i) {
+            if (i.valid_data) infos.add(x);
+        });
+    const std::string cmd_vel = "rt" + ns_ + "/cmd_vel", odom = "rt" + ns_ + "/odom";
+    std::optional<bus::EndpointInfo> writer, odom_reader, graph_writer;
+    ASSERT_TRUE(tool.wait_for_endpoints(
+        [&](const std::vector<bus::EndpointInfo>& all) {
+            for (const auto& e : all) {
+                const bool pub = e.kind == bus::EndpointInfo::Kind::kPublisher;
+                if (pub && e.topic == cmd_vel) writer = e;
+                if (!pub && e.topic == odom) odom_reader = e;
+            }
+            for (const auto& e : all) {  // the bridge's own announcement writer
+                if (writer && e.kind == bus::EndpointInfo::Kind::kPublisher && e.topic == bus::ros2::kGraphTopic &&
+                    e.guid.substr(0, 24) == writer->guid.substr(0, 24)) {
+                    graph_writer = e;
+                }
+            }
+            return writer && odom_reader && graph_writer;
+        },
+        20s))
+        << "the bridge's cmd_vel writer, odom reader and ros_discovery_info writer were not all discovered";
+    EXPECT_EQ(writer->participant_user_data, "enclave=/;");
+    EXPECT_EQ(odom_reader->participant_user_data, "enclave=/;");
+    EXPECT_EQ(graph_writer->type_name, "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_");
+    // Other bridges may share the domain: the bridge's is the one whose participant GID
+    // has the prefix of the cmd_vel writer's GUID.
+    const auto info = infos.find(
+        [&](const bus::ros2::ParticipantEntitiesInfo& x) {
+            return bus::ros2::guid_hex(x.gid()).substr(0, 24) == writer->guid.substr(0, 24);
+        },
+        20s);
+    ASSERT_TRUE(info) << "no ros_discovery_info from the bridge's participant";
+    EXPECT_EQ(bus::ros2::guid_hex(info->gid()).substr(24), "000001c1");  // the participant entity
+    ASSERT_EQ(info->node_entities_info_seq().size(), 1u);
+    const auto& node = info->node_entities_info_seq()[0];
+    EXPECT_EQ(node.node_namespace(), "/pbi");
+    EXPECT_EQ(node.node_name(), "rosbot");
+    ASSERT_EQ(node.writer_gid_seq().size(), 1u);
+    EXPECT_EQ(bus::ros2::guid_hex(node.writer_gid_seq()[0]), writer->guid);
+    ASSERT_EQ(node.reader_gid_seq().size(), 1u);
+    EXPECT_EQ(bus::ros2::guid_hex(node.reader_gid_seq()[0]), odom_reader->guid);
+}
+
 // A base that reads TwistStamped while the bridge sends Twist matches nothing: the bridge
 // finds the other reader in discovery, warns, and the Goto ends with the reason at once,
 // not at the 20 s stall timeout.
@@ -288,6 +344,29 @@ TEST_F(Ros2Bridge, ATwistStampedBaseTellsATwistBridgeAtOnce)
     ASSERT_TRUE(still);
     EXPECT_EQ(still->x, 0.0) << "the stand-in moved on a Twist it does not read";
     std::printf("Twist bridge, TwistStamped base: the Goto ended %.2f s after it was sent\n", took);
+}
+
+// Odometry but nobody reading cmd_vel (a wrong topic, or the base driver down): the bridge
+// drives blind, and says so.
+TEST_F(Ros2Bridge, CommandsNobodyReadsAreReported)
+{
+    start_robot("  odom_qos: reliable\n");
+    bus::Participant fake(bus::ros2::ros2_bus_config(ros_domain(), "ros2-bridge-test-odometry-only"));
+    auto odom = bus::ros2::publisher<bus::ros2::Odometry>(fake, bus::ros2::dds_topic_name(ns_, "odom"),
+                                                          bus::Intent::kRos2Default);
+    ASSERT_TRUE(odom.wait_for_matched(1, 20s));
+    bus::ros2::Odometry o;
+    o.header().frame_id("odom");
+    o.child_frame_id("base_footprint");
+    o.pose().pose().orientation().w(1);
+    ASSERT_TRUE(odom.write(o));
+    ASSERT_TRUE(odom.wait_for_acknowledgments(20s));
+    send_motion("g5", "Goto", {msg::point_parameter("position", 1, 0)});
+    const auto unheard = robot_->wait_for_line("cmd_vel unheard", 10s);
+    ASSERT_TRUE(unheard) << "pbi-robot did not report that nobody reads its cmd_vel";
+    EXPECT_NE(unheard->find("topic=rt" + ns_ + "/cmd_vel"), std::string::npos) << *unheard;
+    // With no more odometry the Goto then fails on the silence.
+    EXPECT_EQ(wait_end("g5", 20s).state(), msg::PRIMITIVE_FAILED);
 }
 
 // Odometry in another frame than the configured one (ros2.base_frame, base_footprint by

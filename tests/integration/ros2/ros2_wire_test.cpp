@@ -203,6 +203,52 @@ TEST(Ros2Wire, TypesAreRegisteredUnderRos2sDdsNamesWithoutKeys)
     EXPECT_FALSE(type_ops<Odometry>().has_key);
 }
 
+// rmw_dds_common/ParticipantEntitiesInfo as rmw writes it on ros_discovery_info: the
+// participant's GID (16 bytes, Jazzy's Gid), then its nodes, each namespace, name, reader
+// and writer GIDs.
+TEST(Ros2Wire, ParticipantEntitiesInfoBytesMatchAHandEncoding)
+{
+    const std::string participant = "0102030405060708090a0b0c000001c1";
+    const std::string reader = "0102030405060708090a0b0c00000204", writer = "0102030405060708090a0b0c00000103";
+    rmw_dds_common::msg::dds_::NodeEntitiesInfo_ node;
+    node.node_namespace("/pbi");
+    node.node_name("rosbot");
+    node.reader_gid_seq({gid(reader)});
+    node.writer_gid_seq({gid(writer)});
+    ParticipantEntitiesInfo info;
+    info.gid(gid(participant));
+    info.node_entities_info_seq({node});
+    HandCdr h;
+    auto put_gid = [&](const std::string& g) {
+        for (std::size_t i = 0; i < 16; ++i) {
+            h.bytes.push_back(static_cast<unsigned char>(std::stoi(g.substr(2 * i, 2), nullptr, 16)));
+        }
+    };
+    put_gid(participant);
+    h.put<uint32_t>(1);  // one node, at 16
+    h.put_string("/pbi");
+    h.put_string("rosbot");  // at 32 (aligned)
+    h.put<uint32_t>(1);      // reader GIDs, at 44 (aligned)
+    put_gid(reader);
+    h.put<uint32_t>(1);  // writer GIDs
+    put_gid(writer);
+    ASSERT_EQ(h.body(), 84u);
+    const auto lib = library_bytes(info);
+    EXPECT_EQ(lib, h.bytes) << "library:\n" << hex(lib) << "\nhand:\n" << hex(h.bytes);
+    EXPECT_EQ(guid_hex(info.gid()), participant);
+    EXPECT_STREQ(type_ops<ParticipantEntitiesInfo>().type_name, "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_");
+    EXPECT_FALSE(type_ops<ParticipantEntitiesInfo>().has_key);
+}
+
+TEST(Ros2Names, NodeNamesFromRobotIds)
+{
+    EXPECT_EQ(node_name_for("rosbot"), "rosbot");
+    EXPECT_EQ(node_name_for("tb3-a"), "tb3_a");
+    EXPECT_EQ(node_name_for("a--b.c"), "a_b_c");  // ROS names have no "__"
+    EXPECT_EQ(node_name_for("3"), "n3");
+    EXPECT_EQ(node_name_for(""), "n");
+}
+
 TEST(Ros2Names, TopicNamesAreMappedAsRmwDoes)
 {
     EXPECT_EQ(dds_topic_name("", "cmd_vel"), "rt/cmd_vel");

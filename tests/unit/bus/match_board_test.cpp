@@ -37,6 +37,7 @@ public:
     std::size_t matched() const override { return 0; }
     bool wait_for_matched(std::size_t, Timeout) const override { return true; }
     bool wait_for_acknowledgments(Timeout) override { return true; }
+    std::string guid() const override { return std::string(32, 'f'); }
 
     // What was written, once something was (the board's own thread writes).
     std::vector<pbi::bus::EndpointMatches> wait_written(Timeout timeout)
@@ -64,6 +65,7 @@ public:
     bool wait_for_data(Timeout) override { return false; }
     std::size_t matched() const override { return 0; }
     bool wait_for_matched(std::size_t, Timeout) const override { return true; }
+    std::string guid() const override { return std::string(32, 'e'); }
 };
 
 const std::string kWriter = std::string(32, 'a');

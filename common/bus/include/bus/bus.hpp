@@ -45,6 +45,7 @@ struct EndpointInfo {
     std::string participant;  // participant name, "<program>@<host>:<pid>"
     std::string guid;  // 32 lower-case hex digits, as pbi/bus/matches names it (bus/matches.hpp)
     std::string partition;
+    std::string participant_user_data;  // its participant's USER_DATA, as bytes
 };
 
 // A failure in the steady state: the middleware refused a write.
@@ -60,6 +61,7 @@ public:
     virtual std::size_t matched() const = 0;
     virtual bool wait_for_matched(std::size_t count, Timeout timeout) const = 0;
     virtual bool wait_for_acknowledgments(Timeout timeout) = 0;
+    virtual std::string guid() const = 0;  // 32 lower-case hex digits
 };
 // Called with a sample of the reader's type (owned by the reader, valid during the call).
 using SampleHandler = std::function<void(const void* sample, const SampleInfo& info)>;
@@ -71,6 +73,7 @@ public:
     virtual bool wait_for_data(Timeout timeout) = 0;
     virtual std::size_t matched() const = 0;
     virtual bool wait_for_matched(std::size_t count, Timeout timeout) const = 0;
+    virtual std::string guid() const = 0;
 };
 std::unique_ptr<Writer> make_writer(const std::shared_ptr<Core>& core, const char* topic, Intent intent,
                                     const TypeOps& ops);
@@ -93,6 +96,8 @@ public:
     bool wait_for_matched(std::size_t count, Timeout timeout) const { return writer_->wait_for_matched(count, timeout); }
     // Reliable topics: true once every matched reader has acknowledged every sample.
     bool wait_for_acknowledgments(Timeout timeout) { return writer_->wait_for_acknowledgments(timeout); }
+    // This writer's GUID, as EndpointInfo::guid names it.
+    std::string guid() const { return writer_->guid(); }
 
 private:
     std::unique_ptr<detail::Writer> writer_;
@@ -148,6 +153,8 @@ public:
     // True once at least `count` writers are matched on both sides (as for a Publisher):
     // what they write from now on is sent to this reader.
     bool wait_for_matched(std::size_t count, Timeout timeout) const { return reader_->wait_for_matched(count, timeout); }
+    // This reader's GUID, as EndpointInfo::guid names it.
+    std::string guid() const { return reader_->guid(); }
 
 private:
     std::unique_ptr<detail::Reader> reader_;
@@ -195,6 +202,8 @@ public:
                             Timeout timeout) const;
 
     const BusConfig& config() const { return config_; }
+    // This participant's GUID (prefix and entity id 000001c1), 32 lower-case hex digits.
+    std::string guid() const;
     // The vendor this build uses, "fastdds" or "cyclonedds".
     static const char* vendor();
 

@@ -33,6 +33,7 @@ enum class Intent {
     // ROS 2's own profiles, for speaking to ROS 2 nodes (bus/ros2.hpp), not PBI topics:
     kRos2Default,     // rmw_qos_profile_default: reliable, volatile, keep last 10
     kRos2SensorData,  // rmw_qos_profile_sensor_data: best effort, volatile, keep last 5
+    kRos2Graph,       // rmw's ros_discovery_info: reliable, transient local, keep last 1
 };
 
 struct Qos {
@@ -61,6 +62,7 @@ constexpr Qos qos_for(Intent intent)
     case Intent::kState: return {.reliable = true, .transient_local = true, .keep_all = false, .depth = 1};
     case Intent::kRos2Default: return {.reliable = true, .transient_local = false, .keep_all = false, .depth = 10};
     case Intent::kRos2SensorData: return {.reliable = false, .transient_local = false, .keep_all = false, .depth = 5};
+    case Intent::kRos2Graph: return {.reliable = true, .transient_local = true, .keep_all = false, .depth = 1};
     }
     return {};
 }
@@ -74,6 +76,7 @@ constexpr std::string_view to_string(Intent intent)
     case Intent::kState: return "state";
     case Intent::kRos2Default: return "ros2-default";
     case Intent::kRos2SensorData: return "ros2-sensor-data";
+    case Intent::kRos2Graph: return "ros2-graph";
     }
     return "?";
 }

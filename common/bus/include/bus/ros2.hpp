@@ -21,6 +21,7 @@
 
 #include <ros2_idl/geometry_msgs.h>
 #include <ros2_idl/nav_msgs.h>
+#include <ros2_idl/rmw_dds_common.h>
 
 #include "bus/bus.hpp"
 
@@ -54,6 +55,10 @@ template <>
 struct TypeName<nav_msgs::msg::dds_::Odometry_> {
     static constexpr const char* value = "nav_msgs::msg::dds_::Odometry_";
 };
+template <>
+struct TypeName<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_> {
+    static constexpr const char* value = "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_";
+};
 }  // namespace pbi::msg
 
 namespace pbi::bus::ros2 {
@@ -61,6 +66,19 @@ namespace pbi::bus::ros2 {
 using Twist = geometry_msgs::msg::dds_::Twist_;
 using TwistStamped = geometry_msgs::msg::dds_::TwistStamped_;
 using Odometry = nav_msgs::msg::dds_::Odometry_;
+using ParticipantEntitiesInfo = rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_;
+
+// The DDS topic and the participant USER_DATA through which ROS 2 tools see nodes.
+inline constexpr const char* kGraphTopic = "ros_discovery_info";
+inline constexpr const char* kEnclaveUserData = "enclave=/;";
+
+// 32 hex digits (EndpointInfo::guid, Participant::guid) as a GID, and back.
+rmw_dds_common::msg::dds_::Gid_ gid(const std::string& guid_hex);
+std::string guid_hex(const rmw_dds_common::msg::dds_::Gid_& gid);
+
+// A ROS 2 node name from any id: letters, digits and '_' kept, anything else '_' (no two
+// in a row), a leading digit prefixed with "n" ("tb3-a" -> "tb3_a", "3" -> "n3").
+std::string node_name_for(const std::string& id);
 
 // The DDS topic name rmw gives a ROS 2 topic: "rt" + namespace + "/" + name, e.g.
 // ("", "cmd_vel") -> "rt/cmd_vel", ("/tb3_0", "odom") -> "rt/tb3_0/odom". A name that
@@ -73,7 +91,8 @@ std::string dds_topic_name(const std::string& ros_namespace, const std::string& 
 // the variable and its value when it is not an integer 0..232.
 int domain_from_env(int fallback);
 
-// A participant as a ROS 2 node has one: `domain_id`, no partition.
+// A participant as a ROS 2 node has one: `domain_id`, no partition, USER_DATA
+// kEnclaveUserData.
 BusConfig ros2_bus_config(int domain_id, const std::string& participant_name);
 
 // A typed writer or reader on a DDS topic name (dds_topic_name()) of a ROS 2 participant.
@@ -117,6 +136,10 @@ struct LinkConfig {
     // Before the first odometry, the wall clock.
     StampSource stamp_source = StampSource::kWall;
     std::string participant_name = "pbi-robot";
+    // The ROS 2 node the link announces on ros_discovery_info, with cmd_vel's writer and
+    // odom's reader: `ros2 node list` shows <node_namespace>/<node_name>.
+    std::string node_namespace = "/pbi";
+    std::string node_name = "pbi_robot";
 };
 
 struct OdometrySample {
@@ -168,6 +191,7 @@ private:
     std::optional<OdometrySample> latest_;  // guarded by mutex_
     std::atomic<uint64_t> count_{0};
     std::optional<Subscriber<Odometry>> odom_;
+    std::optional<Publisher<ParticipantEntitiesInfo>> graph_;  // ros_discovery_info
 };
 
 }  // namespace pbi::bus::ros2
