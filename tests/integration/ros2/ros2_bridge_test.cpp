@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <optional>
 
 #include <gtest/gtest.h>
@@ -148,6 +149,33 @@ protected:
         return p;
     }
 
+    // Writes `o` `times` times as a robot without a cmd_vel reader would, and waits until
+    // the bridge has acknowledged them (start_robot with "odom_qos: reliable"): proven
+    // delivered before the next command goes out, with no pause between the writes.
+    void odometry_only(const bus::ros2::Odometry& o, int times = 1)
+    {
+        if (!fake_) {
+            fake_ = std::make_unique<bus::Participant>(
+                bus::ros2::ros2_bus_config(ros_domain(), "ros2-bridge-test-odometry-only"));
+            fake_odom_.emplace(bus::ros2::publisher<bus::ros2::Odometry>(*fake_, bus::ros2::dds_topic_name(ns_, "odom"),
+                                                                         bus::Intent::kRos2Default));
+            ASSERT_TRUE(fake_odom_->wait_for_matched(1, 20s));
+        }
+        for (int i = 0; i < times; ++i) {
+            ASSERT_TRUE(fake_odom_->write(o));
+        }
+        ASSERT_TRUE(fake_odom_->wait_for_acknowledgments(20s)) << "pbi-robot's odom reader never acknowledged the samples";
+    }
+    // Odometry at the origin in the bridge's default frames.
+    static bus::ros2::Odometry odometry_at_origin()
+    {
+        bus::ros2::Odometry o;
+        o.header().frame_id("odom");
+        o.child_frame_id("base_footprint");
+        o.pose().pose().orientation().w(1);
+        return o;
+    }
+
     // Goto a point, then check where the stand-in really is.
     void goto_reaches_its_point()
     {
@@ -198,6 +226,8 @@ protected:
     SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
     msg::RobotCapabilities caps_;
     std::optional<Heartbeats> beats_;  // after the rig: it writes on status_
+    std::unique_ptr<bus::Participant> fake_;  // odometry_only's robot
+    std::optional<bus::Publisher<bus::ros2::Odometry>> fake_odom_;
 };
 
 TEST_F(Ros2Bridge, AdvertisesTheRos2PrimitivesAndRefusesMotionWithoutARobot)
@@ -351,16 +381,7 @@ TEST_F(Ros2Bridge, ATwistStampedBaseTellsATwistBridgeAtOnce)
 TEST_F(Ros2Bridge, CommandsNobodyReadsAreReported)
 {
     start_robot("  odom_qos: reliable\n");
-    bus::Participant fake(bus::ros2::ros2_bus_config(ros_domain(), "ros2-bridge-test-odometry-only"));
-    auto odom = bus::ros2::publisher<bus::ros2::Odometry>(fake, bus::ros2::dds_topic_name(ns_, "odom"),
-                                                          bus::Intent::kRos2Default);
-    ASSERT_TRUE(odom.wait_for_matched(1, 20s));
-    bus::ros2::Odometry o;
-    o.header().frame_id("odom");
-    o.child_frame_id("base_footprint");
-    o.pose().pose().orientation().w(1);
-    ASSERT_TRUE(odom.write(o));
-    ASSERT_TRUE(odom.wait_for_acknowledgments(20s));
+    ASSERT_NO_FATAL_FAILURE(odometry_only(odometry_at_origin()));
     send_motion("g5", "Goto", {msg::point_parameter("position", 1, 0)});
     const auto unheard = robot_->wait_for_line("cmd_vel unheard", 10s);
     ASSERT_TRUE(unheard) << "pbi-robot did not report that nobody reads its cmd_vel";
@@ -452,22 +473,10 @@ TEST_F(Ros2Bridge, DeadmanAndShutdownStopTheStandin)
 // without odometry: motion is refused with the reason, and pbi-robot goes on running.
 TEST_F(Ros2Bridge, MalformedOdometryIsNoOdometry)
 {
-    // A reliable odom reader on the bridge, so that the garbage is proven delivered
-    // (acknowledged) before the Goto goes out, with no pause between the writes.
     start_robot("  odom_qos: reliable\n");
-    bus::Participant fake(bus::ros2::ros2_bus_config(ros_domain(), "ros2-bridge-test-fake-robot"));
-    auto odom = bus::ros2::publisher<bus::ros2::Odometry>(fake, bus::ros2::dds_topic_name(ns_, "odom"),
-                                                          bus::Intent::kRos2Default);
-    ASSERT_TRUE(odom.wait_for_matched(1, 20s));
-    bus::ros2::Odometry o;
-    o.header().frame_id("odom");
-    o.child_frame_id("base_footprint");
+    bus::ros2::Odometry o = odometry_at_origin();
     o.pose().pose().position().x(std::nan(""));
-    o.pose().pose().orientation().w(1);
-    for (int i = 0; i < 10; ++i) {
-        ASSERT_TRUE(odom.write(o));
-    }
-    ASSERT_TRUE(odom.wait_for_acknowledgments(20s)) << "pbi-robot's odom reader never acknowledged the samples";
+    ASSERT_NO_FATAL_FAILURE(odometry_only(o, 10));
     send("g3", "Goto", {msg::point_parameter("position", 1, 0)});
     const auto end = wait_end("g3", 20s);
     EXPECT_EQ(end.state(), msg::PRIMITIVE_REJECTED);
