@@ -141,10 +141,6 @@ private:
     const TypeOps& ops_;
 };
 
-}  // namespace
-
-namespace {
-
 // Fast DDS's built-in shared-memory transport has a 512 KB segment per participant. Every
 // fragment (64 KB) of a sample sent on the host stays in the writer's segment until each
 // local reader has taken it, so once a sample is about a quarter of the segment (an
@@ -190,8 +186,8 @@ public:
         }
         participant_ = factory->create_participant(domain, qos, this, mask);
         if (participant_ == nullptr && !qos.transport().use_builtin_transports) {
-            std::fprintf(stderr, "pbi-bus: %s: no shared-memory segment of %u bytes (is /dev/shm full?); "
-                                 "using Fast DDS's built-in transports\n",
+            std::fprintf(stderr, "pbi-bus: %s: Fast DDS refused the participant with a %u-byte shared-memory "
+                                 "segment; trying its built-in transports\n",
                          config.participant_name.c_str(), kSharedMemorySegmentBytes);
             participant_ = factory->create_participant(domain, builtin, this, mask);
         }

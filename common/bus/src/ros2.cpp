@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cstdlib>
 
+#include "match_board.hpp"  // detail::guid_hex
+
 namespace pbi::bus::ros2 {
 
 namespace {
@@ -107,16 +109,7 @@ rmw_dds_common::msg::dds_::Gid_ gid(const std::string& guid_hex)
     return g;
 }
 
-std::string guid_hex(const rmw_dds_common::msg::dds_::Gid_& gid)
-{
-    static constexpr char kDigits[] = "0123456789abcdef";
-    std::string hex;
-    for (uint8_t b : gid.data()) {
-        hex += kDigits[b >> 4];
-        hex += kDigits[b & 15];
-    }
-    return hex;
-}
+std::string guid_hex(const rmw_dds_common::msg::dds_::Gid_& gid) { return detail::guid_hex(gid.data().data()); }
 
 std::string node_name_for(const std::string& id)
 {
