@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace pbi::intention {
 
@@ -70,7 +71,7 @@ Expected<bool> Monitor::program_started(const std::string& name, double t)
     it->second.started = t;
     it->second.spans.clear();
     clear_suppression();
-    episode_program_.clear();
+    end_episode();
     return true;
 }
 
@@ -176,10 +177,48 @@ void Monitor::rebuild()
         }
     }
     network_ = std::make_unique<Network>(models, config_.network);
+    calibrate();
     labels_ = std::make_shared<const std::vector<std::string>>(network_->labels());
     best_program_ = -2;
     run_length_ = 0;
-    episode_program_.clear();
+    end_episode();
+}
+
+void Monitor::calibrate()
+{
+    if (config_.garbage_quantile <= 0 || config_.calibration_size == 0 || network_->program_count() == 0) {
+        network_->set_garbage_level(std::nullopt);
+        return;
+    }
+    // Poses spread evenly over the area the programs cover (their arcs' means, 0.5 m
+    // around), headings evenly over the turn: a Halton sequence, the same every time.
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    std::vector<double> v;
+    for (const auto* m : models()) {
+        for (std::size_t k = 0; k < m->state_count(); ++k) {
+            const auto& mean = m->self_arc(k).position.mean();
+            x0 = std::min(x0, mean.x());
+            x1 = std::max(x1, mean.x());
+            y0 = std::min(y0, mean.y());
+            y1 = std::max(y1, mean.y());
+        }
+    }
+    const auto halton = [](std::size_t i, std::size_t base) {
+        double f = 1, r = 0;
+        for (; i > 0; i /= base) {
+            f /= static_cast<double>(base);
+            r += f * static_cast<double>(i % base);
+        }
+        return r;
+    };
+    for (std::size_t i = 1; i <= config_.calibration_size; ++i) {
+        const Observation o{0, x0 - 0.5 + (x1 - x0 + 1) * halton(i, 2), y0 - 0.5 + (y1 - y0 + 1) * halton(i, 3),
+                            -std::numbers::pi + 2 * std::numbers::pi * halton(i, 5)};
+        v.push_back(network_->max_log_arc(o));
+    }
+    const auto k = static_cast<std::size_t>(std::clamp(config_.garbage_quantile, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    network_->set_garbage_level(std::isfinite(v[k]) ? std::optional<double>(v[k]) : std::nullopt);
 }
 
 void Monitor::clear_suppression()
@@ -188,20 +227,80 @@ void Monitor::clear_suppression()
     other_run_ = 0;
 }
 
-void Monitor::decline(const std::string& suggestion_id)
+void Monitor::end_episode()
 {
-    if (!episode_id_.empty() && suggestion_id == episode_id_) {
-        declined_ = episode_program_.empty() ? suggestion_id.substr(0, suggestion_id.rfind('#')) : episode_program_;
-        other_run_ = 0;
-    }
+    episode_.clear();
+    held_ = 0;
+    held_programs_.clear();
 }
 
-void Monitor::accept(const std::string& suggestion_id) { decline(suggestion_id); }
+void Monitor::answered(const std::string& program, double sign)
+{
+    Answers& a = answers_[program];
+    (sign > 0 ? a.declines : a.accepts) += 1;
+    a.offset = std::clamp(a.offset + sign * config_.answer_step, -config_.max_lower, config_.max_raise);
+}
+
+void Monitor::decline(const std::string& suggestion_id)
+{
+    if (episode_id_.empty() || suggestion_id != episode_id_ || episode_.empty()) {
+        return;
+    }
+    declined_.clear();
+    for (const auto& c : episode_) {
+        answered(c.program, +1);
+        declined_.push_back(c.program);
+    }
+    other_run_ = 0;
+}
+
+void Monitor::accept(const std::string& suggestion_id, const std::string& program)
+{
+    if (episode_id_.empty() || suggestion_id != episode_id_ || episode_.empty()) {
+        return;
+    }
+    const bool known = std::any_of(episode_.begin(), episode_.end(), [&](const Candidate& c) { return c.program == program; });
+    answered(known ? program : episode_.front().program, -1);
+    declined_.clear();
+    for (const auto& c : episode_) {
+        declined_.push_back(c.program);  // not offered again until the episode is over
+    }
+    other_run_ = 0;
+}
+
+void Monitor::set_teaching(bool teaching)
+{
+    if (teaching && !teaching_) {
+        end_episode();
+    }
+    teaching_ = teaching;
+}
+
+void Monitor::restore_answers(const std::string& program, Answers a)
+{
+    a.offset = std::clamp(a.offset, -config_.max_lower, config_.max_raise);
+    answers_[program] = a;
+}
+
+int Monitor::hold_ticks(const std::string& program) const
+{
+    auto it = answers_.find(program);
+    const double answers = it == answers_.end() || config_.answer_step <= 0 ? 0.0 : it->second.offset / config_.answer_step;
+    return std::max(std::max(1, config_.min_steps / 2), static_cast<int>(std::lround(config_.min_steps * (1 + 0.5 * answers))));
+}
+
+double Monitor::threshold(const std::string& program) const
+{
+    const double p = std::clamp(config_.min_posterior, 1e-9, 1 - 1e-9);
+    auto it = answers_.find(program);
+    const double logit = std::log(p / (1 - p)) + (it == answers_.end() ? 0.0 : it->second.offset);
+    return 1 / (1 + std::exp(-logit));
+}
 
 void Monitor::user_activity()
 {
     clear_suppression();
-    episode_program_.clear();
+    end_episode();
 }
 
 void Monitor::reset_recognition()
@@ -209,7 +308,7 @@ void Monitor::reset_recognition()
     network_->reset();
     best_program_ = -2;
     run_length_ = 0;
-    episode_program_.clear();
+    end_episode();
     clear_suppression();
 }
 
@@ -267,8 +366,8 @@ std::optional<Tick> Monitor::observe(const Observation& o)
     have_tick_ = true;
     last_tick_ = tick;
     last_t_ = o.t;
-    if (std::any_of(programs_.begin(), programs_.end(), [](const auto& kv) { return kv.second.running; }) &&
-        recent_.size() < kMaxRecent) {
+    const bool any_running = std::any_of(programs_.begin(), programs_.end(), [](const auto& kv) { return kv.second.running; });
+    if (any_running && recent_.size() < kMaxRecent) {
         recent_.push_back(o);
     }
 
@@ -295,54 +394,190 @@ std::optional<Tick> Monitor::observe(const Observation& o)
         run_length_ = 1;
     }
     const std::string name = p >= 0 ? net.program_name(static_cast<std::size_t>(p)) : std::string();
-    if (!episode_program_.empty()) {
-        episode_other_ = name == episode_program_ ? 0 : episode_other_ + 1;
-        if (episode_other_ >= config_.min_steps) {
-            episode_program_.clear();
-        }
-    }
     if (!declined_.empty()) {
-        other_run_ = name == declined_ ? 0 : other_run_ + 1;
+        const bool declined_best = std::find(declined_.begin(), declined_.end(), name) != declined_.end();
+        other_run_ = declined_best ? 0 : other_run_ + 1;
         if (other_run_ >= config_.min_steps) {
             clear_suppression();
         }
     }
-    if (p < 0) {
+    std::optional<Suggestion> offer;
+    if (!teaching_) {
+        offer = config_.rule == OfferRule::kPosterior ? posterior_offer() : best_state_offer(p, name);
+    }
+    const auto overlaps = [](const std::vector<Candidate>& a, const std::vector<std::string>& names) {
+        return std::any_of(a.begin(), a.end(), [&](const Candidate& c) {
+            return std::find(names.begin(), names.end(), c.program) != names.end();
+        });
+    };
+    std::vector<std::string> now;
+    if (offer) {
+        for (const auto& c : offer->candidates) {
+            now.push_back(c.program);
+        }
+    }
+    // Held: an offer on every tick, each overlapping the one before.
+    held_ = offer && (held_ == 0 || overlaps(offer->candidates, held_programs_)) ? held_ + 1 : (offer ? 1 : 0);
+    held_programs_ = now;
+    if (!episode_.empty()) {
+        episode_other_ = offer && overlaps(offer->candidates, [&] {
+            std::vector<std::string> e;
+            for (const auto& c : episode_) {
+                e.push_back(c.program);
+            }
+            return e;
+        }()) ? 0 : episode_other_ + 1;
+        if (episode_other_ >= config_.min_steps) {
+            episode_.clear();
+        }
+    }
+    // The first version's rule holds by itself (run_length_).
+    int hold = 1;
+    if (offer && config_.rule == OfferRule::kPosterior) {
+        for (const auto& c : offer->candidates) {
+            hold = std::max(hold, hold_ticks(c.program));
+        }
+    }
+    if (!offer || held_ < hold) {
         return out;
     }
-    const auto& entry = programs_.at(name);
-    const uint32_t k = net.index_in_program(best);
-    const std::size_t n = entry.primitives.size();
-    if (k < 1 + config_.min_state || k > n || entry.running || name == declined_ || run_length_ < config_.min_steps) {
-        return out;
-    }
-    double confidence = 0;
-    const std::size_t off = net.program_offset(static_cast<std::size_t>(p));
-    for (std::size_t i = 0; i < net.program_states(static_cast<std::size_t>(p)); ++i) {
-        confidence += net.tokens()[off + i];
-    }
-    confidence = std::clamp(confidence, 0.0, 1.0);
-    if (confidence < config_.min_confidence) {
-        return out;
-    }
-    const uint32_t state = k - 1;
-    if (episode_program_ == name && state <= episode_state_) {
-        return out;
-    }
-    if (episode_program_ != name) {
-        episode_program_ = name;
-        episode_id_ = name + "#" + std::to_string(++suggestions_);
+    if (!episode_.empty()) {
+        // The same episode: issued again only when its candidates change or one advances.
+        bool changed = episode_.size() != offer->candidates.size();
+        for (std::size_t i = 0; !changed && i < episode_.size(); ++i) {
+            changed = episode_[i].program != offer->candidates[i].program || offer->candidates[i].state > episode_[i].state;
+        }
+        if (!changed) {
+            return out;
+        }
+    } else {
+        episode_id_ = offer->candidates.front().program + "#" + std::to_string(++suggestions_);
         episode_other_ = 0;
     }
-    episode_state_ = state;
-    Suggestion s;
-    s.id = episode_id_;
-    s.program = name;
-    s.state = state;
-    s.confidence = confidence;
-    s.remaining.assign(entry.primitives.begin() + state, entry.primitives.end());
-    out.suggestion = std::move(s);
+    episode_ = offer->candidates;
+    offer->id = episode_id_;
+    out.suggestion = std::move(offer);
     return out;
+}
+
+Candidate Monitor::candidate(std::size_t program, std::size_t best_state, double posterior) const
+{
+    const Network& net = *network_;
+    const auto& entry = programs_.at(net.program_name(program));
+    Candidate c;
+    c.program = net.program_name(program);
+    c.state = net.index_in_program(best_state) - 1;
+    c.confidence = std::clamp(posterior, 0.0, 1.0);
+    c.remaining.assign(entry.primitives.begin() + c.state, entry.primitives.end());
+    return c;
+}
+
+std::optional<Suggestion> Monitor::best_state_offer(int p, const std::string& name)
+{
+    const Network& net = *network_;
+    if (p < 0) {
+        return std::nullopt;
+    }
+    const auto& entry = programs_.at(name);
+    const uint32_t k = net.index_in_program(net.best());
+    const std::size_t n = entry.primitives.size();
+    const bool declined = std::find(declined_.begin(), declined_.end(), name) != declined_.end();
+    if (k < 1 + config_.min_state || k > n || entry.running || declined || run_length_ < config_.min_steps) {
+        return std::nullopt;
+    }
+    double share = 0;
+    const std::size_t off = net.program_offset(static_cast<std::size_t>(p));
+    for (std::size_t i = off; i < off + net.program_states(static_cast<std::size_t>(p)); ++i) {
+        share += net.tokens()[i];
+    }
+    Candidate c = candidate(static_cast<std::size_t>(p), net.best(), share);
+    if (c.confidence < config_.min_confidence) {
+        return std::nullopt;
+    }
+    Suggestion s;
+    s.program = c.program;
+    s.state = c.state;
+    s.confidence = c.confidence;
+    s.remaining = c.remaining;
+    s.candidates.push_back(std::move(c));
+    return s;
+}
+
+std::optional<Suggestion> Monitor::posterior_offer()
+{
+    const Network& net = *network_;
+    const std::size_t programs = net.program_count();
+    if (programs == 0) {
+        return std::nullopt;
+    }
+    // delta^power, normalised: the tempered posterior.
+    std::vector<double>& tokens = tempered_;
+    tokens = net.tokens();
+    double total = 0;
+    for (double& v : tokens) {
+        v = config_.posterior_power == 1 ? v : std::pow(v, config_.posterior_power);
+        total += v;
+    }
+    for (double& v : tokens) {
+        v /= total;
+    }
+    struct Share {
+        std::size_t program;
+        double mass;
+        std::size_t best_state;
+    };
+    std::vector<Share> shares(programs);
+    for (std::size_t q = 0; q < programs; ++q) {
+        Share s{q, 0.0, net.program_offset(q)};
+        for (std::size_t i = net.program_offset(q); i < net.program_offset(q) + net.program_states(q); ++i) {
+            s.mass += tokens[i];
+            if (tokens[i] > tokens[s.best_state]) {
+                s.best_state = i;
+            }
+        }
+        shares[q] = s;
+    }
+    const std::size_t top = std::min(programs, config_.max_candidates + 1);
+    std::partial_sort(shares.begin(), shares.begin() + static_cast<std::ptrdiff_t>(top), shares.end(),
+                      [](const Share& a, const Share& b) { return a.mass > b.mass; });
+    const double garbage = tokens[0];
+    double group = 0, need = 0;
+    std::size_t members = 0;
+    for (; members < std::min(programs, config_.max_candidates);) {
+        group += shares[members].mass;
+        need = std::max(need, threshold(net.program_name(shares[members].program)));
+        ++members;
+        const double next = members < programs ? shares[members].mass : 0.0;
+        if (group / (group + garbage) >= need && group / (group + next) >= need) {
+            break;
+        }
+        if (members == std::min(programs, config_.max_candidates)) {
+            return std::nullopt;
+        }
+    }
+    Suggestion s;
+    for (std::size_t m = 0; m < members; ++m) {
+        const auto& name = net.program_name(shares[m].program);
+        const auto& entry = programs_.at(name);
+        const uint32_t k = net.index_in_program(shares[m].best_state);
+        const std::size_t n = entry.primitives.size();
+        const bool declined = std::find(declined_.begin(), declined_.end(), name) != declined_.end();
+        bool ok = !entry.running && !declined && k >= 1 + config_.min_state && k <= n;
+        if (ok) {
+            const std::size_t left = n - (k - 1);
+            ok = left >= config_.min_remaining || static_cast<double>(left) >= config_.min_remaining_share * static_cast<double>(n);
+        }
+        if (ok) {
+            s.candidates.push_back(candidate(shares[m].program, shares[m].best_state, shares[m].mass));
+        } else if (m == 0) {
+            return std::nullopt;
+        }
+    }
+    s.program = s.candidates.front().program;
+    s.state = s.candidates.front().state;
+    s.confidence = s.candidates.front().confidence;
+    s.remaining = s.candidates.front().remaining;
+    return s;
 }
 
 }  // namespace pbi::intention

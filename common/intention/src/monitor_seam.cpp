@@ -146,6 +146,7 @@ void MonitorSeam::on_task_status(const msg::ArbitrationStatus& s)
         return;
     }
     const double t = now_t(*r, s.stamp());
+    r->monitor.set_teaching(s.learning());  // nothing is offered while a program is taught
     // Which tasks the robot has: a program (running or suspended), our suggestions.
     const msg::TaskSummary* program = nullptr;
     bool suggestion = false;
@@ -347,8 +348,13 @@ void MonitorSeam::on_robot_state(const msg::RobotState& s)
     if (first) {
         ++seq_;
         msg::Interpretation i = line(s.robot_id(), m.stamp());
+        std::string others;
+        for (std::size_t k = 1; k < g.candidates.size(); ++k) {
+            others += (k == 1 ? "; or is it " : " or ") + g.candidates[k].program + " (" + fixed(g.candidates[k].confidence, 2) + ")";
+        }
         i.summary("suggesting the rest of program " + g.program + ": " + std::to_string(g.remaining.size()) +
                   " primitives from step " + std::to_string(g.state + 1) + " (confidence " + fixed(g.confidence, 2) +
+                  (others.empty() ? "" : others + "?") +
                   "; say yes or no)");
         out_.interpretation(i);
     }

@@ -97,7 +97,48 @@ Network::Network(const std::vector<const ProgramModel*>& models, NetworkOptions 
             has_next_.push_back(last ? 0 : 1);
         }
     }
+    const double programs = static_cast<double>(names_.size());
+    if (options_.garbage == Garbage::kThesis) {
+        stay_ = enter_ = 1 / (programs + 1);
+    } else {
+        stay_ = programs > 0 ? 1 - options_.alpha : 1;
+        enter_ = programs > 0 ? options_.alpha / programs : 0;
+    }
     reset();
+}
+
+double Network::max_log_arc(const Observation& o) const
+{
+    double theta = std::remainder(o.theta, kTwoPi);
+    if (theta <= -kPi) {
+        theta += kTwoPi;
+    }
+    double best = -std::numeric_limits<double>::infinity();
+    const auto value = [&](const FlatArc& a) {
+        const double dx = o.x - a.mx, dy = o.y - a.my;
+        const double r2 = a.i00 * dx * dx + 2 * a.i01 * dx * dy + a.i11 * dy * dy;
+        // Only arcs that may beat the best so far are evaluated (exp(-745) is the smallest double).
+        if (a.log_scale + kLogFourierMax + kLn2 - 0.5 * r2 < best) {
+            return;
+        }
+        const double v = arc_value(a, r2, theta, 0.0, -745.0);
+        if (v > 0) {
+            best = std::max(best, std::log(v));
+        }
+    };
+    for (std::size_t i = 1; i < state_count(); ++i) {
+        value(self_[i]);
+        if (has_next_[i]) {
+            value(next_[i]);
+        }
+    }
+    return best;
+}
+
+void Network::set_garbage_level(std::optional<double> log_level)
+{
+    log_level_ = log_level;
+    level_ = log_level ? std::exp(*log_level) : 0.0;
 }
 
 void Network::reset()
@@ -149,9 +190,12 @@ void Network::step(const Observation& o)
         }
     }
     if (n > 1) {
-        const double g = tokens_[0] * psi / static_cast<double>(names_.size() + 1);
-        const double v = g >= eps || tokens_[0] <= 0 ? g : eps;
-        scratch_[0] = std::max(scratch_[0], v);
+        if (log_level_) {
+            psi = level_;
+        }
+        const auto floored = [&](double g) { return g >= eps || tokens_[0] <= 0 ? g : eps; };
+        scratch_[0] = std::max(scratch_[0], floored(tokens_[0] * psi * stay_));
+        const double v = floored(tokens_[0] * psi * enter_);
         for (std::size_t p = 0; p < names_.size(); ++p) {
             scratch_[offset_[p]] = std::max(scratch_[offset_[p]], v);
         }

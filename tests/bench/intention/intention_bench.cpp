@@ -3,16 +3,24 @@
 //                                             (10 states each: 8 Gotos + start + end), one core
 //   BENCH intention_step_per_state N ns       slope of step time against states (linear fit)
 //   BENCH intention_step_linearity N          largest / smallest time per state, sizes >= 1000
-// The quality figures are for the Monitor's default rule (min_state 1: the first primitive
-// done); the table shows min_state 0 too.
-//   BENCH intention_first_suggestion_p50 N obs  5 Hz observations from the start of a hand
-//                                             drive of a stored program to its first suggestion
-//   BENCH intention_suggested N %             hand drives of a stored program that got it suggested
-//   BENCH intention_wrong_first N %           hand drives whose first suggestion named another program
-//   BENCH intention_false_per_min N /min      suggestions during random driving (none is right)
+// Suggestion quality, per library size L (5, 20, 100; --quick: 5) and setup (no suffix:
+// the default Monitor; _thesis: the first version, Figure 15's a = 1/(P+1) and the
+// best-state rule; _mass: the fixed-mass garbage with the best-state rule):
+//   BENCH intention_false_per_min_<L> N /min  offers (distinct ids) per minute of driving
+//                                             that follows no program: every one is false
+//   BENCH intention_wrong_first_<L> N %       hand drives whose first offer does not name
+//                                             the driven program (a list of candidates that
+//                                             names it is right)
+//   BENCH intention_first_right_p50_<L> N obs 5 Hz observations from the start of a hand
+//   BENCH intention_first_right_p90_<L> N obs drive to the first offer that names it
+//   BENCH intention_suggested_<L> N %         hand drives whose program was offered before
+//                                             the drive ended
 // Quality runs on the real simulator in deploy/worlds/lab.world with libraries of random
-// Goto programs (3 Gotos each from home), every program executed 3 times to build its
-// model through intention::Monitor, exactly as pbi-interpret does.
+// Goto programs (3 Gotos each from home, --shared of them starting with an earlier one's
+// first Goto), every program executed 3 times through intention::Monitor to build its
+// model, exactly as pbi-interpret does (a run with a failed primitive teaches nothing,
+// there or here). A hand drive is the first two Gotos of a program (a partial execution).
+// The default's constants were chosen with --seed 100; the figures of record use seed 1.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -122,17 +130,22 @@ StepResult bench_step(std::size_t programs, int steps, uint64_t seed)
 
 struct Quality {
     std::vector<double> first;  // observations to the first right suggestion
-    int drives = 0, suggested = 0, wrong_first = 0;
+    int drives = 0, suggested = 0, wrong_first = 0, ambiguous_first = 0;
     double random_minutes = 0;
-    int random_suggestions = 0;
+    int random_suggestions = 0;  // distinct suggestion ids (an episode reissued is one)
 };
 
-void quality(const robot::World& world, int library, int drives, double random_minutes, uint64_t seed,
+// A library of `library` programs of 3 Gotos from home; with probability `shared` a
+// program starts with the first Goto of an earlier one. Every program is executed 3 times
+// through the Monitor (its model), then `drives` programs are driven by hand for their
+// first two Gotos (partial executions: suggested? first offer right? when?), then
+// `random_minutes` of driving that follows no program.
+void quality(const robot::World& world, int library, double shared, int drives, double random_minutes, uint64_t seed,
              const MonitorConfig& config, Quality& q)
 {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> ux(world.room.min.x + 0.4, world.room.max.x - 0.4),
-        uy(world.room.min.y + 0.4, world.room.max.y - 0.4);
+        uy(world.room.min.y + 0.4, world.room.max.y - 0.4), coin(0.0, 1.0);
     auto free_point = [&] {
         for (;;) {
             const robot::Vec2 p{ux(rng), uy(rng)};
@@ -142,12 +155,17 @@ void quality(const robot::World& world, int library, int drives, double random_m
         }
     };
     std::map<std::string, std::vector<msg::PrimitiveCall>> lib;
+    std::vector<msg::PrimitiveCall> firsts;
     for (int p = 0; p < library; ++p) {
         std::vector<msg::PrimitiveCall> calls;
         for (int k = 0; k < 3; ++k) {
             const auto v = free_point();
             calls.push_back(goto_call(v.x, v.y));
         }
+        if (!firsts.empty() && coin(rng) < shared) {
+            calls[0] = firsts[std::uniform_int_distribution<std::size_t>(0, firsts.size() - 1)(rng)];
+        }
+        firsts.push_back(calls[0]);
         lib["prog" + std::to_string(p)] = calls;
     }
     Monitor m(config);
@@ -169,10 +187,9 @@ void quality(const robot::World& world, int library, int drives, double random_m
         for (int r = 0; r < 3; ++r) {
             RunOptions o;
             o.seed = ++run_seed;
-            o.require_success = false;
             auto e = run_program(world, calls, o);
             if (!e) {
-                continue;  // an unreachable goal: that execution is not recorded
+                continue;  // a primitive failed: pbi-interpret learns nothing from such a run either
             }
             Execution ex = shifted(*e);
             (void)m.program_started(name, ex.poses.front().t);
@@ -208,24 +225,29 @@ void quality(const robot::World& world, int library, int drives, double random_m
                 continue;
             }
             ++ticks;
-            if (t->suggestion && !right) {
-                if (t->suggestion->program == name) {
-                    right = true;
-                    q.first.push_back(ticks);
-                } else if (!first_seen) {
-                    ++q.wrong_first;
-                    if (std::getenv("PBI_BENCH_VERBOSE")) {
-                        std::printf("  drive of %s: first suggestion %s state %u confidence %.2f at obs %d\n",
-                                    name.c_str(), t->suggestion->program.c_str(), t->suggestion->state,
-                                    t->suggestion->confidence, ticks);
-                    }
+            if (!t->suggestion || right) {
+                continue;
+            }
+            const auto& c = t->suggestion->candidates;
+            const bool names_it = std::any_of(c.begin(), c.end(), [&](const Candidate& k) { return k.program == name; });
+            if (!first_seen) {
+                q.wrong_first += names_it ? 0 : 1;
+                q.ambiguous_first += c.size() > 1 ? 1 : 0;
+                if (!names_it && std::getenv("PBI_BENCH_VERBOSE")) {
+                    std::printf("  drive of %s: first suggestion %s (of %zu) state %u confidence %.2f at obs %d\n",
+                                name.c_str(), t->suggestion->program.c_str(), c.size(), t->suggestion->state,
+                                t->suggestion->confidence, ticks);
                 }
-                first_seen = true;
+            }
+            first_seen = true;
+            if (names_it) {
+                right = true;
+                q.first.push_back(ticks);
             }
         }
         q.suggested += right ? 1 : 0;
     }
-    // Random driving from random places: every suggestion is false.
+    // Random driving from random places, in one-minute pieces: every suggestion is false.
     const int segments = std::max(1, static_cast<int>(random_minutes));
     for (int s = 0; s < segments; ++s) {
         m.reset_recognition();
@@ -238,9 +260,15 @@ void quality(const robot::World& world, int library, int drives, double random_m
             continue;
         }
         const Execution ex = shifted(*e);
+        std::string last_id;
         for (const auto& obs : ex.poses) {
-            if (auto t = m.observe(obs); t && t->suggestion) {
+            if (auto t = m.observe(obs); t && t->suggestion && t->suggestion->id != last_id) {
+                last_id = t->suggestion->id;
                 ++q.random_suggestions;
+                if (std::getenv("PBI_BENCH_VERBOSE")) {
+                    std::printf("  random driving: %s (of %zu) state %u confidence %.2f\n", t->suggestion->program.c_str(),
+                                t->suggestion->candidates.size(), t->suggestion->state, t->suggestion->confidence);
+                }
             }
         }
         q.random_minutes += (ex.poses.back().t - ex.poses.front().t) / 60;
@@ -264,7 +292,18 @@ int main(int argc, char** argv)
     bool quick = false;
     uint64_t seed = 1;
     app.add_flag("--quick", quick, "a few seconds instead of the full run");
+    double shared = 0.3, minutes = 20;
+    int drives = 40;
+    std::string only;
+    MonitorConfig defaults;
     app.add_option("--seed", seed, "seed of the random libraries");
+    app.add_option("--shared", shared, "share of programs that start with another's first Goto");
+    app.add_option("--minutes", minutes, "minutes of random driving per library");
+    app.add_option("--drives", drives, "hand drives per library (at most one per program)");
+    app.add_option("--only", only, "one setup: thesis, mass or default");
+    app.add_option("--quantile", defaults.garbage_quantile, "the default setup's garbage quantile");
+    app.add_option("--posterior-power", defaults.posterior_power, "the default setup's posterior power");
+    app.add_option("--min-posterior", defaults.min_posterior, "the default setup's threshold");
     CLI11_PARSE(app, argc, argv);
 
     std::vector<std::size_t> sizes = {10, 100, 1000, 10000};
@@ -304,28 +343,48 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "%s\n", world.error().message().c_str());
         return 1;
     }
-    Quality q;
-    const std::vector<int> libraries = quick ? std::vector<int>{5} : std::vector<int>{5, 10, 20};
-    std::printf("\n%10s %10s %8s %10s %12s %12s %14s\n", "min_state", "library", "drives", "suggested", "first p50",
-                "wrong first", "false /min");
-    Quality q0;
-    for (uint32_t min_state : {0u, 1u}) {
+    // The first version (the thesis's garbage, the best-state rule), the fixed-mass garbage
+    // alone, and the default (fixed mass, posterior rule, candidates).
+    struct Setup {
+        const char* name;
         MonitorConfig config;
-        config.min_state = min_state;
+    };
+    MonitorConfig thesis;
+    thesis.network.garbage = Garbage::kThesis;
+    thesis.rule = OfferRule::kBestState;
+    thesis.garbage_quantile = 0;
+    MonitorConfig mass_only;
+    mass_only = defaults;
+    mass_only.rule = OfferRule::kBestState;
+    const std::vector<Setup> setups = {{"thesis", thesis}, {"mass", mass_only}, {"default", defaults}};
+    const std::vector<int> libraries = quick ? std::vector<int>{5} : std::vector<int>{5, 20, 100};
+    std::printf("\n%8s %8s %7s %10s %9s %9s %9s %10s %11s\n", "setup", "library", "drives", "suggested", "first p50",
+                "first p90", "wrong 1st", "ambiguous", "false /min");
+    std::vector<std::string> bench;
+    for (const auto& setup : setups) {
+        if (!only.empty() && only != setup.name) {
+            continue;
+        }
         for (int lib : libraries) {
             Quality one;
-            quality(*world, lib, quick ? 3 : lib, quick ? 1.0 : 5.0, seed + static_cast<uint64_t>(lib), config, one);
-            std::printf("%10u %10d %8d %9.0f%% %8.0f obs %11.0f%% %14.2f\n", min_state, lib, one.drives,
-                        one.drives ? 100.0 * one.suggested / one.drives : 0.0, percentile(one.first, 0.5),
-                        one.drives ? 100.0 * one.wrong_first / one.drives : 0.0,
-                        one.random_minutes > 0 ? one.random_suggestions / one.random_minutes : 0.0);
-            Quality& acc = min_state == config.min_state && min_state == MonitorConfig{}.min_state ? q : q0;
-            acc.first.insert(acc.first.end(), one.first.begin(), one.first.end());
-            acc.drives += one.drives;
-            acc.suggested += one.suggested;
-            acc.wrong_first += one.wrong_first;
-            acc.random_minutes += one.random_minutes;
-            acc.random_suggestions += one.random_suggestions;
+            quality(*world, lib, shared, quick ? 3 : std::min(lib, drives), quick ? 1.0 : minutes,
+                    seed + static_cast<uint64_t>(lib), setup.config, one);
+            const double suggested = one.drives ? 100.0 * one.suggested / one.drives : 0.0;
+            const double wrong = one.drives ? 100.0 * one.wrong_first / one.drives : 0.0;
+            const double ambiguous = one.drives ? 100.0 * one.ambiguous_first / one.drives : 0.0;
+            const double false_rate = one.random_minutes > 0 ? one.random_suggestions / one.random_minutes : 0.0;
+            const double p50 = percentile(one.first, 0.5), p90 = percentile(one.first, 0.9);
+            std::printf("%8s %8d %7d %9.0f%% %5.0f obs %5.0f obs %8.1f%% %9.1f%% %11.2f\n", setup.name, lib, one.drives,
+                        suggested, p50, p90, wrong, ambiguous, false_rate);
+            const std::string suffix = "_" + std::to_string(lib) + (std::string(setup.name) == "default" ? "" : "_" + std::string(setup.name));
+            char line[512];
+            std::snprintf(line, sizeof line,
+                          "BENCH intention_false_per_min%s %.2f /min\nBENCH intention_wrong_first%s %.1f %%\n"
+                          "BENCH intention_first_right_p50%s %.0f obs\nBENCH intention_first_right_p90%s %.0f obs\n"
+                          "BENCH intention_suggested%s %.1f %%\n",
+                          suffix.c_str(), false_rate, suffix.c_str(), wrong, suffix.c_str(), p50, suffix.c_str(), p90,
+                          suffix.c_str(), suggested);
+            bench.push_back(line);
         }
     }
     std::printf("\n");
@@ -334,10 +393,8 @@ int main(int argc, char** argv)
     }
     std::printf("BENCH intention_step_per_state %.2f ns\n", b * 1e6);
     std::printf("BENCH intention_step_linearity %.3f ratio\n", worst);
-    std::printf("BENCH intention_first_suggestion_p50 %.0f obs\n", percentile(q.first, 0.5));
-    std::printf("BENCH intention_suggested %.1f %%\n", q.drives ? 100.0 * q.suggested / q.drives : 0.0);
-    std::printf("BENCH intention_wrong_first %.1f %%\n", q.drives ? 100.0 * q.wrong_first / q.drives : 0.0);
-    std::printf("BENCH intention_false_per_min %.2f /min\n",
-                q.random_minutes > 0 ? q.random_suggestions / q.random_minutes : 0.0);
+    for (const auto& line : bench) {
+        std::printf("%s", line.c_str());
+    }
     return 0;
 }

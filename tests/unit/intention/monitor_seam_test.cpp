@@ -327,6 +327,25 @@ TEST_F(MonitorSeamTest, NoSuggestionIsPublishedWhileTheRobotRunsAProgram)
     EXPECT_EQ(out_.trellises.size(), feed_.ticks);
 }
 
+TEST_F(MonitorSeamTest, NothingIsSuggestedWhileTheArbiterRecordsAProgram)
+{
+    MonitorSeam& seam = trained();
+    msg::ArbitrationStatus learning = status("cye", {}, {}, {}, "p", msg::ARBITRATION_START, ns(9999));
+    learning.learning(true);
+    learning.learning_program("three");
+    seam.on_task_status(learning);
+    ref_.set_teaching(true);
+    feed_.drive(to_seam(), run50(tour_start(), 77, 10000).poses);
+    EXPECT_TRUE(out_.suggestions.empty());
+    EXPECT_TRUE(out_.lines.empty());
+    // Recording over: the same drive is suggested again.
+    learning.learning(false);
+    seam.on_task_status(learning);
+    ref_.set_teaching(false);
+    feed_.drive(to_seam(), run50(tour_start(), 77, 20000).poses);
+    EXPECT_FALSE(out_.suggestions.empty());
+}
+
 TEST_F(MonitorSeamTest, AcceptRunsTheRestOnceAndHoldsSuggestionsUntilItEnds)
 {
     MonitorSeam& seam = trained();

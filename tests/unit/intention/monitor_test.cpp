@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <random>
+#include <utility>
 #include <stdexcept>
 
 #include "intention/simulate.hpp"
@@ -214,6 +217,127 @@ TEST_F(IntentionMonitorTest, DeclineSuppressesUntilTheUserDoesSomethingElse)
     ASSERT_FALSE(f.suggestions.empty());
     EXPECT_EQ(f.suggestions.front().program, "tour");
     EXPECT_NE(f.suggestions.front().id, first->id);
+}
+
+TEST_F(IntentionMonitorTest, NothingIsOfferedWhileAProgramIsTaught)
+{
+    train();
+    mon().set_teaching(true);
+    EXPECT_TRUE(drive({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 77).suggestions.empty());
+    mon().set_teaching(false);
+    mon().reset_recognition();
+    EXPECT_FALSE(drive({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 77).suggestions.empty());
+}
+
+TEST_F(IntentionMonitorTest, DeclinesRaiseAProgramsThresholdWithinItsBound)
+{
+    train();
+    EXPECT_DOUBLE_EQ(mon().threshold("tour"), 0.8);
+    const auto first_offer = [&](uint64_t seed) {
+        mon().reset_recognition();
+        const Feed f = drive({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, seed);
+        return f.suggestions.empty() ? std::optional<std::pair<std::string, std::size_t>>()
+                                     : std::make_pair(f.suggestions.front().id, f.at.front());
+    };
+    const auto before = first_offer(77);
+    ASSERT_TRUE(before);
+    mon().decline(before->first);
+    // Hand-computed: logistic(logit(0.8) + 0.7).
+    EXPECT_NEAR(mon().threshold("tour"), 0.8895639090016371, 1e-12);
+    EXPECT_EQ(mon().hold_ticks("tour"), 15);  // 10 * (1 + 0.5)
+    EXPECT_EQ(mon().answers().at("tour").declines, 1u);
+    for (int i = 0; i < 4; ++i) {
+        mon().user_activity();
+        if (const auto again = first_offer(77)) {
+            mon().decline(again->first);
+        }
+    }
+    // Each later drive is declined while it is still offered (it may stop being offered).
+    const uint32_t d = mon().answers().at("tour").declines;
+    ASSERT_GE(d, 2u);
+    const double logit = std::log(0.8 / 0.2) + std::min(0.7 * d, 2.8);
+    EXPECT_NEAR(mon().threshold("tour"), 1 / (1 + std::exp(-logit)), 1e-12);
+    EXPECT_EQ(mon().hold_ticks("tour"), static_cast<int>(std::lround(10 * (1 + 0.5 * std::min(0.7 * d, 2.8) / 0.7))));
+    mon().user_activity();
+    const auto after = first_offer(77);
+    // The same drive is offered later, or not at all.
+    EXPECT_TRUE(!after || after->second > before->second) << before->second << " then " << (after ? after->second : 0);
+    // Accepts lower it again: the log-odds go back by 0.7 each.
+    if (after) {
+        mon().accept(after->first, "tour");
+        EXPECT_EQ(mon().answers().at("tour").accepts, 1u);
+        EXPECT_LT(mon().threshold("tour"), 0.9850251398889842);
+    }
+    Answers restored{2, 9, 100};  // an offset beyond the bound is clamped
+    mon().restore_answers("corner", restored);
+    EXPECT_NEAR(mon().threshold("corner"), 0.9850251398889842, 1e-12);
+}
+
+TEST_F(IntentionMonitorTest, TwoProgramsOnOnePathAreOfferedAsCandidates)
+{
+    // "tour" and "again" are the same primitives, trained on the same runs: nothing can
+    // tell them apart, so the offer names both and the person picks.
+    mon().set_library({{"tour", tour()}, {"again", tour()}});
+    for (uint64_t s = 1; s <= 2; ++s) {
+        for (const char* name : {"tour", "again"}) {
+            const Execution e = run50(tour(), s, clock);
+            ASSERT_TRUE(mon().program_started(name, clock));
+            feed(mon(), e.poses);
+            Execution spans;
+            spans.actions = e.actions;
+            ASSERT_TRUE(mon().program_ended(name, spans));
+            clock = e.poses.back().t + 1;
+        }
+    }
+    const Feed f = drive({goto_call(T1[0], T1[1]), goto_call(T2[0], T2[1])}, 77);
+    ASSERT_FALSE(f.suggestions.empty());
+    const Suggestion& s = f.suggestions.front();
+    ASSERT_EQ(s.candidates.size(), 2u);
+    EXPECT_NE(s.candidates[0].program, s.candidates[1].program);
+    EXPECT_GE(s.candidates[0].confidence, s.candidates[1].confidence);
+    EXPECT_GT(s.candidates[1].confidence, 0.1);  // a real contender, not a remainder
+    EXPECT_EQ(s.program, s.candidates[0].program);
+    for (const auto& c : s.candidates) {
+        ASSERT_FALSE(c.remaining.empty());
+        EXPECT_EQ(c.remaining.back(), tour().back());
+    }
+    mon().accept(s.id, "again");
+    EXPECT_EQ(mon().answers().at("again").accepts, 1u);
+    EXPECT_EQ(mon().answers().count("tour"), 0u);
+}
+
+TEST_F(IntentionMonitorTest, TheGarbageLevelIsTheQuantileOfTheBestArcOverTheProgramsArea)
+{
+    train();
+    const auto level = mon().network().garbage_level();
+    ASSERT_TRUE(level);
+    // Independently: uniform random poses over the same area; the share whose best arc
+    // beats the level is 1 - garbage_quantile.
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (const auto* m : mon().models()) {
+        for (std::size_t k = 0; k < m->state_count(); ++k) {
+            x0 = std::min(x0, m->self_arc(k).position.mean().x());
+            x1 = std::max(x1, m->self_arc(k).position.mean().x());
+            y0 = std::min(y0, m->self_arc(k).position.mean().y());
+            y1 = std::max(y1, m->self_arc(k).position.mean().y());
+        }
+    }
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> ux(x0 - 0.5, x1 + 0.5), uy(y0 - 0.5, y1 + 0.5), ut(-M_PI, M_PI);
+    int above = 0;
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) {
+        above += mon().network().max_log_arc({0, ux(rng), uy(rng), ut(rng)}) > *level ? 1 : 0;
+    }
+    EXPECT_NEAR(static_cast<double>(above) / n, 1 - config.garbage_quantile, 0.05);
+    // Turned off: psi of the nearest arc, as in Figure 16.
+    MonitorConfig off;
+    off.garbage_quantile = 0;
+    Monitor plain(off);
+    plain.set_library({{"tour", tour()}});
+    (void)plain.program_started("tour", 0);
+    (void)plain.program_ended("tour", run50(tour(), 1, 0));
+    EXPECT_FALSE(plain.network().garbage_level());
 }
 
 TEST_F(IntentionMonitorTest, SpansFromPrimitiveNotifications)

@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <tuple>
+#include <utility>
 #include <array>
 #include <random>
 
@@ -51,13 +54,17 @@ ProgramModel straight_program(const std::string& name, std::vector<std::array<do
 }
 
 // Figure 16 again, in logs: delta_j = max over incoming arcs of delta_i + ln a_ij +
-// ln b_ij(o); arcs out of s00 use ln(psi of the nearest arc / (P + 1)); normalised by
-// log-sum-exp. No epsilon (nothing underflows in logs): compared only where the linear
+// ln b_ij(o); arcs out of s00 use ln(psi of the nearest arc, or the fixed level) plus
+// ln(1 / (P + 1)) (the thesis) or ln(1 - alpha) and ln(alpha / P) (fixed mass); normalised
+// by log-sum-exp. No epsilon (nothing underflows in logs): compared only where the linear
 // tokens are far from underflow.
 struct Reference {
     std::vector<const ProgramModel*> models;
+    NetworkOptions options;
+    std::optional<double> level;
     std::vector<double> logd;  // network order: s00, then each program's states
-    explicit Reference(std::vector<const ProgramModel*> m) : models(std::move(m))
+    explicit Reference(std::vector<const ProgramModel*> m, NetworkOptions o = {}, std::optional<double> l = {})
+        : models(std::move(m)), options(o), level(l)
     {
         std::size_t n = 1;
         for (auto* p : models) {
@@ -92,8 +99,11 @@ struct Reference {
             }
             off += p->state_count();
         }
-        const double g = logd[0] + std::log(psi / static_cast<double>(models.size() + 1));
-        next[0] = std::max(next[0], g);
+        const double e = level ? *level : std::log(psi);
+        const double P = static_cast<double>(models.size());
+        const bool thesis = options.garbage == Garbage::kThesis;
+        next[0] = std::max(next[0], logd[0] + e + std::log(thesis ? 1 / (P + 1) : 1 - options.alpha));
+        const double g = logd[0] + e + std::log(thesis ? 1 / (P + 1) : options.alpha / P);
         off = 1;
         for (auto* p : models) {
             next[off] = std::max(next[off], g);
@@ -136,10 +146,18 @@ TEST_F(IntentionNetworkTest, LabelsAndLayout)
     EXPECT_EQ(net.tokens()[0], 1.0);
 }
 
-TEST_F(IntentionNetworkTest, AgreesWithALogDomainReimplementation)
+class IntentionNetworkForms : public IntentionNetworkTest,
+                              public ::testing::WithParamInterface<std::tuple<Garbage, bool>> {};
+
+TEST_P(IntentionNetworkForms, AgreesWithALogDomainReimplementation)
 {
-    Network net({&a, &b});
-    Reference ref({&a, &b});
+    NetworkOptions options;
+    options.garbage = std::get<0>(GetParam());
+    options.alpha = 0.05;
+    const std::optional<double> level = std::get<1>(GetParam()) ? std::optional<double>(-1.5) : std::nullopt;
+    Network net({&a, &b}, options);
+    net.set_garbage_level(level);
+    Reference ref({&a, &b}, options, level);
     // Drive program a's path, then wander, then program b's.
     std::vector<Observation> obs;
     for (double x = 0; x <= 3; x += 0.1) {
@@ -169,6 +187,50 @@ TEST_F(IntentionNetworkTest, AgreesWithALogDomainReimplementation)
         }
         EXPECT_NEAR(sum, 1.0, 1e-12);
         EXPECT_EQ(net.best(), ref_best);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(GarbageForms, IntentionNetworkForms,
+                         ::testing::Combine(::testing::Values(Garbage::kThesis, Garbage::kFixedMass), ::testing::Bool()));
+
+TEST_F(IntentionNetworkTest, MaxLogArcIsTheBestArcOfAll)
+{
+    Network net({&a, &b});
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> ux(-1, 4), uy(-4, 3), ut(-3.14, 3.14);
+    for (int i = 0; i < 200; ++i) {
+        const Observation o{0, ux(rng), uy(rng), ut(rng)};
+        double best = -std::numeric_limits<double>::infinity();
+        for (const ProgramModel* m : {&a, &b}) {
+            for (std::size_t k = 0; k < m->state_count(); ++k) {
+                for (const Arc* arc : {&m->self_arc(k), k + 1 < m->state_count() ? &m->next_arc(k) : nullptr}) {
+                    if (arc) {
+                        best = std::max(best, std::log(arc->a * arc->density(o.x, o.y, o.theta)));
+                    }
+                }
+            }
+        }
+        if (best > -700) {
+            EXPECT_NEAR(net.max_log_arc(o), best, 1e-9 * std::max(1.0, std::abs(best))) << o.x << " " << o.y << " " << o.theta;
+        }
+    }
+    EXPECT_EQ(Network().max_log_arc({0, 1, 1, 0}), -std::numeric_limits<double>::infinity());
+}
+
+TEST_F(IntentionNetworkTest, FixedMassKeepsGarbageAsStrongWhateverTheLibrary)
+{
+    // Far from every arc, s00's share after a step does not depend on how many programs
+    // there are with the fixed mass; with the thesis's 1 / (P + 1) it is the same as each
+    // start state's.
+    NetworkOptions fixed;
+    fixed.alpha = 0.02;
+    NetworkOptions thesis;
+    thesis.garbage = Garbage::kThesis;
+    for (const auto& [options, expect] : {std::pair{fixed, 0.98 / (0.98 + 0.02)}, std::pair{thesis, 1.0 / 3}}) {
+        Network net({&a, &b}, options);
+        net.step({0, 50, 50, 0});
+        EXPECT_NEAR(net.tokens()[0], expect, 1e-12);
+        EXPECT_NEAR(net.tokens()[1] + net.tokens()[5], 1 - expect, 1e-12);
     }
 }
 
@@ -203,7 +265,9 @@ TEST_F(IntentionNetworkTest, FollowsProgramsAndFallsBackToGarbage)
 
 TEST_F(IntentionNetworkTest, GarbageUsesThePsiOfTheNearestArc)
 {
-    Network net({&a, &b});
+    NetworkOptions thesis;
+    thesis.garbage = Garbage::kThesis;
+    Network net({&a, &b}, thesis);
     const Observation o{0, 3.0, 1.0, 1.57};
     net.step(o);
     double best = std::numeric_limits<double>::infinity(), psi = 0;

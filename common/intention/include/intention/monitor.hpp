@@ -15,15 +15,33 @@
 // Output of observe(), once per 5 Hz tick: a Trellis (labels "s00", "<program>/<k>",
 // log delta per state, best state) and, sometimes, a Suggestion.
 //
-// Suggestion rule: the best state lies in program P, on one of P's primitives (not its
-// start or end state) at index min_state or later; P is not running; P's share of the normalised tokens (the
-// confidence) is at least min_confidence; and P has held the best state for
-// min_steps consecutive ticks. A suggestion is issued once for such an episode and again
-// (same id) whenever the matched primitive advances; the episode ends when other states
-// have held the best state for min_steps ticks, at user_activity() or at a program
-// start (a later suggestion of P gets a new id). decline(id) suppresses P until the
-// user does something else: user_activity(), any program start or end, or another state
-// (another program or s00) being the best for min_steps ticks.
+// Offer rule (OfferRule::kPosterior, the default). Each tick every program's posterior is
+// its share of the normalised tokens, and s00's share the garbage's. The programs are
+// taken best first into a group until the group's share beats both the garbage and the
+// next program by the threshold (group / (group + other) >= the members' highest
+// threshold: min_posterior, moved by that program's answers); at most max_candidates
+// programs, else nothing is offered. The group must hold (overlapping from tick to tick)
+// for min_steps ticks. Each member is offered at the primitive its best state is on: at
+// index min_state or later, with the rest worth it (at least min_remaining primitives, or
+// min_remaining_share of the program); the best member must qualify, the others are
+// dropped when they do not. Never while a program is taught (set_teaching), never a
+// running or declined program. One member is a suggestion; several are candidates ("one
+// or three?"), best first, and accept(id, program) picks one.
+// OfferRule::kBestState is the rule of the first version, kept for comparison: the best
+// state lies on one of P's primitives at min_state or later, P's share is at least
+// min_confidence, and P has held the best state for min_steps ticks.
+// A suggestion is issued once for an episode and again (same id) whenever its candidates
+// change or one advances; the episode ends after min_steps ticks without an offer that
+// overlaps it, at user_activity() or at a program start (a later one gets a new id).
+// decline(id) suppresses its programs until the user does something else:
+// user_activity(), any program start or end, or min_steps ticks in which none of them is
+// the best program.
+//
+// Answers teach the thresholds: every decline of a program's offer raises its threshold
+// by answer_step in log-odds, every accept lowers it as much, within [-max_lower,
+// +max_raise], and the ticks its offers must hold with it (hold_ticks), so a program
+// whose early offers are declined is offered later. answers()
+// and restore_answers() keep them with the models.
 //
 // Models: a program gets a model from its first execution; a change of its primitive
 // list drops the model (its states no longer exist). Programs without a model are not in
@@ -46,10 +64,31 @@
 
 namespace pbi::intention {
 
+enum class OfferRule {
+    kPosterior,  // the group of programs whose posterior beats garbage and the rest
+    kBestState,  // the first version's: best state, share, held
+};
+
 struct MonitorConfig {
     double sample_period = 0.2;   // s: recognition runs at 5 Hz (thesis 6.2), whatever the pose rate
-    int min_steps = 10;           // ticks a program must hold the best state before it is suggested
-    double min_confidence = 0.5;  // 0..1, the program's share of the tokens
+    int min_steps = 10;           // ticks an offer must hold before it is made
+    OfferRule rule = OfferRule::kPosterior;
+    double min_posterior = 0.8;   // kPosterior: the group against garbage and against the next program
+    // The posterior is the share of delta^power: 5 Hz samples are far from independent,
+    // so the product of their densities is far too sure of itself. The best state (the
+    // Viterbi path) does not change; 1 reads the tokens as they are.
+    double posterior_power = 0.2;
+    std::size_t max_candidates = 3;
+    uint32_t min_remaining = 2;   // primitives left, the one under way included ...
+    double min_remaining_share = 0.5;  // ... or this share of the program
+    double answer_step = 0.7;     // log-odds per answer (a factor 2 in the odds)
+    double max_raise = 2.8, max_lower = 1.4;
+    double min_confidence = 0.5;  // kBestState: 0..1, the program's share of the tokens
+    // The garbage level, calibrated whenever the models change: this quantile of the best
+    // arc's a b(o) (Network::max_log_arc) over calibration_size poses spread evenly over
+    // the area the programs cover and over all headings. 0: psi of the nearest arc (Figure 16).
+    double garbage_quantile = 0.5;
+    std::size_t calibration_size = 600;
     // The primitive (0-based) that must be under way before a program is suggested: 1 =
     // the user has done the first one. Every program starts from home, so the first
     // primitives look alike (pbi-bench-intention: with 0, most first suggestions name the
@@ -69,12 +108,26 @@ struct Trellis {
     std::string best_label;
 };
 
-struct Suggestion {
-    std::string id;               // "<program>#<n>"
+struct Candidate {
     std::string program;
     uint32_t state = 0;           // index of the primitive under way (0-based)
-    double confidence = 0;        // 0..1
+    double confidence = 0;        // 0..1, the program's posterior
     std::vector<msg::PrimitiveCall> remaining;  // that primitive and the ones after it
+};
+
+struct Suggestion {
+    std::string id;               // "<program>#<n>", the program best when the episode began
+    std::string program;          // the best candidate's (candidates[0])
+    uint32_t state = 0;
+    double confidence = 0;
+    std::vector<msg::PrimitiveCall> remaining;
+    std::vector<Candidate> candidates;  // best first; more than one: the person picks
+};
+
+// What a person answered to a program's offers, and the threshold it moved.
+struct Answers {
+    uint32_t accepts = 0, declines = 0;
+    double offset = 0;            // log-odds added to min_posterior's
 };
 
 struct Tick {
@@ -115,10 +168,19 @@ public:
     std::optional<Tick> observe(const Observation& o);
 
     void decline(const std::string& suggestion_id);
-    // The suggested program is being run on the user's behalf: it is not suggested again
-    // until the episode ends (program_started usually follows).
-    void accept(const std::string& suggestion_id);
+    // The suggested program (`program`, one of the candidates; "" the best) is being run on
+    // the user's behalf: it is not suggested again until the episode ends (program_started
+    // usually follows).
+    void accept(const std::string& suggestion_id, const std::string& program = {});
     void user_activity();
+    // While a program is being taught nothing is offered.
+    void set_teaching(bool teaching);
+    const std::map<std::string, Answers>& answers() const { return answers_; }
+    void restore_answers(const std::string& program, Answers a);
+    // The posterior threshold of a program's offers now, and the ticks they must hold:
+    // min_steps, half as much again per net decline, at least half of it.
+    double threshold(const std::string& program) const;
+    int hold_ticks(const std::string& program) const;
     // Tokens back to s00 and the suggestion episode forgotten, models kept: for a jump of
     // the pose (a relocalisation, a new simulation) that no motion explains.
     void reset_recognition();
@@ -141,7 +203,14 @@ private:
         std::vector<ActionSpan> spans;  // from primitive_started / primitive_ended
     };
     void rebuild();
+    void calibrate();
     void clear_suppression();
+    void end_episode();
+    void answered(const std::string& program, double sign);
+    // The offer of this tick, if any (candidates and their states), for either rule.
+    std::optional<Suggestion> best_state_offer(int p, const std::string& name);
+    std::optional<Suggestion> posterior_offer();
+    Candidate candidate(std::size_t program, std::size_t best_state, double posterior) const;
 
     const MonitorConfig config_;
     std::map<std::string, Entry> programs_;
@@ -154,13 +223,17 @@ private:
     uint64_t frame_ = 0;
     int best_program_ = -2;   // program index of the best state (-1 s00), -2 none yet
     int run_length_ = 0;
-    std::string episode_program_;   // program suggested in this episode
-    uint32_t episode_state_ = 0;
-    int episode_other_ = 0;         // ticks something else held the best state in the episode
+    int held_ = 0;                  // ticks the current offer has held (overlapping)
+    std::vector<std::string> held_programs_;
+    std::vector<Candidate> episode_;  // what this episode offered last; empty: no episode
+    int episode_other_ = 0;         // ticks without an offer overlapping the episode
     std::string episode_id_;
     uint64_t suggestions_ = 0;
-    std::string declined_;          // suppressed program
-    int other_run_ = 0;             // ticks something else held the best state since the decline
+    std::vector<std::string> declined_;  // suppressed programs
+    int other_run_ = 0;             // ticks none of them was the best program since the decline
+    bool teaching_ = false;
+    std::vector<double> tempered_;        // posterior_offer's scratch
+    std::map<std::string, Answers> answers_;
 };
 
 }  // namespace pbi::intention

@@ -1,8 +1,12 @@
 // lambda_net and its recognizer (thesis 6.1.1 Figure 15, 6.2 Figure 16).
 //
 // The network joins the program models at one shared garbage state s00 (state 0). From
-// s00 there are P + 1 arcs, its self-loop and one into each program's start state, all
-// with a = 1 / (P + 1). Figure 16 scores every one of them with the same value psi_mn:
+// s00 there are P + 1 arcs, its self-loop and one into each program's start state. In the
+// thesis's form (Garbage::kThesis) all have a = 1 / (P + 1), so staying in s00 costs
+// ln(P + 1) a step and the garbage state weakens as the library grows. The default
+// (Garbage::kFixedMass) gives "some program starts now" a fixed mass alpha, split among
+// the programs: a_00 = 1 - alpha, a_0p = alpha / P (the intention README derives why the
+// false-alarm rate then stays flat in P). Figure 16 scores every one of them with the same value psi_mn:
 // equation 14's psi of the arc (m, n) -- among all arcs not leaving s00 -- whose mean is
 // nearest to o_t in the Mahalanobis distance of equation 15 (Figure 20). Inside a program
 // the trained b_ij applies. So an observation within about 3 sigma of some arc can beat
@@ -13,14 +17,15 @@
 // number is ever computed -- becomes epsilon; one token per state
 // (the best); all tokens normalised to sum 1 after every observation; the best state
 // reported. Tokens of states never reached stay exactly 0. s00 passes the same value to
-// itself and to every start state, so while garbage wins they tie; the tie goes to s00
-// (the lowest index).
+// itself and to every start state, so in the thesis's form they tie while garbage wins; the
+// tie goes to s00 (the lowest index).
 //
 // The network copies what it needs from the models at construction (they may be
 // destroyed afterwards). Not thread-safe; one step is O(number of states).
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,8 +33,15 @@
 
 namespace pbi::intention {
 
+enum class Garbage {
+    kThesis,     // every arc out of s00 a = 1 / (P + 1) (Figure 15)
+    kFixedMass,  // a_00 = 1 - alpha, each a_0p = alpha / P
+};
+
 struct NetworkOptions {
     double epsilon = 1e-300;  // a token that underflows to 0 takes this value
+    Garbage garbage = Garbage::kFixedMass;
+    double alpha = 0.02;      // kFixedMass: prior per 5 Hz step that some program starts
 };
 
 class Network {
@@ -56,6 +68,14 @@ public:
     // delta_t(i) after the last step, normalised (sum 1).
     const std::vector<double>& tokens() const { return tokens_; }
     std::size_t best() const { return best_; }
+    // ln of the largest a_ij b_ij(o) over the arcs inside the programs: what the best
+    // program path could gain on o (-inf in an empty network). The Monitor calibrates the
+    // garbage level on it.
+    double max_log_arc(const Observation& o) const;
+    // The garbage state's emission: psi of the nearest arc (Figure 16, nullopt) or a fixed
+    // level exp(log_level) calibrated on the person's own driving.
+    void set_garbage_level(std::optional<double> log_level);
+    std::optional<double> garbage_level() const { return log_level_; }
     // The psi_mn chosen for the arcs out of s00 at the last step, and its arc's
     // Mahalanobis distance.
     double garbage_psi() const { return garbage_psi_; }
@@ -93,6 +113,9 @@ private:
     std::vector<uint8_t> has_next_;
     std::vector<double> tokens_, scratch_;
     std::size_t best_ = 0;
+    double stay_ = 1, enter_ = 1;        // a_00 and each a_0p
+    std::optional<double> log_level_;
+    double level_ = 0;
     double garbage_psi_ = 0;
     double nearest_r_ = 0;
     uint64_t steps_ = 0;
