@@ -300,7 +300,7 @@ double Monitor::threshold(const std::string& program) const
 void Monitor::user_activity()
 {
     clear_suppression();
-    end_episode();
+    episode_.clear();  // a new episode; the evidence held so far still counts
 }
 
 void Monitor::reset_recognition()

@@ -61,6 +61,7 @@ TEST_F(InterpretConfigTest, WithoutAFileEveryDefaultAndTheShippedSemantics)
     EXPECT_TRUE(c.intention);
     EXPECT_DOUBLE_EQ(c.seam.monitor.min_confidence, 0.5);
     EXPECT_EQ(c.seam.monitor.min_steps, 10);
+    EXPECT_DOUBLE_EQ(c.seam.monitor.min_posterior, 0.8);
     EXPECT_EQ(c.seam.monitor.min_state, 1u);
     EXPECT_EQ(c.seam.priority, 3);
     EXPECT_DOUBLE_EQ(c.seam.jump, 1.0);
@@ -72,7 +73,7 @@ TEST_F(InterpretConfigTest, EveryKeyIsReadAndPathsStartAtTheConfigsFolder)
                                    "binding_window: 2\ngesture_latency: 0.8\ngesture_history: 30\n"
                                    "gesture_rate: 5\ngesture_burst: 7\ninbox_gestures: 9\n"
                                    "robots: [cye, pal]\nnames:\n  cye: [cye, yellow]\naddress_words: [red]\n"
-                                   "intention:\n  enable: false\n  models: m/models.pb\n  min_confidence: 0.7\n"
+                                   "intention:\n  enable: false\n  models: m/models.pb\n  min_confidence: 0.7\n  min_posterior: 0.9\n"
                                    "  min_steps: 4\n  min_state: 2\n  priority: 6\n  reset_jump: 0.5\n");
     EXPECT_EQ(c.log_level, "warn");
     EXPECT_EQ(c.semantics, (dir_ / "db" / "semantics.xml").string());
@@ -92,6 +93,7 @@ TEST_F(InterpretConfigTest, EveryKeyIsReadAndPathsStartAtTheConfigsFolder)
     EXPECT_FALSE(c.intention);
     EXPECT_DOUBLE_EQ(c.seam.monitor.min_confidence, 0.7);
     EXPECT_EQ(c.seam.monitor.min_steps, 4);
+    EXPECT_DOUBLE_EQ(c.seam.monitor.min_posterior, 0.9);
     EXPECT_EQ(c.seam.monitor.min_state, 2u);
     EXPECT_EQ(c.seam.priority, 6);
     EXPECT_DOUBLE_EQ(c.seam.jump, 0.5);
@@ -121,6 +123,8 @@ TEST_F(InterpretConfigTest, EachBadValueIsOneLineNamingTheFileLineAndKey)
     EXPECT_EQ(error("log_level: info\nrobots: []\n"), f + ":2: key 'robots': at least one robot");
     EXPECT_EQ(error("intention:\n  min_confidence: 1.5\n"),
               f + ":2: key 'intention.min_confidence': value 1.5 is out of range [0, 1]");
+    EXPECT_EQ(error("intention:\n  min_posterior: -0.1\n"),
+              f + ":2: key 'intention.min_posterior': value -0.1 is out of range [0, 1]");
     EXPECT_EQ(error("intention:\n  min_steps: 0\n"), f + ":2: key 'intention.min_steps': value 0 is out of range [1, 10000]");
     EXPECT_EQ(error("intention:\n  min_state: 1001\n"),
               f + ":2: key 'intention.min_state': value 1001 is out of range [0, 1000]");

@@ -225,6 +225,10 @@ TEST_F(CoreTest, AnotherProcessesSuggestionIsAnsweredAndTheAnswerReachesTheSeam)
 TEST_F(CoreTest, AUsersCommandEndsTheSuppressionOfADeclinedProgram)
 {
     std::size_t after_decline[2] = {0, 0};
+    // Suppression alone: a decline here does not also raise the program's threshold, and
+    // the last primitive alone is worth offering (the Monitor's own tests cover both).
+    config_.seam.monitor.answer_step = 0;
+    config_.seam.monitor.min_remaining = 1;
     for (const bool command : {false, true}) {
         core_.reset();
         fs::remove(config_.library);
