@@ -417,7 +417,10 @@ std::optional<Tick> Monitor::observe(const Observation& o)
         }
     }
     // Held: an offer on every tick, each overlapping the one before.
-    held_ = offer && (held_ == 0 || overlaps(offer->candidates, held_programs_)) ? held_ + 1 : (offer ? 1 : 0);
+    const bool continued = offer && held_ > 0 && overlaps(offer->candidates, held_programs_);
+    held_ = continued ? held_ + 1 : (offer ? 1 : 0);
+    held_travel_ = continued ? held_travel_ + std::hypot(o.x - held_from_.x, o.y - held_from_.y) : 0.0;
+    held_from_ = o;
     held_programs_ = now;
     if (!episode_.empty()) {
         episode_other_ = offer && overlaps(offer->candidates, [&] {
@@ -438,7 +441,8 @@ std::optional<Tick> Monitor::observe(const Observation& o)
             hold = std::max(hold, hold_ticks(c.program));
         }
     }
-    if (!offer || held_ < hold) {
+    const double travel = config_.rule == OfferRule::kPosterior ? config_.min_travel : 0.0;
+    if (!offer || held_ < hold || held_travel_ < travel) {
         return out;
     }
     if (!episode_.empty()) {
@@ -540,7 +544,6 @@ std::optional<Suggestion> Monitor::posterior_offer()
     const std::size_t top = std::min(programs, config_.max_candidates + 1);
     std::partial_sort(shares.begin(), shares.begin() + static_cast<std::ptrdiff_t>(top), shares.end(),
                       [](const Share& a, const Share& b) { return a.mass > b.mass; });
-    const double garbage = tokens[0];
     double group = 0, need = 0;
     std::size_t members = 0;
     for (; members < std::min(programs, config_.max_candidates);) {
@@ -548,7 +551,7 @@ std::optional<Suggestion> Monitor::posterior_offer()
         need = std::max(need, threshold(net.program_name(shares[members].program)));
         ++members;
         const double next = members < programs ? shares[members].mass : 0.0;
-        if (group / (group + garbage) >= need && group / (group + next) >= need) {
+        if (group >= need && group / (group + next) >= need) {
             break;
         }
         if (members == std::min(programs, config_.max_candidates)) {

@@ -339,6 +339,14 @@ void MonitorSeam::on_robot_state(const msg::RobotState& s)
     m.state(g.state);
     m.confidence(g.confidence);
     m.remaining(g.remaining);
+    for (const auto& c : g.candidates) {
+        msg::SuggestionCandidate k;
+        k.program_name(c.program);
+        k.state(c.state);
+        k.confidence(c.confidence);
+        k.remaining(c.remaining);
+        m.candidates().push_back(std::move(k));
+    }
     const bool first = !r->issued.count(id);
     r->issued[id] = m;
     r->monitor_id[id] = g.id;
@@ -402,7 +410,17 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
         out_.interpretation(i);
         return;
     }
-    r->monitor.accept(monitor_id);
+    // The candidate picked (a GUI's "one or three?"); none or an unknown name: the best.
+    const msg::SuggestionCandidate* picked = nullptr;
+    for (const auto& c : g.candidates()) {
+        if (c.program_name() == a.program_name()) {
+            picked = &c;
+        }
+    }
+    const std::string program = picked ? picked->program_name() : g.program_name();
+    const auto& remaining = picked ? picked->remaining() : g.remaining();
+    const uint32_t from = picked ? picked->state() : g.state();
+    r->monitor.accept(monitor_id, program);
     msg::TaskRequest q;
     q.robot_id(a.robot_id());
     q.request_id(config_.id_prefix + "s" + std::to_string(seq_));
@@ -410,16 +428,15 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
     q.action(msg::TASK_EXECUTE);
     q.task("Suggestion");
     q.priority(config_.priority);
-    q.primitives(g.remaining());
+    q.primitives(remaining);
     q.source("suggestion");
     r->suggestion_tasks.insert(q.request_id());
     r->busy = true;
     spdlog::info("suggestion request robot_id={} request_id={} primitives={}", q.robot_id(), q.request_id(),
                  q.primitives().size());
     out_.request(q);
-    i.summary("running the rest of program " + g.program_name() + " (suggestion " + g.suggestion_id() + ", accepted by " +
-              a.responder() + "): " + std::to_string(g.remaining().size()) + " primitives from step " +
-              std::to_string(g.state() + 1));
+    i.summary("running the rest of program " + program + " (suggestion " + g.suggestion_id() + ", accepted by " +
+              a.responder() + "): " + std::to_string(remaining.size()) + " primitives from step " + std::to_string(from + 1));
     i.request_id(q.request_id());
     out_.interpretation(i);
 }

@@ -425,11 +425,30 @@ std::string DisplayCore::on_client_message(const std::string& client_id, const s
                     shown = it->second.suggestion;
                 }
             }
+            // "one or three?": an accept may pick one of the candidates shown.
+            std::string program = shown ? shown->program_name() : "";
+            auto remaining = shown ? shown->remaining() : std::vector<msg::PrimitiveCall>{};
+            if (answer == "accept" && j.contains("program")) {
+                program = text(j, "program", config_.max_text);
+                bool known = false;
+                std::string names;
+                for (const auto& c : shown ? shown->candidates() : std::vector<msg::SuggestionCandidate>{}) {
+                    names += (names.empty() ? "" : ", ") + c.program_name();
+                    if (c.program_name() == program) {
+                        known = true;
+                        remaining = c.remaining();
+                    }
+                }
+                if (!known) {
+                    throw std::invalid_argument("field 'program': \"" + program + "\" is not a candidate of suggestion \"" +
+                                                r.suggestion_id() + "\" (" + (names.empty() ? "none shown" : names) + ")");
+                }
+                r.program_name(program);
+            }
             out_.response(r);
             reply["id"] = r.suggestion_id();
-            if (answer == "accept" && config_.run_accepted && shown && !shown->remaining().empty()) {
-                msg::TaskRequest q = request(client_id, robot, "Suggestion " + shown->program_name(), config_.priority_low,
-                                             shown->remaining());
+            if (answer == "accept" && config_.run_accepted && shown && !remaining.empty()) {
+                msg::TaskRequest q = request(client_id, robot, "Suggestion " + program, config_.priority_low, remaining);
                 q.source("suggestion");
                 out_.task(q);
                 reply["request_id"] = q.request_id();

@@ -14,6 +14,9 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <pbi_idl/parameters.hpp>
@@ -162,7 +165,9 @@ protected:
         return cv_.wait_for(lock, timeout, [&] { return std::hypot(state_.pose().x() - x, state_.pose().y() - y) < tol; });
     }
 
-    void publish_suggestion(const std::string& id, double x, double y)
+    // With candidates (name, x, y) after the first, which is the suggestion's own program.
+    void publish_suggestion(const std::string& id, double x, double y,
+                            const std::vector<std::tuple<std::string, double, double>>& others = {})
     {
         msg::Suggestion s;
         s.robot_id("cye");
@@ -172,6 +177,22 @@ protected:
         s.state(1);
         s.confidence(0.9);
         s.remaining({msg::primitive_call("Goto", {msg::point_parameter("position", x, y)})});
+        if (!others.empty()) {
+            msg::SuggestionCandidate first;
+            first.program_name(s.program_name());
+            first.state(s.state());
+            first.confidence(0.5);
+            first.remaining(s.remaining());
+            s.candidates().push_back(first);
+        }
+        for (const auto& [name, cx, cy] : others) {
+            msg::SuggestionCandidate c;
+            c.program_name(name);
+            c.state(1);
+            c.confidence(0.4);
+            c.remaining({msg::primitive_call("Goto", {msg::point_parameter("position", cx, cy)})});
+            s.candidates().push_back(c);
+        }
         ASSERT_TRUE(suggestion_->write(s));
     }
 
@@ -229,7 +250,7 @@ TEST_F(Browser, TwoBrowsersSeeTheRobotMoveAndArriveAfterAGotoClick)
     expect("DONE");
 }
 
-TEST_F(Browser, ASuggestionShowsItsGhostDeclineClearsItEverywhereAcceptRunsIt)
+TEST_F(Browser, ASuggestionShowsItsGhostDeclineClearsItEverywhereAcceptRunsItAndACandidateCanBePicked)
 {
     start_node("suggestion");
     expect("READY suggestion-1");
@@ -268,6 +289,20 @@ TEST_F(Browser, ASuggestionShowsItsGhostDeclineClearsItEverywhereAcceptRunsIt)
     EXPECT_NEAR(px(run->primitives()[0]), 0.5, 1e-9);
     expect("RAN");
     EXPECT_TRUE(robot_near(0.5, -0.5, 0.15, 5s));
+
+    // "one or three?": the browser picks three, whose rest runs.
+    expect("READY suggestion-3");
+    publish_suggestion("s3", 0.5, -0.5, {{"three", 1.0, 0.0}});
+    node_->write("s3\n");
+    expect("PICKED s3");
+    auto picked = wait_for(response_log_, [](const msg::SuggestionResponse& r) { return r.suggestion_id() == "s3"; });
+    ASSERT_TRUE(picked);
+    EXPECT_EQ(picked->answer(), msg::SUGGESTION_ACCEPT);
+    EXPECT_EQ(picked->program_name(), "three");
+    auto third = wait_for(requests_log_, [](const msg::TaskRequest& q) { return q.task() == "Suggestion three"; });
+    ASSERT_TRUE(third) << "picking three ran nothing";
+    EXPECT_NEAR(px(third->primitives()[0]), 1.0, 1e-9);
+    EXPECT_TRUE(robot_near(1.0, 0.0, 0.15, 5s));
     expect("DONE");
 }
 

@@ -174,6 +174,34 @@ TEST_F(Core, AcceptRunsTheRemainderOnlyWhenConfigured)
     EXPECT_EQ(out.tasks[0].primitives()[0].primitive(), "Goto");
 }
 
+TEST_F(Core, AnAcceptPicksOneOfTheCandidatesAndAnUnknownOneIsRefused)
+{
+    config.run_accepted = true;
+    make();
+    msg::Suggestion s = suggestion("s3");
+    for (const auto& [name, x] : {std::pair{"one", 1.0}, std::pair{"three", 2.5}}) {
+        msg::SuggestionCandidate c;
+        c.program_name(name);
+        c.state(1);
+        c.confidence(0.5);
+        c.remaining({msg::primitive_call("Goto", {msg::point_parameter("position", x, 0.5)})});
+        s.candidates().push_back(c);
+    }
+    core->on_suggestion(s);
+    const json bad = send(R"({"op":"respond","robot":"cye","suggestion_id":"s3","answer":"accept","program":"two"})");
+    EXPECT_FALSE(bad["ok"]);
+    EXPECT_EQ(bad.value("error", ""), "field 'program': \"two\" is not a candidate of suggestion \"s3\" (one, three)");
+    EXPECT_TRUE(out.responses.empty());
+    EXPECT_TRUE(hub.state("intention/suggestion", "cye")) << "a refused answer leaves it shown";
+    const json r = send(R"({"op":"respond","robot":"cye","suggestion_id":"s3","answer":"accept","program":"three"})");
+    ASSERT_TRUE(r["ok"]) << r;
+    ASSERT_EQ(out.responses.size(), 1u);
+    EXPECT_EQ(out.responses[0].program_name(), "three");
+    ASSERT_EQ(out.tasks.size(), 1u);
+    EXPECT_EQ(out.tasks[0].task(), "Suggestion three");
+    EXPECT_DOUBLE_EQ(out.tasks[0].primitives()[0].parameters()[0].points()[0].x(), 2.5);
+}
+
 TEST_F(Core, TheMapGoesAsOneByteACellInBase64)
 {
     msg::GridMap m;

@@ -346,6 +346,49 @@ TEST_F(MonitorSeamTest, NothingIsSuggestedWhileTheArbiterRecordsAProgram)
     EXPECT_FALSE(out_.suggestions.empty());
 }
 
+TEST_F(MonitorSeamTest, TwoProgramsOnOnePathAreCandidatesAndTheAnswerPicksOne)
+{
+    // "again" is tour under another name, with tour's very model: nothing tells them apart.
+    auto models = load_models(trained_->file("trained.models.pb"));
+    ASSERT_TRUE(models);
+    for (const auto& m : std::vector<ProgramModel>(*models)) {
+        if (m.name() == "tour") {
+            std::vector<StateStats> stats;
+            for (std::size_t k = 0; k < m.state_count(); ++k) {
+                stats.push_back(m.stats(k));
+            }
+            models->push_back(*ProgramModel::from_stats("again", m.primitives(), stats, m.executions(), m.options()));
+        }
+    }
+    std::vector<const ProgramModel*> all;
+    for (const auto& m : *models) {
+        all.push_back(&m);
+    }
+    ASSERT_TRUE(save_models(config_.models_file, all));
+    MonitorSeam& seam = make({{"tour", tour()}, {"again", tour()}, {"corner", corner()}});
+    ASSERT_EQ(seam.restore(), 3u);
+    for (auto& m : *models) {
+        ASSERT_TRUE(ref_.restore_model(m));
+    }
+    drive_until_suggested(77);
+    const msg::Suggestion s = out_.suggestions.back();
+    ASSERT_EQ(s.candidates().size(), 2u);
+    EXPECT_EQ(s.program_name(), s.candidates()[0].program_name());
+    const std::set<std::string> names{s.candidates()[0].program_name(), s.candidates()[1].program_name()};
+    EXPECT_EQ(names, (std::set<std::string>{"tour", "again"}));
+    EXPECT_NEAR(s.candidates()[0].confidence(), s.candidates()[1].confidence(), 1e-12);
+    EXPECT_NE(out_.lines.back().summary().find("; or is it " + s.candidates()[1].program_name() + " ("), std::string::npos)
+        << out_.lines.back().summary();
+    // The GUI's "one or three?": the second candidate picked.
+    msg::SuggestionResponse yes = answer("cye", s.suggestion_id(), msg::SUGGESTION_ACCEPT, "gui");
+    yes.program_name(s.candidates()[1].program_name());
+    seam.on_response(yes);
+    ASSERT_EQ(out_.requests.size(), 1u);
+    EXPECT_EQ(out_.requests[0].primitives(), s.candidates()[1].remaining());
+    EXPECT_EQ(out_.lines.back().summary().rfind("running the rest of program " + s.candidates()[1].program_name() + " (", 0), 0u);
+    EXPECT_EQ(seam.monitor("cye")->answers().at(s.candidates()[1].program_name()).accepts, 1u);
+}
+
 TEST_F(MonitorSeamTest, AcceptRunsTheRestOnceAndHoldsSuggestionsUntilItEnds)
 {
     MonitorSeam& seam = trained();

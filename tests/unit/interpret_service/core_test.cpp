@@ -225,10 +225,12 @@ TEST_F(CoreTest, AnotherProcessesSuggestionIsAnsweredAndTheAnswerReachesTheSeam)
 TEST_F(CoreTest, AUsersCommandEndsTheSuppressionOfADeclinedProgram)
 {
     std::size_t after_decline[2] = {0, 0};
-    // Suppression alone: a decline here does not also raise the program's threshold, and
-    // the last primitive alone is worth offering (the Monitor's own tests cover both).
+    // Suppression alone: a decline here does not also raise the program's threshold, the
+    // last primitive alone is worth offering, and an offer needs no travel (the end of the
+    // drive is the robot standing at T2); the Monitor's own tests cover those rules.
     config_.seam.monitor.answer_step = 0;
     config_.seam.monitor.min_remaining = 1;
+    config_.seam.monitor.min_travel = 0;
     for (const bool command : {false, true}) {
         core_.reset();
         fs::remove(config_.library);

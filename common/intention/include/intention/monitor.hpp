@@ -79,6 +79,9 @@ struct MonitorConfig {
     // Viterbi path) does not change; 1 reads the tokens as they are.
     double posterior_power = 0.2;
     std::size_t max_candidates = 3;
+    // m the robot must move while the offer holds: waiting at a primitive's end, turning on
+    // the spot, does not tell which of the programs that pass there it will follow.
+    double min_travel = 0.5;
     uint32_t min_remaining = 2;   // primitives left, the one under way included ...
     double min_remaining_share = 0.5;  // ... or this share of the program
     double answer_step = 0.7;     // log-odds per answer (a factor 2 in the odds)
@@ -224,6 +227,8 @@ private:
     int best_program_ = -2;   // program index of the best state (-1 s00), -2 none yet
     int run_length_ = 0;
     int held_ = 0;                  // ticks the current offer has held (overlapping)
+    double held_travel_ = 0;        // m the robot moved meanwhile
+    Observation held_from_;
     std::vector<std::string> held_programs_;
     std::vector<Candidate> episode_;  // what this episode offered last; empty: no episode
     int episode_other_ = 0;         // ticks without an offer overlapping the episode

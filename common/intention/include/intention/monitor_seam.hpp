@@ -23,9 +23,10 @@
 //                         a jump of more than `jump` m within 0.5 s restarts recognition.
 //                         Every 5 Hz tick -> an IntentionTrellis; a Monitor suggestion, when
 //                         the robot is not busy -> a Suggestion (id prefix + the Monitor's
-//                         id, stamped with the wall clock) and, the first time for that id,
+//                         id, stamped with the wall clock, its candidates) and, the first time for that id,
 //                         a line "suggesting the rest of program ..."
-//   on_response           ACCEPT: the remaining primitives as a TaskRequest TASK_EXECUTE,
+//   on_response           ACCEPT: the remaining primitives (of the candidate the response
+//                         names in program_name, else the best) as a TaskRequest TASK_EXECUTE,
 //                         task "Suggestion", source "suggestion", priority `priority` (not an
 //                         execution of the program: only its rest runs, so nothing is learnt
 //                         from it), and a line "running the rest of program ..."; DECLINE:

@@ -32,6 +32,8 @@
 //   {"op":"run_program","robot":"cye","name":"one"}
 //   {"op":"save_program","name":"one","primitives":[<PrimitiveCall as JSON>...]}
 //   {"op":"respond","robot":"cye","suggestion_id":"...","answer":"accept"|"decline"}
+//     with "program":"three" an accept picks one of the suggestion's candidates (refused,
+//     naming them, when it is none of them)
 //   {"op":"auth","token":"..."}   answered with "control": whether this token may command
 // With an access token configured, each of the control messages above carries
 // "token":"..." too (the page takes it from its URL, /?token=...); without it, or with a

@@ -355,6 +355,7 @@ function renderPanels(): void {
   }
   $<HTMLButtonElement>("accept").disabled = !sg;
   $<HTMLButtonElement>("decline").disabled = !sg;
+  renderCandidates(sg);
   // programs (rebuilt only when they change, so that their buttons stay clickable)
   if (programsDirty) { programsDirty = false; renderPrograms(); }
   // editor
@@ -454,9 +455,32 @@ $("stop").onclick = () => {
   for (const id of ids) send({ op: "stop", robot: id });
 };
 $<HTMLSelectElement>("robot-select").onchange = (e) => { selected = (e.target as HTMLSelectElement).value; render(); };
-function respond(answer: string): void {
+function respond(answer: string, program?: string): void {
   const sg = state("intention/suggestion").get(selected) || state("intention/suggestion").values().next().value;
-  if (sg) send({ op: "respond", robot: sg.robot_id, suggestion_id: sg.suggestion_id, answer });
+  if (sg) send({ op: "respond", robot: sg.robot_id, suggestion_id: sg.suggestion_id, answer, ...(program ? { program } : {}) });
+}
+// Two or more candidates: "tour or again?", one button each (rebuilt only when they change,
+// so that a click is not lost to a re-render).
+let candidatesShown = "";
+function renderCandidates(sg: Json | undefined): void {
+  const list: Json[] = sg && Array.isArray(sg.candidates) && sg.candidates.length > 1 ? sg.candidates : [];
+  const key = list.length ? sg!.suggestion_id + "|" + list.map((c) => c.program_name).join("|") : "";
+  if (key === candidatesShown) return;
+  candidatesShown = key;
+  const div = $("candidates");
+  div.innerHTML = "";
+  div.hidden = list.length === 0;
+  if (!list.length) return;
+  const q = document.createElement("span");
+  q.textContent = list.map((c) => c.program_name).join(" or ") + "?";
+  div.appendChild(q);
+  for (const c of list) {
+    const b = document.createElement("button");
+    b.textContent = `${c.program_name} (${fmt(c.confidence)})`;
+    b.dataset.program = c.program_name;
+    b.onclick = () => respond("accept", c.program_name);
+    div.appendChild(b);
+  }
 }
 $("accept").onclick = () => respond("accept");
 $("decline").onclick = () => respond("decline");

@@ -126,6 +126,20 @@ async function suggestionScenario(a, b) {
   await waitNear(b, 0.5, -0.5, 0.15);
   say('RAN');
   await shot(b, 'suggestion-b-accepted-ran');
+  // Two candidates: "one or three?", b picks three.
+  say('READY suggestion-3');
+  const id3 = await nextLine();
+  for (const p of [a, b]) {
+    await p.waitForFunction((id) => document.getElementById('suggestion').dataset.suggestion === id &&
+      document.querySelectorAll('#candidates button').length === 2, id3, { timeout: T });
+  }
+  await shot(b, 'suggestion-b-candidates');
+  await b.click('#candidates button[data-program="three"]');
+  for (const p of [a, b]) {
+    await p.waitForFunction(() => !document.getElementById('suggestion').dataset.suggestion &&
+      document.getElementById('candidates').hidden, null, { timeout: T });
+  }
+  say('PICKED ' + id3);
 }
 
 async function editorScenario(a, b, browser) {
