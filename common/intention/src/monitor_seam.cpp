@@ -109,8 +109,27 @@ std::size_t MonitorSeam::restore()
         }
         restored += ok;
     }
+    if (auto answers = load_answers(config_.models_file)) {
+        for (const auto& [program, a] : *answers) {
+            for (auto& [id, r] : robots_) {
+                r->monitor.restore_answers(program, a);
+            }
+        }
+    }
     spdlog::info("intention models file={} models={} restored={}", config_.models_file, loaded->size(), restored);
     return restored;
+}
+
+void MonitorSeam::share_answers(const Robot& from)
+{
+    for (auto& [id, r] : robots_) {
+        if (r.get() != &from) {
+            for (const auto& [program, a] : from.monitor.answers()) {
+                r->monitor.restore_answers(program, a);
+            }
+        }
+    }
+    save();
 }
 
 void MonitorSeam::save()
@@ -120,8 +139,9 @@ void MonitorSeam::save()
     }
     std::error_code ec;
     fs::create_directories(fs::path(config_.models_file).parent_path(), ec);
-    const auto models = robots_.begin()->second->monitor.models();
-    if (auto s = save_models(config_.models_file, models); !s) {
+    const Monitor& first = robots_.begin()->second->monitor;
+    const auto models = first.models();
+    if (auto s = save_models(config_.models_file, models, first.answers()); !s) {
         spdlog::error("intention models not saved reason={}", app::quoted(s.error().message()));
     } else {
         spdlog::info("intention models saved file={} models={}", config_.models_file, models.size());
@@ -405,6 +425,7 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
     msg::Interpretation i = line(a.robot_id(), wall_());
     if (a.answer() == msg::SUGGESTION_DECLINE) {
         r->monitor.decline(monitor_id);
+        share_answers(*r);
         i.summary("declined suggestion " + g.suggestion_id() + " (program " + g.program_name() + ", by " + a.responder() +
                   "): not suggested again until something else is done");
         out_.interpretation(i);
@@ -421,6 +442,7 @@ void MonitorSeam::on_response(const msg::SuggestionResponse& a)
     const auto& remaining = picked ? picked->remaining() : g.remaining();
     const uint32_t from = picked ? picked->state() : g.state();
     r->monitor.accept(monitor_id, program);
+    share_answers(*r);
     msg::TaskRequest q;
     q.robot_id(a.robot_id());
     q.request_id(config_.id_prefix + "s" + std::to_string(seq_));

@@ -49,7 +49,20 @@ std::string err(const std::string& path, const std::string& what) { return path 
 
 Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models, base::FileSystem& fs)
 {
+    return save_models(path, models, {}, fs);
+}
+
+Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models,
+                           const std::map<std::string, Answers>& answers, base::FileSystem& fs)
+{
     proto::ModelFile file;
+    for (const auto& [program, a] : answers) {
+        auto* p = file.add_answers();
+        p->set_program(program);
+        p->set_accepts(a.accepts);
+        p->set_declines(a.declines);
+        p->set_offset(a.offset);
+    }
     file.set_version(kModelFileVersion);
     for (const ProgramModel* m : models) {
         auto* p = file.add_programs();
@@ -79,7 +92,9 @@ Expected<bool> save_models(const std::string& path, const std::vector<const Prog
     return true;
 }
 
-Expected<std::vector<ProgramModel>> load_models(const std::string& path)
+namespace {
+
+Expected<proto::ModelFile> read_file(const std::string& path)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in) {
@@ -95,6 +110,35 @@ Expected<std::vector<ProgramModel>> load_models(const std::string& path)
         return Error{path + ": version " + std::to_string(file.version()) + " (this build reads 1.." +
                      std::to_string(kModelFileVersion) + ")"};
     }
+    return file;
+}
+
+}  // namespace
+
+Expected<std::map<std::string, Answers>> load_answers(const std::string& path)
+{
+    auto file = read_file(path);
+    if (!file) {
+        return file.error();
+    }
+    std::map<std::string, Answers> out;
+    for (const auto& a : file->answers()) {
+        if (!std::isfinite(a.offset())) {
+            return Error{path + ": answers of program '" + a.program() + "': offset " + std::to_string(a.offset()) +
+                         " is not a finite number"};
+        }
+        out[a.program()] = Answers{a.accepts(), a.declines(), a.offset()};
+    }
+    return out;
+}
+
+Expected<std::vector<ProgramModel>> load_models(const std::string& path)
+{
+    auto read = read_file(path);
+    if (!read) {
+        return read.error();
+    }
+    const proto::ModelFile& file = *read;
     std::vector<ProgramModel> out;
     for (int i = 0; i < file.programs_size(); ++i) {
         const auto& p = file.programs(i);

@@ -476,6 +476,15 @@ TEST_F(MonitorSeamTest, DeclineSuppressesTheProgramUntilTheUserDoesSomethingElse
     ASSERT_EQ(out_.suggestions.size(), feed_.suggested.size());
     EXPECT_EQ(out_.suggestions.back().suggestion_id(), "p-" + feed_.suggested.back().id);
     EXPECT_NE(out_.suggestions.back().suggestion_id(), s.suggestion_id());
+    // The decline moved tour's threshold for every robot, and a restarted seam keeps it.
+    const double raised = seam.monitor("cye")->threshold("tour");
+    EXPECT_GT(raised, 0.8);
+    EXPECT_EQ(seam.monitor("pal")->threshold("tour"), raised);
+    MonitorSeam again(config_, out_, [this] { return wall_; });
+    again.on_library(library({{"tour", tour()}, {"corner", corner()}}));
+    EXPECT_EQ(again.restore(), 2u);
+    EXPECT_EQ(again.monitor("cye")->threshold("tour"), raised);
+    EXPECT_EQ(again.monitor("cye")->answers().at("tour").declines, 1u);
 }
 
 TEST_F(MonitorSeamTest, RestoreTakesTheModelsOfUnchangedProgramsAndMovesADamagedFileAside)

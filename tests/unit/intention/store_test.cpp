@@ -65,6 +65,29 @@ TEST_F(IntentionStoreTest, RoundTripKeepsEveryScore)
     }
 }
 
+TEST_F(IntentionStoreTest, AnswersAreKeptWithTheModelsAndAFileWithoutThemHasNone)
+{
+    const ProgramModel a = sample_model("a", 0);
+    const std::string path = (dir / "models.pb").string();
+    ASSERT_TRUE(save_models(path, {&a}));  // as every file written before answers were kept
+    auto none = load_answers(path);
+    ASSERT_TRUE(none) << none.error().message();
+    EXPECT_TRUE(none->empty());
+    ASSERT_TRUE(save_models(path, {&a}, {{"a", Answers{3, 1, -1.4}}, {"gone", Answers{0, 2, 1.4}}}));
+    auto back = load_answers(path);
+    ASSERT_TRUE(back) << back.error().message();
+    ASSERT_EQ(back->size(), 2u);
+    EXPECT_EQ(back->at("a").accepts, 3u);
+    EXPECT_EQ(back->at("a").declines, 1u);
+    EXPECT_EQ(back->at("a").offset, -1.4);
+    EXPECT_EQ(back->at("gone").declines, 2u);
+    EXPECT_EQ(load_models(path)->size(), 1u);
+    ASSERT_TRUE(save_models(path, {&a}, {{"a", Answers{0, 0, NAN}}}));
+    auto bad = load_answers(path);
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error().message(), path + ": answers of program 'a': offset nan is not a finite number");
+}
+
 TEST_F(IntentionStoreTest, BadFilesAreRefusedWithTheirReason)
 {
     const std::string missing = (dir / "none.pb").string();

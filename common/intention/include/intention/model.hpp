@@ -85,6 +85,12 @@ struct Arc {
     }
 };
 
+// What a person answered to a program's offers, and the threshold it moved.
+struct Answers {
+    uint32_t accepts = 0, declines = 0;
+    double offset = 0;            // log-odds added to min_posterior's
+};
+
 class ProgramModel {
 public:
     // Builds lambda_p from executions of `primitives`, pooling all their statistics

@@ -127,11 +127,6 @@ struct Suggestion {
     std::vector<Candidate> candidates;  // best first; more than one: the person picks
 };
 
-// What a person answered to a program's offers, and the threshold it moved.
-struct Answers {
-    uint32_t accepts = 0, declines = 0;
-    double offset = 0;            // log-odds added to min_posterior's
-};
 
 struct Tick {
     Trellis trellis;

@@ -32,7 +32,9 @@
 //                         from it), and a line "running the rest of program ..."; DECLINE:
 //                         the program is suppressed until the user does something else, and
 //                         a line "declined suggestion ...". Each suggestion id is answered
-//                         once (a GUI and the voice may both answer: the first counts); an
+//                         once (a GUI and the voice may both answer: the first counts; the
+//                         answers move the program's threshold in every Monitor and are
+//                         saved with the models, restore() puts them back); an
 //                         unknown id or another robot's changes nothing.
 //   on_user_request       a command the user gave (Monitor::user_activity)
 //   tick(now)             decides runs whose last primitive status never came (aborted)
@@ -134,6 +136,8 @@ private:
     double now_t(const Robot& r, int64_t stamp) const;
     void ended(const std::string& robot_id, Robot& r);
     void save();
+    // A person's answers are theirs whichever robot asked: copied to every Monitor, saved.
+    void share_answers(const Robot& from);
     msg::Interpretation line(const std::string& robot_id, int64_t stamp) const;
 
     const MonitorSeamConfig config_;

@@ -4,6 +4,7 @@
 // (base::replace_file): on any failure the old file stays.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,16 @@ inline constexpr uint32_t kModelFileVersion = 1;
 // that make the disk fail.
 Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models,
                            base::FileSystem& fs = base::posix_file_system());
+// The same with what people answered to each program's offers (Monitor::answers).
+Expected<bool> save_models(const std::string& path, const std::vector<const ProgramModel*>& models,
+                           const std::map<std::string, Answers>& answers, base::FileSystem& fs = base::posix_file_system());
 
 // Errors name the file and, for a bad entry, the program, state and field with its value:
 // missing file, not a model file, a newer version, a primitive that is not valid JSON, a
 // state count that does not match the primitives, non-finite or negative statistics.
 Expected<std::vector<ProgramModel>> load_models(const std::string& path);
+// The answers kept with the models (none in a file written before they were). Errors as
+// load_models's, and a non-finite offset naming its program.
+Expected<std::map<std::string, Answers>> load_answers(const std::string& path);
 
 }  // namespace pbi::intention
