@@ -9,6 +9,25 @@ namespace pbi::intention {
 namespace {
 constexpr std::size_t kMaxRecent = 5 * 3600;  // an hour at 5 Hz
 
+bool share_a_program(const std::vector<Candidate>& a, const std::vector<Candidate>& b)
+{
+    return std::any_of(a.begin(), a.end(), [&](const Candidate& x) {
+        return std::any_of(b.begin(), b.end(), [&](const Candidate& y) { return x.program == y.program; });
+    });
+}
+
+// The best candidate's fields on the suggestion itself, as the message carries them.
+Suggestion offer_of(std::vector<Candidate> candidates)
+{
+    Suggestion s;
+    s.program = candidates.front().program;
+    s.state = candidates.front().state;
+    s.confidence = candidates.front().confidence;
+    s.remaining = candidates.front().remaining;
+    s.candidates = std::move(candidates);
+    return s;
+}
+
 bool same_calls(const std::vector<msg::PrimitiveCall>& a, const std::vector<msg::PrimitiveCall>& b)
 {
     return a == b;
@@ -231,7 +250,7 @@ void Monitor::end_episode()
 {
     episode_.clear();
     held_ = 0;
-    held_programs_.clear();
+    held_offer_.clear();
 }
 
 void Monitor::answered(const std::string& program, double sign)
@@ -405,31 +424,14 @@ std::optional<Tick> Monitor::observe(const Observation& o)
     if (!teaching_) {
         offer = config_.rule == OfferRule::kPosterior ? posterior_offer() : best_state_offer(p, name);
     }
-    const auto overlaps = [](const std::vector<Candidate>& a, const std::vector<std::string>& names) {
-        return std::any_of(a.begin(), a.end(), [&](const Candidate& c) {
-            return std::find(names.begin(), names.end(), c.program) != names.end();
-        });
-    };
-    std::vector<std::string> now;
-    if (offer) {
-        for (const auto& c : offer->candidates) {
-            now.push_back(c.program);
-        }
-    }
-    // Held: an offer on every tick, each overlapping the one before.
-    const bool continued = offer && held_ > 0 && overlaps(offer->candidates, held_programs_);
+    // Held: an offer on every tick, each sharing a program with the one before.
+    const bool continued = offer && held_ > 0 && share_a_program(offer->candidates, held_offer_);
     held_ = continued ? held_ + 1 : (offer ? 1 : 0);
     held_travel_ = continued ? held_travel_ + std::hypot(o.x - held_from_.x, o.y - held_from_.y) : 0.0;
     held_from_ = o;
-    held_programs_ = now;
+    held_offer_ = offer ? offer->candidates : std::vector<Candidate>{};
     if (!episode_.empty()) {
-        episode_other_ = offer && overlaps(offer->candidates, [&] {
-            std::vector<std::string> e;
-            for (const auto& c : episode_) {
-                e.push_back(c.program);
-            }
-            return e;
-        }()) ? 0 : episode_other_ + 1;
+        episode_other_ = offer && share_a_program(offer->candidates, episode_) ? 0 : episode_other_ + 1;
         if (episode_other_ >= config_.min_steps) {
             episode_.clear();
         }
@@ -498,13 +500,7 @@ std::optional<Suggestion> Monitor::best_state_offer(int p, const std::string& na
     if (c.confidence < config_.min_confidence) {
         return std::nullopt;
     }
-    Suggestion s;
-    s.program = c.program;
-    s.state = c.state;
-    s.confidence = c.confidence;
-    s.remaining = c.remaining;
-    s.candidates.push_back(std::move(c));
-    return s;
+    return offer_of({std::move(c)});
 }
 
 std::optional<Suggestion> Monitor::posterior_offer()
@@ -558,7 +554,7 @@ std::optional<Suggestion> Monitor::posterior_offer()
             return std::nullopt;
         }
     }
-    Suggestion s;
+    std::vector<Candidate> offered;
     for (std::size_t m = 0; m < members; ++m) {
         const auto& name = net.program_name(shares[m].program);
         const auto& entry = programs_.at(name);
@@ -571,16 +567,12 @@ std::optional<Suggestion> Monitor::posterior_offer()
             ok = left >= config_.min_remaining || static_cast<double>(left) >= config_.min_remaining_share * static_cast<double>(n);
         }
         if (ok) {
-            s.candidates.push_back(candidate(shares[m].program, shares[m].best_state, shares[m].mass));
+            offered.push_back(candidate(shares[m].program, shares[m].best_state, shares[m].mass));
         } else if (m == 0) {
             return std::nullopt;
         }
     }
-    s.program = s.candidates.front().program;
-    s.state = s.candidates.front().state;
-    s.confidence = s.candidates.front().confidence;
-    s.remaining = s.candidates.front().remaining;
-    return s;
+    return offer_of(std::move(offered));
 }
 
 }  // namespace pbi::intention

@@ -224,7 +224,7 @@ private:
     int held_ = 0;                  // ticks the current offer has held (overlapping)
     double held_travel_ = 0;        // m the robot moved meanwhile
     Observation held_from_;
-    std::vector<std::string> held_programs_;
+    std::vector<Candidate> held_offer_;
     std::vector<Candidate> episode_;  // what this episode offered last; empty: no episode
     int episode_other_ = 0;         // ticks without an offer overlapping the episode
     std::string episode_id_;
