@@ -12,6 +12,7 @@
 
 #include "log_reads.hpp"
 #include "messages.hpp"
+#include "reader_log.hpp"
 #include "robot_watch.hpp"
 #include "service_rig.hpp"
 
@@ -51,6 +52,7 @@ protected:
         // it) and our requests reach the arbiter.
         ASSERT_TRUE(wait_status([](const msg::ArbitrationStatus&) { return true; }, 30s)) << "no ArbitrationStatus";
         ASSERT_TRUE(requests_.wait_for_matched(1, 20s));
+        ASSERT_TRUE(commands_.reader.wait_for_matched(1, 20s)) << "the arbiter's command writer";
         ASSERT_TRUE(next_states(states_, kRobot, 3, 20s));
     }
 
@@ -81,7 +83,7 @@ protected:
     // The primitives commanded to the robot so far, in order.
     std::vector<std::string> commanded()
     {
-        for (const auto& c : take_all(commands_)) {
+        for (const auto& c : take_all(commands_.log)) {
             if (c.robot_id() == kRobot) commanded_.push_back(c.call().primitive());
         }
         return commanded_;
@@ -93,7 +95,9 @@ protected:
     bus::Publisher<msg::TaskRequest>& requests_ = rig_.publisher(bus::topics::kTaskRequest);
     bus::Publisher<msg::Program>& programs_ = rig_.publisher(bus::topics::kProgramLibrary);
     SampleLog<msg::ArbitrationStatus>& statuses_ = rig_.log(bus::topics::kTaskStatus);
-    SampleLog<msg::PrimitiveCommand>& commands_ = rig_.log(bus::topics::kPrimitiveCommand);
+    // An event topic: a command written before this reader matched the arbiter's writer is
+    // never seen, so SetUp proves the match (a run on Cyclone DDS once lost both commands).
+    ReaderLog<msg::PrimitiveCommand> commands_{rig_.bus(), bus::topics::kPrimitiveCommand};
     SampleLog<msg::RobotState>& states_ = rig_.log(bus::topics::kRobotState);
     std::vector<std::string> commanded_;  // what commanded() has read of commands_
 };

@@ -16,6 +16,7 @@
 
 #include "log_reads.hpp"
 #include "messages.hpp"
+#include "reader_log.hpp"
 #include "robot_watch.hpp"
 #include "service_command.hpp"
 #include "service_rig.hpp"
@@ -43,6 +44,7 @@ protected:
         ASSERT_TRUE(statuses_.find([](const msg::ArbitrationStatus& s) { return s.robot_id() == kRobot; }, 30s))
             << "no ArbitrationStatus";
         ASSERT_TRUE(requests_.wait_for_matched(1, 20s));
+        ASSERT_TRUE(commands_.reader.wait_for_matched(1, 20s)) << "the arbiter's command writer";
     }
     void TearDown() override {
         if (arbiter_) {
@@ -63,7 +65,8 @@ protected:
     bus::Publisher<msg::TaskRequest>& requests_ = rig_.publisher(bus::topics::kTaskRequest);
     SampleLog<msg::ArbitrationStatus>& statuses_ = rig_.log(bus::topics::kTaskStatus);
     SampleLog<msg::PrimitiveStatus>& primitives_ = rig_.log(bus::topics::kPrimitiveStatus);
-    SampleLog<msg::PrimitiveCommand>& commands_ = rig_.log(bus::topics::kPrimitiveCommand);
+    // Proven matched in SetUp: "no refused request reached the robot" must be able to fail.
+    ReaderLog<msg::PrimitiveCommand> commands_{rig_.bus(), bus::topics::kPrimitiveCommand};
     std::optional<Process> arbiter_;  // after the rig: stopped before the robot
 };
 
@@ -85,7 +88,7 @@ TEST_F(Refusal, ANonFiniteTaskRequestIsRefusedCountedAndTheArbiterCarriesOn) {
     EXPECT_TRUE(exit_line(*arbiter_, "refused=6")) << "the arbiter's exit line should count the six refusals";
     EXPECT_EQ(arbiter_->wait(10s), std::optional<int>(0));
     arbiter_.reset();
-    for (const auto& c : take_all(commands_)) {
+    for (const auto& c : take_all(commands_.log)) {
         EXPECT_NE(c.call().primitive(), "Goto") << "a refused request reached the robot";
         EXPECT_NE(c.call().primitive(), "Move") << "a refused request reached the robot";
     }
