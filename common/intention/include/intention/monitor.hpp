@@ -16,12 +16,13 @@
 // log delta per state, best state) and, sometimes, a Suggestion.
 //
 // Offer rule (OfferRule::kPosterior, the default). Each tick every program's posterior is
-// its share of the normalised tokens, and s00's share the garbage's. The programs are
-// taken best first into a group until the group's share beats both the garbage and the
-// next program by the threshold (group / (group + other) >= the members' highest
-// threshold: min_posterior, moved by that program's answers); at most max_candidates
-// programs, else nothing is offered. The group must hold (overlapping from tick to tick)
-// for min_steps ticks. Each member is offered at the primitive its best state is on: at
+// its share of the normalised tokens raised to posterior_power, s00's the garbage's. The
+// programs are taken best first into a group until the group's posterior reaches the
+// threshold (against the garbage and every other program together) and beats the next
+// program alone as clearly (group / (group + next) >= it); the threshold is the members'
+// highest: min_posterior, moved by that program's answers. At most max_candidates
+// programs, else nothing is offered. The group must hold (sharing a program from tick to
+// tick) for hold_ticks while the robot travels min_travel. Each member is offered at the primitive its best state is on: at
 // index min_state or later, with the rest worth it (at least min_remaining primitives, or
 // min_remaining_share of the program); the best member must qualify, the others are
 // dropped when they do not. Never while a program is taught (set_teaching), never a
