@@ -73,7 +73,7 @@ public:
     // garbage level on it.
     double max_log_arc(const Observation& o) const;
     // The garbage state's emission: psi of the nearest arc (Figure 16, nullopt) or a fixed
-    // level exp(log_level) calibrated on the person's own driving.
+    // level exp(log_level) (the Monitor calibrates it over the programs' area, monitor.hpp).
     void set_garbage_level(std::optional<double> log_level);
     std::optional<double> garbage_level() const { return log_level_; }
     // The psi_mn chosen for the arcs out of s00 at the last step, and its arc's
