@@ -473,6 +473,17 @@ void Interpreter::answer(const Rule& r, const std::string& robot, const msg::Spe
     if (it == suggestions_.end()) {
         return refuse(robot, r.name, quote(utterance(s)) + " but no suggestion is open", &s, nullptr, now);
     }
+    if (r.action == Rule::Action::kAccept && it->second.candidates().size() > 1) {
+        // "one or three?" is not answered by a yes: which one is the person's to say.
+        std::string names;
+        for (const auto& c : it->second.candidates()) {
+            names += (names.empty() ? "" : " or ") + c.program_name();
+        }
+        return refuse(robot, r.name,
+                      quote(utterance(s)) + " but the suggestion names " + std::to_string(it->second.candidates().size()) +
+                          " programs (" + names + "): pick one in the GUI, or say no",
+                      &s, nullptr, now);
+    }
     msg::SuggestionResponse a;
     a.robot_id(robot);
     a.suggestion_id(it->second.suggestion_id());

@@ -627,6 +627,21 @@ TEST_F(InterpreterTest, YesAnswersTheOpenSuggestion)
     ASSERT_EQ(out_.responses.size(), 2u);
     EXPECT_EQ(out_.responses[1].answer(), msg::SUGGESTION_DECLINE);
     EXPECT_TRUE(out_.requests.empty());
+    // "one or three?": a yes does not guess; a no declines them both.
+    for (const char* name : {"one", "three"}) {
+        msg::SuggestionCandidate c;
+        c.program_name(name);
+        s.candidates().push_back(c);
+    }
+    s.suggestion_id("sg-2");
+    interp_.on_suggestion(s);
+    interp_.on_speech(speech("accept", "yes", 3), at(4));
+    EXPECT_EQ(last_reason(), "'yes' but the suggestion names 2 programs (one or three): pick one in the GUI, or say no");
+    EXPECT_EQ(out_.responses.size(), 2u);
+    interp_.on_speech(speech("decline", "no", 4), at(5));
+    ASSERT_EQ(out_.responses.size(), 3u);
+    EXPECT_EQ(out_.responses[2].suggestion_id(), "sg-2");
+    EXPECT_EQ(out_.responses[2].answer(), msg::SUGGESTION_DECLINE);
 }
 
 TEST_F(InterpreterTest, RequestIdsAreUnique)
