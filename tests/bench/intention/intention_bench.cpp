@@ -305,6 +305,7 @@ int main(int argc, char** argv)
     app.add_option("--posterior-power", defaults.posterior_power, "the default setup's posterior power");
     app.add_option("--min-posterior", defaults.min_posterior, "the default setup's threshold");
     app.add_option("--min-travel", defaults.min_travel, "the default setup's travel while an offer holds");
+    app.add_option("--min-steps", defaults.min_steps, "the default setup's ticks an offer holds");
     app.add_option("--min-sigma", defaults.model.min_sigma, "the default setup's positional variance floor (m)");
     CLI11_PARSE(app, argc, argv);
 
