@@ -196,15 +196,19 @@ void Monitor::rebuild()
         }
     }
     network_ = std::make_unique<Network>(models, config_.network);
-    calibrate();
     labels_ = std::make_shared<const std::vector<std::string>>(network_->labels());
+    calibrated_ = false;
     best_program_ = -2;
     run_length_ = 0;
     end_episode();
 }
 
-void Monitor::calibrate()
+void Monitor::calibrate() const
 {
+    if (calibrated_) {
+        return;
+    }
+    calibrated_ = true;
     if (config_.garbage_quantile <= 0 || config_.calibration_size == 0 || network_->program_count() == 0) {
         network_->set_garbage_level(std::nullopt);
         return;
@@ -244,6 +248,11 @@ void Monitor::clear_suppression()
 {
     declined_.clear();
     other_run_ = 0;
+}
+
+bool Monitor::declined(const std::string& program) const
+{
+    return std::find(declined_.begin(), declined_.end(), program) != declined_.end();
 }
 
 void Monitor::end_episode()
@@ -390,6 +399,7 @@ std::optional<Tick> Monitor::observe(const Observation& o)
         recent_.push_back(o);
     }
 
+    calibrate();
     Network& net = *network_;
     net.step(o);
     Tick out;
@@ -414,8 +424,7 @@ std::optional<Tick> Monitor::observe(const Observation& o)
     }
     const std::string name = p >= 0 ? net.program_name(static_cast<std::size_t>(p)) : std::string();
     if (!declined_.empty()) {
-        const bool declined_best = std::find(declined_.begin(), declined_.end(), name) != declined_.end();
-        other_run_ = declined_best ? 0 : other_run_ + 1;
+        other_run_ = declined(name) ? 0 : other_run_ + 1;
         if (other_run_ >= config_.min_steps) {
             clear_suppression();
         }
@@ -487,8 +496,7 @@ std::optional<Suggestion> Monitor::best_state_offer(int p, const std::string& na
     const auto& entry = programs_.at(name);
     const uint32_t k = net.index_in_program(net.best());
     const std::size_t n = entry.primitives.size();
-    const bool declined = std::find(declined_.begin(), declined_.end(), name) != declined_.end();
-    if (k < 1 + config_.min_state || k > n || entry.running || declined || run_length_ < config_.min_steps) {
+    if (k < 1 + config_.min_state || k > n || entry.running || declined(name) || run_length_ < config_.min_steps) {
         return std::nullopt;
     }
     double share = 0;
@@ -542,17 +550,16 @@ std::optional<Suggestion> Monitor::posterior_offer()
                       [](const Share& a, const Share& b) { return a.mass > b.mass; });
     double group = 0, need = 0;
     std::size_t members = 0;
-    for (; members < std::min(programs, config_.max_candidates);) {
+    bool enough = false;
+    while (!enough && members < std::min(programs, config_.max_candidates)) {
         group += shares[members].mass;
         need = std::max(need, threshold(net.program_name(shares[members].program)));
         ++members;
         const double next = members < programs ? shares[members].mass : 0.0;
-        if (group >= need && group / (group + next) >= need) {
-            break;
-        }
-        if (members == std::min(programs, config_.max_candidates)) {
-            return std::nullopt;
-        }
+        enough = group >= need && group / (group + next) >= need;
+    }
+    if (!enough) {
+        return std::nullopt;
     }
     std::vector<Candidate> offered;
     for (std::size_t m = 0; m < members; ++m) {
@@ -560,8 +567,7 @@ std::optional<Suggestion> Monitor::posterior_offer()
         const auto& entry = programs_.at(name);
         const uint32_t k = net.index_in_program(shares[m].best_state);
         const std::size_t n = entry.primitives.size();
-        const bool declined = std::find(declined_.begin(), declined_.end(), name) != declined_.end();
-        bool ok = !entry.running && !declined && k >= 1 + config_.min_state && k <= n;
+        bool ok = !entry.running && !declined(name) && k >= 1 + config_.min_state && k <= n;
         if (ok) {
             const std::size_t left = n - (k - 1);
             ok = left >= config_.min_remaining || static_cast<double>(left) >= config_.min_remaining_share * static_cast<double>(n);

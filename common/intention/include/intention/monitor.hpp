@@ -190,7 +190,12 @@ public:
     // Puts back a model loaded from a file. Errors: its program is not in the library, or
     // the library's primitives differ from the model's (the model is then not used).
     Expected<bool> restore_model(ProgramModel model);
-    const Network& network() const { return *network_; }
+    // The network, its garbage level calibrated for the current models.
+    const Network& network() const
+    {
+        calibrate();
+        return *network_;
+    }
     bool running(const std::string& name) const;
 
 private:
@@ -202,8 +207,11 @@ private:
         std::vector<ActionSpan> spans;  // from primitive_started / primitive_ended
     };
     void rebuild();
-    void calibrate();
+    // Sets the network's garbage level once per set of models, when it is first needed: a
+    // library restored model by model at start-up is calibrated once, not once a model.
+    void calibrate() const;
     void clear_suppression();
+    bool declined(const std::string& program) const;
     void end_episode();
     void answered(const std::string& program, double sign);
     // The offer of this tick, if any (candidates and their states), for either rule.
@@ -233,6 +241,7 @@ private:
     std::vector<std::string> declined_;  // suppressed programs
     int other_run_ = 0;             // ticks none of them was the best program since the decline
     bool teaching_ = false;
+    mutable bool calibrated_ = false;     // the network's level is for its models
     std::vector<double> tempered_;        // posterior_offer's scratch
     std::map<std::string, Answers> answers_;
 };
