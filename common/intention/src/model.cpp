@@ -3,10 +3,14 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 
 namespace pbi::intention {
 
 namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+constexpr double kTurningOnTheWay = 0.01;  // GoalCone: a heading off the goal mid-way
 
 std::string fmt(double v)
 {
@@ -37,13 +41,102 @@ const Observation& nearest(const std::vector<Observation>& poses, double t)
     return *best;
 }
 
+// The goal of a Goto (its point parameter "position"); none for other primitives.
+std::optional<Eigen::Vector2d> goal_of(const msg::PrimitiveCall& call)
+{
+    if (call.primitive() != "Goto") {
+        return std::nullopt;
+    }
+    for (const auto& p : call.parameters()) {
+        if (p.name() == "position" && p.kind() == msg::PARAMETER_POINT && p.points().size() == 1) {
+            return Eigen::Vector2d(p.points()[0].x(), p.points()[0].y());
+        }
+    }
+    return std::nullopt;
+}
+
+GoalStats goal_stats(const Samples& s, const Eigen::Vector2d& g, const ModelOptions& o)
+{
+    std::vector<double> direction, drive;
+    double turning = 0;
+    for (std::size_t i = 0; i < s.pos.size(); ++i) {
+        const Eigen::Vector2d u = s.pos[i] - g;
+        if (u.norm() < o.goal_radius) {
+            continue;
+        }
+        direction.push_back(std::atan2(u.y(), u.x()));
+        const double off = std::remainder(s.theta[i] - std::atan2(-u.y(), -u.x()), kTwoPi);
+        if (std::abs(off) <= o.turn_limit) {
+            drive.push_back(off);
+        } else {
+            turning += 1;
+        }
+    }
+    return {HeadingStats::of(direction), HeadingStats::of(drive), turning};
+}
+
 }  // namespace
 
-Expected<std::vector<StateStats>> ProgramModel::execution_stats(const Execution& e, std::size_t primitives,
-                                                                std::size_t index)
+GoalStats merge(const GoalStats& a, const GoalStats& b)
+{
+    return {merge(a.direction, b.direction), merge(a.drive, b.drive), a.turning + b.turning};
+}
+
+GoalStats merge_decaying(const GoalStats& old, const GoalStats& add)
+{
+    const double old_n = old.drive.n + old.turning, add_n = add.drive.n + add.turning;
+    if (add_n <= 0) {
+        return old;
+    }
+    GoalStats weighted = old;
+    weighted.direction.n = std::min(old.direction.n, add.direction.n);
+    const double f = old_n > add_n ? add_n / old_n : 1.0;
+    weighted.drive.n *= f;
+    weighted.turning *= f;
+    return merge(weighted, add);
+}
+
+double GoalCone::mahalanobis2(double x, double y) const
+{
+    const double ux = x - goal.x(), uy = y - goal.y();
+    const double along = axis.x() * ux + axis.y() * uy, across = axis.x() * uy - axis.y() * ux;
+    const double beyond = (along < 0 ? -along : std::max(0.0, along - length)) / start_offset;
+    return beyond * beyond + across * across / (min_sigma * min_sigma + sigma_bearing * sigma_bearing * along * along);
+}
+
+double GoalCone::log_position(double x, double y) const
+{
+    const double ux = x - goal.x(), uy = y - goal.y();
+    const double along = axis.x() * ux + axis.y() * uy;
+    const double s2 = min_sigma * min_sigma + sigma_bearing * sigma_bearing * along * along;
+    return -0.5 * std::log(kTwoPi * s2) - 0.5 * mahalanobis2(x, y);
+}
+
+double GoalCone::psi(double x, double y) const
+{
+    const double along = axis.x() * (x - goal.x()) + axis.y() * (y - goal.y());
+    return std::exp(-4.5) / std::sqrt(kTwoPi * (min_sigma * min_sigma + sigma_bearing * sigma_bearing * along * along));
+}
+
+double GoalCone::heading_density(double x, double y, double theta) const
+{
+    const double ux = x - goal.x(), uy = y - goal.y();
+    const double rho = std::max(std::hypot(ux, uy), 1e-3);
+    // Where the goal is known to min_sigma, its bearing is known to about min_sigma / rho.
+    const double s = min_sigma / rho;
+    const WrappedNormal wn(drive.mu(), drive.sigma2() + s * s);
+    // The robot turns on the spot where the Goto starts, not on the way.
+    const double along = axis.x() * ux + axis.y() * uy;
+    const double w = along > length - radius ? turning : kTurningOnTheWay;
+    return (1 - w) * wn.density(theta - std::atan2(-uy, -ux)) + w / kTwoPi;
+}
+
+Expected<std::vector<StateStats>> ProgramModel::execution_stats(const Execution& e,
+                                                                const std::vector<msg::PrimitiveCall>& primitives,
+                                                                const ModelOptions& options, std::size_t index)
 {
     const std::string where = "execution " + std::to_string(index);
-    const std::size_t n = primitives;
+    const std::size_t n = primitives.size();
     if (e.actions.size() != n) {
         return Error{where + ": " + std::to_string(e.actions.size()) + " action spans for a program of " +
                      std::to_string(n) + " primitives"};
@@ -103,6 +196,11 @@ Expected<std::vector<StateStats>> ProgramModel::execution_stats(const Execution&
         out[s].next = off[s].stats();
         out[s].on = static_cast<double>(on[s].pos.size());
         out[s].off = static_cast<double>(off[s].pos.size()) + 1;
+        if (s > 0) {
+            if (auto g = goal_of(primitives[s - 1])) {
+                out[s].goal = goal_stats(on[s], *g, options);
+            }
+        }
     }
     Samples end = off[n];
     if (end.pos.empty()) {
@@ -127,7 +225,7 @@ Expected<ProgramModel> ProgramModel::build(const std::string& name, std::vector<
     m.name_ = name;
     m.options_ = options;
     for (std::size_t i = 0; i < executions.size(); ++i) {
-        auto s = execution_stats(executions[i], primitives.size(), i);
+        auto s = execution_stats(executions[i], primitives, options, i);
         if (!s) {
             return Error{"program '" + name + "': " + s.error().message()};
         }
@@ -142,6 +240,7 @@ Expected<ProgramModel> ProgramModel::build(const std::string& name, std::vector<
             a.next = merge(a.next, b.next);
             a.on += b.on;
             a.off += b.off;
+            a.goal = merge(a.goal, b.goal);
         }
     }
     m.primitives_ = std::move(primitives);
@@ -179,6 +278,14 @@ Expected<ProgramModel> ProgramModel::from_stats(const std::string& name, std::ve
         if (bad_arc(st.self) || (!last && bad_arc(st.next))) {
             return Error{where + "statistics are not finite or out of range"};
         }
+        const auto& g = st.goal;
+        const auto bad_heading = [](const HeadingStats& h) {
+            return !(h.n >= 0) || !std::isfinite(h.mean_cos) || !std::isfinite(h.mean_sin) ||
+                   std::hypot(h.mean_cos, h.mean_sin) > 1 + 1e-9;
+        };
+        if (bad_heading(g.direction) || bad_heading(g.drive) || !(g.turning >= 0) || !std::isfinite(g.turning)) {
+            return Error{where + "goal statistics are not finite or out of range"};
+        }
         if (st.self.position.n < 1) {
             return Error{where + "its recurrent arc has no samples (n " + fmt(st.self.position.n) + ")"};
         }
@@ -195,7 +302,7 @@ Expected<ProgramModel> ProgramModel::from_stats(const std::string& name, std::ve
 
 Expected<bool> ProgramModel::update(const Execution& execution)
 {
-    auto s = execution_stats(execution, primitives_.size(), executions_);
+    auto s = execution_stats(execution, primitives_, options_, executions_);
     if (!s) {
         return Error{"program '" + name_ + "': " + s.error().message()};
     }
@@ -210,10 +317,37 @@ Expected<bool> ProgramModel::update(const Execution& execution)
         const double f = old_total > add_total && old_total > 0 ? add_total / old_total : 1.0;
         a.on = a.on * f + b.on;
         a.off = a.off * f + b.off;
+        a.goal = merge_decaying(a.goal, b.goal);
     }
     ++executions_;
     make_densities();
     return true;
+}
+
+std::optional<GoalCone> ProgramModel::cone(std::size_t k) const
+{
+    const auto goal = goal_of(primitives_[k - 1]);
+    const StateStats& st = stats_[k];
+    const GoalStats& gs = st.goal;
+    if (!options_.goal_arcs || !goal || gs.direction.n < 2 || gs.direction.resultant_length() < 1e-9) {
+        return std::nullopt;  // not a Goto, or it started within goal_radius: the ellipse
+    }
+    GoalCone c;
+    c.goal = *goal;
+    const double dir = gs.direction.mean();
+    c.axis = {std::cos(dir), std::sin(dir)};
+    const PositionStats& p = st.self.position;
+    c.min_sigma = options_.min_sigma;
+    c.start_offset = options_.start_offset;
+    // The uniform's upper end: mean + sqrt(3) sigma of the samples along the axis.
+    const double var_along = p.n >= 2 ? c.axis.dot(p.cov * c.axis) : 0.0;
+    c.length = std::max(c.axis.dot(p.mean - c.goal) + std::sqrt(3 * var_along), options_.goal_radius);
+    c.sigma_bearing = std::sqrt(std::max(gs.direction.sigma2(), std::pow(c.start_offset / c.length, 2)));
+    c.radius = options_.goal_radius;
+    // One pseudo-sample each way: a run that never turned does not make turning impossible.
+    c.turning = (gs.turning + 1) / (gs.turning + gs.drive.n + 2);
+    c.drive = WrappedNormal(gs.drive, options_.min_sigma_theta);
+    return c;
 }
 
 void ProgramModel::make_densities()
@@ -233,8 +367,20 @@ void ProgramModel::make_densities()
         const auto& st = stats_[k];
         const double total = st.on + st.off;
         self_[k] = arc(st.self, st.on / total);
-        const ArcStats& trans = st.next.position.n >= 2 ? st.next : stats_[k + 1].self;
-        next_[k] = arc(trans, st.off / total);
+        if (k > 0) {
+            self_[k].cone = cone(k);
+        } else if (options_.goal_arcs) {
+            // Where the person left the robot: a few runs do not say how far off home it
+            // may be, nor which way it faces.
+            self_[0].position = Gaussian2(st.self.position, std::max(options_.min_sigma, options_.start_offset));
+            self_[0].heading = WrappedNormal(0, 1e6);
+            self_[0].psi = self_[0].position.psi();
+        }
+        const bool borrowed = st.next.position.n < 2;
+        next_[k] = arc(borrowed ? stats_[k + 1].self : st.next, st.off / total);
+        if (borrowed && k + 2 < states) {
+            next_[k].cone = cone(k + 1);  // the next action's arc, as it starts
+        }
     }
     self_[states - 1] = arc(stats_[states - 1].self, 1.0);
 }

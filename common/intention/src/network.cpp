@@ -23,6 +23,16 @@ Network::FlatArc Network::flatten(const Arc& a)
     f.i01 = a.position.inv01();
     f.i11 = a.position.inv11();
     f.psi = a.psi;
+    if (a.cone) {
+        const GoalCone& c = *a.cone;
+        f.kind = kCone;
+        f.cone = static_cast<uint32_t>(cones_.size());
+        f.log_scale = std::log(a.a) - 0.5 * std::log(kTwoPi);
+        // The wrapped normal's peak is below twice its k = 0 term's.
+        const double peak = std::max(1 / kTwoPi, (1 - c.turning) * 2 / std::sqrt(kTwoPi * c.drive.sigma2()) + c.turning / kTwoPi);
+        cones_.push_back({c, std::log(peak)});
+        return f;
+    }
     const double s2 = a.heading.sigma2();
     f.mu = a.heading.mu();
     const double base = std::log(a.a) + a.position.log_norm();
@@ -74,6 +84,21 @@ double Network::arc_value(const FlatArc& a, double r2, double theta, double log_
     return v;
 }
 
+double Network::cone_value(const FlatArc& a, const Observation& o, double r2, double log_token,
+                           double log_floor) const
+{
+    const FlatCone& fc = cones_[a.cone];
+    const GoalCone& c = fc.cone;
+    const double s0 = c.min_sigma * c.min_sigma;
+    const double g = log_token + a.log_scale - 0.5 * r2;
+    if (g - 0.5 * std::log(s0) + fc.log_heading_max < log_floor) {
+        return 0;  // the across term's normaliser is at most 1 / s0
+    }
+    const double along = c.axis.x() * (o.x - c.goal.x()) + c.axis.y() * (o.y - c.goal.y());
+    const double s2 = s0 + c.sigma_bearing * c.sigma_bearing * along * along;
+    return std::exp(g - 0.5 * std::log(s2)) * c.heading_density(o.x, o.y, o.theta);
+}
+
 Network::Network(const std::vector<const ProgramModel*>& models, NetworkOptions options) : options_(options)
 {
     program_of_.push_back(-1);
@@ -115,13 +140,14 @@ double Network::max_log_arc(const Observation& o) const
     }
     double best = -std::numeric_limits<double>::infinity();
     const auto value = [&](const FlatArc& a) {
-        const double dx = o.x - a.mx, dy = o.y - a.my;
-        const double r2 = a.i00 * dx * dx + 2 * a.i01 * dx * dy + a.i11 * dy * dy;
-        // Only arcs that may beat the best so far are evaluated (exp(-745) is the smallest double).
-        if (a.log_scale + kLogFourierMax + kLn2 - 0.5 * r2 < best) {
+        const double r2 = distance2(a, o);
+        // Only arcs that may beat the best so far are evaluated (exp(-745) is the smallest
+        // double).
+        if (a.kind != kCone && a.log_scale + kLogFourierMax + kLn2 - 0.5 * r2 < best) {
             return;
         }
-        const double v = arc_value(a, r2, theta, 0.0, -745.0);
+        const double v = a.kind == kCone ? cone_value(a, o, r2, 0.0, std::max(best, -745.0))
+                                         : arc_value(a, r2, theta, 0.0, -745.0);
         if (v > 0) {
             best = std::max(best, std::log(v));
         }
@@ -166,16 +192,15 @@ void Network::step(const Observation& o)
     // subnormal numbers: a product below epsilon (in particular one that underflows)
     // becomes epsilon.
     auto pass = [&](const FlatArc& a, double token, double log_token, double& into) {
-        const double dx = o.x - a.mx, dy = o.y - a.my;
-        const double r2 = a.i00 * dx * dx + 2 * a.i01 * dx * dy + a.i11 * dy * dy;
+        const double r2 = distance2(a, o);
         if (r2 < best_r2) {
             best_r2 = r2;
-            psi = a.psi;
+            psi = a.kind == kCone ? cones_[a.cone].cone.psi(o.x, o.y) : a.psi;
         }
         if (token <= 0) {
             return;
         }
-        double v = arc_value(a, r2, theta, log_token, log_eps);
+        double v = a.kind == kCone ? cone_value(a, o, r2, log_token, log_eps) : arc_value(a, r2, theta, log_token, log_eps);
         if (!(v >= eps)) {
             v = eps;
         }

@@ -43,6 +43,26 @@ ArcStats get(const proto::Arc& p)
     return a;
 }
 
+void put(const GoalStats& g, proto::Goal* p)
+{
+    p->set_direction_n(g.direction.n);
+    p->set_direction_cos(g.direction.mean_cos);
+    p->set_direction_sin(g.direction.mean_sin);
+    p->set_drive_n(g.drive.n);
+    p->set_drive_cos(g.drive.mean_cos);
+    p->set_drive_sin(g.drive.mean_sin);
+    p->set_turning(g.turning);
+}
+
+GoalStats get(const proto::Goal& p)
+{
+    GoalStats g;
+    g.direction = {p.direction_n(), p.direction_cos(), p.direction_sin()};
+    g.drive = {p.drive_n(), p.drive_cos(), p.drive_sin()};
+    g.turning = p.turning();
+    return g;
+}
+
 std::string err(const std::string& path, const std::string& what) { return path + ": " + what + ": " + std::strerror(errno); }
 
 }  // namespace
@@ -73,6 +93,11 @@ Expected<bool> save_models(const std::string& path, const std::vector<const Prog
         p->set_executions(m->executions());
         p->set_min_sigma(m->options().min_sigma);
         p->set_min_sigma_theta(m->options().min_sigma_theta);
+        auto* g = p->mutable_goal_options();
+        g->set_goal_arcs(m->options().goal_arcs);
+        g->set_start_offset(m->options().start_offset);
+        g->set_goal_radius(m->options().goal_radius);
+        g->set_turn_limit(m->options().turn_limit);
         for (std::size_t k = 0; k < m->state_count(); ++k) {
             const auto& st = m->stats(k);
             auto* s = p->add_states();
@@ -80,6 +105,9 @@ Expected<bool> save_models(const std::string& path, const std::vector<const Prog
             put(st.next, s->mutable_next());
             s->set_on(st.on);
             s->set_off(st.off);
+            if (st.goal.direction.n > 0 || st.goal.drive.n > 0 || st.goal.turning > 0) {
+                put(st.goal, s->mutable_goal());
+            }
         }
     }
     std::string bytes;
@@ -159,6 +187,9 @@ Expected<std::vector<ProgramModel>> load_models(const std::string& path)
             st.next = get(s.next());
             st.on = s.on();
             st.off = s.off();
+            if (s.has_goal()) {
+                st.goal = get(s.goal());
+            }
             states.push_back(st);
         }
         ModelOptions o;
@@ -167,6 +198,18 @@ Expected<std::vector<ProgramModel>> load_models(const std::string& path)
         if (!(o.min_sigma > 0) || !(o.min_sigma_theta > 0)) {
             return Error{path + ": program '" + p.name() + "': density floors " + std::to_string(o.min_sigma) + ", " +
                          std::to_string(o.min_sigma_theta) + " must be > 0"};
+        }
+        if (p.has_goal_options()) {
+            const auto& g = p.goal_options();
+            o.goal_arcs = g.goal_arcs();
+            o.start_offset = g.start_offset();
+            o.goal_radius = g.goal_radius();
+            o.turn_limit = g.turn_limit();
+            if (!(o.start_offset > 0) || !(o.goal_radius >= 0) || !(o.turn_limit > 0) || !std::isfinite(o.goal_radius)) {
+                return Error{path + ": program '" + p.name() + "': goal options start_offset " +
+                             std::to_string(o.start_offset) + ", goal_radius " + std::to_string(o.goal_radius) +
+                             ", turn_limit " + std::to_string(o.turn_limit) + " are not usable"};
+            }
         }
         auto m = ProgramModel::from_stats(p.name(), calls, states, p.executions(), o);
         if (!m) {

@@ -4,8 +4,9 @@
 //   BENCH intention_step_per_state N ns       slope of step time against states (linear fit)
 //   BENCH intention_step_linearity N          largest / smallest time per state, sizes >= 1000
 // Suggestion quality, per library size L (5, 20, 100; --quick: 5) and setup (no suffix:
-// the default Monitor; _thesis: the first version, Figure 15's a = 1/(P+1) and the
-// best-state rule; _mass: the fixed-mass garbage with the best-state rule):
+// the default Monitor; _thesis: the first version, Figure 15's a = 1/(P+1), the
+// best-state rule; _mass: the fixed-mass garbage with the best-state rule; _cone: the
+// default with a Goto's arc as a cone to its goal, ModelOptions::goal_arcs):
 //   BENCH intention_false_per_min_<L> N /min  offers (distinct ids) per minute of driving
 //                                             that follows no program: every one is false
 //   BENCH intention_wrong_first_<L> N %       hand drives whose first offer does not name
@@ -128,6 +129,31 @@ StepResult bench_step(std::size_t programs, int steps, uint64_t seed)
     return {programs, net.state_count(), ms};
 }
 
+// PBI_BENCH_TRACE=<program>: per tick of its hand drive, the pose, the four best
+// programs' best states with their ln delta, the driven program's, and whether an offer came.
+void trace(int tick, const Observation& o, const Tick& t, const std::string& driven)
+{
+    std::map<std::string, std::pair<double, std::string>> best;
+    const auto& labels = *t.trellis.labels;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        const std::string program = labels[i].substr(0, labels[i].find('/'));
+        auto& b = best[program];
+        if (b.second.empty() || t.trellis.log_scores[i] > b.first) {
+            b = {t.trellis.log_scores[i], labels[i]};
+        }
+    }
+    std::vector<std::pair<double, std::string>> order;
+    for (const auto& [program, b] : best) {
+        order.push_back(b);
+    }
+    std::sort(order.rbegin(), order.rend());
+    std::printf("  %3d (%.2f, %.2f, %.2f)", tick, o.x, o.y, o.theta);
+    for (std::size_t i = 0; i < std::min<std::size_t>(4, order.size()); ++i) {
+        std::printf(" %s %.1f", order[i].second.c_str(), order[i].first);
+    }
+    std::printf("  driven %s %.1f%s\n", best[driven].second.c_str(), best[driven].first, t.suggestion ? " OFFER" : "");
+}
+
 struct Quality {
     std::vector<double> first;  // observations to the first right suggestion
     int drives = 0, suggested = 0, wrong_first = 0, ambiguous_first = 0;
@@ -225,6 +251,9 @@ void quality(const robot::World& world, int library, double shared, int drives, 
                 continue;
             }
             ++ticks;
+            if (const char* tr = std::getenv("PBI_BENCH_TRACE"); tr && name == tr) {
+                trace(ticks, obs, *t, name);
+            }
             if (!t->suggestion || right) {
                 continue;
             }
@@ -234,9 +263,15 @@ void quality(const robot::World& world, int library, double shared, int drives, 
                 q.wrong_first += names_it ? 0 : 1;
                 q.ambiguous_first += c.size() > 1 ? 1 : 0;
                 if (!names_it && std::getenv("PBI_BENCH_VERBOSE")) {
-                    std::printf("  drive of %s: first suggestion %s (of %zu) state %u confidence %.2f at obs %d\n",
+                    // How far apart the goals of the primitive under way are.
+                    const auto& other = lib[t->suggestion->program];
+                    const std::size_t k = std::min<std::size_t>(t->suggestion->state, 1);
+                    const auto& a = calls[k].parameters()[0].points()[0];
+                    const auto& b = other[k].parameters()[0].points()[0];
+                    std::printf("  drive of %s: first suggestion %s (of %zu) state %u confidence %.2f at obs %d"
+                                " (goals %.2f m apart)\n",
                                 name.c_str(), t->suggestion->program.c_str(), c.size(), t->suggestion->state,
-                                t->suggestion->confidence, ticks);
+                                t->suggestion->confidence, ticks, std::hypot(a.x() - b.x(), a.y() - b.y()));
                 }
             }
             first_seen = true;
@@ -246,6 +281,9 @@ void quality(const robot::World& world, int library, double shared, int drives, 
             }
         }
         q.suggested += right ? 1 : 0;
+        if (!right && std::getenv("PBI_BENCH_VERBOSE")) {
+            std::printf("  drive of %s: not suggested in %d observations\n", name.c_str(), ticks);
+        }
     }
     // Random driving from random places, in one-minute pieces: every suggestion is false.
     const int segments = std::max(1, static_cast<int>(random_minutes));
@@ -300,12 +338,16 @@ int main(int argc, char** argv)
     app.add_option("--shared", shared, "share of programs that start with another's first Goto");
     app.add_option("--minutes", minutes, "minutes of random driving per library");
     app.add_option("--drives", drives, "hand drives per library (at most one per program)");
-    app.add_option("--only", only, "one setup: thesis, mass or default");
+    app.add_option("--only", only, "one setup: thesis, mass, default or cone");
     app.add_option("--quantile", defaults.garbage_quantile, "the default setup's garbage quantile");
     app.add_option("--posterior-power", defaults.posterior_power, "the default setup's posterior power");
     app.add_option("--min-posterior", defaults.min_posterior, "the default setup's threshold");
     app.add_option("--min-travel", defaults.min_travel, "the default setup's travel while an offer holds");
     app.add_option("--min-steps", defaults.min_steps, "the default setup's ticks an offer holds");
+    app.add_option("--min-state", defaults.min_state, "the default setup's first primitive that may be offered (0-based)");
+    app.add_option("--max-candidates", defaults.max_candidates, "the default setup's largest group offered");
+    app.add_option("--start-offset", defaults.model.start_offset, "the cone setup's start offset of a Goto's cone (m)");
+    app.add_option("--goal-radius", defaults.model.goal_radius, "the cone setup's goal radius (m)");
     app.add_option("--min-sigma", defaults.model.min_sigma, "the default setup's positional variance floor (m)");
     CLI11_PARSE(app, argc, argv);
 
@@ -356,10 +398,13 @@ int main(int argc, char** argv)
     thesis.network.garbage = Garbage::kThesis;
     thesis.rule = OfferRule::kBestState;
     thesis.garbage_quantile = 0;
-    MonitorConfig mass_only;
-    mass_only = defaults;
+    thesis.model.goal_arcs = false;
+    MonitorConfig mass_only = defaults;
     mass_only.rule = OfferRule::kBestState;
-    const std::vector<Setup> setups = {{"thesis", thesis}, {"mass", mass_only}, {"default", defaults}};
+    mass_only.model.goal_arcs = false;
+    MonitorConfig cone = defaults;
+    cone.model.goal_arcs = true;
+    const std::vector<Setup> setups = {{"thesis", thesis}, {"mass", mass_only}, {"default", defaults}, {"cone", cone}};
     const std::vector<int> libraries = quick ? std::vector<int>{5} : std::vector<int>{5, 20, 100};
     std::printf("\n%8s %8s %7s %10s %9s %9s %9s %10s %11s\n", "setup", "library", "drives", "suggested", "first p50",
                 "first p90", "wrong 1st", "ambiguous", "false /min");

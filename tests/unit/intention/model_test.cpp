@@ -70,8 +70,8 @@ TEST(IntentionProgramModel, ObservationsGoToTheirArcsAndEquation10)
 
 TEST(IntentionProgramModel, BuildPoolsExecutionsExactly)
 {
-    auto one = ProgramModel::execution_stats(hand_execution(0), 2);
-    auto two = ProgramModel::execution_stats(hand_execution(1), 2);
+    auto one = ProgramModel::execution_stats(hand_execution(0), two_gotos(), {});
+    auto two = ProgramModel::execution_stats(hand_execution(1), two_gotos(), {});
     ASSERT_TRUE(one && two);
     auto m = ProgramModel::build("p", two_gotos(), {hand_execution(0), hand_execution(1)});
     ASSERT_TRUE(m);
@@ -80,6 +80,65 @@ TEST(IntentionProgramModel, BuildPoolsExecutionsExactly)
     EXPECT_NEAR(m->stats(1).self.position.cov(0, 0), 12.0 / 7, 1e-12);
     EXPECT_EQ(m->stats(1).on, 8);
     EXPECT_EQ(m->executions(), 2u);
+}
+
+// Goto 0 of hand_execution drives x = 1..4 along y = 0 at heading 0 to its goal (4, 0).
+TEST(IntentionProgramModel, AGotoIsAConeToItsGoalWorkedByHand)
+{
+    ModelOptions cones;
+    cones.goal_arcs = true;
+    auto m = ProgramModel::build("p", two_gotos(), {hand_execution()}, cones);
+    ASSERT_TRUE(m) << m.error().message();
+    // Seen from the goal, x = 1, 2, 3 (x = 4 is within goal_radius 0.5): all at direction pi,
+    // all heading straight at it.
+    const GoalStats& g = m->stats(1).goal;
+    EXPECT_EQ(g.direction.n, 3);
+    EXPECT_NEAR(g.direction.mean_cos, -1, 1e-12);
+    EXPECT_EQ(g.drive.n, 3);
+    EXPECT_NEAR(g.drive.mean_cos, 1, 1e-12);
+    EXPECT_EQ(g.turning, 0);
+    EXPECT_EQ(m->stats(0).goal.direction.n, 0);  // the start state has none
+    ASSERT_TRUE(m->self_arc(1).cone);
+    const GoalCone& c = *m->self_arc(1).cone;
+    EXPECT_NEAR(c.axis.x(), -1, 1e-12);
+    // Along: mean 1.5 from the goal, variance 5/3: the uniform ends at 1.5 + sqrt(3 * 5/3).
+    const double length = 1.5 + std::sqrt(5.0);
+    EXPECT_NEAR(c.length, length, 1e-12);
+    // No spread in direction: the floor start_offset / length.
+    const double sb = 0.2 / length;
+    EXPECT_NEAR(c.sigma_bearing, sb, 1e-12);
+    EXPECT_NEAR(c.turning, 1.0 / 5, 1e-12);  // (0 + 1) / (0 + 3 + 2)
+
+    // The wrapped normal of the heading's offset, k = -1..1, its variance widened by
+    // (0.08 / distance to the goal)^2; w = 0.01 away from the start.
+    const auto heading = [](double d, double rho) {
+        const double v = 0.0225 + std::pow(0.08 / rho, 2);
+        double wn = 0;
+        for (int k = -1; k <= 1; ++k) {
+            wn += std::exp(-std::pow(d + 2 * M_PI * k, 2) / (2 * v)) / std::sqrt(2 * M_PI * v);
+        }
+        return 0.99 * wn + 0.01 / (2 * M_PI);
+    };
+    // At (2, 0.1) heading 0.05: along 2, across -0.1; bearing to the goal atan2(-0.1, 2).
+    const double s2 = 0.08 * 0.08 + sb * sb * 4;
+    const double log_pos = -0.5 * std::log(2 * M_PI * s2) - 0.5 * 0.01 / s2;
+    EXPECT_NEAR(m->self_arc(1).log_density(2, 0.1, 0.05),
+                log_pos + std::log(heading(0.05 - std::atan2(-0.1, 2.0), std::hypot(2, 0.1))), 1e-9);
+    // 0.3 m beyond the goal, on the axis, facing away from it: the along term falls off
+    // with start_offset; the bearing (pi) is known to 0.08 / 0.3 only.
+    EXPECT_NEAR(m->self_arc(1).log_density(4.3, 0, 2.0),
+                -0.5 * std::log(2 * M_PI * (0.0064 + sb * sb * 0.09)) - 0.5 * (0.3 / 0.2) * (0.3 / 0.2) +
+                    std::log(heading(2.0 - M_PI, 0.3)),
+                1e-9);
+    // Where the Goto starts (within goal_radius of the far end) it may be turning: w = 1/5.
+    const double at_start = m->self_arc(1).log_density(0.5, 0, -2.0) - m->self_arc(1).cone->log_position(0.5, 0);
+    EXPECT_NEAR(std::exp(at_start), (heading(-2.0, 3.5) - 0.01 / (2 * M_PI)) / 0.99 * 0.8 + 0.2 / (2 * M_PI), 1e-9);
+    // The thesis's ellipse when goal arcs are off (the default).
+    auto e = ProgramModel::build("p", two_gotos(), {hand_execution()});
+    ASSERT_TRUE(e);
+    EXPECT_FALSE(e->self_arc(1).cone);
+    EXPECT_NEAR(e->self_arc(1).log_density(2, 0.1, 0.05),
+                e->self_arc(1).position.log_density(2, 0.1) + std::log(e->self_arc(1).heading.density(0.05)), 1e-12);
 }
 
 TEST(IntentionProgramModel, UpdateMergesWithOldWeighingLikeNew)

@@ -20,7 +20,7 @@ namespace {
 // A program of straight drives through `points`, one Goto each, sampled every 0.2 s at
 // 0.5 m/s with a little noise; `runs` executions.
 ProgramModel straight_program(const std::string& name, std::vector<std::array<double, 2>> points, int runs,
-                              uint64_t seed)
+                              uint64_t seed, const ModelOptions& options = {})
 {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> g(0.0, 0.03);
@@ -50,7 +50,14 @@ ProgramModel straight_program(const std::string& name, std::vector<std::array<do
         }
         ex.push_back(e);
     }
-    return *ProgramModel::build(name, calls, ex);
+    return *ProgramModel::build(name, calls, ex, options);
+}
+
+ModelOptions with_cones()
+{
+    ModelOptions o;
+    o.goal_arcs = true;
+    return o;
 }
 
 // Figure 16 again, in logs: delta_j = max over incoming arcs of delta_i + ln a_ij +
@@ -58,6 +65,12 @@ ProgramModel straight_program(const std::string& name, std::vector<std::array<do
 // ln(1 / (P + 1)) (the thesis) or ln(1 - alpha) and ln(alpha / P) (fixed mass); normalised
 // by log-sum-exp. No epsilon (nothing underflows in logs): compared only where the linear
 // tokens are far from underflow.
+// Equation 15's distance, for a Goto's cone along and across (model.hpp).
+double distance2(const Arc& arc, const Observation& o)
+{
+    return arc.cone ? arc.cone->mahalanobis2(o.x, o.y) : arc.position.mahalanobis2(o.x, o.y);
+}
+
 struct Reference {
     std::vector<const ProgramModel*> models;
     NetworkOptions options;
@@ -83,13 +96,12 @@ struct Reference {
             for (std::size_t k = 0; k < p->state_count(); ++k) {
                 const std::size_t i = off + k;
                 auto consider = [&](const Arc& arc, std::size_t j) {
-                    const double r2 = arc.position.mahalanobis2(o.x, o.y);
+                    const double r2 = distance2(arc, o);
                     if (r2 < best_r2) {
                         best_r2 = r2;
-                        psi = arc.psi;
+                        psi = arc.psi_at(o.x, o.y);
                     }
-                    const double v = logd[i] + std::log(arc.a) + arc.position.log_density(o.x, o.y) +
-                                     std::log(arc.heading.density(o.theta));
+                    const double v = logd[i] + std::log(arc.a) + arc.log_density(o.x, o.y, o.theta);
                     next[j] = std::max(next[j], v);
                 };
                 consider(p->self_arc(k), i);
@@ -128,6 +140,9 @@ class IntentionNetworkTest : public ::testing::Test {
 protected:
     ProgramModel a = straight_program("a", {{0, 0}, {3, 0}, {3, 2}}, 3, 1);
     ProgramModel b = straight_program("b", {{0, 0}, {0, -3}, {-2, -3}}, 3, 2);
+    // The same with each Goto's arc a cone to its goal (ModelOptions::goal_arcs).
+    ProgramModel a_cone = straight_program("a", {{0, 0}, {3, 0}, {3, 2}}, 3, 1, with_cones());
+    ProgramModel b_cone = straight_program("b", {{0, 0}, {0, -3}, {-2, -3}}, 3, 2, with_cones());
 };
 
 TEST_F(IntentionNetworkTest, LabelsAndLayout)
@@ -147,7 +162,7 @@ TEST_F(IntentionNetworkTest, LabelsAndLayout)
 }
 
 class IntentionNetworkForms : public IntentionNetworkTest,
-                              public ::testing::WithParamInterface<std::tuple<Garbage, bool>> {};
+                              public ::testing::WithParamInterface<std::tuple<Garbage, bool, bool>> {};
 
 TEST_P(IntentionNetworkForms, AgreesWithALogDomainReimplementation)
 {
@@ -155,9 +170,13 @@ TEST_P(IntentionNetworkForms, AgreesWithALogDomainReimplementation)
     options.garbage = std::get<0>(GetParam());
     options.alpha = 0.05;
     const std::optional<double> level = std::get<1>(GetParam()) ? std::optional<double>(-1.5) : std::nullopt;
-    Network net({&a, &b}, options);
+    const bool cones = std::get<2>(GetParam());
+    const std::vector<const ProgramModel*> models = cones ? std::vector<const ProgramModel*>{&a_cone, &b_cone}
+                                                          : std::vector<const ProgramModel*>{&a, &b};
+    ASSERT_EQ(models[0]->self_arc(1).cone.has_value(), cones);
+    Network net(models, options);
     net.set_garbage_level(level);
-    Reference ref({&a, &b}, options, level);
+    Reference ref(models, options, level);
     // Drive program a's path, then wander, then program b's.
     std::vector<Observation> obs;
     for (double x = 0; x <= 3; x += 0.1) {
@@ -191,27 +210,33 @@ TEST_P(IntentionNetworkForms, AgreesWithALogDomainReimplementation)
 }
 
 INSTANTIATE_TEST_SUITE_P(GarbageForms, IntentionNetworkForms,
-                         ::testing::Combine(::testing::Values(Garbage::kThesis, Garbage::kFixedMass), ::testing::Bool()));
+                         ::testing::Combine(::testing::Values(Garbage::kThesis, Garbage::kFixedMass), ::testing::Bool(),
+                                            ::testing::Bool()));
 
 TEST_F(IntentionNetworkTest, MaxLogArcIsTheBestArcOfAll)
 {
-    Network net({&a, &b});
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> ux(-1, 4), uy(-4, 3), ut(-3.14, 3.14);
-    for (int i = 0; i < 200; ++i) {
-        const Observation o{0, ux(rng), uy(rng), ut(rng)};
-        double best = -std::numeric_limits<double>::infinity();
-        for (const ProgramModel* m : {&a, &b}) {
-            for (std::size_t k = 0; k < m->state_count(); ++k) {
-                for (const Arc* arc : {&m->self_arc(k), k + 1 < m->state_count() ? &m->next_arc(k) : nullptr}) {
-                    if (arc) {
-                        best = std::max(best, std::log(arc->a * arc->density(o.x, o.y, o.theta)));
+    for (const bool cones : {false, true}) {
+        const std::vector<const ProgramModel*> models = cones ? std::vector<const ProgramModel*>{&a_cone, &b_cone}
+                                                              : std::vector<const ProgramModel*>{&a, &b};
+        Network net(models);
+        std::mt19937_64 rng(5);
+        std::uniform_real_distribution<double> ux(-1, 4), uy(-4, 3), ut(-3.14, 3.14);
+        for (int i = 0; i < 200; ++i) {
+            const Observation o{0, ux(rng), uy(rng), ut(rng)};
+            double best = -std::numeric_limits<double>::infinity();
+            for (const ProgramModel* m : models) {
+                for (std::size_t k = 0; k < m->state_count(); ++k) {
+                    for (const Arc* arc : {&m->self_arc(k), k + 1 < m->state_count() ? &m->next_arc(k) : nullptr}) {
+                        if (arc) {
+                            best = std::max(best, std::log(arc->a) + arc->log_density(o.x, o.y, o.theta));
+                        }
                     }
                 }
             }
-        }
-        if (best > -700) {
-            EXPECT_NEAR(net.max_log_arc(o), best, 1e-9 * std::max(1.0, std::abs(best))) << o.x << " " << o.y << " " << o.theta;
+            if (best > -700) {
+                EXPECT_NEAR(net.max_log_arc(o), best, 1e-9 * std::max(1.0, std::abs(best)))
+                    << (cones ? "cones " : "") << o.x << " " << o.y << " " << o.theta;
+            }
         }
     }
     EXPECT_EQ(Network().max_log_arc({0, 1, 1, 0}), -std::numeric_limits<double>::infinity());
@@ -274,9 +299,9 @@ TEST_F(IntentionNetworkTest, GarbageUsesThePsiOfTheNearestArc)
     for (const ProgramModel* m : {&a, &b}) {
         for (std::size_t k = 0; k < m->state_count(); ++k) {
             for (const Arc* arc : {&m->self_arc(k), k + 1 < m->state_count() ? &m->next_arc(k) : nullptr}) {
-                if (arc && arc->position.mahalanobis2(o.x, o.y) < best) {
-                    best = arc->position.mahalanobis2(o.x, o.y);
-                    psi = arc->psi;
+                if (arc && distance2(*arc, o) < best) {
+                    best = distance2(*arc, o);
+                    psi = arc->psi_at(o.x, o.y);
                 }
             }
         }

@@ -21,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-ProgramModel sample_model(const std::string& name, double dx)
+ProgramModel sample_model(const std::string& name, double dx, const ModelOptions& options = {})
 {
     Execution e;
     for (int t = 0; t <= 20; ++t) {
@@ -30,7 +30,7 @@ ProgramModel sample_model(const std::string& name, double dx)
     e.actions = {{0.2, 2.0}, {2.2, 3.8}};
     std::vector<msg::PrimitiveCall> calls = {goto_call(dx + 2, 0.2),
                                              msg::primitive_call("Vacuum", {msg::word_parameter("state", "on")})};
-    return *ProgramModel::build(name, calls, {e, e});
+    return *ProgramModel::build(name, calls, {e, e}, options);
 }
 
 class IntentionStoreTest : public ::testing::Test {
@@ -62,6 +62,36 @@ TEST_F(IntentionStoreTest, RoundTripKeepsEveryScore)
         for (std::size_t i = 0; i < n1.state_count(); ++i) {
             EXPECT_EQ(n1.tokens()[i], n2.tokens()[i]);
         }
+    }
+}
+
+TEST_F(IntentionStoreTest, RoundTripKeepsAGotosConeAndItsOptions)
+{
+    ModelOptions cones;
+    cones.goal_arcs = true;
+    cones.start_offset = 0.3;
+    cones.goal_radius = 0.4;
+    cones.turn_limit = 0.5;
+    const ProgramModel a = sample_model("a", 0, cones);
+    ASSERT_TRUE(a.self_arc(1).cone);
+    ASSERT_GT(a.stats(1).goal.direction.n, 0);
+    const std::string path = (dir / "models.pb").string();
+    ASSERT_TRUE(save_models(path, {&a}));
+    auto loaded = load_models(path);
+    ASSERT_TRUE(loaded) << loaded.error().message();
+    const ProgramModel& a2 = (*loaded)[0];
+    EXPECT_TRUE(a2.options().goal_arcs);
+    EXPECT_EQ(a2.options().start_offset, 0.3);
+    EXPECT_EQ(a2.options().goal_radius, 0.4);
+    EXPECT_EQ(a2.options().turn_limit, 0.5);
+    const GoalStats &g = a.stats(1).goal, &g2 = a2.stats(1).goal;
+    EXPECT_EQ(g2.direction.n, g.direction.n);
+    EXPECT_EQ(g2.direction.mean_sin, g.direction.mean_sin);
+    EXPECT_EQ(g2.drive.mean_cos, g.drive.mean_cos);
+    EXPECT_EQ(g2.turning, g.turning);
+    for (int t = 0; t < 30; ++t) {
+        const double x = 0.1 * t, y = 0.01 * t, theta = 0.1 * t;
+        EXPECT_EQ(a2.self_arc(1).log_density(x, y, theta), a.self_arc(1).log_density(x, y, theta));
     }
 }
 
@@ -191,6 +221,16 @@ TEST(IntentionProgramModelFromStats, RefusesInconsistentStatistics)
     r = ProgramModel::from_stats("a", a.primitives(), neg, 1, {});
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().message(), "program 'a' state 2: counts on -1, off 6 are not usable");
+    auto goal = st;
+    goal[1].goal.direction = {2, 0.9, 0.9};  // a resultant longer than 1
+    r = ProgramModel::from_stats("a", a.primitives(), goal, 1, {});
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message(), "program 'a' state 1: goal statistics are not finite or out of range");
+    goal[1].goal = {};
+    goal[1].goal.turning = -1;
+    r = ProgramModel::from_stats("a", a.primitives(), goal, 1, {});
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().message(), "program 'a' state 1: goal statistics are not finite or out of range");
 }
 
 }  // namespace

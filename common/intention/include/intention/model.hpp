@@ -25,6 +25,8 @@
 // Thread-compatible value type.
 #pragma once
 
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,7 +65,31 @@ struct Execution {
 struct ModelOptions {
     double min_sigma = 0.08;        // m: floor of each positional standard deviation
     double min_sigma_theta = 0.15;  // rad: floor of the heading's sigma
+    // A Goto's recurrent arc as the robot drives it, a GoalCone (turn toward the goal,
+    // then straight at it), instead of one ellipse along the segment, and the start
+    // state as where the robot was left (start_offset, any heading); false: the thesis's
+    // ellipse on every arc. Off by default: a robot standing still inside a cone, facing
+    // its goal, is taken for driving it (the intention README). The goal statistics are
+    // kept either way.
+    bool goal_arcs = false;
+    double start_offset = 0.2;       // m: how far off its start a drive may begin
+    double goal_radius = 0.5;        // m: nearer the goal, direction and bearing say nothing
+    double turn_limit = 0.6;         // rad: a heading further off the bearing is turning
 };
+
+// The ON samples of a Goto seen from its goal g, those at least goal_radius from g:
+// the direction from g to the robot, the heading's offset from the bearing to g while
+// driving (within turn_limit), and how many samples turned instead. Empty for other
+// primitives.
+struct GoalStats {
+    HeadingStats direction;
+    HeadingStats drive;
+    double turning = 0;
+};
+
+GoalStats merge(const GoalStats& a, const GoalStats& b);
+// As merge_decaying(ArcStats): the old samples weigh as many as the new ones.
+GoalStats merge_decaying(const GoalStats& old, const GoalStats& add);
 
 // Per-state, per-execution counts and statistics before densities are made.
 struct StateStats {
@@ -71,17 +97,53 @@ struct StateStats {
     ArcStats next;    // transition arc (k, k + 1) (OFF samples); unused for the end state
     double on = 0;    // |tau ON| summed over executions
     double off = 0;   // |tau OFF| + 1 per execution
+    GoalStats goal;   // a Goto's ON samples seen from its goal
+};
+
+// A Goto's recurrent arc: the robot turns toward its goal g, then drives straight at it,
+// from wherever it started. Coordinates along the axis from g toward the start (the mean
+// direction of the samples seen from g) and across it:
+//   along: uniform over [0, length] per metre (1 / 1 m whatever the length, so that a long
+//          Goto is not out-scored by a chain of short ones lying on it), falling off as
+//          N(0, start_offset^2) beyond either end;
+//   across: N(0, min_sigma^2 + sigma_bearing^2 along^2), a cone with its apex at g, as
+//          wide in angle as the starts were (a start off by d at L from g is d / L off
+//          all the way), at least start_offset / length;
+//   heading, measured from the bearing to g: (1 - w) WN(drive, widened by (min_sigma /
+//          distance to g)^2, how well the bearing of a goal known to min_sigma is known)
+//          + w / 2 pi; w is the share of turning samples within `radius` of the start,
+//          0.01 further on.
+struct GoalCone {
+    Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+    Eigen::Vector2d axis = Eigen::Vector2d::UnitX();  // unit, from g toward the start
+    double length = 1;                                // m, g to where the samples start
+    double start_offset = 0.2, min_sigma = 0.08, sigma_bearing = 0.1;
+    double radius = 0.5;
+    double turning = 0;  // w
+    WrappedNormal drive;
+
+    // Squared distances beyond the ends and across, each in its own sigma.
+    double mahalanobis2(double x, double y) const;
+    double log_position(double x, double y) const;
+    double heading_density(double x, double y, double theta) const;
+    // Equation 14 for the cone: its positional density 3 sigma across at (x, y)'s along.
+    double psi(double x, double y) const;
 };
 
 // The arc densities ready for scoring.
 struct Arc {
     Gaussian2 position;
     WrappedNormal heading;
+    std::optional<GoalCone> cone;  // a Goto's recurrent arc (ModelOptions::goal_arcs)
     double a = 0;     // transition probability
-    double psi = 0;   // equation 14 of the positional density
-    double density(double x, double y, double theta) const
+    double psi = 0;   // equation 14 of the positional density (a cone's depends on the pose)
+    double psi_at(double x, double y) const { return cone ? cone->psi(x, y) : psi; }
+    double log_density(double x, double y, double theta) const
     {
-        return position.density(x, y) * heading.density(theta);
+        if (cone) {
+            return cone->log_position(x, y) + std::log(cone->heading_density(x, y, theta));
+        }
+        return position.log_density(x, y) + std::log(heading.density(theta));
     }
 };
 
@@ -124,11 +186,13 @@ public:
 
     // The per-state statistics of one execution alone (what build pools and update
     // merges); errors as for build.
-    static Expected<std::vector<StateStats>> execution_stats(const Execution& execution, std::size_t primitives,
-                                                             std::size_t index = 0);
+    static Expected<std::vector<StateStats>> execution_stats(const Execution& execution,
+                                                             const std::vector<msg::PrimitiveCall>& primitives,
+                                                             const ModelOptions& options, std::size_t index = 0);
 
 private:
     void make_densities();
+    std::optional<GoalCone> cone(std::size_t state) const;
 
     std::string name_;
     std::vector<msg::PrimitiveCall> primitives_;

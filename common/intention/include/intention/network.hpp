@@ -88,7 +88,9 @@ private:
     // (sigma^2 <= 1: k = 0 and the nearer k = +-1, the rest below 1e-17 relative),
     // kMedium (1 < sigma^2 <= pi: also the other k = +-1 and the nearer k = +-2),
     // kFourier (sigma^2 > pi: p = 1..3 with h1..h3 = rho^(p^2)).
-    enum Kind : uint8_t { kNarrow, kMedium, kFourier };
+    // kCone: a Goto's GoalCone (model.hpp), cones_[cone]; log_scale = ln a - ln sqrt(2 pi)
+    // (the across sigma, the bearing's spread and psi depend on the pose).
+    enum Kind : uint8_t { kNarrow, kMedium, kFourier, kCone };
     struct FlatArc {
         double mx, my, i00, i01, i11;
         double log_scale;
@@ -96,12 +98,28 @@ private:
         double mu;
         double h1, h2, h3;  // kNarrow / kMedium: h1 = 1 / (2 sigma^2)
         Kind kind;
+        uint32_t cone;
     };
-    static FlatArc flatten(const Arc& a);
+    struct FlatCone {
+        GoalCone cone;
+        double log_heading_max;  // ln of the heading factor's largest value
+    };
+    FlatArc flatten(const Arc& a);
     // token * a_ij * b_ij(o) for an arc, given ln(token), o's squared Mahalanobis
     // distance r2 to it and its heading theta in (-pi, pi]; 0 when it is surely below
     // exp(log_floor).
     static double arc_value(const FlatArc& a, double r2, double theta, double log_token, double log_floor);
+    // The same for a kCone arc, given its r2 (beyond the ends and across).
+    double cone_value(const FlatArc& a, const Observation& o, double r2, double log_token, double log_floor) const;
+    // o's squared distance to an arc (equation 15; for a cone along and across).
+    double distance2(const FlatArc& a, const Observation& o) const
+    {
+        if (a.kind == kCone) {
+            return cones_[a.cone].cone.mahalanobis2(o.x, o.y);
+        }
+        const double dx = o.x - a.mx, dy = o.y - a.my;
+        return a.i00 * dx * dx + 2 * a.i01 * dx * dy + a.i11 * dy * dy;
+    }
 
     NetworkOptions options_;
     std::vector<std::string> names_;
@@ -110,6 +128,7 @@ private:
     std::vector<uint32_t> index_;
     std::vector<std::string> labels_;
     std::vector<FlatArc> self_, next_;   // per state (index 0, s00's, unused); next_ unused for end states
+    std::vector<FlatCone> cones_;
     std::vector<uint8_t> has_next_;
     std::vector<double> tokens_, scratch_;
     std::size_t best_ = 0;
