@@ -368,6 +368,20 @@ Expected<bool> Monitor::restore_model(ProgramModel model)
                      std::to_string(model.primitives().size()) + " modelled, " +
                      std::to_string(it->second.primitives.size()) + " now)"};
     }
+    if (model.options().goal_arcs != config_.model.goal_arcs) {
+        // The densities as this Monitor makes them (the statistics hold both forms).
+        ModelOptions options = model.options();
+        options.goal_arcs = config_.model.goal_arcs;
+        std::vector<StateStats> stats;
+        for (std::size_t k = 0; k < model.state_count(); ++k) {
+            stats.push_back(model.stats(k));
+        }
+        auto remade = ProgramModel::from_stats(model.name(), model.primitives(), std::move(stats), model.executions(), options);
+        if (!remade) {
+            return Error{"model of program '" + model.name() + "': " + remade.error().message()};
+        }
+        model = std::move(*remade);
+    }
     it->second.model = std::move(model);
     rebuild();
     return true;

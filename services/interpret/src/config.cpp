@@ -59,6 +59,7 @@ InterpretConfig InterpretConfig::load(app::ConfigFile& file, const fs::path& dir
     file.read("intention.min_confidence", s.monitor.min_confidence, {.min = 0, .max = 1});
     file.read("intention.min_steps", s.monitor.min_steps, {.min = 1, .max = 10000});
     file.read("intention.min_posterior", s.monitor.min_posterior, {.min = 0, .max = 1});
+    file.read("intention.goal_arcs", s.monitor.model.goal_arcs);
     int min_state = static_cast<int>(s.monitor.min_state);
     file.read("intention.min_state", min_state, {.min = 0, .max = 1000});
     s.monitor.min_state = static_cast<uint32_t>(min_state);

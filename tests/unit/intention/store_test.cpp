@@ -197,6 +197,15 @@ TEST_F(IntentionStoreTest, MonitorRestoresModelsOfUnchangedPrograms)
     r = m.restore_model(changed);
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().message(), "model of program 'c': the program's primitives have changed since (2 modelled, 1 now)");
+    // A Monitor with goal cones makes them for a model stored without, from its statistics.
+    MonitorConfig cones;
+    cones.model.goal_arcs = true;
+    Monitor with(cones);
+    with.set_program("a", a.primitives());
+    ASSERT_FALSE(a.self_arc(1).cone);
+    ASSERT_TRUE(with.restore_model(a));
+    ASSERT_TRUE(with.model("a")->self_arc(1).cone);
+    EXPECT_EQ(with.model("a")->stats(1).goal.direction.n, a.stats(1).goal.direction.n);
 }
 
 TEST(IntentionProgramModelFromStats, RefusesInconsistentStatistics)

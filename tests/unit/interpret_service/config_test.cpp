@@ -62,6 +62,7 @@ TEST_F(InterpretConfigTest, WithoutAFileEveryDefaultAndTheShippedSemantics)
     EXPECT_DOUBLE_EQ(c.seam.monitor.min_confidence, 0.5);
     EXPECT_EQ(c.seam.monitor.min_steps, 10);
     EXPECT_DOUBLE_EQ(c.seam.monitor.min_posterior, 0.8);
+    EXPECT_FALSE(c.seam.monitor.model.goal_arcs);
     EXPECT_EQ(c.seam.monitor.min_state, 1u);
     EXPECT_EQ(c.seam.priority, 3);
     EXPECT_DOUBLE_EQ(c.seam.jump, 1.0);
@@ -74,7 +75,7 @@ TEST_F(InterpretConfigTest, EveryKeyIsReadAndPathsStartAtTheConfigsFolder)
                                    "gesture_rate: 5\ngesture_burst: 7\ninbox_gestures: 9\n"
                                    "robots: [cye, pal]\nnames:\n  cye: [cye, yellow]\naddress_words: [red]\n"
                                    "intention:\n  enable: false\n  models: m/models.pb\n  min_confidence: 0.7\n  min_posterior: 0.9\n"
-                                   "  min_steps: 4\n  min_state: 2\n  priority: 6\n  reset_jump: 0.5\n");
+                                   "  goal_arcs: true\n  min_steps: 4\n  min_state: 2\n  priority: 6\n  reset_jump: 0.5\n");
     EXPECT_EQ(c.log_level, "warn");
     EXPECT_EQ(c.semantics, (dir_ / "db" / "semantics.xml").string());
     EXPECT_EQ(c.library, (dir_ / "lib" / "programs.pb").string());
@@ -94,6 +95,7 @@ TEST_F(InterpretConfigTest, EveryKeyIsReadAndPathsStartAtTheConfigsFolder)
     EXPECT_DOUBLE_EQ(c.seam.monitor.min_confidence, 0.7);
     EXPECT_EQ(c.seam.monitor.min_steps, 4);
     EXPECT_DOUBLE_EQ(c.seam.monitor.min_posterior, 0.9);
+    EXPECT_TRUE(c.seam.monitor.model.goal_arcs);
     EXPECT_EQ(c.seam.monitor.min_state, 2u);
     EXPECT_EQ(c.seam.priority, 6);
     EXPECT_DOUBLE_EQ(c.seam.jump, 0.5);

@@ -98,7 +98,7 @@ struct MonitorConfig {
     // primitives look alike (pbi-bench-intention: with 0, most first suggestions name the
     // wrong program).
     uint32_t min_state = 1;
-    ModelOptions model;           // floors of the densities
+    ModelOptions model;           // floors of the densities, goal cones
     NetworkOptions network;
 };
 

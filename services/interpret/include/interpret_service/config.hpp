@@ -37,7 +37,8 @@ struct InterpretConfig {
     // inbox_gestures (events waiting, 1..1e7); their meaning in gesture_gate.hpp.
     GestureGateConfig gestures;
     bool intention = true;  // intention.enable: recognise programs and suggest their rest
-    // intention.min_posterior (0..1), intention.min_confidence (0..1; the first version's
+    // intention.min_posterior (0..1), intention.goal_arcs (a Goto's arc as a cone to its
+    // goal, intention/model.hpp), intention.min_confidence (0..1; the first version's
     // rule only), intention.min_steps (5 Hz ticks, 1..10000),
     // intention.min_state (primitive index, 0..1000), intention.priority (0..100),
     // intention.reset_jump (m, at least 0.01), intention.models (file; default next to the
