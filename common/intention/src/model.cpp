@@ -332,6 +332,9 @@ std::optional<GoalCone> ProgramModel::cone(std::size_t k) const
     if (!options_.goal_arcs || !goal || gs.direction.n < 2 || gs.direction.resultant_length() < 1e-9) {
         return std::nullopt;  // not a Goto, or it started within goal_radius: the ellipse
     }
+    if (gs.direction.sigma2() > options_.max_cone_spread * options_.max_cone_spread) {
+        return std::nullopt;  // its runs went around something: not a line, the ellipse
+    }
     GoalCone c;
     c.goal = *goal;
     const double dir = gs.direction.mean();

@@ -141,6 +141,30 @@ TEST(IntentionProgramModel, AGotoIsAConeToItsGoalWorkedByHand)
                 e->self_arc(1).position.log_density(2, 0.1) + std::log(e->self_arc(1).heading.density(0.05)), 1e-12);
 }
 
+TEST(IntentionProgramModel, AGotoWhoseRunsCameFromAllOverKeepsItsEllipse)
+{
+    // A second run reaches (4, 0) from below, x = 4, y = -3..-1: seen from the goal the runs
+    // spread over a quarter turn, more than max_cone_spread (0.15 rad).
+    Execution below = hand_execution();
+    for (auto& o : below.poses) {
+        if (o.t >= 1 && o.t <= 4) {
+            o.x = 4;
+            o.y = o.t - 4;
+            o.theta = 1.5707963;
+        }
+    }
+    ModelOptions cones;
+    cones.goal_arcs = true;
+    auto m = ProgramModel::build("p", two_gotos(), {hand_execution(), below}, cones);
+    ASSERT_TRUE(m) << m.error().message();
+    EXPECT_GT(std::sqrt(m->stats(1).goal.direction.sigma2()), 0.15);
+    EXPECT_FALSE(m->self_arc(1).cone);
+    cones.max_cone_spread = 3;
+    auto wide = ProgramModel::build("p", two_gotos(), {hand_execution(), below}, cones);
+    ASSERT_TRUE(wide);
+    EXPECT_TRUE(wide->self_arc(1).cone);
+}
+
 TEST(IntentionProgramModel, UpdateMergesWithOldWeighingLikeNew)
 {
     auto m = ProgramModel::build("p", two_gotos(), {hand_execution(0), hand_execution(0), hand_execution(0)});

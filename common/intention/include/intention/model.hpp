@@ -75,6 +75,7 @@ struct ModelOptions {
     double start_offset = 0.2;       // m: how far off its start a drive may begin
     double goal_radius = 0.5;        // m: nearer the goal, direction and bearing say nothing
     double turn_limit = 0.6;         // rad: a heading further off the bearing is turning
+    double max_cone_spread = 0.15;   // rad: runs spread wider seen from the goal (a detour): the ellipse
 };
 
 // The ON samples of a Goto seen from its goal g, those at least goal_radius from g:
