@@ -189,14 +189,7 @@ Expected<bool> Monitor::program_ended(const std::string& name, Execution executi
 
 void Monitor::rebuild()
 {
-    std::vector<const ProgramModel*> models;
-    for (const auto& [name, e] : programs_) {
-        if (e.model) {
-            models.push_back(&*e.model);
-        }
-    }
-    network_ = std::make_unique<Network>(models, config_.network);
-    labels_ = std::make_shared<const std::vector<std::string>>(network_->labels());
+    built_ = false;  // built when next needed: restoring N models builds it once, not N times
     calibrated_ = false;
     best_program_ = -2;
     run_length_ = 0;
@@ -205,6 +198,18 @@ void Monitor::rebuild()
 
 void Monitor::calibrate() const
 {
+    if (!built_) {
+        std::vector<const ProgramModel*> models;
+        for (const auto& [name, e] : programs_) {
+            if (e.model) {
+                models.push_back(&*e.model);
+            }
+        }
+        network_ = std::make_unique<Network>(models, config_.network);
+        labels_ = std::make_shared<const std::vector<std::string>>(network_->labels());
+        built_ = true;
+        calibrated_ = false;
+    }
     if (calibrated_) {
         return;
     }
@@ -333,7 +338,9 @@ void Monitor::user_activity()
 
 void Monitor::reset_recognition()
 {
-    network_->reset();
+    if (built_) {
+        network_->reset();  // an unbuilt network starts reset
+    }
     best_program_ = -2;
     run_length_ = 0;
     end_episode();

@@ -3,6 +3,9 @@
 //                                             (10 states each: 8 Gotos + start + end), one core
 //   BENCH intention_step_per_state N ns       slope of step time against states (linear fit)
 //   BENCH intention_step_linearity N          largest / smallest time per state, sizes >= 1000
+//   BENCH intention_step_10000_cone N ms      10,000 programs, every Goto's arc a cone
+//   BENCH intention_restore_<N> N s           start-up: N stored models (2000; --quick 200)
+//                                             restored, the first observation made
 // Suggestion quality, per library size L (5, 20, 100; --quick: 5) and setup (no suffix:
 // the default Monitor; _thesis: the first version, Figure 15's a = 1/(P+1), the
 // best-state rule; _mass: the fixed-mass garbage with the best-state rule; _cone: the
@@ -46,7 +49,7 @@ namespace {
 
 // A program of straight drives through random waypoints in a 20 m x 20 m area, its model
 // built from two synthetic executions at 0.5 m/s, 5 Hz, with noise.
-ProgramModel synthetic_program(const std::string& name, int gotos, std::mt19937_64& rng)
+ProgramModel synthetic_program(const std::string& name, int gotos, std::mt19937_64& rng, const ModelOptions& options)
 {
     std::uniform_real_distribution<double> u(0.0, 20.0);
     std::normal_distribution<double> g(0.0, 0.05);
@@ -77,7 +80,7 @@ ProgramModel synthetic_program(const std::string& name, int gotos, std::mt19937_
         }
         ex.push_back(e);
     }
-    auto m = ProgramModel::build(name, calls, ex);
+    auto m = ProgramModel::build(name, calls, ex, options);
     if (!m) {
         std::fprintf(stderr, "%s\n", m.error().message().c_str());
         std::exit(1);
@@ -85,18 +88,42 @@ ProgramModel synthetic_program(const std::string& name, int gotos, std::mt19937_
     return *m;
 }
 
+// pbi-interpret's start-up with `programs` stored models: every model restored into a
+// Monitor, then the first observation (which builds and calibrates the network). Seconds.
+double bench_restore(std::size_t programs, uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    std::vector<ProgramModel> models;
+    std::map<std::string, std::vector<msg::PrimitiveCall>> library;
+    for (std::size_t p = 0; p < programs; ++p) {
+        models.push_back(synthetic_program("p" + std::to_string(p), 3, rng, {}));
+        library[models.back().name()] = models.back().primitives();
+    }
+    Monitor m;
+    m.set_library(library);
+    const auto t0 = Clock::now();
+    for (const auto& model : models) {
+        if (auto ok = m.restore_model(model); !ok) {
+            std::fprintf(stderr, "%s\n", ok.error().message().c_str());
+            std::exit(1);
+        }
+    }
+    m.observe({0, 10, 10, 0});
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
 struct StepResult {
     std::size_t programs, states;
     double ms;
 };
 
-StepResult bench_step(std::size_t programs, int steps, uint64_t seed)
+StepResult bench_step(std::size_t programs, int steps, uint64_t seed, const ModelOptions& options = {})
 {
     std::mt19937_64 rng(seed + programs);
     std::vector<ProgramModel> models;
     models.reserve(programs);
     for (std::size_t p = 0; p < programs; ++p) {
-        models.push_back(synthetic_program("p" + std::to_string(p), 8, rng));
+        models.push_back(synthetic_program("p" + std::to_string(p), 8, rng, options));
     }
     std::vector<const ProgramModel*> ptrs;
     for (const auto& m : models) {
@@ -435,10 +462,18 @@ int main(int argc, char** argv)
             bench.push_back(line);
         }
     }
+    // The same 10,000 programs with every Goto's arc a cone (ModelOptions::goal_arcs).
+    ModelOptions cones;
+    cones.goal_arcs = true;
+    const StepResult cone_step = bench_step(10000, quick ? 20 : 300, seed, cones);
+    const std::size_t restored = quick ? 200 : 2000;
+    const double restore_s = bench_restore(restored, seed);
     std::printf("\n");
     for (const auto& r : rs) {
         std::printf("BENCH intention_step_%zu %.4f ms\n", r.programs, r.ms);
     }
+    std::printf("BENCH intention_step_10000_cone %.4f ms\n", cone_step.ms);
+    std::printf("BENCH intention_restore_%zu %.3f s\n", restored, restore_s);
     std::printf("BENCH intention_step_per_state %.2f ns\n", b * 1e6);
     std::printf("BENCH intention_step_linearity %.3f ratio\n", worst);
     for (const auto& line : bench) {

@@ -190,7 +190,7 @@ public:
     // Puts back a model loaded from a file. Errors: its program is not in the library, or
     // the library's primitives differ from the model's (the model is then not used).
     Expected<bool> restore_model(ProgramModel model);
-    // The network, its garbage level calibrated for the current models.
+    // The network of the current models, its garbage level calibrated for them.
     const Network& network() const
     {
         calibrate();
@@ -207,8 +207,9 @@ private:
         std::vector<ActionSpan> spans;  // from primitive_started / primitive_ended
     };
     void rebuild();
-    // Sets the network's garbage level once per set of models, when it is first needed: a
-    // library restored model by model at start-up is calibrated once, not once a model.
+    // Builds the network and sets its garbage level once per set of models, when first
+    // needed: a library restored model by model at start-up is built and calibrated once,
+    // not once a model.
     void calibrate() const;
     void clear_suppression();
     bool declined(const std::string& program) const;
@@ -221,8 +222,8 @@ private:
 
     const MonitorConfig config_;
     std::map<std::string, Entry> programs_;
-    std::unique_ptr<Network> network_;
-    std::shared_ptr<const std::vector<std::string>> labels_;
+    mutable std::unique_ptr<Network> network_;  // of the current models once built_ (calibrate)
+    mutable std::shared_ptr<const std::vector<std::string>> labels_;
     std::vector<Observation> recent_;  // 5 Hz observations while any program runs
     bool have_tick_ = false;
     int64_t last_tick_ = 0;
@@ -241,6 +242,7 @@ private:
     std::vector<std::string> declined_;  // suppressed programs
     int other_run_ = 0;             // ticks none of them was the best program since the decline
     bool teaching_ = false;
+    mutable bool built_ = false;          // network_ and labels_ are of the current models
     mutable bool calibrated_ = false;     // the network's level is for its models
     std::vector<double> tempered_;        // posterior_offer's scratch
     std::map<std::string, Answers> answers_;
