@@ -96,27 +96,26 @@ GoalStats merge_decaying(const GoalStats& old, const GoalStats& add)
     return merge(weighted, add);
 }
 
+double GoalCone::along(double x, double y) const { return axis.x() * (x - goal.x()) + axis.y() * (y - goal.y()); }
+
+double GoalCone::across_variance(double along_axis) const
+{
+    return min_sigma * min_sigma + sigma_bearing * sigma_bearing * along_axis * along_axis;
+}
+
 double GoalCone::mahalanobis2(double x, double y) const
 {
-    const double ux = x - goal.x(), uy = y - goal.y();
-    const double along = axis.x() * ux + axis.y() * uy, across = axis.x() * uy - axis.y() * ux;
-    const double beyond = (along < 0 ? -along : std::max(0.0, along - length)) / start_offset;
-    return beyond * beyond + across * across / (min_sigma * min_sigma + sigma_bearing * sigma_bearing * along * along);
+    const double a = along(x, y), across = axis.x() * (y - goal.y()) - axis.y() * (x - goal.x());
+    const double beyond = (a < 0 ? -a : std::max(0.0, a - length)) / start_offset;
+    return beyond * beyond + across * across / across_variance(a);
 }
 
 double GoalCone::log_position(double x, double y) const
 {
-    const double ux = x - goal.x(), uy = y - goal.y();
-    const double along = axis.x() * ux + axis.y() * uy;
-    const double s2 = min_sigma * min_sigma + sigma_bearing * sigma_bearing * along * along;
-    return -0.5 * std::log(kTwoPi * s2) - 0.5 * mahalanobis2(x, y);
+    return -0.5 * std::log(kTwoPi * across_variance(along(x, y))) - 0.5 * mahalanobis2(x, y);
 }
 
-double GoalCone::psi(double x, double y) const
-{
-    const double along = axis.x() * (x - goal.x()) + axis.y() * (y - goal.y());
-    return std::exp(-4.5) / std::sqrt(kTwoPi * (min_sigma * min_sigma + sigma_bearing * sigma_bearing * along * along));
-}
+double GoalCone::psi(double x, double y) const { return std::exp(-4.5) / std::sqrt(kTwoPi * across_variance(along(x, y))); }
 
 double GoalCone::heading_density(double x, double y, double theta) const
 {
@@ -126,8 +125,7 @@ double GoalCone::heading_density(double x, double y, double theta) const
     const double s = min_sigma / rho;
     const WrappedNormal wn(drive.mu(), drive.sigma2() + s * s);
     // The robot turns on the spot where the Goto starts, not on the way.
-    const double along = axis.x() * ux + axis.y() * uy;
-    const double w = along > length - radius ? turning : kTurningOnTheWay;
+    const double w = along(x, y) > length - radius ? turning : kTurningOnTheWay;
     return (1 - w) * wn.density(theta - std::atan2(-uy, -ux)) + w / kTwoPi;
 }
 
@@ -261,11 +259,13 @@ Expected<ProgramModel> ProgramModel::from_stats(const std::string& name, std::ve
                      std::to_string(primitives.size()) + " primitives (expected " +
                      std::to_string(primitives.size() + 2) + ")"};
     }
-    auto bad_arc = [](const ArcStats& a) {
+    const auto bad_heading = [](const HeadingStats& h) {
+        return !(h.n >= 0) || !std::isfinite(h.mean_cos) || !std::isfinite(h.mean_sin) ||
+               std::hypot(h.mean_cos, h.mean_sin) > 1 + 1e-9;
+    };
+    const auto bad_arc = [&](const ArcStats& a) {
         const auto& p = a.position;
-        const auto& h = a.heading;
-        return !(p.n >= 0) || !p.mean.allFinite() || !p.cov.allFinite() || !(h.n >= 0) || !std::isfinite(h.mean_cos) ||
-               !std::isfinite(h.mean_sin) || std::hypot(h.mean_cos, h.mean_sin) > 1 + 1e-9;
+        return !(p.n >= 0) || !p.mean.allFinite() || !p.cov.allFinite() || bad_heading(a.heading);
     };
     for (std::size_t k = 0; k < stats.size(); ++k) {
         const auto& st = stats[k];
@@ -279,10 +279,6 @@ Expected<ProgramModel> ProgramModel::from_stats(const std::string& name, std::ve
             return Error{where + "statistics are not finite or out of range"};
         }
         const auto& g = st.goal;
-        const auto bad_heading = [](const HeadingStats& h) {
-            return !(h.n >= 0) || !std::isfinite(h.mean_cos) || !std::isfinite(h.mean_sin) ||
-                   std::hypot(h.mean_cos, h.mean_sin) > 1 + 1e-9;
-        };
         if (bad_heading(g.direction) || bad_heading(g.drive) || !(g.turning >= 0) || !std::isfinite(g.turning)) {
             return Error{where + "goal statistics are not finite or out of range"};
         }

@@ -89,14 +89,11 @@ double Network::cone_value(const FlatArc& a, const Observation& o, double r2, do
 {
     const FlatCone& fc = cones_[a.cone];
     const GoalCone& c = fc.cone;
-    const double s0 = c.min_sigma * c.min_sigma;
     const double g = log_token + a.log_scale - 0.5 * r2;
-    if (g - 0.5 * std::log(s0) + fc.log_heading_max < log_floor) {
-        return 0;  // the across term's normaliser is at most 1 / s0
+    if (g - std::log(c.min_sigma) + fc.log_heading_max < log_floor) {
+        return 0;  // the across term's normaliser is at most 1 / min_sigma
     }
-    const double along = c.axis.x() * (o.x - c.goal.x()) + c.axis.y() * (o.y - c.goal.y());
-    const double s2 = s0 + c.sigma_bearing * c.sigma_bearing * along * along;
-    return std::exp(g - 0.5 * std::log(s2)) * c.heading_density(o.x, o.y, o.theta);
+    return std::exp(g - 0.5 * std::log(c.across_variance(c.along(o.x, o.y)))) * c.heading_density(o.x, o.y, o.theta);
 }
 
 Network::Network(const std::vector<const ProgramModel*>& models, NetworkOptions options) : options_(options)

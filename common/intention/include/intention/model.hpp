@@ -123,6 +123,8 @@ struct GoalCone {
     double turning = 0;  // w
     WrappedNormal drive;
 
+    double along(double x, double y) const;            // m from g along the axis
+    double across_variance(double along_axis) const;  // of the across term at that along
     // Squared distances beyond the ends and across, each in its own sigma.
     double mahalanobis2(double x, double y) const;
     double log_position(double x, double y) const;
