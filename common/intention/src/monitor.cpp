@@ -429,8 +429,8 @@ std::optional<Tick> Monitor::observe(const Observation& o)
     out.trellis.labels = labels_;
     const double floor_log = std::log(config_.network.epsilon);
     out.trellis.log_scores.reserve(net.state_count());
-    for (double v : net.tokens()) {
-        out.trellis.log_scores.push_back(v > 0 ? std::max(std::log(v), floor_log) : floor_log);
+    for (double v : net.log_tokens()) {
+        out.trellis.log_scores.push_back(std::max(v, floor_log));
     }
     const std::size_t best = net.best();
     out.trellis.best = best;
@@ -452,7 +452,8 @@ std::optional<Tick> Monitor::observe(const Observation& o)
     }
     std::optional<Suggestion> offer;
     if (!teaching_) {
-        offer = config_.rule == OfferRule::kPosterior ? posterior_offer() : best_state_offer(p, name);
+        offer = config_.rule == OfferRule::kPosterior ? posterior_offer(out.trellis.log_scores)
+                                                      : best_state_offer(p, name);
     }
     // Held: an offer on every tick, each sharing a program with the one before.
     const bool continued = offer && held_ > 0 && share_a_program(offer->candidates, held_offer_);
@@ -532,23 +533,23 @@ std::optional<Suggestion> Monitor::best_state_offer(int p, const std::string& na
     return offer_of({std::move(c)});
 }
 
-std::optional<Suggestion> Monitor::posterior_offer()
+std::optional<Suggestion> Monitor::posterior_offer(const std::vector<double>& log_scores)
 {
     const Network& net = *network_;
     const std::size_t programs = net.program_count();
     if (programs == 0) {
         return std::nullopt;
     }
-    // delta^power, normalised: the tempered posterior.
+    // delta^power: the tempered posterior, from the trellis's ln delta (tokens are 0 or at
+    // least epsilon, so those are exact); normalised in the shares below.
     std::vector<double>& tokens = tempered_;
     tokens = net.tokens();
     double total = 0;
-    for (double& v : tokens) {
-        v = config_.posterior_power == 1 ? v : std::pow(v, config_.posterior_power);
+    const double power = config_.posterior_power;
+    for (std::size_t i = 0; i < tokens.size(); ++i) {
+        double& v = tokens[i];
+        v = power == 1 || v <= 0 ? v : std::exp(power * log_scores[i]);
         total += v;
-    }
-    for (double& v : tokens) {
-        v /= total;
     }
     struct Share {
         std::size_t program;
@@ -564,6 +565,7 @@ std::optional<Suggestion> Monitor::posterior_offer()
                 s.best_state = i;
             }
         }
+        s.mass /= total;
         shares[q] = s;
     }
     const std::size_t top = std::min(programs, config_.max_candidates + 1);

@@ -168,6 +168,8 @@ void Network::reset()
 {
     tokens_.assign(state_count(), 0.0);
     tokens_[0] = 1.0;
+    log_tokens_.assign(state_count(), -std::numeric_limits<double>::infinity());
+    log_tokens_[0] = 0.0;
     scratch_.assign(state_count(), 0.0);
     best_ = 0;
     steps_ = 0;
@@ -205,7 +207,7 @@ void Network::step(const Observation& o)
     };
     for (std::size_t i = 1; i < n; ++i) {
         const double tok = tokens_[i];
-        const double lt = tok > 0 ? std::log(tok) : 0.0;
+        const double lt = log_tokens_[i];
         pass(self_[i], tok, lt, scratch_[i]);
         if (has_next_[i]) {
             pass(next_[i], tok, lt, scratch_[i + 1]);
@@ -242,6 +244,7 @@ void Network::step(const Observation& o)
     for (std::size_t i = 0; i < n; ++i) {
         const double v = scratch_[i] * inv;
         scratch_[i] = v;
+        log_tokens_[i] = v > 0 ? std::log(v) : -std::numeric_limits<double>::infinity();
         if (v > best_v) {
             best_v = v;
             best_ = i;

@@ -6,6 +6,8 @@
 //   BENCH intention_step_10000_cone N ms      10,000 programs, every Goto's arc a cone
 //   BENCH intention_restore_<N> N s           start-up: N stored models (2000; --quick 200)
 //                                             restored, the first observation made
+//   BENCH intention_observe_over_step N       Monitor::observe (step, trellis, offer rule)
+//                                             over Network::step alone, 10,000 programs
 // Suggestion quality, per library size L (5, 20, 100; --quick: 5) and setup (no suffix:
 // the default Monitor; _thesis: the first version, Figure 15's a = 1/(P+1), the
 // best-state rule; _mass: the fixed-mass garbage with the best-state rule; _cone: the
@@ -110,6 +112,46 @@ double bench_restore(std::size_t programs, uint64_t seed)
     }
     m.observe({0, 10, 10, 0});
     return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Monitor::observe per 5 Hz tick with `programs` models of 8 Gotos (the step, the trellis,
+// the offer rule), against Network::step alone on the same network and poses. ms.
+std::pair<double, double> bench_observe(std::size_t programs, int steps, uint64_t seed)
+{
+    std::mt19937_64 rng(seed + programs);
+    std::map<std::string, std::vector<msg::PrimitiveCall>> library;
+    std::vector<ProgramModel> models;
+    for (std::size_t p = 0; p < programs; ++p) {
+        models.push_back(synthetic_program("p" + std::to_string(p), 8, rng, {}));
+        library[models.back().name()] = models.back().primitives();
+    }
+    Monitor m;
+    m.set_library(library);
+    for (const auto& model : models) {
+        (void)m.restore_model(model);
+    }
+    m.observe({0, 10, 10, 0});
+    Network net = m.network();
+    std::vector<Observation> obs;
+    for (int i = 1; i <= steps; ++i) {
+        obs.push_back({0.2 * i, 10 + 0.05 * i, 10, 0.01 * i});
+    }
+    const auto t0 = Clock::now();
+    std::size_t sink = 0;
+    for (const auto& o : obs) {
+        sink += m.observe(o) ? 1 : 0;
+    }
+    const auto t1 = Clock::now();
+    for (const auto& o : obs) {
+        net.step(o);
+        sink += net.best();
+    }
+    const auto t2 = Clock::now();
+    if (sink == 0xFFFFFFFF) {
+        std::printf(" ");
+    }
+    return {std::chrono::duration<double, std::milli>(t1 - t0).count() / steps,
+            std::chrono::duration<double, std::milli>(t2 - t1).count() / steps};
 }
 
 struct StepResult {
@@ -468,12 +510,14 @@ int main(int argc, char** argv)
     const StepResult cone_step = bench_step(10000, quick ? 20 : 300, seed, cones);
     const std::size_t restored = quick ? 200 : 2000;
     const double restore_s = bench_restore(restored, seed);
+    const auto [observe_ms, step_ms] = bench_observe(quick ? 1000 : 10000, quick ? 20 : 200, seed);
     std::printf("\n");
     for (const auto& r : rs) {
         std::printf("BENCH intention_step_%zu %.4f ms\n", r.programs, r.ms);
     }
     std::printf("BENCH intention_step_10000_cone %.4f ms\n", cone_step.ms);
     std::printf("BENCH intention_restore_%zu %.3f s\n", restored, restore_s);
+    std::printf("BENCH intention_observe_over_step %.2f ratio\n", observe_ms / step_ms);
     std::printf("BENCH intention_step_per_state %.2f ns\n", b * 1e6);
     std::printf("BENCH intention_step_linearity %.3f ratio\n", worst);
     for (const auto& line : bench) {

@@ -217,7 +217,7 @@ private:
     void answered(const std::string& program, double sign);
     // The offer of this tick, if any (candidates and their states), for either rule.
     std::optional<Suggestion> best_state_offer(int p, const std::string& name);
-    std::optional<Suggestion> posterior_offer();
+    std::optional<Suggestion> posterior_offer(const std::vector<double>& log_scores);
     Candidate candidate(std::size_t program, std::size_t best_state, double posterior) const;
 
     const MonitorConfig config_;

@@ -67,6 +67,8 @@ public:
     void step(const Observation& o);
     // delta_t(i) after the last step, normalised (sum 1).
     const std::vector<double>& tokens() const { return tokens_; }
+    // ln delta_t(i) (-inf for 0): the next step starts from them, and the trellis shows them.
+    const std::vector<double>& log_tokens() const { return log_tokens_; }
     std::size_t best() const { return best_; }
     // ln of the largest a_ij b_ij(o) over the arcs inside the programs: what the best
     // program path could gain on o (-inf in an empty network). The Monitor calibrates the
@@ -130,7 +132,7 @@ private:
     std::vector<FlatArc> self_, next_;   // per state (index 0, s00's, unused); next_ unused for end states
     std::vector<FlatCone> cones_;
     std::vector<uint8_t> has_next_;
-    std::vector<double> tokens_, scratch_;
+    std::vector<double> tokens_, scratch_, log_tokens_;
     std::size_t best_ = 0;
     double stay_ = 1, enter_ = 1;        // a_00 and each a_0p
     std::optional<double> log_level_;
