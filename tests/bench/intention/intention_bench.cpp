@@ -27,6 +27,8 @@
 // model, exactly as pbi-interpret does (a run with a failed primitive teaches nothing,
 // there or here). A hand drive is the first two Gotos of a program (a partial execution).
 // The default's constants were chosen with --seed 100; the figures of record use seed 1.
+// PBI_BENCH_VERBOSE=1 names each wrong first offer and each drive never offered;
+// PBI_BENCH_TRACE=<program> prints every tick of that program's hand drive.
 #include <algorithm>
 #include <array>
 #include <chrono>
