@@ -349,8 +349,9 @@ function renderPanels(): void {
     box.className = "";
     box.dataset.suggestion = sg.suggestion_id;
     box.dataset.ghost = gh && gh.suggestion_id === sg.suggestion_id ? String(gh.poses.length) : "";
-    box.textContent = `program "${sg.program_name}" at step ${sg.state}, confidence ${fmt(sg.confidence)}: ` +
-      `then ${sg.remaining.map(callText).join(", ")}` + (gh ? ` (ghost ${fmt(gh.duration, 1)} s${gh.complete ? "" : ", cut"})` : "");
+    // Steps counted from 1, as the feed's line counts them (state is the 0-based primitive under way).
+    box.textContent = `program "${sg.program_name}" from step ${sg.state + 1}, confidence ${fmt(sg.confidence)}: ` +
+      sg.remaining.map(callText).join(", ") + (gh ? ` (ghost ${fmt(gh.duration, 1)} s${gh.complete ? "" : ", cut"})` : "");
     pane.classList.add("active");
   }
   $<HTMLButtonElement>("accept").disabled = !sg;

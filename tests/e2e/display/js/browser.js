@@ -96,9 +96,10 @@ async function suggestionScenario(a, b) {
   say('READY suggestion-1');
   const id1 = await nextLine();
   for (const p of [a, b]) {
+    // state 1 is the second primitive: "from step 2", as the feed says it.
     await p.waitForFunction((id) => {
       const s = document.getElementById('suggestion');
-      return s.dataset.suggestion === id && Number(s.dataset.ghost) > 0;
+      return s.dataset.suggestion === id && Number(s.dataset.ghost) > 0 && s.textContent.includes('"one" from step 2,');
     }, id1, { timeout: T });
   }
   say('SHOWN ' + id1);
