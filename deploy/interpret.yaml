@@ -19,6 +19,7 @@ intention:                   # intention recognition (thesis 6): suggests the re
   # models: programs.models.pb   # the program models, relative to this file; default next to
                                  # the library (programs.pb -> programs.models.pb)
   min_confidence: 0.5        # 0..1: the program's share of the recognizer's tokens
+  goal_arcs: false           # true: a Goto's arc as a cone to its goal (common/intention/README.md)
   min_steps: 10              # 5 Hz ticks (2 s) the program must be the most likely before it is suggested
   min_state: 1               # primitive (0-based) that must be under way: 1 = the user did the first one
   priority: 3                # of the accepted remainder (programs run at 3)
