@@ -196,7 +196,7 @@ void Monitor::rebuild()
     end_episode();
 }
 
-void Monitor::calibrate() const
+void Monitor::prepare_network() const
 {
     if (!built_) {
         std::vector<const ProgramModel*> models;
@@ -379,11 +379,7 @@ Expected<bool> Monitor::restore_model(ProgramModel model)
         // The densities as this Monitor makes them (the statistics hold both forms).
         ModelOptions options = model.options();
         options.goal_arcs = config_.model.goal_arcs;
-        std::vector<StateStats> stats;
-        for (std::size_t k = 0; k < model.state_count(); ++k) {
-            stats.push_back(model.stats(k));
-        }
-        auto remade = ProgramModel::from_stats(model.name(), model.primitives(), std::move(stats), model.executions(), options);
+        auto remade = model.with_options(options);
         if (!remade) {
             return Error{"model of program '" + model.name() + "': " + remade.error().message()};
         }
@@ -420,7 +416,7 @@ std::optional<Tick> Monitor::observe(const Observation& o)
         recent_.push_back(o);
     }
 
-    calibrate();
+    prepare_network();
     Network& net = *network_;
     net.step(o);
     Tick out;

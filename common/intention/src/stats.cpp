@@ -134,9 +134,6 @@ WrappedNormal::WrappedNormal(double mu, double sigma2) : mu_(fold(mu)), sigma2_(
 {
     coef_ = 1 / std::sqrt(kTwoPi * sigma2_);
     inv2s2_ = 1 / (2 * sigma2_);
-    for (int p = 1; p <= 3; ++p) {
-        rho_[p - 1] = std::exp(-0.5 * sigma2_ * p * p);
-    }
 }
 
 WrappedNormal::WrappedNormal(const HeadingStats& stats, double min_sigma)
@@ -158,7 +155,13 @@ double WrappedNormal::wrapped_sum(double theta) const
 double WrappedNormal::fourier(double theta) const
 {
     const double d = theta - mu_;
-    return (1 + 2 * (rho_[0] * std::cos(d) + rho_[1] * std::cos(2 * d) + rho_[2] * std::cos(3 * d))) / kTwoPi;
+    // rho^(p^2), rho = exp(-sigma^2 / 2): made here, so that a wrapped normal made per pose
+    // (GoalCone's, in the network's step) costs no exp it does not use.
+    double s = 0;
+    for (int p = 1; p <= 3; ++p) {
+        s += std::exp(-0.5 * sigma2_ * p * p) * std::cos(p * d);
+    }
+    return (1 + 2 * s) / kTwoPi;
 }
 
 double WrappedNormal::density(double theta) const

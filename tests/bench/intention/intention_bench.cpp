@@ -92,26 +92,49 @@ ProgramModel synthetic_program(const std::string& name, int gotos, std::mt19937_
     return *m;
 }
 
-// pbi-interpret's start-up with `programs` stored models: every model restored into a
-// Monitor, then the first observation (which builds and calibrates the network). Seconds.
-double bench_restore(std::size_t programs, uint64_t seed)
+// `programs` synthetic programs "p0", "p1", ... of `gotos` Gotos each.
+std::vector<ProgramModel> synthetic_library(std::size_t programs, int gotos, std::mt19937_64& rng,
+                                            const ModelOptions& options = {})
 {
-    std::mt19937_64 rng(seed);
     std::vector<ProgramModel> models;
-    std::map<std::string, std::vector<msg::PrimitiveCall>> library;
+    models.reserve(programs);
     for (std::size_t p = 0; p < programs; ++p) {
-        models.push_back(synthetic_program("p" + std::to_string(p), 3, rng, {}));
-        library[models.back().name()] = models.back().primitives();
+        models.push_back(synthetic_program("p" + std::to_string(p), gotos, rng, options));
+    }
+    return models;
+}
+
+// A Monitor whose library holds the models' programs, the models not yet restored.
+Monitor monitor_for(const std::vector<ProgramModel>& models)
+{
+    std::map<std::string, std::vector<msg::PrimitiveCall>> library;
+    for (const auto& model : models) {
+        library[model.name()] = model.primitives();
     }
     Monitor m;
     m.set_library(library);
-    const auto t0 = Clock::now();
+    return m;
+}
+
+void restore_all(Monitor& m, const std::vector<ProgramModel>& models)
+{
     for (const auto& model : models) {
         if (auto ok = m.restore_model(model); !ok) {
             std::fprintf(stderr, "%s\n", ok.error().message().c_str());
             std::exit(1);
         }
     }
+}
+
+// pbi-interpret's start-up with `programs` stored models: every model restored into a
+// Monitor, then the first observation (which builds and calibrates the network). Seconds.
+double bench_restore(std::size_t programs, uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    const auto models = synthetic_library(programs, 3, rng);
+    Monitor m = monitor_for(models);
+    const auto t0 = Clock::now();
+    restore_all(m, models);
     m.observe({0, 10, 10, 0});
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -121,17 +144,9 @@ double bench_restore(std::size_t programs, uint64_t seed)
 std::pair<double, double> bench_observe(std::size_t programs, int steps, uint64_t seed)
 {
     std::mt19937_64 rng(seed + programs);
-    std::map<std::string, std::vector<msg::PrimitiveCall>> library;
-    std::vector<ProgramModel> models;
-    for (std::size_t p = 0; p < programs; ++p) {
-        models.push_back(synthetic_program("p" + std::to_string(p), 8, rng, {}));
-        library[models.back().name()] = models.back().primitives();
-    }
-    Monitor m;
-    m.set_library(library);
-    for (const auto& model : models) {
-        (void)m.restore_model(model);
-    }
+    const auto models = synthetic_library(programs, 8, rng);
+    Monitor m = monitor_for(models);
+    restore_all(m, models);
     m.observe({0, 10, 10, 0});
     Network net = m.network();
     std::vector<Observation> obs;
@@ -164,11 +179,7 @@ struct StepResult {
 StepResult bench_step(std::size_t programs, int steps, uint64_t seed, const ModelOptions& options = {})
 {
     std::mt19937_64 rng(seed + programs);
-    std::vector<ProgramModel> models;
-    models.reserve(programs);
-    for (std::size_t p = 0; p < programs; ++p) {
-        models.push_back(synthetic_program("p" + std::to_string(p), 8, rng, options));
-    }
+    const auto models = synthetic_library(programs, 8, rng, options);
     std::vector<const ProgramModel*> ptrs;
     for (const auto& m : models) {
         ptrs.push_back(&m);

@@ -172,6 +172,12 @@ public:
                                              std::vector<StateStats> stats, std::size_t executions,
                                              const ModelOptions& options);
 
+    // The same statistics with other density options (errors as for from_stats).
+    Expected<ProgramModel> with_options(const ModelOptions& options) const
+    {
+        return from_stats(name_, primitives_, stats_, executions_, options);
+    }
+
     // The online update of section 6.1.2: the statistics of `execution` are merged into
     // the model's with equations 11-13, n_old = n_new (older executions decay). On error
     // the model is unchanged.

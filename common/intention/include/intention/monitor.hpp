@@ -128,7 +128,6 @@ struct Suggestion {
     std::vector<Candidate> candidates;  // best first; more than one: the person picks
 };
 
-
 struct Tick {
     Trellis trellis;
     std::optional<Suggestion> suggestion;
@@ -193,7 +192,7 @@ public:
     // The network of the current models, its garbage level calibrated for them.
     const Network& network() const
     {
-        calibrate();
+        prepare_network();
         return *network_;
     }
     bool running(const std::string& name) const;
@@ -210,7 +209,7 @@ private:
     // Builds the network and sets its garbage level once per set of models, when first
     // needed: a library restored model by model at start-up is built and calibrated once,
     // not once a model.
-    void calibrate() const;
+    void prepare_network() const;
     void clear_suppression();
     bool declined(const std::string& program) const;
     void end_episode();
@@ -222,7 +221,7 @@ private:
 
     const MonitorConfig config_;
     std::map<std::string, Entry> programs_;
-    mutable std::unique_ptr<Network> network_;  // of the current models once built_ (calibrate)
+    mutable std::unique_ptr<Network> network_;  // of the current models once built_ (prepare_network)
     mutable std::shared_ptr<const std::vector<std::string>> labels_;
     std::vector<Observation> recent_;  // 5 Hz observations while any program runs
     bool have_tick_ = false;

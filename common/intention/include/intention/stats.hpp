@@ -120,7 +120,6 @@ private:
     double sigma2_ = 1;
     double coef_ = 0;      // 1 / sqrt(2 pi sigma^2)
     double inv2s2_ = 0;    // 1 / (2 sigma^2)
-    double rho_[3] = {0, 0, 0};  // exp(-sigma^2 p^2 / 2), p = 1..3
 };
 
 }  // namespace pbi::intention
