@@ -98,6 +98,7 @@ Expected<bool> save_models(const std::string& path, const std::vector<const Prog
         g->set_start_offset(m->options().start_offset);
         g->set_goal_radius(m->options().goal_radius);
         g->set_turn_limit(m->options().turn_limit);
+        g->set_max_cone_spread(m->options().max_cone_spread);
         for (std::size_t k = 0; k < m->state_count(); ++k) {
             const auto& st = m->stats(k);
             auto* s = p->add_states();
@@ -205,10 +206,15 @@ Expected<std::vector<ProgramModel>> load_models(const std::string& path)
             o.start_offset = g.start_offset();
             o.goal_radius = g.goal_radius();
             o.turn_limit = g.turn_limit();
-            if (!(o.start_offset > 0) || !(o.goal_radius >= 0) || !(o.turn_limit > 0) || !std::isfinite(o.goal_radius)) {
+            if (g.has_max_cone_spread()) {
+                o.max_cone_spread = g.max_cone_spread();
+            }
+            if (!(o.start_offset > 0) || !(o.goal_radius >= 0) || !(o.turn_limit > 0) || !std::isfinite(o.goal_radius) ||
+                !(o.max_cone_spread >= 0)) {
                 return Error{path + ": program '" + p.name() + "': goal options start_offset " +
                              std::to_string(o.start_offset) + ", goal_radius " + std::to_string(o.goal_radius) +
-                             ", turn_limit " + std::to_string(o.turn_limit) + " are not usable"};
+                             ", turn_limit " + std::to_string(o.turn_limit) + ", max_cone_spread " +
+                             std::to_string(o.max_cone_spread) + " are not usable"};
             }
         }
         auto m = ProgramModel::from_stats(p.name(), calls, states, p.executions(), o);

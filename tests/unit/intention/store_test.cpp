@@ -72,6 +72,7 @@ TEST_F(IntentionStoreTest, RoundTripKeepsAGotosConeAndItsOptions)
     cones.start_offset = 0.3;
     cones.goal_radius = 0.4;
     cones.turn_limit = 0.5;
+    cones.max_cone_spread = 0.3;
     const ProgramModel a = sample_model("a", 0, cones);
     ASSERT_TRUE(a.self_arc(1).cone);
     ASSERT_GT(a.stats(1).goal.direction.n, 0);
@@ -84,6 +85,7 @@ TEST_F(IntentionStoreTest, RoundTripKeepsAGotosConeAndItsOptions)
     EXPECT_EQ(a2.options().start_offset, 0.3);
     EXPECT_EQ(a2.options().goal_radius, 0.4);
     EXPECT_EQ(a2.options().turn_limit, 0.5);
+    EXPECT_EQ(a2.options().max_cone_spread, 0.3);
     const GoalStats &g = a.stats(1).goal, &g2 = a2.stats(1).goal;
     EXPECT_EQ(g2.direction.n, g.direction.n);
     EXPECT_EQ(g2.direction.mean_sin, g.direction.mean_sin);
