@@ -2,7 +2,9 @@
 
 #include <atomic>
 #include <utility>  // before Asio: Boost 1.74's awaitable.hpp uses std::exchange without it
+#include <map>
 #include <mutex>
+#include <string_view>
 #include <thread>
 
 #include <boost/asio.hpp>
@@ -21,8 +23,7 @@ using error_code = boost::system::error_code;
 
 class Server::Impl {
 public:
-    Impl(ServerConfig c, Hub& h, Assets a, MessageHandler m)
-        : config(std::move(c)), hub(h), assets(std::move(a)), handler(std::move(m)), acceptor(io)
+    Impl(ServerConfig c, Endpoint& e, Assets a) : config(std::move(c)), endpoint(e), assets(std::move(a)), acceptor(io)
     {
         error_code ec;
         const auto addr = net::ip::make_address(config.address, ec);
@@ -43,29 +44,97 @@ public:
 
     std::atomic<uint64_t> next_id{1};
     std::atomic<std::size_t> connected{0};  // declared before io: sessions die with io's handlers
+    std::atomic<std::size_t> refused{0};
     const ServerConfig config;
-    Hub& hub;
+    Endpoint& endpoint;
     const Assets assets;
-    const MessageHandler handler;
     net::io_context io{1};
     tcp::acceptor acceptor;
     std::thread thread;
     bool running = false;
+    std::mutex sessions_mutex;
+    std::map<Connection*, std::weak_ptr<Connection>> sessions;  // open WebSockets, guarded by sessions_mutex
 };
 
 namespace {
 
-class WsSession : public Sink, public std::enable_shared_from_this<WsSession> {
+// The GUI's endpoint: every client is a Sink of the hub, its messages go to the handler.
+class HubEndpoint final : public Endpoint {
 public:
-    WsSession(tcp::socket socket, Server::Impl& srv)
-        : ws_(std::move(socket)), srv_(srv), outbox_(srv.config.event_limit),
-          id_(srv.config.client_prefix + "-" + std::to_string(srv.next_id++))
+    HubEndpoint(Hub& hub, MessageHandler handler) : hub_(hub), handler_(std::move(handler)) {}
+
+    void opened(const std::shared_ptr<Connection>& client) override
+    {
+        auto sink = std::make_shared<ConnectionSink>(client);
+        {
+            std::lock_guard lock(mutex_);
+            sinks_[client.get()] = sink;
+        }
+        hub_.attach(sink, client->id());
+    }
+    void received(Connection& client, const std::string& data, bool) override
+    {
+        std::string reply = handler_(client.id(), data);
+        if (!reply.empty()) {
+            client.send("", std::make_shared<const std::string>(std::move(reply)), false);
+        }
+    }
+    void closed(Connection& client) override
+    {
+        std::shared_ptr<Sink> sink;
+        {
+            std::lock_guard lock(mutex_);
+            auto it = sinks_.find(&client);
+            if (it == sinks_.end()) return;
+            sink = std::move(it->second);
+            sinks_.erase(it);
+        }
+        hub_.detach(sink.get());
+    }
+
+private:
+    struct ConnectionSink final : Sink {
+        explicit ConnectionSink(std::shared_ptr<Connection> c) : client(std::move(c)) {}
+        void deliver(const std::string& slot, Frame frame) override { client->send(slot, std::move(frame), false); }
+        std::shared_ptr<Connection> client;
+    };
+    Hub& hub_;
+    const MessageHandler handler_;
+    std::mutex mutex_;
+    std::map<const Connection*, std::shared_ptr<Sink>> sinks_;  // guarded by mutex_
+};
+
+// True when a Sec-WebSocket-Protocol list ("a, b") offers `wanted`.
+bool offers(std::string_view list, std::string_view wanted)
+{
+    while (!list.empty()) {
+        const auto comma = list.find(',');
+        std::string_view item = list.substr(0, comma);
+        while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+        while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+        if (item == wanted) return true;
+        if (comma == std::string_view::npos) break;
+        list.remove_prefix(comma + 1);
+    }
+    return false;
+}
+
+class WsSession : public Connection, public std::enable_shared_from_this<WsSession> {
+public:
+    WsSession(tcp::socket socket, Server::Impl& srv, std::string target)
+        : ws_(std::move(socket)), srv_(srv), outbox_(srv.config.event_limit, srv.config.byte_limit),
+          id_(srv.config.client_prefix + "-" + std::to_string(srv.next_id++)), target_(std::move(target))
     {
     }
 
     void run(http::request<http::string_body> req)
     {
         ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+        const std::string& protocol = srv_.config.subprotocol;
+        if (!protocol.empty() && offers(std::string(req[http::field::sec_websocket_protocol]), protocol)) {
+            ws_.set_option(websocket::stream_base::decorator(
+                [protocol](websocket::response_type& res) { res.set(http::field::sec_websocket_protocol, protocol); }));
+        }
         ws_.read_message_max(srv_.config.max_message);
         ws_.text(true);
         ws_.async_accept(req, [self = shared_from_this()](error_code ec) {
@@ -74,7 +143,11 @@ public:
             }
             ++self->srv_.connected;
             self->counted_ = true;
-            self->srv_.hub.attach(self, self->id_);
+            {
+                std::lock_guard lock(self->srv_.sessions_mutex);
+                self->srv_.sessions[self.get()] = self;
+            }
+            self->srv_.endpoint.opened(self);
             self->read();
         });
     }
@@ -86,16 +159,19 @@ public:
         }
     }
 
-    void deliver(const std::string& slot, Frame frame) override
+    const std::string& id() const override { return id_; }
+    const std::string& target() const override { return target_; }
+
+    void send(const std::string& slot, Frame frame, bool binary) override
     {
         std::lock_guard lock(mutex_);
         if (closed_) {
             return;
         }
         if (slot.empty()) {
-            outbox_.push_event(std::move(frame));
+            outbox_.push_event(std::move(frame), binary);
         } else {
-            outbox_.push_state(slot, std::move(frame));
+            outbox_.push_state(slot, std::move(frame), binary);
         }
         if (!writing_) {
             writing_ = true;
@@ -103,19 +179,31 @@ public:
         }
     }
 
+    std::size_t queued_bytes() const override
+    {
+        std::lock_guard lock(mutex_);
+        return outbox_.bytes();
+    }
+    std::size_t lost() const override
+    {
+        std::lock_guard lock(mutex_);
+        return outbox_.coalesced() + outbox_.dropped();
+    }
+
 private:
     void write_next()
     {
         {
             std::lock_guard lock(mutex_);
-            auto f = outbox_.pop();
-            if (!f || closed_) {
+            auto out = outbox_.pop();
+            if (!out || closed_) {
                 writing_ = false;
                 return;
             }
-            current_ = std::move(*f);
+            current_ = std::move(*out);
         }
-        ws_.async_write(net::buffer(*current_), [self = shared_from_this()](error_code ec, std::size_t) {
+        ws_.binary(current_.binary);
+        ws_.async_write(net::buffer(*current_.frame), [self = shared_from_this()](error_code ec, std::size_t) {
             if (ec) {
                 self->close();
                 return;
@@ -131,16 +219,15 @@ private:
                 self->close();
                 return;
             }
-            std::string text = beast::buffers_to_string(self->buffer_.data());
+            const std::string data = beast::buffers_to_string(self->buffer_.data());
             self->buffer_.consume(self->buffer_.size());
-            std::string reply = self->srv_.handler(self->id_, text);
-            if (!reply.empty()) {
-                self->deliver("", std::make_shared<const std::string>(std::move(reply)));
-            }
+            self->srv_.endpoint.received(*self, data, self->ws_.got_binary());
             self->read();
         });
     }
 
+public:
+    // Tells the endpoint once; also called by Server::stop for the sessions still open.
     void close()
     {
         {
@@ -150,18 +237,24 @@ private:
             }
             closed_ = true;
         }
-        srv_.hub.detach(this);
+        {
+            std::lock_guard lock(srv_.sessions_mutex);
+            srv_.sessions.erase(this);
+        }
+        srv_.endpoint.closed(*this);
     }
 
+private:
     websocket::stream<beast::tcp_stream> ws_;
     Server::Impl& srv_;
     beast::flat_buffer buffer_;
-    std::mutex mutex_;
+    mutable std::mutex mutex_;
     Outbox outbox_;        // guarded by mutex_
     bool writing_ = false; // guarded by mutex_: a write_next chain is under way
     bool closed_ = false;  // guarded by mutex_
-    Frame current_;        // the frame being written (I/O thread only)
+    Outgoing current_;     // the frame being written (I/O thread only)
     const std::string id_;
+    const std::string target_;
     bool counted_ = false;
 };
 
@@ -187,14 +280,15 @@ private:
             }
             return;
         }
-        std::string target(req_.target());
-        if (auto q = target.find('?'); q != std::string::npos) {
-            target.resize(q);
-        }
+        const std::string full_target(req_.target());
+        std::string target = full_target.substr(0, full_target.find('?'));
         if (websocket::is_upgrade(req_) && target == srv_.config.ws_path) {
-            stream_.expires_never();
-            std::make_shared<WsSession>(stream_.release_socket(), srv_)->run(std::move(req_));
-            return;
+            if (srv_.config.max_clients == 0 || srv_.connected.load() < srv_.config.max_clients) {
+                stream_.expires_never();
+                std::make_shared<WsSession>(stream_.release_socket(), srv_, full_target)->run(std::move(req_));
+                return;
+            }
+            ++srv_.refused;
         }
         if (target == "/") {
             target = "/index.html";
@@ -204,7 +298,11 @@ private:
         res->keep_alive(req_.keep_alive());
         res->set(http::field::server, "pbi-web");
         const auto it = srv_.assets.find(target);
-        if (req_.method() != http::verb::get && req_.method() != http::verb::head) {
+        if (websocket::is_upgrade(req_) && target == srv_.config.ws_path) {
+            res->result(http::status::service_unavailable);
+            res->set(http::field::content_type, "text/plain");
+            res->body() = "too many clients: " + std::to_string(srv_.config.max_clients) + " are connected\n";
+        } else if (req_.method() != http::verb::get && req_.method() != http::verb::head) {
             res->result(http::status::method_not_allowed);
             res->set(http::field::content_type, "text/plain");
             res->body() = "only GET\n";
@@ -258,7 +356,13 @@ void Server::Impl::accept()
 }
 
 Server::Server(ServerConfig config, Hub& hub, Assets assets, MessageHandler handler)
-    : impl_(std::make_unique<Impl>(std::move(config), hub, std::move(assets), std::move(handler)))
+    : hub_(&hub), hub_endpoint_(std::make_unique<HubEndpoint>(hub, std::move(handler))),
+      impl_(std::make_unique<Impl>(std::move(config), *hub_endpoint_, std::move(assets)))
+{
+}
+
+Server::Server(ServerConfig config, Endpoint& endpoint, Assets assets)
+    : impl_(std::make_unique<Impl>(std::move(config), endpoint, std::move(assets)))
 {
 }
 
@@ -285,7 +389,20 @@ void Server::stop()
     impl_->running = false;
     impl_->io.stop();
     impl_->thread.join();
-    impl_->hub.detach_all();
+    // The endpoint lets go of every session before the I/O context they live on goes.
+    std::vector<std::shared_ptr<Connection>> open;
+    {
+        std::lock_guard lock(impl_->sessions_mutex);
+        for (auto& [p, w] : impl_->sessions) {
+            if (auto c = w.lock()) open.push_back(std::move(c));
+        }
+    }
+    for (auto& c : open) {
+        static_cast<WsSession&>(*c).close();
+    }
+    if (hub_ != nullptr) {
+        hub_->detach_all();
+    }
 }
 
 uint16_t Server::port() const
@@ -296,6 +413,11 @@ uint16_t Server::port() const
 std::size_t Server::clients() const
 {
     return impl_->connected.load();
+}
+
+std::size_t Server::refused_clients() const
+{
+    return impl_->refused.load();
 }
 
 }  // namespace pbi::web

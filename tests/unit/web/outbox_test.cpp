@@ -16,12 +16,12 @@ TEST(Outbox, StateReplacesTheWaitingFrameOfItsSlotInPlace)
     o.push_state("a", f("a2"));
     EXPECT_EQ(o.size(), 3u);
     EXPECT_EQ(o.coalesced(), 1u);
-    EXPECT_EQ(**o.pop(), "a2");  // a keeps its place, with the newest content
-    EXPECT_EQ(**o.pop(), "e1");
-    EXPECT_EQ(**o.pop(), "b1");
+    EXPECT_EQ(*o.pop()->frame, "a2");  // a keeps its place, with the newest content
+    EXPECT_EQ(*o.pop()->frame, "e1");
+    EXPECT_EQ(*o.pop()->frame, "b1");
     EXPECT_FALSE(o.pop());
     o.push_state("a", f("a3"));  // a slot sent is a new entry again
-    EXPECT_EQ(**o.pop(), "a3");
+    EXPECT_EQ(*o.pop()->frame, "a3");
 }
 
 TEST(Outbox, TooManyEventsDropTheOldestEventOnly)
@@ -33,10 +33,10 @@ TEST(Outbox, TooManyEventsDropTheOldestEventOnly)
     }
     EXPECT_EQ(o.dropped(), 3u);
     EXPECT_EQ(o.size(), 4u);
-    EXPECT_EQ(**o.pop(), "s");
-    EXPECT_EQ(**o.pop(), "3");
-    EXPECT_EQ(**o.pop(), "4");
-    EXPECT_EQ(**o.pop(), "5");
+    EXPECT_EQ(*o.pop()->frame, "s");
+    EXPECT_EQ(*o.pop()->frame, "3");
+    EXPECT_EQ(*o.pop()->frame, "4");
+    EXPECT_EQ(*o.pop()->frame, "5");
     EXPECT_TRUE(o.empty());
 }
 
@@ -47,7 +47,36 @@ TEST(Outbox, AStreamNeverGrowsTheQueue)
         o.push_state("robot/state\ncye", f(std::to_string(i)));
     }
     EXPECT_EQ(o.size(), 1u);
-    EXPECT_EQ(**o.pop(), "99999");
+    EXPECT_EQ(*o.pop()->frame, "99999");
+}
+
+TEST(Outbox, TooManyBytesDropTheOldestEventsAndCountTheRest)
+{
+    Outbox o(100, 10);
+    o.push_state("s", f("sssss"));  // 5 bytes of state count, never dropped
+    o.push_event(f("aaa"));
+    o.push_event(f("bb"), true);
+    EXPECT_EQ(o.bytes(), 10u);
+    o.push_event(f("cccc"));  // 14 bytes: "aaa" goes (11), then "bb" (9)
+    EXPECT_EQ(o.dropped(), 2u);
+    EXPECT_EQ(o.bytes(), 9u);
+    o.push_state("s", f("t"));
+    EXPECT_EQ(o.bytes(), 5u);
+    auto s = o.pop();
+    EXPECT_EQ(*s->frame, "t");
+    EXPECT_FALSE(s->binary);
+    EXPECT_EQ(*o.pop()->frame, "cccc");
+    EXPECT_EQ(o.bytes(), 0u);
+}
+
+TEST(Outbox, AFrameKeepsWhetherItIsBinary)
+{
+    Outbox o(10);
+    o.push_event(f("x"), true);
+    o.push_state("k", f("y"), true);
+    o.push_state("k", f("z"), false);
+    EXPECT_TRUE(o.pop()->binary);
+    EXPECT_FALSE(o.pop()->binary);
 }
 
 }  // namespace

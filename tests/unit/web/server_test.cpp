@@ -23,7 +23,8 @@ using namespace std::chrono_literals;
 
 class Client {
 public:
-    explicit Client(uint16_t port, int receive_buffer = 0)
+    explicit Client(uint16_t port, int receive_buffer = 0, const std::string& target = "/ws",
+                    const std::string& subprotocol = "")
     {
         auto& sock = ws_.next_layer().socket();
         sock.open(tcp::v4());
@@ -31,8 +32,33 @@ public:
             sock.set_option(net::socket_base::receive_buffer_size(receive_buffer));
         }
         sock.connect({net::ip::make_address("127.0.0.1"), port});
-        ws_.handshake("127.0.0.1", "/ws");
+        if (!subprotocol.empty()) {
+            ws_.set_option(websocket::stream_base::decorator(
+                [subprotocol](websocket::request_type& req) { req.set(http::field::sec_websocket_protocol, subprotocol); }));
+        }
+        ws_.handshake(response_, "127.0.0.1", target);
     }
+    // The raw next frame and whether it was binary, or nullopt after `timeout`.
+    std::optional<std::pair<std::string, bool>> read_raw(std::chrono::milliseconds timeout)
+    {
+        beast::flat_buffer b;
+        bool done = false;
+        beast::error_code ec;
+        ws_.async_read(b, [&](beast::error_code e, std::size_t) { ec = e, done = true; });
+        io_.restart();
+        io_.run_for(timeout);
+        if (!done || ec) {
+            return std::nullopt;
+        }
+        return std::pair{beast::buffers_to_string(b.data()), ws_.got_binary()};
+    }
+    void send_binary(const std::string& data)
+    {
+        ws_.binary(true);
+        ws_.write(net::buffer(data));
+        ws_.text(true);
+    }
+    const websocket::response_type& response() const { return response_; }
     // The next frame, or nullopt after `timeout`.
     std::optional<json> read(std::chrono::milliseconds timeout)
     {
@@ -67,6 +93,7 @@ public:
 private:
     net::io_context io_;
     websocket::stream<beast::tcp_stream> ws_{io_};
+    websocket::response_type response_;
 };
 
 std::pair<int, std::string> get(uint16_t port, const std::string& target)
@@ -165,6 +192,67 @@ TEST_F(WebServer, AStalledClientDoesNotDelayTheOthers)
     auto last = live.until([](const json& f) { return f["ch"] == "robot/state" && f["data"]["i"] == 399; }, 20s);
     EXPECT_TRUE(last) << "the live client never got the newest state";
     EXPECT_EQ(server->clients(), 2u);
+}
+
+// An endpoint of its own: it greets each client in binary, echoes what it gets as text
+// with its kind, and forgets a client when it closes.
+struct EchoEndpoint final : Endpoint {
+    std::mutex m;
+    std::vector<std::string> targets;
+    std::size_t open = 0;
+    void opened(const std::shared_ptr<Connection>& c) override
+    {
+        std::lock_guard lock(m);
+        targets.push_back(c->target());
+        ++open;
+        clients[c.get()] = c;
+        c->send("", std::make_shared<const std::string>(std::string("\x01\x00hi", 4)), true);
+    }
+    void received(Connection& c, const std::string& data, bool binary) override
+    {
+        c.send("", std::make_shared<const std::string>((binary ? "binary:" : "text:") + data), false);
+    }
+    void closed(Connection& c) override
+    {
+        std::lock_guard lock(m);
+        --open;
+        clients.erase(&c);
+    }
+    std::map<Connection*, std::shared_ptr<Connection>> clients;
+};
+
+TEST(WebServerEndpoint, AgreesTheSubprotocolSendsAndReceivesBinaryAndRefusesTheClientOverTheLimit)
+{
+    EchoEndpoint endpoint;
+    ServerConfig c;
+    c.port = 0;
+    c.ws_path = "/";
+    c.subprotocol = "foxglove.websocket.v1";
+    c.max_clients = 1;
+    Server server(c, endpoint, {});
+    server.start();
+    {
+        Client a(server.port(), 0, "/?token=abc", "foxglove.websocket.v1");
+        EXPECT_EQ(a.response()[http::field::sec_websocket_protocol], "foxglove.websocket.v1");
+        auto hi = a.read_raw(5s);
+        ASSERT_TRUE(hi);
+        EXPECT_EQ(hi->first, std::string("\x01\x00hi", 4));
+        EXPECT_TRUE(hi->second);
+        a.send_binary(std::string("\x02\x00", 2));
+        auto echo = a.read_raw(5s);
+        ASSERT_TRUE(echo);
+        EXPECT_EQ(echo->first, std::string("binary:\x02\x00", 9));
+        EXPECT_FALSE(echo->second);
+        EXPECT_THROW(Client(server.port(), 0, "/", "foxglove.websocket.v1"), boost::system::system_error);
+        EXPECT_EQ(server.refused_clients(), 1u);
+        {
+            std::lock_guard lock(endpoint.m);
+            EXPECT_EQ(endpoint.targets, std::vector<std::string>{"/?token=abc"});
+            EXPECT_EQ(endpoint.open, 1u);
+        }
+        server.stop();  // the endpoint hears of the client still open
+        EXPECT_EQ(endpoint.open, 0u);
+    }
 }
 
 }  // namespace
