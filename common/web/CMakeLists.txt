@@ -3,5 +3,5 @@
 # (state coalesced to the latest per slot, events in a bounded ring). No DDS in here.
 find_package(Boost 1.74 REQUIRED)
 pbi_library(web
-  SOURCES src/outbox.cpp src/hub.cpp src/server.cpp
+  SOURCES src/outbox.cpp src/hub.cpp src/server.cpp src/access.cpp
   DEPS Boost::boost nlohmann_json::nlohmann_json Threads::Threads)

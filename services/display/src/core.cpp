@@ -7,6 +7,8 @@
 #include <pbi_idl/parameters.hpp>
 #include <pbi_idl/pbi_reflect.hpp>
 
+#include "web/access.hpp"
+
 namespace pbi::display_service {
 
 using json = nlohmann::ordered_json;
@@ -59,15 +61,6 @@ double bounded(double v, const char* name, double limit)
                                     ", got " + std::to_string(v));
     }
     return v;
-}
-// Constant time in the length of the expected token.
-bool same_token(const std::string& expected, const std::string& given)
-{
-    unsigned diff = expected.size() == given.size() ? 0 : 1;
-    for (std::size_t i = 0; i < expected.size(); ++i) {
-        diff |= static_cast<unsigned char>(expected[i]) ^ static_cast<unsigned char>(i < given.size() ? given[i] : 0);
-    }
-    return diff == 0;
 }
 struct Unauthorised : std::invalid_argument {
     using std::invalid_argument::invalid_argument;
@@ -333,7 +326,7 @@ std::string DisplayCore::on_client_message(const std::string& client_id, const s
                              op == "respond";
         const bool authorised = config_.access_token.empty() ||
                                 (j.contains("token") && j["token"].is_string() &&
-                                 same_token(config_.access_token, j["token"].get<std::string>()));
+                                 web::same_token(config_.access_token, j["token"].get<std::string>()));
         if (op == "auth") {
             reply["control"] = authorised;
             if (!authorised) {
