@@ -4,4 +4,4 @@
 find_package(Boost 1.74 REQUIRED)
 pbi_library(web
   SOURCES src/outbox.cpp src/hub.cpp src/server.cpp src/access.cpp
-  DEPS Boost::boost nlohmann_json::nlohmann_json Threads::Threads)
+  DEPS pbi::base Boost::boost nlohmann_json::nlohmann_json Threads::Threads)

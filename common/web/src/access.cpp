@@ -1,6 +1,27 @@
 #include "web/access.hpp"
 
+#include <fstream>
+
+#include "base/error.hpp"
+
 namespace pbi::web {
+
+std::string read_token_file(const std::string& where, const std::string& path)
+{
+    std::ifstream in(path);
+    std::string line;
+    if (!in || !std::getline(in, line)) {
+        throw base::ConfigError(where + "cannot read the access token file '" + path + "'");
+    }
+    const auto b = line.find_first_not_of(" \t\r");
+    const auto e = line.find_last_not_of(" \t\r");
+    const std::string token = b == std::string::npos ? "" : line.substr(b, e - b + 1);
+    if (token.size() < 16) {
+        throw base::ConfigError(where + "the access token in '" + path + "' has " + std::to_string(token.size()) +
+                                " characters; at least 16 are needed");
+    }
+    return token;
+}
 
 bool same_token(const std::string& expected, const std::string& given)
 {

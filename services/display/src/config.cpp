@@ -1,31 +1,8 @@
 #include "display_service/config.hpp"
 
-#include <fstream>
+#include "web/access.hpp"
 
 namespace pbi::display_service {
-
-namespace {
-
-// The access token: the file's first line, without surrounding blanks; at least 16
-// characters (e.g. `openssl rand -hex 16 > token`).
-std::string read_token(const std::string& where, const std::string& path)
-{
-    std::ifstream in(path);
-    std::string line;
-    if (!in || !std::getline(in, line)) {
-        throw app::ConfigError(where + "cannot read the access token file '" + path + "'");
-    }
-    const auto b = line.find_first_not_of(" \t\r");
-    const auto e = line.find_last_not_of(" \t\r");
-    const std::string token = b == std::string::npos ? "" : line.substr(b, e - b + 1);
-    if (token.size() < 16) {
-        throw app::ConfigError(where + "the access token in '" + path + "' has " + std::to_string(token.size()) +
-                               " characters; at least 16 are needed");
-    }
-    return token;
-}
-
-}  // namespace
 
 DisplayConfig DisplayConfig::load(app::ConfigFile& file, const char* env_token)
 {
@@ -57,7 +34,7 @@ DisplayConfig DisplayConfig::load(app::ConfigFile& file, const char* env_token)
     d.max_text = static_cast<std::size_t>(text_limit);
     d.max_primitives = static_cast<std::size_t>(primitive_limit);
     if (!token_file.empty()) {
-        d.access_token = read_token(file.where("access_token_file"), token_file);
+        d.access_token = web::read_token_file(file.where("access_token_file"), token_file);
     }
     if (env_token != nullptr && *env_token != 0) {
         d.access_token = env_token;

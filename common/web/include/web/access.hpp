@@ -7,6 +7,11 @@
 
 namespace pbi::web {
 
+// The access token of a token file: its first line without surrounding blanks, at least 16
+// characters (e.g. `openssl rand -hex 16 > token`). Throws base::ConfigError, `where`
+// (the config's file:line:key) first, when unreadable or too short.
+std::string read_token_file(const std::string& where, const std::string& path);
+
 // True when `given` is `expected`; takes time in the length of `expected`, whatever `given` is.
 bool same_token(const std::string& expected, const std::string& given);
 
