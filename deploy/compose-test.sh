@@ -39,7 +39,7 @@ if [ -n "$prebuilt" ]; then
   echo "== the runtime image from $prebuilt/bin" >&2
   stage=$(mktemp -d)
   mkdir -p "$stage/build/bin"
-  for exe in pbi pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-display pbi-user pbi-glove; do
+  for exe in pbi pbi-robot pbi-gesture pbi-speech pbi-interpret pbi-arbiter pbi-display pbi-foxglove pbi-user pbi-glove; do
     cp "$prebuilt/bin/$exe" "$stage/build/bin/"
   done
   docker/runtime-packages.sh "$stage/build/bin" > "$stage/build/runtime-packages.txt"

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -150,6 +152,29 @@ TEST_F(Foxglove, EveryTopicIsAdvertisedWithASchemaThatParsesAndDecodesToWhatTopi
                           "/pbi/map json foxglove.Grid"}) {
         EXPECT_NE(std::find(channels.begin(), channels.end(), c), channels.end()) << c;
     }
+    // The committed layout shows only channels the bridge offers (a plot path's topic is
+    // what comes before its first '.').
+    std::set<std::string> offered;
+    for (const auto& c : channels) offered.insert(c.substr(0, c.find(' ')));
+    std::ifstream layout_file(std::string(PBI_SOURCE_DIR) + "/deploy/foxglove/pbi-layout.json");
+    const json layout = json::parse(layout_file);
+    std::vector<std::string> shown;
+    for (const auto& [panel, config] : layout["configById"].items()) {
+        if (config.contains("topicPath")) shown.push_back(config["topicPath"]);
+        if (config.contains("topicName")) {
+            EXPECT_EQ(config["topicName"], "pbi/task/request");  // the Publish panel's, the client's own channel
+        }
+        if (config.contains("topics")) {
+            for (const auto& [t, v] : config["topics"].items()) shown.push_back(t);
+        }
+        for (const auto& p : config.value("paths", json::array())) {
+            const std::string path = p["value"];
+            shown.push_back(path.substr(0, path.find('.')));
+        }
+    }
+    EXPECT_GE(shown.size(), 5u);
+    for (const auto& t : shown) EXPECT_EQ(offered.count(t), 1u) << "the layout shows '" << t << "', which is not offered";
+
     std::map<std::pair<std::string, std::string>, json> decoded;  // (topic, stamp) -> sample
     for (const auto& m : starting(lines, "MSG ")) {
         const auto space = m.find(' ');
