@@ -101,9 +101,32 @@ const std::vector<DerivedChannel>& derived_channels()
         {"/pbi/scene", "foxglove.SceneUpdate",
          {"pbi/robot/state", "pbi/robot/path", "pbi/gesture", "pbi/intention/suggestion"}},
         {"/pbi/tf", "foxglove.FrameTransforms", {"pbi/robot/state"}},
-        {"/pbi/map", "foxglove.Grid", {"pbi/robot/map"}},
+        {"/pbi/map", "foxglove.Grid", {"pbi/robot/map"}, true},
     };
     return all;
+}
+
+std::vector<Derived> derive(const std::string& topic, const void* sample, const SceneParams& p)
+{
+    std::vector<Derived> out;
+    auto scene = [&](const auto& typed) {
+        for (auto& [entity, update] : scene_of(typed, p)) out.push_back({"/pbi/scene", std::move(entity), std::move(update)});
+    };
+    if (topic == "pbi/robot/state") {
+        const auto& s = *static_cast<const msg::RobotState*>(sample);
+        scene(s);
+        out.push_back({"/pbi/tf", s.robot_id(), frame_transforms_of(s)});
+    } else if (topic == "pbi/robot/path") {
+        scene(*static_cast<const msg::RobotPath*>(sample));
+    } else if (topic == "pbi/gesture") {
+        scene(*static_cast<const msg::GestureEvent*>(sample));
+    } else if (topic == "pbi/intention/suggestion") {
+        scene(*static_cast<const msg::Suggestion*>(sample));
+    } else if (topic == "pbi/robot/map") {
+        const auto& m = *static_cast<const msg::GridMap*>(sample);
+        out.push_back({"/pbi/map", m.robot_id(), grid_of(m)});
+    }
+    return out;
 }
 
 std::vector<std::pair<std::string, std::string>> scene_of(const msg::RobotState& s, const SceneParams& p)

@@ -15,13 +15,11 @@
 #include <spdlog/spdlog.h>
 
 #include "app/service_loop.hpp"
+#include "foxglove/offers.hpp"
 #include "foxglove/scene.hpp"
 #include "record/bus_bridge.hpp"
-#include "record/schema.hpp"
 
 namespace pbi::foxglove_service {
-
-std::string_view json_schema(std::string_view name);  // generated from @foxglove/schemas
 
 namespace {
 
@@ -114,31 +112,8 @@ private:
             key.assign(k.begin(), k.end());
         }
         bridge_->deliver(t.name, key, bytes, now);
-        derive(t.name, sample, now);
-    }
-    template <class T>
-    void scene(const void* sample, uint64_t now)
-    {
-        for (const auto& [entity, update] : foxglove::scene_of(*static_cast<const T*>(sample), scene_)) {
-            bridge_->deliver("/pbi/scene", entity, update, now);
-        }
-    }
-    void derive(const std::string& topic, const void* sample, uint64_t now)
-    {
-        using namespace bus::topics;
-        if (topic == kRobotState.name) {
-            const auto& s = *static_cast<const msg::RobotState*>(sample);
-            scene<msg::RobotState>(sample, now);
-            bridge_->deliver("/pbi/tf", s.robot_id(), foxglove::frame_transforms_of(s), now);
-        } else if (topic == kRobotPath.name) {
-            scene<msg::RobotPath>(sample, now);
-        } else if (topic == kGesture.name) {
-            scene<msg::GestureEvent>(sample, now);
-        } else if (topic == kSuggestion.name) {
-            scene<msg::Suggestion>(sample, now);
-        } else if (topic == kRobotMap.name) {
-            const auto& m = *static_cast<const msg::GridMap*>(sample);
-            bridge_->deliver("/pbi/map", m.robot_id(), foxglove::grid_of(m), now);
+        for (const auto& d : foxglove::derive(t.name, sample, scene_)) {
+            bridge_->deliver(d.channel, d.key, d.json, now);
         }
     }
 
@@ -184,29 +159,7 @@ std::vector<foxglove::Offer> FoxgloveService::offers() const
             published.insert(e.topic);
         }
     }
-    std::vector<foxglove::Offer> out;
-    for (const auto& t : record::bus_topics()) {
-        if (published.count(t.name) == 0) continue;
-        foxglove::Offer o;
-        o.channel = {0, t.name, std::string(record::kMessageEncoding), t.ops->type_name,
-                     std::string(record::pbi_idl_text()), std::string(record::kSchemaEncoding)};
-        o.latest_per_key = t.intent != bus::Intent::kEvent && t.intent != bus::Intent::kCommand;
-        o.cached = t.intent == bus::Intent::kState;
-        o.sources = {t.name};
-        out.push_back(std::move(o));
-    }
-    for (const auto& d : foxglove::derived_channels()) {
-        bool any = false;
-        for (const char* s : d.sources) any = any || published.count(s) != 0;
-        if (!any) continue;
-        foxglove::Offer o;
-        o.channel = {0, d.topic, "json", d.schema_name, std::string(json_schema(d.schema_name)), "jsonschema"};
-        o.latest_per_key = true;
-        o.cached = std::string(d.topic) == "/pbi/map";
-        o.sources.assign(d.sources.begin(), d.sources.end());
-        out.push_back(std::move(o));
-    }
-    return out;
+    return foxglove::offers_for(published);
 }
 
 int FoxgloveService::run(app::ShutdownSignal& stop)

@@ -22,11 +22,13 @@ namespace pbi::foxglove {
 
 inline constexpr const char* kWorldFrame = "world";
 
-// The derived channels: topic, schema name, and the bus topics each is made from.
+// The derived channels: topic, schema name, the bus topics each is made from, and
+// whether a late subscriber gets the newest of each key at once (the map).
 struct DerivedChannel {
     const char* topic;
     const char* schema_name;
     std::vector<const char*> sources;
+    bool cached = false;
 };
 const std::vector<DerivedChannel>& derived_channels();
 
@@ -35,6 +37,14 @@ struct SceneParams {
     double gesture_lifetime = 5;   // s a pointing target stays drawn
     double ghost_lifetime = 10;    // s a suggestion's ghost stays drawn
 };
+
+// A message of a derived channel: its channel's topic, its key (the entity, the robot),
+// the JSON.
+struct Derived {
+    std::string channel, key, json;
+};
+// Every derived message a sample of a PBI topic makes (`sample` is of the topic's type).
+std::vector<Derived> derive(const std::string& topic, const void* sample, const SceneParams& p = {});
 
 // (entity id, SceneUpdate JSON) for a sample; nothing when it shows nothing.
 std::vector<std::pair<std::string, std::string>> scene_of(const msg::RobotState& s, const SceneParams& p = {});
