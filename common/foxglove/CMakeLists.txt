@@ -15,5 +15,5 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/json_schemas.cpp
   COMMENT "foxglove: embedding Foxglove's JSON schemas" VERBATIM)
 
 pbi_library(foxglove
-  SOURCES src/protocol.cpp src/bridge.cpp src/scene.cpp src/offers.cpp ${CMAKE_CURRENT_BINARY_DIR}/json_schemas.cpp
+  SOURCES src/protocol.cpp src/bridge.cpp src/scene.cpp src/offers.cpp src/replay.cpp ${CMAKE_CURRENT_BINARY_DIR}/json_schemas.cpp
   DEPS pbi::base pbi::web pbi::record pbi::idl nlohmann_json::nlohmann_json)

@@ -7,10 +7,11 @@ if(TARGET pbi_hmm AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model_verbs.cpp)
   list(APPEND cli_deps pbi::hmm)
   set(have_model_verbs ON)
 endif()
-# `pbi record` / `pbi replay` come with the recorder (common/record).
-if(TARGET pbi_record AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/record_verbs.cpp)
+# `pbi record` / `pbi replay` come with the recorder (common/record) and the Foxglove
+# bridge a replay can be served through (common/foxglove).
+if(TARGET pbi_record AND TARGET pbi_foxglove AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/record_verbs.cpp)
   list(APPEND cli_sources record_verbs.cpp fixture_verbs.cpp)
-  list(APPEND cli_deps pbi::record)
+  list(APPEND cli_deps pbi::record pbi::foxglove)
   set(have_record_verbs ON)
 endif()
 # `pbi program` verbs come with interpretation (common/interpretation, common/store).

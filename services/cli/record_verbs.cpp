@@ -4,22 +4,29 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <regex>
+#include <system_error>
 #include <thread>
 
 #include "app/shutdown.hpp"
 #include "fixture_verbs.hpp"
 #include "bus/bus.hpp"
+#include "foxglove/protocol.hpp"
+#include "foxglove/replay.hpp"
 #include "record/bus_bridge.hpp"
 #include "record/mcap.hpp"
 #include "record/recorder.hpp"
 #include "record/replayer.hpp"
 #include "record/schema.hpp"
+#include "web/server.hpp"
 
 namespace pbi::cli {
 
@@ -48,6 +55,7 @@ struct Options {
     bool stdin_control = false;
     bool restamp = false;
     double wait_s = 3;
+    long foxglove_port = -1;  // >= 0: serve the replay to Foxglove clients on this port
 };
 
 // The topic filter of --topic and --regex; !ok on a bad regex.
@@ -246,11 +254,12 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
     for (const auto& p : reader->summary().problems) {
         std::cerr << "pbi replay: " << p << '\n';
     }
-    bus::Participant bus(config);
-    // Channels the sink refuses are reported once and left out.
+    // Channels the sink refuses are reported once and left out; before the clock starts,
+    // the sink's ready() (readers matched) and then `before_start` (a Foxglove client).
     struct Reporting final : public record::ReplaySink {
-        record::BusReplaySink& inner;
-        explicit Reporting(record::BusReplaySink& s) : inner(s) {}
+        record::ReplaySink& inner;
+        std::function<void()> before_start;
+        explicit Reporting(record::ReplaySink& s) : inner(s) {}
         record::Status prepare(const record::Channel& c, const record::Schema& s) override
         {
             auto r = inner.prepare(c, s);
@@ -271,13 +280,52 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
         {
             return inner.state_key(c, m);
         }
-        void ready() override { inner.ready(); }
+        void ready() override
+        {
+            inner.ready();
+            if (before_start) before_start();
+        }
     };
-    record::BusReplaySink sink(bus, std::chrono::duration_cast<bus::Timeout>(std::chrono::duration<double>(o.wait_s)));
-    if (o.restamp) {
-        sink.restamp(o.fast ? 0 : o.rate);
+    std::optional<bus::Participant> bus;
+    std::optional<record::BusReplaySink> bus_sink;
+    std::optional<foxglove::ReplayBridge> foxglove_sink;
+    std::unique_ptr<web::Server> server;
+    std::atomic<bool> stopping{false};
+    if (o.foxglove_port >= 0) {
+        foxglove_sink.emplace();
+        web::ServerConfig sc;
+        sc.port = static_cast<uint16_t>(o.foxglove_port);
+        sc.ws_path = "/";
+        sc.client_prefix = "foxglove";
+        sc.subprotocol = std::string(foxglove::kSubprotocol);
+        sc.max_clients = 32;
+        sc.byte_limit = 8u << 20;
+        sc.event_limit = 1000;
+        try {
+            server = std::make_unique<web::Server>(sc, foxglove_sink->bridge(), web::Assets{});
+        } catch (const std::system_error& e) {
+            std::cerr << "pbi replay: " << e.what() << '\n';
+            return 2;
+        }
+        server->start();
+        std::printf("pbi replay: connect Foxglove to ws://127.0.0.1:%u/ (the replay starts at the first subscription)\n",
+                    static_cast<unsigned>(server->port()));
+        std::fflush(stdout);
+    } else {
+        bus.emplace(config);
+        bus_sink.emplace(*bus, std::chrono::duration_cast<bus::Timeout>(std::chrono::duration<double>(o.wait_s)));
+        if (o.restamp) {
+            bus_sink->restamp(o.fast ? 0 : o.rate);
+        }
     }
-    Reporting reporting(sink);
+    Reporting reporting(bus_sink ? static_cast<record::ReplaySink&>(*bus_sink) : *foxglove_sink);
+    if (foxglove_sink) {
+        reporting.before_start = [&] {
+            while (!stopping && foxglove_sink->bridge().stats().subscriptions == 0) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            }
+        };
+    }
     record::SteadyReplayClock clock;
     record::ReplayOptions ro;
     ro.topic_filter = filter;
@@ -305,6 +353,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
         }
         if (fds[0].revents != 0) {
             interrupted = true;
+            stopping = true;
             replayer.stop();
             break;
         }
@@ -324,7 +373,7 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
     }
     runner.join();
     ::close(done_fd);
-    if (!interrupted && !sink.wait_for_acknowledgments(5s)) {
+    if (!interrupted && bus_sink && !bus_sink->wait_for_acknowledgments(5s)) {
         std::fprintf(stderr, "pbi replay: not every subscriber acknowledged within 5 s\n");
     }
     const auto c = replayer.counters();
@@ -377,6 +426,10 @@ void add_record_verbs(CLI::App& pbi, bus::BusConfig& config, int& exit_code)
     rep->add_flag("--restamp", o->restamp,
                   "Move the samples' time stamps to now (services that refuse stale samples)");
     rep->add_option("--wait", o->wait_s, "Seconds to wait for subscribers first")->capture_default_str();
+    rep->add_option("--foxglove", o->foxglove_port,
+                    "Serve the replay to Foxglove clients on this port (0: any free one) instead of the bus, with the "
+                    "recording's time; it starts when a client subscribes")
+        ->check(CLI::Range(0, 65535));
     rep->callback([o, &config, &exit_code] { exit_code = replay_verb(config, *o); });
 }
 

@@ -215,7 +215,10 @@ void Bridge::handle(Client& client, const ClientOp& op, std::vector<std::pair<Cl
             if (!client.may_publish) {
                 refuse("advertise: '" + c.topic + "': publishing needs the access token (connect with ?token=...)");
             } else if (!contains(config_.publish_topics, c.topic)) {
-                refuse("advertise: clients may not publish to '" + c.topic + "' (only to pbi/task/request)");
+                std::string allowed;
+                for (const auto& t : config_.publish_topics) allowed += (allowed.empty() ? "" : ", ") + t;
+                refuse("advertise: clients may not publish to '" + c.topic + "' (only to " +
+                       (allowed.empty() ? std::string("no topic here") : allowed) + ")");
             } else if (!contains(config_.publish_encodings, c.encoding)) {
                 refuse("advertise: '" + c.topic + "': encoding '" + c.encoding + "' is not json or cdr");
             } else {

@@ -151,7 +151,12 @@ void BusReplaySink::restamp(double rate) { restamp_rate_ = rate; }
 
 std::string BusReplaySink::state_key(const Channel& channel, const Message& message)
 {
-    const BusTopic* t = find_bus_topic(channel.topic);
+    return state_key_of(channel.topic, message);
+}
+
+std::string state_key_of(const std::string& topic, const Message& message)
+{
+    const BusTopic* t = find_bus_topic(topic);
     if (t == nullptr || !t->ops->has_key) {
         return {};
     }

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <pbi_idl/parameters.hpp>
+#include <pbi_idl/pbi_reflect.hpp>
 
 #include "capability.hpp"
 #include "messages.hpp"
@@ -78,9 +79,10 @@ protected:
     }
 
     // Runs the client to its DONE; its lines (each echoed), FAIL lines failing the test.
-    std::vector<std::string> client(const std::vector<std::string>& args)
+    std::vector<std::string> client(const std::vector<std::string>& args, const std::string& url = "")
     {
-        std::vector<std::string> argv{"/usr/bin/env", "node", std::string(PBI_FOXGLOVE_JS_DIR) + "/client.js", url_};
+        std::vector<std::string> argv{"/usr/bin/env", "node", std::string(PBI_FOXGLOVE_JS_DIR) + "/client.js",
+                                      url.empty() ? url_ : url};
         argv.insert(argv.end(), args.begin(), args.end());
         Process node(argv, rig_.env());
         std::vector<std::string> lines;
@@ -247,6 +249,37 @@ TEST_F(Foxglove, MalformedClientMessagesEachGetAStatusErrorAndAnotherClientIsSer
                                         "2 client message data of 2 bytes: the opcode and channel id need 5"}));
     EXPECT_EQ(starting(lines, "A_SERVED").size(), 1u) << "the client that sent them is served after";
     EXPECT_GE(figure(lines, "B_AFTER "), 1) << "the other client got robot states after the errors";
+}
+
+TEST_F(Foxglove, ARecordingIsServedWithItsTimeAndTheSamplesItHolds)
+{
+    auto& states = rig_.log(bus::topics::kRobotState);
+    drive_to(1.0, -0.5);
+    const std::string pbi = bin_dir() + "/pbi", file = (rig_.dir() / "session.mcap").string();
+    Process record({pbi, "record", "-o", file, "-t", "pbi/robot/state", "-t", "pbi/robot/map", "-n", "300"}, rig_.env());
+    ASSERT_EQ(record.wait(60s), 0) << "pbi record";
+    Process replay({pbi, "replay", file, "--foxglove", "0"}, rig_.env());
+    auto line = replay.wait_for_line("ws://", 30s);
+    ASSERT_TRUE(line) << "pbi replay --foxglove printed no URL";
+    const std::string url = line->substr(line->find("ws://"), line->find(' ', line->find("ws://")) - line->find("ws://"));
+    const auto lines = client({"replay", "5"}, url);
+    EXPECT_GE(figure(lines, "TIME "), 250) << "a time message before each replayed message";
+    EXPECT_EQ(figure(lines, "TIME_BACKWARDS "), 0);
+    const auto replayed = starting(lines, "MSG pbi/robot/state ");
+    EXPECT_GE(replayed.size(), 250u);
+    int64_t last_time = 0;
+    for (const auto& m : replayed) {
+        const auto space = m.find(' ');
+        const int64_t time = std::stoll(m.substr(0, space));
+        EXPECT_GE(time, last_time) << "message times in log-time order";
+        last_time = time;
+        const json j = json::parse(m.substr(space + 1));
+        const int64_t stamp = std::stoll(j["stamp"].get<std::string>());
+        auto original = states.find([&](const msg::RobotState& s) { return s.stamp() == stamp; }, 0s);
+        ASSERT_TRUE(original) << "a replayed state this test never saw: " << stamp;
+        EXPECT_TRUE(same(j, json::parse(msg::to_json(*original).dump()), "replayed"));
+    }
+    EXPECT_EQ(replay.wait(30s), 0) << "pbi replay ends at the recording's end";
 }
 
 }  // namespace

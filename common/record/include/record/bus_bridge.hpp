@@ -26,6 +26,10 @@ struct BusTopic {
     void (*map_times)(void* sample, const std::function<int64_t(int64_t)>& f);
 };
 
+// The DDS key of a recorded message of a PBI topic, as bytes ("" for a topic without a
+// key, an unknown topic or bytes that do not decode): which instance a state belongs to.
+std::string state_key_of(const std::string& topic, const Message& message);
+
 // Every PBI topic (bus::for_each_topic).
 const std::vector<BusTopic>& bus_topics();
 const BusTopic* find_bus_topic(const std::string& name);

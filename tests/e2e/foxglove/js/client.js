@@ -7,6 +7,8 @@
 //   node client.js URL scene SECONDS            the derived scene against the raw topics
 //   node client.js URL publish TOKEN|- JSON     a TaskRequest from the client; STATUS lines
 //   node client.js URL malformed                malformed messages, a second client served
+//   node client.js URL replay SECONDS           a replay: its time messages, and every
+//                                               robot state with its message time
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const { parseIDL } = require("@foxglove/omgidl-parser");
 const { MessageReader } = require("@foxglove/omgidl-serialization");
@@ -239,7 +241,30 @@ async function malformed() {
   process.exit(0);
 }
 
+async function replay(seconds) {
+  const conn = connect();
+  const info = await conn.info;
+  if (!info.capabilities.includes("time")) fail("a replay without the time capability: " + info.capabilities);
+  await advertised(conn, ["pbi/robot/state", "/pbi/scene"]);
+  let times = 0, last = 0n, backwards = 0;
+  conn.client.on("time", ({ timestamp }) => {
+    if (timestamp < last) backwards++;
+    last = timestamp;
+    times++;
+  });
+  subscribe(conn, ["pbi/robot/state", "/pbi/scene"], (topic, msg, timestamp) => {
+    if (timestamp > last) fail(`a message at ${timestamp} after the server's time ${last}`);
+    if (topic === "pbi/robot/state") say(`MSG ${topic} ${timestamp} ${JSON.stringify(msg)}`);
+  });
+  await sleep(seconds);
+  say(`TIME ${times}`);
+  say(`TIME_BACKWARDS ${backwards}`);
+  say("DONE");
+  process.exit(0);
+}
+
 const modes = {
+  replay: () => replay(Number(args[0])),
   watch: () => watch(Number(args[0]), args.slice(1)),
   scene: () => scene(Number(args[0])),
   publish: () => publish(args[0], args[1]),
