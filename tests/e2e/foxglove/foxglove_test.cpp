@@ -4,9 +4,11 @@
 // same run, field by field; a Goto published by a client with the token moves the robot
 // and one without it is refused; the derived scene puts the robot where its state says
 // and the grid is the map; malformed client messages each get a status error while
-// another client is served.
+// another client is served; a topic whose publisher leaves is unadvertised; a recording
+// is served by `pbi replay --foxglove` with its own time.
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -61,7 +63,7 @@ protected:
         auto& states = rig_.log(bus::topics::kRobotState);
         rig_.log(bus::topics::kTaskRequest);
         rig_.start("pbi-robot", {"--config", robot});
-        rig_.start("pbi-arbiter", {"--log-level", "warn"});
+        arbiter_ = &rig_.start("pbi-arbiter", {"--log-level", "warn"});
         auto& bridge = rig_.start("pbi-foxglove", {"--config", fox});
         auto line = bridge.wait_for_line("ws://", 30s);
         ASSERT_TRUE(line) << "pbi-foxglove printed no URL";
@@ -111,6 +113,7 @@ protected:
     }
 
     ServiceRig rig_{"foxglove"};
+    Process* arbiter_ = nullptr;
     std::string url_;
 };
 
@@ -249,6 +252,17 @@ TEST_F(Foxglove, MalformedClientMessagesEachGetAStatusErrorAndAnotherClientIsSer
                                         "2 client message data of 2 bytes: the opcode and channel id need 5"}));
     EXPECT_EQ(starting(lines, "A_SERVED").size(), 1u) << "the client that sent them is served after";
     EXPECT_GE(figure(lines, "B_AFTER "), 1) << "the other client got robot states after the errors";
+}
+
+TEST_F(Foxglove, ATopicWhosePublisherLeavesIsUnadvertised)
+{
+    std::vector<std::string> argv{"/usr/bin/env", "node", std::string(PBI_FOXGLOVE_JS_DIR) + "/client.js", url_, "vanish",
+                                  "pbi/task/status"};
+    Process node(argv, rig_.env());
+    ASSERT_TRUE(node.wait_for_line("ADVERTISED", 60s)) << "pbi/task/status was never advertised";
+    arbiter_->signal(SIGTERM);  // its only publisher
+    EXPECT_EQ(arbiter_->wait(10s), 0);
+    EXPECT_TRUE(node.wait_for_line("UNADVERTISED", 30s)) << "pbi/task/status stayed advertised after pbi-arbiter left";
 }
 
 TEST_F(Foxglove, ARecordingIsServedWithItsTimeAndTheSamplesItHolds)

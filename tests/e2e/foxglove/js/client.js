@@ -7,6 +7,7 @@
 //   node client.js URL scene SECONDS            the derived scene against the raw topics
 //   node client.js URL publish TOKEN|- JSON     a TaskRequest from the client; STATUS lines
 //   node client.js URL malformed                malformed messages, a second client served
+//   node client.js URL vanish TOPIC              ADVERTISED, then UNADVERTISED when it goes
 //   node client.js URL replay SECONDS           a replay: its time messages, and every
 //                                               robot state with its message time
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
@@ -263,7 +264,21 @@ async function replay(seconds) {
   process.exit(0);
 }
 
+async function vanish(topic) {
+  const conn = connect();
+  await conn.info;
+  await advertised(conn, [topic]);
+  const id = [...conn.channels.values()].find((c) => c.topic === topic).id;
+  const gone = new Promise((resolve) => conn.client.on("unadvertise", (ids) => ids.includes(id) && resolve()));
+  say("ADVERTISED");
+  await gone;
+  say("UNADVERTISED");
+  say("DONE");
+  process.exit(0);
+}
+
 const modes = {
+  vanish: () => vanish(args[0]),
   replay: () => replay(Number(args[0])),
   watch: () => watch(Number(args[0]), args.slice(1)),
   scene: () => scene(Number(args[0])),
