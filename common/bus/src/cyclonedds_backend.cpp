@@ -7,9 +7,12 @@
 // sample itself.
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <set>
+#include <string>
 
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
@@ -158,6 +161,13 @@ ddsi_serdata* sd_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, c
         }
     } else {
         d->bytes = encode_key_payload(ops, sample);
+        // Fast DDS 2.9 takes a key-only payload of at most 16 bytes for the key hash itself
+        // (a dispose of program "one" would name no instance it knows); past 16 it reads
+        // the key hash Cyclone sends beside it (make_domain). Readers here decode the key
+        // fields and ignore the padding.
+        if (d->bytes.size() <= 16) {
+            d->bytes.resize(20, 0);
+        }
     }
     if (ops.has_key) {
         set_key(d, encode_key(ops, sample));
@@ -204,6 +214,9 @@ bool sd_to_sample(const ddsi_serdata* d, void* sample, void**, void*)
     return decode(ops, sample, reinterpret_cast<const char*>(s->bytes.data()), s->bytes.size());
 }
 
+// An instance's key for Cyclone's instance table. It has no type (Cyclone clears it), so
+// it keeps its key fields as a payload of their own (encapsulation + CDR): what a reader
+// is given with the instance's disposal (sd_untyped_to_sample).
 ddsi_serdata* sd_to_untyped(const ddsi_serdata* d)
 {
     const auto* s = static_cast<const Serdata*>(d);
@@ -211,10 +224,31 @@ ddsi_serdata* sd_to_untyped(const ddsi_serdata* d)
     std::memcpy(u->keyhash, s->keyhash, 16);
     u->key = s->key;
     u->hash = d->hash;
+    const TypeOps& ops = ops_of(d->type);
+    if (s->sample != nullptr) {
+        u->bytes = encode_key_payload(ops, s->sample);
+    } else if (d->kind == SDK_KEY) {
+        u->bytes = s->bytes;  // already the key fields alone
+    } else if (ops.has_key) {
+        const OwnedSample full(ops);
+        if (decode(ops, full.data, reinterpret_cast<const char*>(s->bytes.data()), s->bytes.size())) {
+            u->bytes = encode_key_payload(ops, full.data);
+        }
+    }
     return u;
 }
 
-bool sd_untyped_to_sample(const ddsi_sertype*, const ddsi_serdata*, void*, void**, void*) { return true; }
+// The key fields of an untyped instance key into `sample` (its other fields untouched).
+bool key_fields_to_sample(const TypeOps& ops, const ddsi_serdata* d, void* sample)
+{
+    const auto& bytes = static_cast<const Serdata*>(d)->bytes;
+    return bytes.empty() || decode_prefix(ops, sample, reinterpret_cast<const char*>(bytes.data()), bytes.size());
+}
+
+bool sd_untyped_to_sample(const ddsi_sertype* type, const ddsi_serdata* d, void* sample, void**, void*)
+{
+    return key_fields_to_sample(ops_of(type), d, sample);
+}
 
 bool sd_eqkey(const ddsi_serdata* a, const ddsi_serdata* b)
 {
@@ -356,9 +390,47 @@ dds_duration_t to_dds(Timeout t) { return static_cast<dds_duration_t>(t.count())
 
 // ---------------------------------------------------------------- participant
 
+// This process's domain `id`, made by the first participant in it with CYCLONEDDS_URI (if
+// set) and then what PBI needs: key hashes in outgoing data. Without them Cyclone sends a
+// dispose with the key's bytes only, and Fast DDS, which looks for the hash, works one out
+// from the wrong bytes, so a Fast DDS reader cannot tell which instance went (a deleted
+// program). The last participant deletes it, as Cyclone does with a domain it makes by itself
+// (left to the process's exit, it crashed there with the security plug-ins loaded).
+class DomainUse {
+public:
+    explicit DomainUse(dds_domainid_t id) : id_(id)
+    {
+        std::lock_guard lock(mutex_);
+        auto& [domain, users] = domains_[id_];
+        if (users++ == 0) {
+            const char* uri = std::getenv("CYCLONEDDS_URI");
+            std::string config = uri != nullptr && *uri != 0 ? std::string(uri) + "," : std::string();
+            config += "<CycloneDDS><Domain id=\"any\"><Internal><GenerateKeyhash>true</GenerateKeyhash></Internal>"
+                      "</Domain></CycloneDDS>";
+            domain = dds_create_domain(id_, config.c_str());  // a bad config shows when the participant is made
+        }
+    }
+    ~DomainUse()
+    {
+        std::lock_guard lock(mutex_);
+        auto it = domains_.find(id_);
+        if (--it->second.second == 0) {
+            if (it->second.first > 0) dds_delete(it->second.first);
+            domains_.erase(it);
+        }
+    }
+    DomainUse(const DomainUse&) = delete;
+    DomainUse& operator=(const DomainUse&) = delete;
+
+private:
+    const dds_domainid_t id_;
+    static inline std::mutex mutex_;
+    static inline std::map<dds_domainid_t, std::pair<dds_entity_t, int>> domains_;  // guarded by mutex_
+};
+
 class Core {
 public:
-    explicit Core(const BusConfig& config)
+    explicit Core(const BusConfig& config) : domain_(static_cast<dds_domainid_t>(config.domain_id))
     {
         // CYCLONEDDS_URI, if set, configures the domain for everything PBI does not set.
         dds_qos_t* qos = dds_create_qos();
@@ -491,6 +563,7 @@ private:
         const ddsi_sertype* sertype;  // owned by Cyclone, alive as long as the topic
     };
 
+    DomainUse domain_;  // first made, last gone: after the participant is deleted
     dds_entity_t participant_ = 0;
     dds_entity_t publisher_ = 0;
     dds_entity_t subscriber_ = 0;
@@ -712,7 +785,15 @@ private:
         ddsi_serdata* sd = nullptr;
         dds_sample_info_t si;
         while (dds_takecdr(reader, &sd, 1, &si, DDS_ANY_STATE) == 1) {
-            const bool ok = si.valid_data ? sd_to_sample(sd, sample, nullptr, nullptr) : true;
+            bool ok = true;
+            if (si.valid_data) {
+                ok = sd_to_sample(sd, sample, nullptr, nullptr);
+            } else {
+                // A disposal comes as its instance's untyped key: a default sample with its key fields.
+                const OwnedSample fresh(ops_);
+                ops_.assign(sample, fresh.data);
+                ok = key_fields_to_sample(ops_, sd, sample);
+            }
             ddsi_serdata_unref(sd);
             // Invalid samples report disposals; a writer going away (no writers) is not one.
             if (ok && (si.valid_data || si.instance_state == DDS_IST_NOT_ALIVE_DISPOSED)) {

@@ -476,12 +476,18 @@ public:
 
     // The listener may fire while create_datareader is still returning, before reader_
     // is set, so callbacks use the reader they are given.
-    static bool take_from(fdds::DataReader* reader, void* sample, SampleInfo& info)
+    bool take_from(fdds::DataReader* reader, void* sample, SampleInfo& info)
     {
         fdds::SampleInfo si;
         while (reader->take_next_sample(sample, &si) == ReturnCode_t::RETCODE_OK) {
+            if (si.valid_data) {
+                remember_key(si.instance_handle, sample);
+                fill(si, info);
+                return true;
+            }
             // Invalid samples report disposals; a writer going away (no writers) is not one.
-            if (si.valid_data || si.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) {
+            if (si.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) {
+                recall_key(si.instance_handle, sample);
                 fill(si, info);
                 return true;
             }
@@ -536,6 +542,26 @@ public:
     }
 
 private:
+    // Fast DDS 2.9 cannot give an instance's key (get_key_value is unsupported), so the
+    // reader keeps the key of each instance it has seen, for a disposal to carry.
+    void remember_key(const rtps::InstanceHandle_t& instance, const void* sample)
+    {
+        if (!ops_.has_key) return;
+        std::lock_guard lock(keys_mutex_);
+        if (keys_.count(instance) == 0) keys_.emplace(instance, encode_key_payload(ops_, sample));
+    }
+    // `sample` becomes a default one with the disposed instance's key fields.
+    void recall_key(const rtps::InstanceHandle_t& instance, void* sample)
+    {
+        const OwnedSample fresh(ops_);
+        ops_.assign(sample, fresh.data);
+        std::lock_guard lock(keys_mutex_);
+        const auto it = keys_.find(instance);
+        if (it == keys_.end()) return;
+        decode_prefix(ops_, sample, reinterpret_cast<const char*>(it->second.data()), it->second.size());
+        keys_.erase(it);
+    }
+
     static void fill(const fdds::SampleInfo& si, SampleInfo& info)
     {
         info.source_timestamp_ns = si.source_timestamp.to_ns();
@@ -554,6 +580,8 @@ private:
     fdds::DataReader* reader_ = nullptr;
     MatchCounter matched_;
     std::mutex dispatch_mutex_;  // held while the handler runs
+    std::mutex keys_mutex_;
+    std::map<rtps::InstanceHandle_t, std::vector<unsigned char>> keys_;  // guarded by keys_mutex_
     std::mutex data_mutex_;
     std::condition_variable data_arrived_;
     uint64_t arrivals_ = 0;  // guarded by data_mutex_

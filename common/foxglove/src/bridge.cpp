@@ -139,7 +139,8 @@ std::vector<Channel> Bridge::channels() const
 
 void Bridge::opened(const std::shared_ptr<web::Connection>& connection)
 {
-    std::vector<std::string> capabilities{"clientPublish"};
+    std::vector<std::string> capabilities;
+    if (!config_.publish_topics.empty()) capabilities.push_back("clientPublish");
     if (config_.time) capabilities.push_back("time");
     const bool may_publish =
         config_.access_token.empty() || web::same_token(config_.access_token, web::query_value(connection->target(), "token"));
@@ -150,8 +151,11 @@ void Bridge::opened(const std::shared_ptr<web::Connection>& connection)
         for (const auto& [id, c] : channels_) all.push_back(c.offer.channel);
     }
     auto metadata = config_.metadata;
-    metadata.emplace_back("publish", may_publish ? "allowed" : "needs the access token (?token=...)");
-    connection->send("", frame(server_info(config_.name, capabilities, config_.publish_encodings, session_id_, metadata)), false);
+    if (!config_.publish_topics.empty()) {
+        metadata.emplace_back("publish", may_publish ? "allowed" : "needs the access token (?token=...)");
+    }
+    const auto encodings = config_.publish_topics.empty() ? std::vector<std::string>{} : config_.publish_encodings;
+    connection->send("", frame(server_info(config_.name, capabilities, encodings, session_id_, metadata)), false);
     connection->send("", frame(advertise(all)), false);
 }
 

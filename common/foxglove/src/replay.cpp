@@ -45,12 +45,7 @@ record::Status ReplayBridge::publish(const record::Channel& channel, const recor
         return base::Error("channel '" + channel.topic + "' message " + std::to_string(message.sequence) + ": not a valid " +
                            t->ops->type_name + " (" + std::to_string(bytes.size()) + " bytes)");
     }
-    std::string key;
-    if (t->ops->has_key) {
-        const std::vector<char> k = bus::encode_key(*t->ops, sample.data);
-        key.assign(k.begin(), k.end());
-    }
-    bridge_.deliver(channel.topic, key, bytes, message.log_time);
+    bridge_.deliver(channel.topic, record::key_of(*t, sample.data), bytes, message.log_time);
     for (const auto& d : derive(channel.topic, sample.data, scene_)) {
         bridge_.deliver(d.channel, d.key, d.json, message.log_time);
     }

@@ -164,7 +164,13 @@ std::string state_key_of(const std::string& topic, const Message& message)
     if (!bus::decode(*t->ops, s.data, reinterpret_cast<const char*>(message.data.data()), message.data.size())) {
         return {};
     }
-    const std::vector<char> k = bus::encode_key(*t->ops, s.data);
+    return key_of(*t, s.data);
+}
+
+std::string key_of(const BusTopic& topic, const void* sample)
+{
+    if (!topic.ops->has_key) return {};
+    const std::vector<char> k = bus::encode_key(*topic.ops, sample);
     return std::string(k.begin(), k.end());
 }
 

@@ -222,12 +222,22 @@ private:
 
 template <class T, class Key>
 void BusInputs::subscribe(bus::Participant& p, const bus::Topic<T>& topic, JobQueue& queue, DisplayCore& core,
-                          void (DisplayCore::*handle)(const T&), Key key)
+                          void (DisplayCore::*handle)(const T&), Key key, void (DisplayCore::*removed)(const T&))
 {
     using Feed = CoreFeed<T, Key>;
     auto feed = std::make_shared<Feed>(core, handle, queue, topic.name, std::move(key));
     auto gate = app::EntryGate<T, Feed>(topic.name, refusals_, *feed);
-    subs_.push_back(std::make_shared<bus::Subscriber<T>>(p.subscriber(topic, gate)));
+    bus::Callback<T> on_sample = gate;
+    if (removed != nullptr) {
+        on_sample = [gate, &queue, &core, removed](const T& s, const bus::SampleInfo& i) {
+            if (i.valid_data) {
+                gate.admit(s);
+            } else {
+                queue.push([&core, removed, s] { (core.*removed)(s); });
+            }
+        };
+    }
+    subs_.push_back(std::make_shared<bus::Subscriber<T>>(p.subscriber(topic, on_sample)));
     feeds_.push_back(std::move(feed));
 }
 
@@ -246,7 +256,7 @@ BusInputs::BusInputs(bus::Participant& p, DisplayCore& core, JobQueue& jobs, Job
     subscribe(p, t::kSpeech, jobs, core, &C::on_speech, nullptr);
     subscribe(p, t::kGesture, jobs, core, &C::on_gesture, nullptr);
     subscribe(p, t::kInterpretation, jobs, core, &C::on_interpretation, nullptr);
-    subscribe(p, t::kProgramLibrary, jobs, core, &C::on_program, nullptr);
+    subscribe(p, t::kProgramLibrary, jobs, core, &C::on_program, nullptr, &C::on_program_removed);
     subscribe(p, t::kSuggestion, ghosts, core, &C::on_suggestion, by_robot);
     subscribe(p, t::kSuggestionResponse, jobs, core, &C::on_response, nullptr);
 }

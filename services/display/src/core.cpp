@@ -216,6 +216,8 @@ void DisplayCore::on_gesture(const msg::GestureEvent& e) { hub_.event("gesture",
 void DisplayCore::on_interpretation(const msg::Interpretation& i) { hub_.event("interpretation", dump(to_json(i))); }
 void DisplayCore::on_program(const msg::Program& p) { hub_.set_state("program", p.name(), dump(to_json(p))); }
 
+void DisplayCore::on_program_removed(const msg::Program& p) { hub_.clear_state("program", p.name()); }
+
 void DisplayCore::on_trellis(const msg::IntentionTrellis& t)
 {
     // Every frame (intention publishes ~5 Hz); a slow browser's outbox keeps the newest.

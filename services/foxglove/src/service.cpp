@@ -70,7 +70,11 @@ public:
         if (t == nullptr) return;
         readers_[topic] = participant_.reader(t->name.c_str(), t->intent, *t->ops,
                                               [this, t](const void* sample, const bus::SampleInfo& info) {
-                                                  if (info.valid_data) on_sample(*t, sample);
+                                                  if (info.valid_data) {
+                                                      on_sample(*t, sample);
+                                                  } else if (t->ops->has_key) {  // a deleted program
+                                                      bridge_->forget(t->name, record::key_of(*t, sample));
+                                                  }
                                               });
     }
     void close(const std::string& topic) override { readers_.erase(topic); }
@@ -106,12 +110,7 @@ private:
         const uint64_t now = wall_ns();
         std::string bytes(bus::encoded_size(*t.ops, sample), '\0');
         bytes.resize(bus::encode(*t.ops, sample, bytes.data(), bytes.size()));
-        std::string key;
-        if (t.ops->has_key) {
-            const std::vector<char> k = bus::encode_key(*t.ops, sample);
-            key.assign(k.begin(), k.end());
-        }
-        bridge_->deliver(t.name, key, bytes, now);
+        bridge_->deliver(t.name, record::key_of(t, sample), bytes, now);
         for (const auto& d : foxglove::derive(t.name, sample, scene_)) {
             bridge_->deliver(d.channel, d.key, d.json, now);
         }

@@ -3,7 +3,8 @@
 // both show the robot moving and arriving after one clicks Goto; a suggestion published
 // here appears with its ghost in both (and a trellis as its plot), Decline in one clears it in both, Accept answers
 // it and runs the remainder; the iconic editor's Save sends the ProgramCommand (and, once
-// pbi-interpret is built, the program appears in the library). The node script
+// pbi-interpret is built, the program appears in the library, and leaves every page when
+// `pbi program delete` deletes it). The node script
 // (js/browser.js) waits on page conditions; this side checks what went out on the bus.
 // Screenshots are written to the test's directory under the system temp dir and their
 // paths printed ("SHOT ...").
@@ -345,6 +346,12 @@ TEST_F(Browser, TheIconicEditorSavesAProgram)
         node_->write("skip\n");
     }
     expect("LATE");  // a third browser, opened now, shows the robot, its map (and the program)
+    if (interp) {
+        Process remove({bin_dir() + "/pbi", "program", "delete", "gui-test"}, env_);
+        EXPECT_EQ(remove.wait(20s), 0) << "pbi program delete gui-test";
+        node_->write("check-deleted\n");
+        expect("UNLISTED");  // the three pages drop the deleted program
+    }
     expect("DONE");
 }
 

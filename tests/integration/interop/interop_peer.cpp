@@ -6,7 +6,7 @@
 //   receive  makes a reader per topic type, prints "ready" once each has matched a writer,
 //            then "ok <topic>" per topic whose samples arrived equal to what `send` wrote,
 //            "mismatch <topic> <json>" for any other; exits 0 when all topics are ok and
-//            the dispose was seen
+//            the dispose was seen carrying the program's name
 // The handshake matters: a volatile reader only gets what is written after it has
 // matched the writer itself, and the two sides match at different moments.
 #include <condition_variable>
@@ -110,7 +110,16 @@ int receive(bus::Participant& p)
             p.subscriber(topic, [&, name, seed](const T& sample, const bus::SampleInfo& info) {
                 std::lock_guard lock(m);
                 if (!info.valid_data) {
-                    disposed = disposed || std::is_same_v<T, msg::Program>;
+                    if constexpr (std::is_same_v<T, msg::Program>) {
+                        // The disposal names its instance: the written program's key, nothing else.
+                        msg::Program key;
+                        key.name(msg::make_example<T>(seed).name());
+                        if (sample == key) {
+                            disposed = true;
+                        } else {
+                            std::cout << "mismatch disposal " << msg::to_json(sample).dump() << std::endl;
+                        }
+                    }
                     cv.notify_all();
                     return;
                 }

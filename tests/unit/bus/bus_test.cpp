@@ -177,15 +177,17 @@ TEST_F(BusTest, EventsArriveInOrderWithEveryFieldIntact)
     }
 }
 
-TEST_F(BusTest, DisposeIsSeenAsInvalidData)
+TEST_F(BusTest, DisposeIsSeenAsInvalidDataCarryingTheInstancesKey)
 {
     std::mutex m;
     std::condition_variable cv;
     int valid = 0;
     int disposed = 0;
-    auto sub = b_.subscriber(topics::kProgramLibrary, [&](const msg::Program&, const SampleInfo& info) {
+    msg::Program disposal;
+    auto sub = b_.subscriber(topics::kProgramLibrary, [&](const msg::Program& p, const SampleInfo& info) {
         std::lock_guard lock(m);
         (info.valid_data ? valid : disposed)++;
+        if (!info.valid_data) disposal = p;
         cv.notify_all();
     });
     auto pub = a_.publisher(topics::kProgramLibrary);
@@ -200,6 +202,10 @@ TEST_F(BusTest, DisposeIsSeenAsInvalidData)
     ASSERT_TRUE(pub.dispose(program));
     lock.lock();
     ASSERT_TRUE(cv.wait_for(lock, 10s, [&] { return valid == 1 && disposed == 1; }));
+    msg::Program key;  // the name (the key), every other field default
+    key.name(program.name());
+    EXPECT_FALSE(program.name().empty());
+    EXPECT_EQ(disposal, key);
 }
 
 TEST_F(BusTest, DifferentPartitionsNeverMeet)

@@ -59,19 +59,14 @@ public:
         ws_.text(true);
     }
     const websocket::response_type& response() const { return response_; }
-    // The next frame, or nullopt after `timeout`.
+    // The next frame as JSON, or nullopt after `timeout`.
     std::optional<json> read(std::chrono::milliseconds timeout)
     {
-        beast::flat_buffer b;
-        bool done = false;
-        beast::error_code ec;
-        ws_.async_read(b, [&](beast::error_code e, std::size_t) { ec = e, done = true; });
-        io_.restart();
-        io_.run_for(timeout);
-        if (!done || ec) {
+        auto raw = read_raw(timeout);
+        if (!raw) {
             return std::nullopt;
         }
-        return json::parse(beast::buffers_to_string(b.data()));
+        return json::parse(raw->first);
     }
     // Reads until pred(frame); the frames read on the way are dropped.
     std::optional<json> until(const std::function<bool(const json&)>& pred, std::chrono::milliseconds timeout)

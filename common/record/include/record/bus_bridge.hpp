@@ -26,6 +26,8 @@ struct BusTopic {
     void (*map_times)(void* sample, const std::function<int64_t(int64_t)>& f);
 };
 
+// The DDS key of a sample of `topic`'s type, as bytes ("" for a topic without a key).
+std::string key_of(const BusTopic& topic, const void* sample);
 // The DDS key of a recorded message of a PBI topic, as bytes ("" for a topic without a
 // key, an unknown topic or bytes that do not decode): which instance a state belongs to.
 std::string state_key_of(const std::string& topic, const Message& message);

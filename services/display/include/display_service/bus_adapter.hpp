@@ -97,9 +97,10 @@ public:
     BusInputs(bus::Participant& p, DisplayCore& core, JobQueue& jobs, JobQueue& ghosts);
 
 private:
+    // `removed`, when given, is called with a disposed instance (its key fields only).
     template <class T, class Key>
     void subscribe(bus::Participant& p, const bus::Topic<T>& topic, JobQueue& queue, DisplayCore& core,
-                   void (DisplayCore::*handle)(const T&), Key key);
+                   void (DisplayCore::*handle)(const T&), Key key, void (DisplayCore::*removed)(const T&) = nullptr);
 
     app::Refusals refusals_;
     std::vector<std::shared_ptr<void>> feeds_;  // what each gate pushes into, type-erased

@@ -91,6 +91,8 @@ public:
     void on_gesture(const msg::GestureEvent& e);
     void on_interpretation(const msg::Interpretation& i);
     void on_program(const msg::Program& p);
+    // A program deleted from the library (its instance disposed: only the name is set).
+    void on_program_removed(const msg::Program& p);
     void on_trellis(const msg::IntentionTrellis& t);
     // Shows the suggestion at once, then simulates its ghost (may take a while).
     void on_suggestion(const msg::Suggestion& s);

@@ -171,6 +171,13 @@ async function editorScenario(a, b, browser) {
     (!listed || document.querySelector('#programs .program[data-program="gui-test"]')), libraryChecked, { timeout: T });
   say('LATE');
   await shot(c, 'editor-c-late-joiner');
+  // Deleted with `pbi program delete`: every open page drops it.
+  if (libraryChecked && (await nextLine()) === 'check-deleted') {
+    for (const p of [a, b, c]) {
+      await p.waitForFunction(() => !document.querySelector('#programs .program[data-program="gui-test"]'), null, { timeout: T });
+    }
+    say('UNLISTED');
+  }
 }
 
 async function tokenScenario(a, b) {
