@@ -6,9 +6,10 @@
 # command; .ci/run calls it and nothing else. Run as root on Debian 12.
 #
 # A green run means what it says: no test is retried; a test that cannot exercise its
-# capability (a browser, network namespaces, a sound server, NATOPS, the other vendor)
-# fails instead of skipping (PBI_REQUIRE_ALL=1, tests/support/capability.hpp); the only
-# tests left out are those named in tests/quarantine.txt, printed on every run. At the end
+# capability (a browser, network namespaces, a sound server, NATOPS, the other vendor,
+# Foxglove's npm client) fails instead of skipping (PBI_REQUIRE_ALL=1,
+# tests/support/capability.hpp); the only tests left out are those named in
+# tests/quarantine.txt, printed on every run. At the end
 # it prints the capabilities exercised and the counts of tests run, failed and skipped.
 #   PBI_VENDORS="fastdds"   one vendor (a developer's shortcut; the capability check fails)
 #   PBI_REQUIRE_ALL=0       skip, not fail, where a capability is missing (not in CI)
@@ -94,6 +95,7 @@ capability "DDS-Security, every service (secure.launch)" '^SecureLaunch\.'
 capability "PulseAudio microphone" '^SpeechProcess\.PulseAudio'
 capability "ALSA microphone" '^SpeechProcess\.Alsa'
 capability "both vendors on one wire (interop)" '^Interop\.'
+capability "Foxglove's own client and decoders (npm)" '^Foxglove\.'
 capability "NATOPS" '^(NatopsBench\.|NatopsCheck\.|UeaTs\.Natops)'
 echo "==   containers (compose file): $compose" >&2
 case "$compose" in passed*) ;; *) missing=1 ;; esac
