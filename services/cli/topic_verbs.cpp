@@ -161,6 +161,9 @@ int pub(const bus::BusConfig& config, const TopicEntry& topic, const std::string
         std::cerr << "pbi topic pub: " << topic.name << ": fields are not JSON: byte " << e.byte << ": "
                   << fields.substr(0, 60) << '\n';
         return 2;
+    } catch (const nlohmann::ordered_json::exception& e) {  // e.g. a number beyond a double
+        std::cerr << "pbi topic pub: " << topic.name << ": fields are not JSON: " << e.what() << '\n';
+        return 2;
     }
     bus::OwnedSample sample(*topic.ops);
     try {

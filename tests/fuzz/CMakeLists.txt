@@ -21,8 +21,9 @@ set(pbi_fuzz_glove pbi::hand pbi::glove)
 set(pbi_fuzz_audio pbi::speech)
 set(pbi_fuzz_display_message pbi::display_service)
 set(pbi_fuzz_grammar pbi::speech)
+set(pbi_fuzz_foxglove_message pbi::foxglove)
 set(pbi_fuzz_all semantics world library hmm_models intention_models mcap cdr topic_json config glove audio
-    display_message grammar)
+    display_message grammar foxglove_message)
 
 set(pbi_fuzz_built "")
 set(pbi_fuzz_sources "")

@@ -157,6 +157,8 @@ TEST_F(BusProcesses, TopicPubRefusesBadInputWithExitTwo)
         {{"topic", "pub", "pbi/robot/state", R"({"speed":1})"},
          "pbi topic pub: pbi/robot/state (pbi::msg::RobotState): unknown field 'speed' (RobotState has: robot_id,"},
         {{"topic", "pub", "pbi/robot/state", R"({"pose":)"}, "pbi topic pub: pbi/robot/state: fields are not JSON"},
+        {{"topic", "pub", "pbi/robot/state", R"({"battery":4e544})"},
+         "pbi topic pub: pbi/robot/state: fields are not JSON: [json.exception.out_of_range.406] number overflow"},
         {{"topic", "echo", "pbi/nope"}, "pbi topic: unknown topic 'pbi/nope'"},
     };
     const TempDir tmp("bus-processes");

@@ -21,6 +21,9 @@ bool contains(const std::vector<std::string>& v, const std::string& s) { return 
 
 std::string slot_of(uint32_t subscription, const std::string& key) { return std::to_string(subscription) + '\n' + key; }
 
+// Client channels a client may have advertised at once: what it costs stays bounded.
+constexpr std::size_t kMaxClientChannels = 64;
+
 }  // namespace
 
 Bridge::Bridge(BridgeConfig config, BusSide& bus) : config_(std::move(config)), bus_(bus), session_id_(now_id()) {}
@@ -225,6 +228,9 @@ void Bridge::handle(Client& client, const ClientOp& op, std::vector<std::pair<Cl
                        (allowed.empty() ? std::string("no topic here") : allowed) + ")");
             } else if (!contains(config_.publish_encodings, c.encoding)) {
                 refuse("advertise: '" + c.topic + "': encoding '" + c.encoding + "' is not json or cdr");
+            } else if (client.advertised.size() >= kMaxClientChannels && client.advertised.count(c.id) == 0) {
+                refuse("advertise: a client may advertise " + std::to_string(kMaxClientChannels) +
+                       " channels at most; unadvertise one first");
             } else {
                 client.advertised[c.id] = c;
             }

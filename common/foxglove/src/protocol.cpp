@@ -151,6 +151,8 @@ base::Expected<ClientOp> parse_text(std::string_view text)
         j = json::parse(text);
     } catch (const json::parse_error& e) {
         return base::Error("not JSON at byte " + std::to_string(e.byte) + ": " + std::string(text.substr(0, 40)));
+    } catch (const json::exception& e) {  // e.g. a number beyond a double
+        return base::Error(std::string("not JSON: ") + e.what() + ": " + std::string(text.substr(0, 40)));
     }
     if (!j.is_object() || !j.contains("op") || !j["op"].is_string()) {
         return base::Error("a text message must be a JSON object with a string 'op': " + std::string(text.substr(0, 40)));

@@ -170,7 +170,7 @@ std::vector<Observed> read_observed(const std::string& path)
         nlohmann::ordered_json j;
         try {
             j = nlohmann::ordered_json::parse(line);
-        } catch (const nlohmann::json::parse_error& e) {
+        } catch (const nlohmann::json::exception& e) {  // a syntax error, a number beyond a double
             throw std::runtime_error(path + ":" + std::to_string(n) + ": not JSON: " + e.what());
         }
         if (!j.is_object() || !j.contains("topic") || !j["topic"].is_string() || !j.contains("sample") ||

@@ -4,13 +4,13 @@
 
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <iostream>
 #include <map>
 #include <set>
 #include <system_error>
 
 #include <pbi_idl/json_support.hpp>
+#include <pbi_idl/pbi_finite.hpp>
 #include <pbi_idl/pbi_reflect.hpp>
 #include <spdlog/spdlog.h>
 
@@ -33,23 +33,6 @@ std::string host_name()
 {
     char buf[256] = {};
     return ::gethostname(buf, sizeof buf - 1) == 0 ? std::string(buf) : std::string("localhost");
-}
-
-// Every number of a request finite: the arbiter refuses the rest too, but a NaN should not
-// travel that far from the bridge.
-bool finite(const msg::TaskRequest& r)
-{
-    for (const auto& call : r.primitives()) {
-        for (const auto& p : call.parameters()) {
-            for (double v : p.values()) {
-                if (!std::isfinite(v)) return false;
-            }
-            for (const auto& q : p.points()) {
-                if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return false;
-            }
-        }
-    }
-    return true;
 }
 
 }  // namespace
@@ -90,6 +73,8 @@ public:
                 msg::from_json(nlohmann::ordered_json::parse(payload), r, "");
             } catch (const nlohmann::ordered_json::parse_error& e) {
                 return base::Error("not JSON at byte " + std::to_string(e.byte) + ": " + payload.substr(0, 40));
+            } catch (const nlohmann::ordered_json::exception& e) {  // e.g. a number beyond a double
+                return base::Error(std::string("not JSON: ") + e.what());
             } catch (const json_support::FieldError& e) {
                 return base::Error(std::string(e.what()));
             }
@@ -97,7 +82,8 @@ public:
             return base::Error("not a valid CDR pbi::msg::TaskRequest (" + std::to_string(payload.size()) + " bytes)");
         }
         if (r.robot_id().empty()) return base::Error("field 'robot_id' is empty: name the robot");
-        if (!finite(r)) return base::Error("a parameter of the request is not a finite number");
+        // The arbiter refuses it too, but a NaN should not travel that far from the bridge.
+        if (auto path = msg::first_non_finite(r)) return base::Error("field '" + *path + "' is not a finite number");
         if (r.request_id().empty()) r.request_id("foxglove-" + std::to_string(++published_));
         if (r.source().empty()) r.source("foxglove");
         if (r.stamp() == 0) r.stamp(static_cast<int64_t>(wall_ns()));

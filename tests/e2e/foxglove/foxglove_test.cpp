@@ -231,6 +231,16 @@ TEST_F(Foxglove, AGotoFromAClientWithTheTokenMovesTheRobotAndOneWithoutItIsRefus
     const auto bad = starting(client({"publish", kToken, R"({"robot_id":"cye","primitives":"far"})"}), "STATUS ");
     ASSERT_EQ(bad.size(), 1u);
     EXPECT_TRUE(bad[0].starts_with("2 pbi/task/request: field 'primitives'")) << bad[0];
+    std::string nan_goal = goto_json(1.0, 0.5);
+    nan_goal.replace(nan_goal.find("\"x\":1.0"), 7, "\"x\":\"nan\"");  // json_support's spelling
+    const auto nan = starting(client({"publish", kToken, nan_goal}), "STATUS ");
+    ASSERT_EQ(nan.size(), 1u) << nan_goal;
+    EXPECT_NE(nan[0].find("is not a finite number"), std::string::npos) << nan[0];
+    EXPECT_TRUE(starting(client({"publish", kToken, goto_json(0.3, 0.3)}), "STATUS ").empty());
+    auto after = requests.wait(from_foxglove, 20s);
+    ASSERT_TRUE(after);
+    EXPECT_DOUBLE_EQ(after->primitives().at(0).parameters().at(0).points().at(0).y(), 0.3)
+        << "the request after the refused ones is the good one, nothing between";
 }
 
 TEST_F(Foxglove, TheSceneShowsTheRobotWhereItsStateSaysAndTheGridIsItsMap)

@@ -177,6 +177,22 @@ TEST_F(FoxgloveBridge, OnlyAClientWithTheTokenMayPublishAndOnlyToTheTaskRequests
     EXPECT_EQ(bridge->stats().errors, 5u);
 }
 
+TEST_F(FoxgloveBridge, AClientMayAdvertiseSixtyFourChannelsAtMost)
+{
+    make();
+    auto c = connect();
+    json channels = json::array();
+    for (int id = 0; id < 65; ++id) {
+        channels.push_back({{"id", id}, {"topic", "pbi/task/request"}, {"encoding", "json"}});
+    }
+    bridge->received(*c, json{{"op", "advertise"}, {"channels", channels}}.dump(), false);
+    ASSERT_EQ(c->ops("status").size(), 1u);
+    EXPECT_EQ(c->ops("status")[0]["message"], "advertise: a client may advertise 64 channels at most; unadvertise one first");
+    bridge->received(*c, R"({"op":"unadvertise","channelIds":[3]})", false);
+    bridge->received(*c, R"({"op":"advertise","channels":[{"id":64,"topic":"pbi/task/request","encoding":"cdr"}]})", false);
+    EXPECT_EQ(c->ops("status").size(), 1u) << "one freed, one taken";
+}
+
 TEST_F(FoxgloveBridge, AVanishedTopicIsUnadvertisedAndItsSubscriptionsEnd)
 {
     make();

@@ -61,6 +61,7 @@ TEST(FoxgloveProtocol, MalformedClientMessagesNameWhatIsWrong)
     auto error_of = [](const base::Expected<ClientOp>& r) { return r ? std::string("parsed") : r.error().message(); };
     EXPECT_EQ(error_of(parse_text("{oops")), "not JSON at byte 2: {oops");
     EXPECT_EQ(error_of(parse_text(R"([1])")), "a text message must be a JSON object with a string 'op': [1]");
+    EXPECT_TRUE(error_of(parse_text("4e544")).starts_with("not JSON: ")) << error_of(parse_text("4e544"));
     EXPECT_EQ(error_of(parse_text(R"({"op":"getParameters"})")),
               "unknown op 'getParameters' (this server knows subscribe, unsubscribe, advertise, unadvertise)");
     EXPECT_EQ(error_of(parse_text(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":1},{"id":-1,"channelId":1}]})")),
