@@ -146,8 +146,10 @@ protected:
 TEST_F(Foxglove, EveryTopicIsAdvertisedWithASchemaThatParsesAndDecodesToWhatTopicEchoPrints)
 {
     const std::string pbi = bin_dir() + "/pbi";
-    Process echo_states({pbi, "topic", "echo", "pbi/robot/state", "-n", "400", "--timeout", "60"}, rig_.env());
-    Process echo_status({pbi, "topic", "echo", "pbi/task/status", "-n", "5", "--timeout", "60"}, rig_.env());
+    // Robot states come at 100 Hz, statuses at about 5 Hz: enough of each (10 s, 8 s) to
+    // overlap the client's 3 s however late it starts on a busy machine.
+    Process echo_states({pbi, "topic", "echo", "pbi/robot/state", "-n", "1000", "--timeout", "60"}, rig_.env());
+    Process echo_status({pbi, "topic", "echo", "pbi/task/status", "-n", "40", "--timeout", "60"}, rig_.env());
     drive_to(1.2, 0.6);
     const auto lines = client({"watch", "3", "pbi/robot/state", "pbi/task/status", "pbi/robot/capabilities", "pbi/robot/map",
                                "pbi/primitive/command", "/pbi/scene", "/pbi/tf", "/pbi/map"});
