@@ -87,7 +87,9 @@ void Bridge::deliver(const std::string& topic, const std::string& key, std::stri
         const auto ch = channels_.find(id->second);
         if (ch == channels_.end()) return;
         Offered& c = ch->second;
-        latest = c.offer.latest_per_key;
+        // A replay's messages queue in order with its time messages: a newer message taking
+        // an older one's place in the queue would reach a client before its time does.
+        latest = c.offer.latest_per_key && !config_.time;
         if (c.offer.cached) {
             c.cache[key] = {std::string(payload), receive_ns};
         }
@@ -115,7 +117,7 @@ void Bridge::time(uint64_t ns)
 {
     const auto f = frame(foxglove::time(ns));
     std::lock_guard lock(mutex_);
-    for (auto& [p, client] : clients_) client.connection->send("time", f, true);
+    for (auto& [p, client] : clients_) client.connection->send("", f, true);
 }
 
 Bridge::Stats Bridge::stats() const

@@ -193,6 +193,26 @@ TEST_F(FoxgloveBridge, AClientMayAdvertiseSixtyFourChannelsAtMost)
     EXPECT_EQ(c->ops("status").size(), 1u) << "one freed, one taken";
 }
 
+TEST_F(FoxgloveBridge, AReplaysMessagesQueueInOrderWithItsTime)
+{
+    BridgeConfig c;
+    c.time = true;
+    c.publish_topics = {};
+    bridge = std::make_unique<Bridge>(c, bus);
+    bridge->offer({offer("pbi/robot/state")});
+    auto a = connect();
+    EXPECT_EQ(json::parse(a->sent[0].data)["capabilities"], json::parse(R"(["time"])"));
+    subscribe(*a, 1, "pbi/robot/state");
+    bridge->time(5);
+    bridge->deliver("pbi/robot/state", "cye", "x", 5);
+    const auto sent = a->binary();
+    ASSERT_EQ(sent.size(), 2u);
+    EXPECT_EQ(sent[0].data, time(5));
+    EXPECT_EQ(sent[1].data, message_data(1, 5, "x"));
+    EXPECT_EQ(sent[0].slot, "");  // neither takes another's place in a slow client's queue
+    EXPECT_EQ(sent[1].slot, "");
+}
+
 TEST_F(FoxgloveBridge, AVanishedTopicIsUnadvertisedAndItsSubscriptionsEnd)
 {
     make();

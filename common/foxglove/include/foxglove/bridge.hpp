@@ -6,7 +6,8 @@
 //
 // Bounded: each client has its own web::Outbox, so a slow client gets the newest message
 // per channel and key of a state or stream channel and a bounded queue of events; the
-// server caps clients and queued bytes. A malformed client message gets a status error
+// server caps clients and queued bytes. A replay (time) queues every message in order
+// with its time messages, bounded like events. A malformed client message gets a status error
 // and the connection goes on.
 //
 // Thread-safe: offer() from the service's thread, deliver() from middleware threads, the
