@@ -321,8 +321,8 @@ int replay_verb(const bus::BusConfig& config, const Options& o)
     Reporting reporting(bus_sink ? static_cast<record::ReplaySink&>(*bus_sink) : *foxglove_sink);
     if (foxglove_sink) {
         reporting.before_start = [&] {
-            while (!stopping && foxglove_sink->bridge().stats().subscriptions == 0) {
-                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            // Woken by the first subscription; Ctrl-C is looked at every 0.2 s meanwhile.
+            while (!stopping && !foxglove_sink->bridge().wait_for_subscription(std::chrono::milliseconds(200))) {
             }
         };
     }

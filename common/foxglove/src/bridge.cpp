@@ -134,6 +134,14 @@ Bridge::Stats Bridge::stats() const
     return s;
 }
 
+bool Bridge::wait_for_subscription(std::chrono::nanoseconds timeout) const
+{
+    std::unique_lock lock(mutex_);
+    return subscribed_.wait_for(lock, timeout, [&] {
+        return std::any_of(clients_.begin(), clients_.end(), [](const auto& c) { return !c.second.subscriptions.empty(); });
+    });
+}
+
 std::vector<Channel> Bridge::channels() const
 {
     std::lock_guard lock(mutex_);
@@ -209,6 +217,7 @@ void Bridge::handle(Client& client, const ClientOp& op, std::vector<std::pair<Cl
                 refuse("subscribe: channel " + std::to_string(sub.channel_id) + " is subscribed already");
             } else {
                 client.subscriptions[sub.id] = sub.channel_id;
+                subscribed_.notify_all();
                 for (const auto& [key, m] : ch->second.cache) {
                     connection.send(slot_of(sub.id, key), frame(message_data(sub.id, m.second, m.first)), true);
                     ++messages_;

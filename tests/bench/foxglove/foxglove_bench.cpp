@@ -16,10 +16,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <thread>
 #include <utility>  // before Asio: Boost 1.74's awaitable.hpp uses std::exchange without it
@@ -58,6 +60,10 @@ double percentile(std::vector<double> v, double q)
     std::sort(v.begin(), v.end());
     return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
 }
+
+// Notified when a client gets its first robot state (readiness of a phase).
+std::mutex served_mutex;
+std::condition_variable served_cv;
 
 // A Foxglove client: subscribes to every advertised channel; times the robot states.
 class Client {
@@ -111,7 +117,10 @@ private:
         for (int i = 0; i < 4; ++i) sub |= static_cast<uint32_t>(static_cast<unsigned char>(data[1 + i])) << (8 * i);
         if (sub != state_sub_) return;
         if (!bus::decode(bus::type_ops<msg::RobotState>(), &state_, data.data() + 13, data.size() - 13)) return;
-        ++states;
+        if (states++ == 0) {
+            std::lock_guard lock(served_mutex);
+            served_cv.notify_all();
+        }
         if (recording) delays_ms.push_back(static_cast<double>(t - state_.stamp()) * 1e-6);
     }
     void write()
@@ -225,7 +234,10 @@ int main(int argc, char** argv)
         auto all_served = [&] {
             return std::all_of(clients.begin(), clients.end(), [](const auto& c) { return c->states > 0; });
         };
-        while (!all_served() && std::chrono::steady_clock::now() < ready_by) std::this_thread::sleep_for(10ms);
+        {
+            std::unique_lock lock(served_mutex);
+            served_cv.wait_until(lock, ready_by, all_served);
+        }
         for (auto& c : clients) c->recording = true;
         const double cpu0 = cpu_seconds(bridge.pid());
         const auto t0 = std::chrono::steady_clock::now();

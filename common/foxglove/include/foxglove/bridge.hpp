@@ -15,6 +15,8 @@
 // bridge's lock held and one at a time.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -84,6 +86,8 @@ public:
         std::size_t queued_bytes = 0;
     };
     Stats stats() const;
+    // True once some client is subscribed to something; false at the timeout.
+    bool wait_for_subscription(std::chrono::nanoseconds timeout) const;
     // The channels advertised now.
     std::vector<Channel> channels() const;
 
@@ -110,6 +114,7 @@ private:
     BusSide& bus_;
     const std::string session_id_;
     mutable std::mutex mutex_;
+    mutable std::condition_variable subscribed_;       // notified with mutex_ at each subscription
     std::map<uint32_t, Offered> channels_;             // guarded by mutex_, advertised now, by id
     std::map<std::string, uint32_t> ids_;              // guarded by mutex_, topic -> id, kept when unadvertised
     uint32_t next_id_ = 1;                             // guarded by mutex_

@@ -36,21 +36,14 @@ function connect(target = url) {
   return { ws, client, channels, info };
 }
 
-// Resolves once every topic in `topics` is advertised.
+// Resolves once every topic in `topics` is advertised (checked at each advertise message).
 function advertised(conn, topics, seconds = 30) {
   return new Promise((resolve) => {
-    const check = () => {
-      const have = new Set([...conn.channels.values()].map((c) => c.topic));
-      if (topics.every((t) => have.has(t))) {
-        clearInterval(timer);
-        resolve();
-      }
-    };
-    const timer = setInterval(check, 50);
-    setTimeout(() => {
-      const have = [...conn.channels.values()].map((c) => c.topic).join(",");
-      fail(`not advertised within ${seconds} s: ${topics.join(",")} (have ${have})`);
-    }, seconds * 1000).unref();
+    const have = () => new Set([...conn.channels.values()].map((c) => c.topic));
+    const check = () => topics.every((t) => have().has(t)) && (conn.client.off("advertise", check), resolve(), true);
+    conn.client.on("advertise", check);
+    setTimeout(() => fail(`not advertised within ${seconds} s: ${topics.join(",")} (have ${[...have()].join(",")})`),
+      seconds * 1000).unref();
     check();
   });
 }
@@ -225,8 +218,9 @@ async function malformed() {
   await a.info, await b.info;
   await advertised(a, ["pbi/robot/state"]);
   await advertised(b, ["pbi/robot/state"]);
-  let bAfter = 0, errorsDone = false;
-  subscribe(b, ["pbi/robot/state"], () => errorsDone && bAfter++);
+  let bAfter = 0, errorsDone = false, servedAfter;
+  const bServed = new Promise((resolve) => (servedAfter = resolve));
+  subscribe(b, ["pbi/robot/state"], () => errorsDone && ++bAfter && servedAfter());
   a.ws.send("{not json");
   a.ws.send(JSON.stringify({ op: "fly" }));
   a.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 1, channelId: 999999 }] }));
@@ -236,7 +230,7 @@ async function malformed() {
   const got = new Promise((resolve) => subscribe(a, ["pbi/robot/state"], resolve));
   await got;
   say("A_SERVED");
-  while (bAfter === 0) await sleep(0.05);
+  await bServed;
   say(`B_AFTER ${bAfter}`);
   say("DONE");
   process.exit(0);
